@@ -29,7 +29,7 @@ import numpy as np
 _REPO = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(_REPO), str(_REPO / "tests"), str(_REPO / "bench")]
 
-from firmware import tglwire as w  # noqa: E402
+from tinygl.firmware import tglwire as w  # noqa: E402
 from firmware_fakes import Board, Firmware  # noqa: E402
 from link import cube_frames  # noqa: E402
 from tinygl.link import bands  # noqa: E402

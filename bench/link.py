@@ -34,7 +34,7 @@ import sys
 import numpy as np
 
 import tinygl
-from firmware import tglwire
+from tinygl.firmware import tglwire
 from tinygl import app, mv
 from tinygl.link.encoder import Encoder
 from tinygl.models import color_cube, sphere

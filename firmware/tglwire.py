@@ -1,7 +1,7 @@
 """tinygl wire protocol v1: packet framing, constants, reference RLE and DELTA codecs and payload helpers.
 
 One module for both ends of the link: it runs unchanged on CPython (host, imported as
-``from firmware import tglwire``) and MicroPython (device, imported as ``import tglwire``), so
+``from tinygl.firmware import tglwire``) and MicroPython (device, imported as ``import tglwire``), so
 host and board cannot drift apart. No numpy, no dataclasses, no annotations. The byte layouts
 are documented in docs/protocol.md.
 """

@@ -2,6 +2,6 @@
 the unmodified firmware, a link with a bandwidth model and faults, capture and a viewer.
 
 Entry points: ``hostsim.board.SimBoard`` (a board from firmware/boards/*.py with its firmware loaded),
-``hostsim.link.SimLink`` (the host's transport to it), ``python -m hostsim`` (serve a board on a
+``hostsim.link.SimLink`` (the host's transport to it), ``python -m tinygl.hostsim`` (serve a board on a
 socket or pty). See docs/hostsim.md.
 """

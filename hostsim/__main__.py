@@ -1,7 +1,7 @@
-"""python -m hostsim: serve a simulated board over a TCP socket or a pty, optionally with a viewer.
+"""python -m tinygl.hostsim: serve a simulated board over a TCP socket or a pty, optionally with a viewer.
 
-    python -m hostsim --board pico-st7789 --listen socket://127.0.0.1:7777 [--capture DIR] [--headless]
-    python -m hostsim --board pico-ili9341 --pty        # prints the pty path to open
+    python -m tinygl.hostsim --board pico-st7789 --listen socket://127.0.0.1:7777 [--capture DIR] [--headless]
+    python -m tinygl.hostsim --board pico-ili9341 --pty        # prints the pty path to open
 
 Any tinygl program then opens it as real hardware: serial:socket://127.0.0.1:7777 or serial:<pty path>.
 """
@@ -12,13 +12,13 @@ import signal
 import sys
 import threading
 
-from hostsim.board import SimBoard, board_names
-from hostsim.capture import FrameCapture, GifRecorder
-from hostsim.link import StreamServer
+from tinygl.hostsim.board import SimBoard, board_names
+from tinygl.hostsim.capture import FrameCapture, GifRecorder
+from tinygl.hostsim.link import StreamServer
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
-    p = argparse.ArgumentParser(prog="python -m hostsim", description=__doc__.splitlines()[0])
+    p = argparse.ArgumentParser(prog="python -m tinygl.hostsim", description=__doc__.splitlines()[0])
     p.add_argument("--board", default="pico-st7789", help=f"one of: {', '.join(board_names())}")
     where = p.add_mutually_exclusive_group(required=True)
     where.add_argument("--listen", metavar="URL", help="socket://HOST:PORT (port 0 picks a free one)")
@@ -54,7 +54,7 @@ def main(argv: list[str] | None = None) -> int:
         else:
             import tkinter
 
-            from hostsim.viewer import Viewer
+            from tinygl.hostsim.viewer import Viewer
             try:
                 viewer = Viewer(board, zoom=args.zoom, stop=done)
             except tkinter.TclError as e:

@@ -16,15 +16,15 @@ from typing import Any, Callable
 
 import numpy as np
 
-from firmware import tglwire
-from hostsim.clock import SimClock
-from hostsim.gestures import Gestures
-from hostsim.hardware import DeviceReset, Hardware, SimulationStopped
-from hostsim.inputs import Button, Joystick
-from hostsim.panels import Panel, variant_for
-from hostsim.runtime import Firmware, load_firmware
+from tinygl.firmware import tglwire
+from tinygl.hostsim.clock import SimClock
+from tinygl.hostsim.gestures import Gestures
+from tinygl.hostsim.hardware import DeviceReset, Hardware, SimulationStopped
+from tinygl.hostsim.inputs import Button, Joystick
+from tinygl.hostsim.panels import Panel, variant_for
+from tinygl.hostsim.runtime import Firmware, load_firmware
 from tinygl.gl.framebuffer import frame_crc32
-from hostsim.touch import (
+from tinygl.hostsim.touch import (
     CST816S,
     XPT2046,
     FT6x36,
@@ -33,7 +33,7 @@ from hostsim.touch import (
     TouchSurface,
 )
 
-FIRMWARE_DIR = Path(__file__).resolve().parent.parent / "firmware"
+FIRMWARE_DIR = Path(tglwire.__file__).resolve().parent  # the firmware package, in a checkout or installed
 # A resistive film mounted turned against the glass, as on common ILI9341 modules (HARDWARE.md).
 DEFAULT_XPT_MAPPING = RawMapping(x_range=(240, 3860), y_range=(190, 3880), swap_xy=True, invert_x=True)
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import errno
 from typing import Callable, Protocol
 
-from hostsim.clock import SimClock
+from tinygl.hostsim.clock import SimClock
 
 
 class Net:

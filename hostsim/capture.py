@@ -11,7 +11,7 @@ from pathlib import Path
 
 from PIL import Image
 
-from hostsim.board import SimBoard
+from tinygl.hostsim.board import SimBoard
 from tinygl.color import to_image
 from tinygl.gl.framebuffer import frame_crc32
 

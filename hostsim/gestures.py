@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from typing import Callable
 
-from hostsim.clock import SimClock
-from hostsim.touch import TouchSurface
+from tinygl.hostsim.clock import SimClock
+from tinygl.hostsim.touch import TouchSurface
 
 ToGlass = Callable[[float, float], tuple[float, float]]
 

@@ -16,7 +16,7 @@ from datetime import timedelta
 from enum import Enum
 from typing import Any, Iterable, Optional
 
-from hostsim.bus import Nets
+from tinygl.hostsim.bus import Nets
 
 api_version = "2.1.0"
 __version__ = "2.1.0 (hostsim)"

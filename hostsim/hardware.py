@@ -8,8 +8,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable
 
-from hostsim.bus import I2cBus, Nets, SpiBus
-from hostsim.clock import SimClock
+from tinygl.hostsim.bus import I2cBus, Nets, SpiBus
+from tinygl.hostsim.clock import SimClock
 
 PLATFORMS = {"rp2": ("Raspberry Pi Pico with RP2040", 125_000_000),
              "esp32": ("Generic ESP32S3 module with ESP32S3", 240_000_000)}

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import random
 
-from hostsim.bus import Net
-from hostsim.clock import SimClock
+from tinygl.hostsim.bus import Net
+from tinygl.hostsim.clock import SimClock
 
 
 class Joystick:

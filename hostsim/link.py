@@ -23,8 +23,8 @@ from typing import Callable
 
 import numpy as np
 
-from hostsim.board import SimBoard
-from hostsim.clock import SimClock
+from tinygl.hostsim.board import SimBoard
+from tinygl.hostsim.clock import SimClock
 
 
 @dataclass

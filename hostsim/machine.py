@@ -9,8 +9,8 @@ from __future__ import annotations
 import types
 from typing import Any, Callable
 
-from hostsim.bus import I2cBus, SpiBus
-from hostsim.hardware import DeviceReset, Hardware
+from tinygl.hostsim.bus import I2cBus, SpiBus
+from tinygl.hostsim.hardware import DeviceReset, Hardware
 
 
 def _pin_id(pin: Any) -> Any:

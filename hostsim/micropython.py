@@ -9,7 +9,7 @@ from __future__ import annotations
 import types
 from typing import Any, Callable
 
-from hostsim.hardware import Hardware
+from tinygl.hostsim.hardware import Hardware
 
 
 class _Ptr:

@@ -6,7 +6,7 @@ import types
 from pathlib import Path
 from typing import Any
 
-from hostsim.hardware import Hardware
+from tinygl.hostsim.hardware import Hardware
 
 HEAP_BYTES = 192 * 1024       # about what an RP2040 MicroPython build leaves for the heap
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import types
 from typing import Any
 
-from hostsim.hardware import Hardware
+from tinygl.hostsim.hardware import Hardware
 
 POLLIN, POLLOUT, POLLERR, POLLHUP = 1, 4, 8, 16
 

@@ -5,7 +5,7 @@ import traceback
 import types
 from typing import Any
 
-from hostsim.hardware import Hardware
+from tinygl.hostsim.hardware import Hardware
 
 
 class _StdinBuffer:

@@ -9,7 +9,7 @@ import calendar
 import time as _host_time
 import types
 
-from hostsim.hardware import Hardware
+from tinygl.hostsim.hardware import Hardware
 
 TICKS_PERIOD = 1 << 30
 TICKS_MAX = TICKS_PERIOD - 1

@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 from PIL import Image
 
-from hostsim.bus import Net
-from hostsim.clock import SimClock
+from tinygl.hostsim.bus import Net
+from tinygl.hostsim.clock import SimClock
 from tinygl.color import to_image
 
 # MIPI DCS / datasheet command codes.

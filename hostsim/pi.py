@@ -11,11 +11,11 @@ from __future__ import annotations
 import sys
 from typing import Any
 
-from hostsim import gpiod as sim_gpiod
-from hostsim import spidev as sim_spidev
-from hostsim.bus import Nets, SpiBus
-from hostsim.clock import WallClock
-from hostsim.panels import Panel
+from tinygl.hostsim import gpiod as sim_gpiod
+from tinygl.hostsim import spidev as sim_spidev
+from tinygl.hostsim.bus import Nets, SpiBus
+from tinygl.hostsim.clock import WallClock
+from tinygl.hostsim.panels import Panel
 
 
 class SimPi:

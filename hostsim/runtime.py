@@ -16,10 +16,10 @@ import types
 from pathlib import Path
 from typing import Any
 
-from hostsim import machine as sim_machine
-from hostsim import micropython as sim_micropython
-from hostsim import mpos, mpselect, mpsys, mptime
-from hostsim.hardware import Hardware
+from tinygl.hostsim import machine as sim_machine
+from tinygl.hostsim import micropython as sim_micropython
+from tinygl.hostsim import mpos, mpselect, mpsys, mptime
+from tinygl.hostsim.hardware import Hardware
 
 # MicroPython modules whose CPython namesakes serve (the "u" prefixed aliases included).
 PASSTHROUGH = {"struct", "binascii", "array", "math", "errno", "collections", "io", "json", "re",

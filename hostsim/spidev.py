@@ -11,7 +11,7 @@ from __future__ import annotations
 import errno
 from typing import Any, Iterable
 
-from hostsim.bus import Net, SpiBus
+from tinygl.hostsim.bus import Net, SpiBus
 
 BUFSIZ = 4096           # /sys/module/spidev/parameters/bufsiz default
 _DEVICES: dict[tuple[int, int], tuple[SpiBus, Net]] = {}

@@ -9,8 +9,8 @@ import random
 from dataclasses import dataclass
 from typing import Callable
 
-from hostsim.bus import Net
-from hostsim.clock import SimClock
+from tinygl.hostsim.bus import Net
+from tinygl.hostsim.clock import SimClock
 
 
 class TouchSurface:

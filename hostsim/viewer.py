@@ -9,7 +9,7 @@ import tkinter as tk
 
 import numpy as np
 
-from hostsim.board import SimBoard
+from tinygl.hostsim.board import SimBoard
 from tinygl.color import rgb565_to_rgb888
 
 ARROWS = {"Left": (-1, 0), "Right": (1, 0), "Up": (0, -1), "Down": (0, 1)}

@@ -7,7 +7,7 @@ import zlib
 
 import numpy as np
 
-from firmware import tglwire as w
+from tinygl.firmware import tglwire as w
 from tinygl.link import codec
 
 

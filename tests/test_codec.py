@@ -5,7 +5,7 @@ import numpy as np
 from hypothesis import given, settings, strategies as st
 from hypothesis.extra.numpy import arrays
 
-from firmware import tglwire
+from tinygl.firmware import tglwire
 from tinygl.link import codec
 
 # few distinct colours so runs of every length (including > 129) occur

@@ -10,9 +10,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from firmware import tglwire as w
+from tinygl.firmware import tglwire as w
 from firmware_fakes import Board, Firmware, decode_in_chunks
-from hostsim.micropython import ptr8, ptr16, ptr32
+from tinygl.hostsim.micropython import ptr8, ptr16, ptr32
 from test_firmware_device import Rig, be
 from tinygl.link import bands, codec
 
@@ -241,7 +241,7 @@ def test_device_reports_a_delta_stream_of_the_wrong_size():
 
 @pytest.mark.parametrize("name", ["pico-st7789", "esp32s3-st7789"])
 def test_delta_frames_show_on_the_hostsim_glass_in_every_rotation(name):
-    from hostsim.board import SimBoard
+    from tinygl.hostsim.board import SimBoard
 
     with SimBoard(name, seed=2) as board:
         assert board.infos[-1]["encodings"] & w.ENCMASK_DELTA

@@ -2,10 +2,10 @@
 import numpy as np
 import pytest
 
-from firmware import panels
-from hostsim import gpiod as sim_gpiod
-from hostsim import spidev as sim_spidev
-from hostsim.pi import SimPi
+from tinygl.firmware import panels
+from tinygl.hostsim import gpiod as sim_gpiod
+from tinygl.hostsim import spidev as sim_spidev
+from tinygl.hostsim.pi import SimPi
 from tinygl.display import open_display
 from tinygl.display.spi import SpiDisplay
 

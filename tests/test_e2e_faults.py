@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 import tinygl
-from firmware import tglwire as w
-from hostsim.link import Faults
+from tinygl.firmware import tglwire as w
+from tinygl.hostsim.link import Faults
 from tinygl.display.sim import SimDisplay
 from tinygl.gl.framebuffer import frame_crc32
 from tinygl.link import codec

@@ -6,7 +6,7 @@ on the wire, device resets mid-frame, rotation, and input events coming back.
 import numpy as np
 import pytest
 
-from hostsim.link import Faults, StreamServer
+from tinygl.hostsim.link import Faults, StreamServer
 from tinygl.display import open_display
 from tinygl.display.serial import SerialDisplay
 from tinygl.display.sim import SimDisplay
@@ -79,7 +79,7 @@ def test_rotation_and_events_come_back():
 
 
 def test_serial_display_over_hostsim_socket_server():
-    from hostsim.board import SimBoard
+    from tinygl.hostsim.board import SimBoard
     board = SimBoard("pico-st7789")
     server = StreamServer(board, listen="socket://127.0.0.1:0").start()
     try:

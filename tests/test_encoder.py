@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from firmware import tglwire
+from tinygl.firmware import tglwire
 from tinygl.link import codec
 from tinygl.link.encoder import Encoder
 

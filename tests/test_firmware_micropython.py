@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from firmware import tglwire as w
+from tinygl.firmware import tglwire as w
 
 HARNESS = Path(__file__).resolve().parent / "mpwasm"
 FIRMWARE = Path(__file__).resolve().parent.parent / "firmware"

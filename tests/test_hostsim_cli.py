@@ -1,4 +1,4 @@
-"""python -m hostsim over a real socket and a pty, opened with pyserial as real hardware would be."""
+"""python -m tinygl.hostsim over a real socket and a pty, opened with pyserial as real hardware would be."""
 import json
 import os
 import re
@@ -12,12 +12,12 @@ import numpy as np
 import pytest
 import serial
 
-from firmware import tglwire as w
+from tinygl.firmware import tglwire as w
 from tinygl.gl.framebuffer import frame_crc32
 
 
 def start(args, tmp_path):
-    proc = subprocess.Popen([sys.executable, "-m", "hostsim", "--headless", *args], stdout=subprocess.PIPE,
+    proc = subprocess.Popen([sys.executable, "-m", "tinygl.hostsim", "--headless", *args], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, cwd=tmp_path)
     ready, _, _ = select.select([proc.stdout], [], [], 20)
     if not ready:
@@ -100,13 +100,13 @@ def test_pty_hello_info(tmp_path):
 
 def test_viewer_without_a_display_says_so(tmp_path):
     env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
-    r = subprocess.run([sys.executable, "-m", "hostsim", "--listen", "socket://127.0.0.1:0"], capture_output=True,
+    r = subprocess.run([sys.executable, "-m", "tinygl.hostsim", "--listen", "socket://127.0.0.1:0"], capture_output=True,
                        text=True, timeout=30, cwd=tmp_path, env=env)
     assert r.returncode == 2 and "--headless" in r.stderr
 
 
 def test_bad_arguments_exit_with_a_message(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "hostsim", "--board", "nope", "--listen", "socket://127.0.0.1:0",
+    r = subprocess.run([sys.executable, "-m", "tinygl.hostsim", "--board", "nope", "--listen", "socket://127.0.0.1:0",
                         "--headless"], capture_output=True, text=True, timeout=30, cwd=tmp_path)
     assert r.returncode == 2 and "unknown board 'nope'" in r.stderr
 
@@ -114,8 +114,8 @@ def test_bad_arguments_exit_with_a_message(tmp_path):
 def test_in_process_capture_and_gif(tmp_path):
     from PIL import Image
 
-    from hostsim.board import SimBoard
-    from hostsim.capture import FrameCapture, GifRecorder
+    from tinygl.hostsim.board import SimBoard
+    from tinygl.hostsim.capture import FrameCapture, GifRecorder
 
     with SimBoard("pico-st7789") as board:
         cap = FrameCapture(board, tmp_path / "c")

@@ -6,8 +6,8 @@ import zlib
 import numpy as np
 import pytest
 
-from firmware import tglwire as w
-from hostsim.board import SimBoard
+from tinygl.firmware import tglwire as w
+from tinygl.hostsim.board import SimBoard
 from tinygl import frame_crc32
 
 
@@ -263,9 +263,9 @@ class DirectBus:
     """The firmware's PanelBus contract straight onto a simulated SPI bus (no MCU in between)."""
 
     def __init__(self, variant):
-        from hostsim.bus import Nets, SpiBus
-        from hostsim.clock import SimClock
-        from hostsim.panels import Panel
+        from tinygl.hostsim.bus import Nets, SpiBus
+        from tinygl.hostsim.clock import SimClock
+        from tinygl.hostsim.panels import Panel
 
         self.clock = SimClock()
         nets = Nets()
@@ -306,8 +306,8 @@ class DirectBus:
 
 
 def firmware_variants():
-    from firmware import panels as fw_panels
-    from hostsim.panels import VARIANTS
+    from tinygl.firmware import panels as fw_panels
+    from tinygl.hostsim.panels import VARIANTS
     return sorted(set(fw_panels.VARIANTS) & set(VARIANTS))
 
 
@@ -315,8 +315,8 @@ def firmware_variants():
 def test_firmware_rotation_tables_fit_the_simulated_modules(variant):
     """Every firmware rotation row, through the firmware's own driver, shows the image upright on
     hostsim's model of that module (glass position, mirroring, colour filter, IPS)."""
-    from firmware import panels as fw_panels
-    from firmware.panel import Panel as Driver
+    from tinygl.firmware import panels as fw_panels
+    from tinygl.firmware.panel import Panel as Driver
 
     rows = fw_panels.VARIANTS[variant]["rotations"]
     bus = DirectBus(variant)

@@ -1,10 +1,10 @@
 """Joystick ADC readings, button contact bounce, and scripted gestures on the simulated clock."""
-from hostsim.bus import Nets
-from hostsim.clock import SimClock
-from hostsim.gestures import Gestures
-from hostsim.inputs import Button, Joystick
-from hostsim.panels import screen_to_glass
-from hostsim.touch import TouchSurface
+from tinygl.hostsim.bus import Nets
+from tinygl.hostsim.clock import SimClock
+from tinygl.hostsim.gestures import Gestures
+from tinygl.hostsim.inputs import Button, Joystick
+from tinygl.hostsim.panels import screen_to_glass
+from tinygl.hostsim.touch import TouchSurface
 
 
 def test_joystick_centre_rails_and_u16_scaling():

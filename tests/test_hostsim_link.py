@@ -3,10 +3,10 @@ import math
 
 import pytest
 
-from firmware import tglwire as w
-from hostsim.board import SimBoard
-from hostsim.clock import SimClock
-from hostsim.link import Faults, SimLink
+from tinygl.firmware import tglwire as w
+from tinygl.hostsim.board import SimBoard
+from tinygl.hostsim.clock import SimClock
+from tinygl.hostsim.link import Faults, SimLink
 
 
 class RecordingBoard:

@@ -2,9 +2,9 @@
 import numpy as np
 import pytest
 
-from hostsim import panels as P
-from hostsim.bus import Nets, SpiBus
-from hostsim.clock import SimClock
+from tinygl.hostsim import panels as P
+from tinygl.hostsim.bus import Nets, SpiBus
+from tinygl.hostsim.clock import SimClock
 
 
 class Rig:

@@ -5,7 +5,7 @@ import time
 import numpy as np
 import pytest
 
-from hostsim.pi import SimPi
+from tinygl.hostsim.pi import SimPi
 
 
 @pytest.fixture
@@ -98,7 +98,7 @@ def test_firmware_driver_over_spidev_and_gpiod_shows_the_image(pi):
     import spidev
     from gpiod.line import Direction, Value
 
-    from firmware.st7789 import ST7789
+    from tinygl.firmware.st7789 import ST7789
 
     class Bus:
         def __init__(self):

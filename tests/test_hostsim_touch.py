@@ -1,9 +1,9 @@
 """Touch controllers' transactions against the datasheet formulas (XPT2046, FT6x36, CST816S)."""
 import pytest
 
-from hostsim.bus import I2cBus, Nets, SpiBus
-from hostsim.clock import SimClock
-from hostsim.touch import CST816S, FT6x36, PointMapping, RawMapping, TouchSurface, XPT2046
+from tinygl.hostsim.bus import I2cBus, Nets, SpiBus
+from tinygl.hostsim.clock import SimClock
+from tinygl.hostsim.touch import CST816S, FT6x36, PointMapping, RawMapping, TouchSurface, XPT2046
 
 
 def xpt_rig(noise=0, mapping=RawMapping(), seed=0):

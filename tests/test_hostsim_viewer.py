@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from firmware import tglwire as w
-from hostsim.board import SimBoard
+from tinygl.firmware import tglwire as w
+from tinygl.hostsim.board import SimBoard
 
 
 @pytest.fixture(scope="module")
@@ -45,7 +45,7 @@ def draw_frame(board):
 
 
 def test_viewer_shows_glass_and_maps_mouse_and_keys(xdisplay):
-    from hostsim.viewer import Viewer
+    from tinygl.hostsim.viewer import Viewer
     with SimBoard("esp32s3-st7789") as board:
         draw_frame(board)
         v = Viewer(board, zoom=2)
@@ -78,7 +78,7 @@ def test_viewer_shows_glass_and_maps_mouse_and_keys(xdisplay):
 
 
 def test_viewer_dims_with_backlight(xdisplay):
-    from hostsim.viewer import Viewer
+    from tinygl.hostsim.viewer import Viewer
     with SimBoard("esp32s3-st7789") as board:
         draw_frame(board)
         board.feed(w.build_packet(w.BACKLIGHT, 2, bytes([64])))

@@ -3,7 +3,7 @@ import zlib
 
 from hypothesis import given, settings, strategies as st
 
-from firmware import tglwire as w
+from tinygl.firmware import tglwire as w
 from tinygl.link.errors import DeviceReset, ProtocolVersionError
 from tinygl.link.session import Session
 

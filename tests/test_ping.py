@@ -1,8 +1,8 @@
 """ping() over lossy links: a lost PONG is recovered by a new PING; a mute device ends in LinkTimeout in bounded time."""
 import pytest
 
-from firmware import tglwire as w
-from hostsim.link import Faults
+from tinygl.firmware import tglwire as w
+from tinygl.hostsim.link import Faults
 from link_fakes import FakeDevice, FakeLink
 from tinygl.display.base import LinkDisplay
 from tinygl.display.sim import SimDisplay

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from firmware import tglwire as w
+from tinygl.firmware import tglwire as w
 from link_fakes import FakeDevice, FakeLink
 from tinygl.display.base import LinkDisplay
 from tinygl.input import EventKind

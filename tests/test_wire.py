@@ -4,7 +4,7 @@ import zlib
 
 import pytest
 
-from firmware import tglwire as w
+from tinygl.firmware import tglwire as w
 
 
 def test_packet_layout_by_hand():

@@ -6,7 +6,7 @@ from typing import Callable, Iterator, TypeVar
 
 import numpy as np
 
-from firmware import tglwire as w
+from tinygl.firmware import tglwire as w
 from tinygl.input.events import Event
 from tinygl.link.encoder import Encoder, as_frame
 from tinygl.link.errors import DeviceReset, FrameMismatchError, LinkError, LinkTimeout

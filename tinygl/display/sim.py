@@ -14,8 +14,8 @@ class SimDisplay(LinkDisplay):
     def __init__(self, board: str = "pico-st7789", *, seed: int = 0, ack_timeout: float = 0.5,
                  max_retries: int = 6, budget_bytes: int | None = None, tile: tuple[int, int] = (16, 8),
                  target_fps: float | None = None, **link) -> None:
-        from hostsim.board import SimBoard
-        from hostsim.link import SimLink
+        from tinygl.hostsim.board import SimBoard
+        from tinygl.hostsim.link import SimLink
 
         self.board = SimBoard(board, seed=seed)
         self.link = SimLink(self.board, seed=seed, **link)

@@ -12,8 +12,8 @@ import importlib
 import time
 from typing import Any, Callable
 
-from firmware import panels as panel_tables
-from firmware import tglwire as w
+from tinygl.firmware import panels as panel_tables
+from tinygl.firmware import tglwire as w
 from tinygl.link.encoder import Encoder, as_frame
 from tinygl.display.base import Display
 

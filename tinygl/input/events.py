@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from firmware import tglwire
+from tinygl.firmware import tglwire
 
 
 class EventKind(str, Enum):

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from firmware import tglwire
+from tinygl.firmware import tglwire
 
 
 @njit(cache=True)

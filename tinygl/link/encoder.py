@@ -16,7 +16,7 @@ from functools import cached_property
 
 import numpy as np
 
-from firmware import tglwire
+from tinygl.firmware import tglwire
 from tinygl.link import bands, tiles
 
 ALL_ENCODINGS = tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA

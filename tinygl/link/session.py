@@ -23,7 +23,7 @@ import itertools
 from collections import deque
 from typing import Callable, Protocol
 
-from firmware import tglwire as w
+from tinygl.firmware import tglwire as w
 from tinygl.input.events import Event
 from tinygl.link.errors import DeviceReset, LinkTimeout, ProtocolVersionError
 

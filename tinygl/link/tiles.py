@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from firmware import tglwire
+from tinygl.firmware import tglwire
 
 BLOCK = 16
 SPLITS = (1, 2, 4, 8)          # bands per block tried
