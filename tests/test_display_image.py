@@ -17,6 +17,8 @@ def test_png_frames_and_gif(tmp_path):
             st = disp.show(fb)
             frames.append(fb)
             assert st["path"].endswith("frame_%05d.png" % k)
+            # a file, not a link: no bytes "sent", the PNG's size reported as such
+            assert st["bytes_sent"] == 0 and st["file_bytes"] == (tmp_path / "out" / ("frame_%05d.png" % k)).stat().st_size
     for k, fb in enumerate(frames):
         rgb = np.asarray(Image.open(tmp_path / "out" / ("frame_%05d.png" % k)).convert("RGB"))
         assert rgb.shape == (16, 24, 3)

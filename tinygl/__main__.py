@@ -3,13 +3,21 @@
     python -m tinygl demo                  # spinning cube on the simulated board -> out/demo.png, out/demo.gif
     python -m tinygl run cube --display png:out/cube
     python -m tinygl list
+
+User errors (a port with nothing on it, a silent device, a bad --display) print one line and a
+hint and exit with status 2; ``--debug`` shows the traceback instead.
 """
 from __future__ import annotations
 
 import argparse
+import os
+import shutil
 import sys
+import textwrap
 import time
 from pathlib import Path
+
+from tinygl.cli_errors import explain
 
 DEMO_EXAMPLE = "cube"
 DEMO_FRAMES = 45
@@ -44,28 +52,69 @@ def demo(display_spec: str, frames: int, out_dir: Path) -> int:
     return 0 if matched == frames else 1
 
 
+def summary(doc: str | None) -> str:
+    """An example's first docstring paragraph as one line (whole sentences, never cut)."""
+    paragraph = (doc or "").strip().split("\n\n")[0]
+    return " ".join(paragraph.split())
+
+
+def list_examples() -> int:
+    """Each example's name and what it shows, wrapped to the terminal."""
+    from tinygl.app import EXAMPLES_DIR, load_example
+
+    width = max(60, shutil.get_terminal_size((100, 24)).columns)
+    for path in sorted(p for p in EXAMPLES_DIR.glob("*.py") if not p.stem.startswith("_")):
+        print(textwrap.fill(summary(load_example(str(path)).__doc__), width, initial_indent=f"{path.stem:20s} ",
+                            subsequent_indent=" " * 21))
+    return 0
+
+
+def dispatch(args: argparse.Namespace, rest: list[str]) -> int:
+    """Run the chosen subcommand."""
+    if args.command == "demo":
+        return demo(args.display, args.frames, args.out)
+    if args.command == "list":
+        return list_examples()
+    from tinygl.app import load_example, run
+
+    run(load_example(args.example), rest)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="tinygl", description=__doc__.splitlines()[0])
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("--debug", action="store_true", help="show the traceback of an error")
+    parser = argparse.ArgumentParser(prog="tinygl", description=__doc__.splitlines()[0], parents=[common])
     sub = parser.add_subparsers(dest="command", required=True)
-    p_demo = sub.add_parser("demo", help="the spinning cube on the simulated panel, saved as PNG and GIF")
+    p_demo = sub.add_parser("demo", parents=[common],
+                            help="the spinning cube on the simulated panel, saved as PNG and GIF")
     p_demo.add_argument("--display", default="sim")
     p_demo.add_argument("--frames", type=int, default=DEMO_FRAMES)
     p_demo.add_argument("--out", type=Path, default=Path("out"))
-    p_run = sub.add_parser("run", help="run an example (name in examples/ or a path)")
+    p_run = sub.add_parser("run", parents=[common], help="run an example (name in examples/ or a path)")
     p_run.add_argument("example")
-    sub.add_parser("list", help="list the examples")
+    sub.add_parser("list", parents=[common], help="list the examples")
     args, rest = parser.parse_known_args(argv)
+    if args.command != "run" and rest:
+        parser.error("unrecognized arguments: " + " ".join(rest))
 
-    if args.command == "demo":
-        return demo(args.display, args.frames, args.out)
-    from tinygl.app import EXAMPLES_DIR, load_example, run
+    from tinygl.compile_notice import compile_notice
 
-    if args.command == "list":
-        for path in sorted(EXAMPLES_DIR.glob("*.py")):
-            print(f"{path.stem:20s} {(load_example(str(path)).__doc__ or '').strip().splitlines()[0]}")
-        return 0
-    run(load_example(args.example), rest)
-    return 0
+    try:
+        with compile_notice():
+            return dispatch(args, rest)
+    except KeyboardInterrupt:
+        return 130
+    except BrokenPipeError:  # stdout closed early (`tinygl list | head`): stop quietly, as other tools do
+        sys.stdout = open(os.devnull, "w")
+        return 1
+    except Exception as e:
+        explained = None if args.debug else explain(e)
+        if explained is None:
+            raise
+        message, hint = explained
+        print(f"tinygl: {message}\n  hint: {hint} (--debug shows the traceback)", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -14,6 +14,8 @@ from typing import Callable, Iterator
 
 import numpy as np
 
+from tinygl import examples as examples_package
+
 DEFAULT_DISPLAY = "sim"
 DEFAULT_SIZE = (240, 240)
 
@@ -99,11 +101,11 @@ def attribute(gl, program, name: str, data, size: int) -> None:
     gl.enableVertexAttribArray(location)
 
 
-EXAMPLES_DIR = Path(__file__).resolve().parents[1] / "examples"
+EXAMPLES_DIR = Path(examples_package.__file__).resolve().parent  # the repository's examples/, as tinygl.examples
 
 
 def load_example(name_or_path: str) -> ModuleType:
-    """Import an example by file path or by name from the repository's examples/ folder.
+    """Import an example by file path or by name from the examples folder (tinygl.examples).
 
     The example's folder goes on sys.path, so examples can build on each other (cubev imports cube).
     """

@@ -35,7 +35,8 @@ class ImageDisplay(Display):
         if self.gif:
             self._frames.append(img)
         self.frame_no += 1
-        return dict(bytes_sent=path.stat().st_size if self.png else 0, rects=1,
+        # nothing goes over a link: bytes_sent stays 0, the PNG's size is file_bytes
+        return dict(bytes_sent=0, file_bytes=path.stat().st_size if self.png else 0, rects=1,
                     encode_ms=(time.perf_counter() - t0) * 1e3, retransmits=0, status="unchecked",
                     frame=self.frame_no, path=str(path) if self.png else None)
 

@@ -106,6 +106,12 @@ WebGLRenderingContext.FALSE = 0  # type: ignore[attr-defined]
 WebGLRenderingContext.TRUE = 1  # type: ignore[attr-defined]
 
 
-def create_context(width: int, height: int) -> WebGLRenderingContext:
-    """A WebGL 1 context over a width x height RGB565 framebuffer (WebGLUtils.setupWebGL(canvas) in the book)."""
+def create_context(width: int, height: int, debug: bool = False) -> WebGLRenderingContext:
+    """A WebGL 1 context over a width x height RGB565 framebuffer (WebGLUtils.setupWebGL(canvas) in the book).
+
+    ``debug=True``: the first GL error raises tinygl.gl.debug.GLDebugError with the call and the reason.
+    """
+    if debug:
+        from tinygl.gl.debug import DebugContext  # imports this module
+        return DebugContext(width, height)
     return WebGLRenderingContext(width, height)
