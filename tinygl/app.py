@@ -59,12 +59,13 @@ def _size(spec: str | None) -> tuple[int, int]:
 def run(example: ModuleType, argv: list[str] | None = None) -> list[dict]:
     """Open the display named on the command line and show ``example`` on it; returns per-frame stats."""
     import tinygl
+    from tinygl.compile_notice import compile_notice
     from tinygl.display import open_display
 
     args = parse_args(argv, getattr(example, "FRAMES", 1))
     width, height = _size(args.size)
     stats = []
-    with open_display(args.display, width=width, height=height) as display:
+    with compile_notice(), open_display(args.display, width=width, height=height) as display:
         gl = tinygl.create_context(display.width, display.height)
         start = time.monotonic()
         for n, fb in enumerate(frames(example, gl, args.frames, events=display.events)):
