@@ -3,6 +3,8 @@
     python -m tinygl demo                  # spinning cube on the simulated board -> out/demo.png, out/demo.gif
     python -m tinygl run cube --display png:out/cube
     python -m tinygl list
+    python -m tinygl flash --board pico-st7789 [--port /dev/ttyACM0]   # firmware onto a MicroPython board
+    python -m tinygl devices               # boards that answer the handshake
 
 User errors (a port with nothing on it, a silent device, a bad --display) print one line and a
 hint and exit with status 2; ``--debug`` shows the traceback instead.
@@ -69,12 +71,45 @@ def list_examples() -> int:
     return 0
 
 
+def flash_board(board: str, port: str | None) -> int:
+    """Copy the firmware, verify it, reset the board and report what answered the handshake."""
+    from tinygl.display.serial import candidate_ports
+    from tinygl.flash import flash
+
+    if port is None:
+        ports = candidate_ports()
+        if len(ports) != 1:
+            raise ValueError("give --port: %s" % (f"several serial ports ({', '.join(ports)})" if ports
+                                                  else "no serial port found"))
+        port = ports[0]
+    for line in flash(board, port).lines():
+        print(line)
+    return 0
+
+
+def list_devices(extra_ports: list[str]) -> int:
+    """Each attached board that answers the tinygl handshake, one line each."""
+    from tinygl.display.serial import candidate_ports
+    from tinygl.flash import describe, devices
+
+    found = devices(candidate_ports() + extra_ports)
+    for port, info in found:
+        print(f"{port}: {describe(info)}")
+    if not found:
+        print("no tinygl device answered (a board without the firmware: `tinygl flash --board BOARD`)")
+    return 0 if found else 1
+
+
 def dispatch(args: argparse.Namespace, rest: list[str]) -> int:
     """Run the chosen subcommand."""
     if args.command == "demo":
         return demo(args.display, args.frames, args.out)
     if args.command == "list":
         return list_examples()
+    if args.command == "flash":
+        return flash_board(args.board, args.port)
+    if args.command == "devices":
+        return list_devices(args.port)
     from tinygl.app import load_example, run
 
     run(load_example(args.example), rest)
@@ -94,6 +129,12 @@ def main(argv: list[str] | None = None) -> int:
     p_run = sub.add_parser("run", parents=[common], help="run an example (name in examples/ or a path)")
     p_run.add_argument("example")
     sub.add_parser("list", parents=[common], help="list the examples")
+    from tinygl.hostsim.board import board_names
+    p_flash = sub.add_parser("flash", parents=[common], help="copy the firmware to a MicroPython board and check it")
+    p_flash.add_argument("--board", required=True, choices=board_names())
+    p_flash.add_argument("--port", help="serial port or pyserial URL (default: the only serial port)")
+    p_devices = sub.add_parser("devices", parents=[common], help="list the boards that answer the handshake")
+    p_devices.add_argument("--port", action="append", default=[], help="also try this port or URL (repeatable)")
     args, rest = parser.parse_known_args(argv)
     if args.command != "run" and rest:
         parser.error("unrecognized arguments: " + " ".join(rest))

@@ -20,6 +20,7 @@ def explain(exc: BaseException) -> tuple[str, str] | None:
     import serial
 
     from tinygl.link.errors import LinkError
+    from tinygl.rawrepl import ReplError
 
     text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
     if isinstance(exc, (serial.SerialException, ConnectionRefusedError, ConnectionResetError)):
@@ -27,6 +28,8 @@ def explain(exc: BaseException) -> tuple[str, str] | None:
         return text, HOSTSIM_HINT if refused else PORT_HINT
     if isinstance(exc, LinkError):
         return text, FIRMWARE_HINT
+    if isinstance(exc, ReplError):
+        return text, "a MicroPython board shows a >>> prompt on that port in a serial terminal"
     if isinstance(exc, ModuleNotFoundError):
         return text, "install the optional dependency the message names"
     if isinstance(exc, FileNotFoundError) and "example" in text:

@@ -1,0 +1,149 @@
+"""`tinygl flash` / `tinygl devices` against a simulated MicroPython board on a pty (hostsim.mprepl):
+the bytes are the raw REPL's, the files land on the board's filesystem, main.py then runs the firmware."""
+import ast
+import subprocess
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import serial
+
+import tinygl
+from tinygl.__main__ import main
+from tinygl.device_files import FIRMWARE_DIR, board_files, device_wire_source, firmware_modules
+from tinygl.display.serial import SerialDisplay
+from tinygl.flash import devices, flash
+from tinygl.hostsim.link import StreamServer
+from tinygl.hostsim.mprepl import PASTE_WINDOW, ReplBoard
+from tinygl.rawrepl import RAW_BANNER, RawRepl, ReplError
+
+
+@pytest.fixture
+def pico():
+    """A blank MicroPython Pico with an ST7789, served on a pty: (ReplBoard, pty path)."""
+    board = ReplBoard("pico-st7789")
+    server = StreamServer(board, pty=True).start()
+    yield board, server.url
+    server.stop()
+    board.board.close()
+
+
+def test_flash_copies_verifies_resets_and_reports_the_handshake(pico, capsys):
+    board, port = pico
+    assert main(["flash", "--board", "pico-st7789", "--port", port]) == 0
+    out = capsys.readouterr().out
+    assert "copied and verified 19 files" in out
+    assert "firmware tinygl-fw" in out and "pico-st7789: st7789 240x240" in out and "inputs buttons" in out
+    # the board's filesystem holds exactly what board_files chose, byte for byte
+    on_board = {p.relative_to(board.board.fs_dir).as_posix(): p.read_bytes()
+                for p in board.board.fs_dir.rglob("*.py")}
+    assert on_board == board_files("pico-st7789")
+    assert board.flow_violations == [] and board.soft_resets == 1 and board.mode == "firmware"
+    # every file went through raw paste in windows (the biggest file is many windows long)
+    assert max(len(c) for c in board.executed) > 10 * PASTE_WINDOW
+    # and the firmware it booted from those files draws a frame that the glass shows
+    with SerialDisplay(port) as display:
+        fb = np.full((240, 240), 0x07E0, np.uint16)
+        fb[100:140, 20:200] = 0xF800
+        assert display.show(fb)["status"] == "match"
+    assert tinygl.frame_crc32(board.board.glass()) == tinygl.frame_crc32(fb)
+
+
+def test_devices_lists_the_boards_that_answer(pico, capsys):
+    board, port = pico
+    flash("pico-st7789", port, progress=lambda line: None)
+    found = devices([port, "/dev/tinygl-no-such-port"])
+    assert [(p, info["board"], info["panel"]) for p, info in found] == [(port, "pico-st7789", "st7789")]
+    assert main(["devices", "--port", port]) == 0
+    assert f"{port}: firmware tinygl-fw" in capsys.readouterr().out
+
+
+def test_a_blank_board_answers_nothing_to_devices(pico):
+    assert devices([pico[1]], timeout=0.2) == []
+
+
+def test_a_port_without_micropython_fails_with_a_hint(capsys):
+    with serial.serial_for_url("loop://", timeout=0.05) as silent:  # echoes, never answers
+        with pytest.raises(ReplError, match="no MicroPython raw REPL.*press reset"):
+            flash("pico-st7789", "loop://", stream=silent, progress=lambda line: None)
+
+
+class Corrupting:
+    """A stream that flips one byte of the first file chunk on its way to the board."""
+
+    def __init__(self, port):
+        self.port, self.done = port, False
+
+    def write(self, data):
+        if not self.done and b"w(b'" in data:
+            i = data.index(b"w(b'") + 10
+            data = data[:i] + bytes([data[i] ^ 0x01]) + data[i + 1:]
+            self.done = True
+        return self.port.write(data)
+
+    def __getattr__(self, name):
+        return getattr(self.port, name)
+
+
+def test_a_file_that_arrives_different_is_caught_by_its_hash(pico):
+    board, port = pico
+    with serial.serial_for_url(port, timeout=0.05) as stream:
+        with pytest.raises(ReplError, match="bus.py: the board holds sha256"):
+            flash("pico-st7789", port, stream=Corrupting(stream), progress=lambda line: None)
+
+
+def test_the_simulated_board_flags_a_host_that_ignores_the_paste_window(pico):
+    board, port = pico
+    with serial.serial_for_url(port, timeout=0.05) as stream:
+        repl = RawRepl(stream)
+        repl.enter()
+        stream.write(b"\x05A\x01")
+        assert repl._read_exact(4) == b"R\x01" + PASTE_WINDOW.to_bytes(2, "little")
+        stream.write(b"x = 1\n" + b"#" * (3 * PASTE_WINDOW) + b"\x04")   # no waiting for grants
+        time.sleep(0.3)
+    assert board.flow_violations and "past the granted window" in board.flow_violations[0]
+
+
+def test_raw_repl_runs_code_reports_errors_and_soft_resets(pico):
+    board, port = pico
+    with serial.serial_for_url(port, timeout=0.05) as stream:
+        repl = RawRepl(stream)
+        repl.enter()
+        assert repl.exec("print(6 * 7)") == b"42\r\n"
+        with pytest.raises(ReplError, match="OSError"):
+            repl.exec("open('missing.txt')")
+        assert repl.exec("import os\nprint(os.listdir(''))") == b"[]\r\n"
+        repl.raw_paste = False                  # plain raw mode ("OK" then the output) works as well
+        repl.exec("f=open('main.py','w')\nf.write('x=1')\nf.close()")
+        stream.write(b"\x04")                   # Ctrl-D on an empty raw buffer: soft reset, stays raw
+        assert repl.read_until(RAW_BANNER).endswith(b"MPY: soft reboot\r\n" + RAW_BANNER)
+    assert board.mode == "raw" and board.soft_resets == 1
+
+
+def test_device_wire_module_has_only_what_the_device_runs():
+    modules = firmware_modules("pico-st7789")
+    src = device_wire_source(modules)
+    defined = {n.name for n in ast.parse(src).body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    # the host's encoders and its side of the packets (written down from docs/protocol.md, not from the code)
+    for host_only in ("rle_encode", "delta_encode", "pack_hello", "pack_rect_header", "pack_frame_end",
+                      "unpack_info", "unpack_ack", "unpack_nak", "unpack_frame_done", "unpack_event"):
+        assert host_only not in defined
+    # what the device's modules call on it is all there
+    for name in ("Parser", "build_packet", "check_header", "pack_info", "pack_event", "pack_error",
+                 "unpack_frame_end", "seq_diff"):
+        assert name in defined
+    full = (FIRMWARE_DIR / "tglwire.py").read_text()
+    assert len(src) < 0.7 * len(full)
+    # no driver the board does not have, and its own is there
+    assert "st7789" in modules and not {"ili9341", "st7735", "xpt2046", "ft6x36", "cst816s"} & set(modules)
+    assert {"ili9341", "xpt2046"} <= set(firmware_modules("pico-ili9341"))
+
+
+def test_device_wire_module_compiles_with_micropythons_compiler(tmp_path):
+    mpy_cross = pytest.importorskip("mpy_cross", reason="pip install mpy-cross (MicroPython's compiler)")
+    src = tmp_path / "tglwire.py"
+    src.write_text(device_wire_source(firmware_modules("pico-st7789")))
+    exe = Path(mpy_cross.__file__).parent / "mpy-cross"
+    r = subprocess.run([str(exe), "-march=armv6m", str(src)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr

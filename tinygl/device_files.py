@@ -1,0 +1,131 @@
+"""The files a board gets: the firmware modules its main.py imports (with only its own panel and touch
+drivers), its board config, a config.py naming it, and a device copy of the wire module.
+
+The wire module has one source (firmware/tglwire.py) shared by host and board; the device copy
+drops the top-level functions and classes no device module reaches (the encoders, the host's
+packers and parsers of device packets), found from the names the other device modules use.
+"""
+from __future__ import annotations
+
+import ast
+import hashlib
+from pathlib import Path
+
+from tinygl.firmware import tglwire
+from tinygl.hostsim.board import board_module_name, load_board_config
+
+FIRMWARE_DIR = Path(tglwire.__file__).resolve().parent
+PANEL_DRIVERS = {"st7789", "ili9341", "st7735"}
+TOUCH_DRIVERS = {"xpt2046", "ft6x36", "cst816s"}
+WIRE = "tglwire"
+
+
+def _imports(path: Path) -> set[str]:
+    """Top-level module names a firmware file imports anywhere (including inside functions)."""
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+            names.add(node.module.split(".")[0])
+    return names
+
+
+def firmware_modules(board: str) -> list[str]:
+    """The firmware/*.py modules main.py reaches for ``board``: drivers limited to the board's own."""
+    config = load_board_config(board)
+    wanted = {config["panel"]["driver"]}
+    touch = config.get("touch") or {}
+    if touch.get("driver"):
+        wanted.add(touch["driver"])
+    if not config.get("joystick"):
+        skip_joystick = {"joystick"}
+    else:
+        skip_joystick = set()
+    unwanted = (PANEL_DRIVERS | TOUCH_DRIVERS) - wanted | skip_joystick
+    seen, todo = set(), ["main"]
+    while todo:
+        name = todo.pop()
+        path = FIRMWARE_DIR / f"{name}.py"
+        if name in seen or name in unwanted or not path.is_file():
+            continue
+        seen.add(name)
+        todo += sorted(_imports(path))
+        if (FIRMWARE_DIR / f"{name}_fast.py").is_file():  # fastpath.choose imports NAME_fast by name
+            todo.append(f"{name}_fast")
+    seen.discard("boards")   # a package, handled by board_files
+    seen.discard("config")   # written per board
+    return sorted(seen)
+
+
+def _wire_names_used(modules: list[str]) -> set[str]:
+    """Names of the wire module the device modules use (``w.X``, ``tglwire.X``, ``from tglwire import X``)."""
+    used = set()
+    for name in modules:
+        if name == WIRE:
+            continue
+        tree = ast.parse((FIRMWARE_DIR / f"{name}.py").read_text())
+        aliases = {WIRE}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Import):
+                aliases |= {a.asname or a.name for a in node.names if a.name == WIRE}
+            elif isinstance(node, ast.ImportFrom) and node.module == WIRE:
+                used |= {a.name for a in node.names}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id in aliases:
+                used.add(node.attr)
+    return used
+
+
+def device_wire_source(modules: list[str]) -> str:
+    """firmware/tglwire.py without the top-level defs that nothing on the device reaches."""
+    source = (FIRMWARE_DIR / f"{WIRE}.py").read_text()
+    tree = ast.parse(source)
+    defs = {n.name: n for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+
+    def names_in(node: ast.AST) -> set[str]:
+        return {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
+
+    reached = set(_wire_names_used(modules))
+    for node in tree.body:                   # constants and tables stay; what they call stays too
+        if not isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+            reached |= names_in(node)
+    todo = [n for n in reached if n in defs]
+    while todo:
+        for name in names_in(defs[todo.pop()]):
+            if name in defs and name not in reached:
+                reached.add(name)
+                todo.append(name)
+    lines = source.splitlines(keepends=True)
+    for node in sorted((d for n, d in defs.items() if n not in reached), key=lambda d: -d.lineno):
+        first = min([node.lineno] + [d.lineno for d in node.decorator_list]) - 1
+        end = node.end_lineno
+        while end < len(lines) and not lines[end].strip():   # and the blank lines after it
+            end += 1
+        del lines[first:end]
+    return "".join(lines)
+
+
+def board_files(board: str) -> dict[str, bytes]:
+    """Device path -> contents of everything ``tinygl flash`` copies for ``board``."""
+    modules = firmware_modules(board)
+    files = {f"{m}.py": (FIRMWARE_DIR / f"{m}.py").read_bytes() for m in modules if m != WIRE}
+    files[f"{WIRE}.py"] = device_wire_source(modules).encode()
+    module = board_module_name(board)
+    files["boards/__init__.py"] = (FIRMWARE_DIR / "boards" / "__init__.py").read_bytes()
+    files[f"boards/{module}.py"] = (FIRMWARE_DIR / "boards" / f"{module}.py").read_bytes()
+    files["config.py"] = f'"""Which board this device is (written by tinygl flash)."""\nBOARD = "{module}"\n'.encode()
+    return files
+
+
+def boot_grace_ms() -> int:
+    """firmware/main.py's BOOT_GRACE_MS: after a reset, Ctrl-C (0x03 in any byte sent) still stops it."""
+    tree = ast.parse((FIRMWARE_DIR / "main.py").read_text())
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and [t.id for t in node.targets if isinstance(t, ast.Name)] == ["BOOT_GRACE_MS"]:
+            return int(ast.literal_eval(node.value))
+    raise ValueError("firmware/main.py defines no BOOT_GRACE_MS")
+
+
+def sha256_hex(data: bytes) -> str:
+    return hashlib.sha256(data).hexdigest()
