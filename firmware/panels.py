@@ -62,11 +62,24 @@ ST7789_INIT = (
     (0xC4, b"\x20", 0),  # VDVS 9.2.16: VDV 0 V
     (0xC6, b"\x0f", 0),  # FRCTRL2 9.2.18: 60 Hz frame rate (0x00 would be 119 Hz)
     (0xD0, b"\xa4\xa1", 0),  # PWCTRL1 9.2.21: AVDD 6.8 V, AVCL -4.8 V, VDDS 2.3 V
+    # PVGAMCTRL / NVGAMCTRL 9.2.24-25: the module vendors' gamma (the same 14 bytes in luma.lcd,
+    # Pimoroni's st7789 and Waveshare's sample code); without them the reset curve looks washed out
+    (0xE0, b"\xd0\x04\x0d\x11\x13\x2b\x3f\x54\x4c\x18\x0d\x0b\x1f\x23", 0),
+    (0xE1, b"\xd0\x04\x0c\x11\x13\x2c\x3f\x44\x51\x2f\x1f\x1f\x20\x23", 0),
     (NORON, b"", 10),  # 9.1.14 normal display mode (partial mode off)
 )
 
 ILI9341_INIT = (
-    (SLPOUT, b"", SLPOUT_WAIT_MS),  # 8.2.12 sleep out: 5 ms before next command, 120 ms before SLPIN
+    # The power-on sequence of the ILI9341 vendor reference (the same in Adafruit's, luma.lcd's and
+    # Espressif's drivers): the undocumented-in-section-8 extended registers first, then power and
+    # VCOM, format, frame rate, gamma, and SLPOUT last, once the supplies are programmed.
+    (0xEF, b"\x03\x80\x02", 0),  # vendor register (not in the datasheet's command list)
+    (0xCF, b"\x00\xc1\x30", 0),  # power control B 8.4.2
+    (0xED, b"\x64\x03\x12\x81", 0),  # power on sequence control 8.4.6
+    (0xE8, b"\x85\x00\x78", 0),  # driver timing control A 8.4.3
+    (0xCB, b"\x39\x2c\x00\x34\x02", 0),  # power control A 8.4.1
+    (0xF7, b"\x20", 0),  # pump ratio control 8.4.8: DDVDH = 2 x VCI
+    (0xEA, b"\x00\x00", 0),  # driver timing control B 8.4.5
     (0xC0, b"\x23", 0),  # PWCTRL1 8.3.16: GVDD 4.60 V
     (0xC1, b"\x10", 0),  # PWCTRL2 8.3.17: step-up factor
     (0xC5, b"\x3e\x28", 0),  # VMCTRL1 8.3.21: VCOMH 4.25 V, VCOML -1.5 V
@@ -74,7 +87,11 @@ ILI9341_INIT = (
     (COLMOD, b"\x55", 0),  # 8.2.33 pixel format: 16 bit/pixel (DPI and DBI fields)
     (0xB1, b"\x00\x18", 0),  # FRMCTR1 8.3.2: 79 Hz in normal mode
     (0xB6, b"\x08\x82\x27", 0),  # DISCTRL 8.3.7: display function control
+    (0xF2, b"\x00", 0),  # enable 3G 8.4.7: 3-gamma function off
     (0x26, b"\x01", 0),  # GAMSET 8.2.17: gamma curve 1
+    (0xE0, b"\x0f\x31\x2b\x0c\x0e\x08\x4e\xf1\x37\x07\x10\x03\x0e\x09\x00", 0),  # PGAMCTRL 8.3.24
+    (0xE1, b"\x00\x0e\x14\x03\x11\x07\x31\xc1\x48\x08\x0f\x0c\x31\x36\x0f", 0),  # NGAMCTRL 8.3.25
+    (SLPOUT, b"", SLPOUT_WAIT_MS),  # 8.2.12 sleep out: 5 ms before next command, 120 ms before SLPIN
     (NORON, b"", 10),  # 8.2.14 normal display mode on
 )
 
@@ -87,8 +104,14 @@ ST7735_INIT = (
     (0xC0, b"\xa2\x02\x84", 0),  # PWCTR1 10.2.6: -4.6 V, AUTO mode
     (0xC1, b"\xc5", 0),  # PWCTR2 10.2.7: VGH25 2.4 V, VGSEL -10 V, VGH 3*AVDD
     (0xC2, b"\x0a\x00", 0),  # PWCTR3 10.2.8: op-amp current small, boost frequency
+    (0xC3, b"\x8a\x2a", 0),  # PWCTR4 10.2.9: idle mode: BCLK/2, op-amp current small / medium low
+    (0xC4, b"\x8a\xee", 0),  # PWCTR5 10.2.10: partial mode, the same
     (0xC5, b"\x0e", 0),  # VMCTR1 10.2.11: VCOM -0.775 V
     (COLMOD, b"\x05", 10),  # 10.1.30 interface pixel format 16 bit/pixel
+    # GMCTRP1 / GMCTRN1 10.2.17-18: the ST7735R gamma of the module vendor's reference code (Adafruit's
+    # "Rcmd3"); 16 bytes each
+    (0xE0, b"\x02\x1c\x07\x12\x37\x32\x29\x2d\x29\x25\x2b\x39\x00\x01\x03\x10", 0),
+    (0xE1, b"\x03\x1d\x07\x06\x2e\x2c\x29\x2d\x2e\x2e\x37\x3f\x00\x00\x02\x10", 0),
     (NORON, b"", 10),  # 10.1.14 normal display mode on
 )
 
@@ -120,7 +143,7 @@ def _variant(controller, glass, memory, rotations, init, bgr, invert, note):
 
 
 VARIANTS = {
-    # IPS ST7789 modules need INVON for correct colours (HARDWARE.md); RGB order.
+    # IPS ST7789 modules need INVON for correct colours; RGB order.
     "st7789_240x240": _variant("st7789", (0, 0, 240, 240), ST7789_MEMORY,
                                _rot_st7789(240, 240, 240, 320, 0, 0), ST7789_INIT, False, True,
                                "1.3/1.54 inch IPS: glass = memory rows 0..239"),

@@ -5,10 +5,18 @@ frame memory (GRAM) of the chip's real size, CASET/RASET windows (inclusive, wra
 window start), RAMWR/RAMWRC, MADCTL (MY/MX/MV map the address counters to GRAM; BGR swaps
 red/blue on the way to the glass; ML/MH only change the refresh scan direction, so they do not
 change what a still image looks like), COLMOD (12/16/18 bit), INVON/INVOFF, SLPIN/SLPOUT,
-DISPON/DISPOFF, SWRESET and the RST pin. Commands that arrive inside a datasheet wait window are
-ignored and logged, as real chips do (ST7789V datasheet 9.1.2 SWRESET, 9.1.12 SLPOUT, 9.1.11
-SLPIN; ILI9341 8.2.2, 8.2.12, 8.2.13; ST7735S 10.1.2, 10.1.11, 10.1.12; reset timing in each
-datasheet's "Reset Timing" table: RST low >= 10 us resets, pulses < 5 us are filtered).
+DISPON/DISPOFF, SWRESET and the RST pin.
+
+Datasheet waits (ST7789V datasheet 9.1.2 SWRESET, 9.1.12 SLPOUT, 9.1.11 SLPIN; ILI9341 8.2.2,
+8.2.12, 8.2.13; ST7735S 10.1.2, 10.1.11, 10.1.12; reset timing in each datasheet's "Reset Timing"
+table: RST low >= 10 us resets, pulses < 5 us are filtered): a command inside a wait window is a
+timing violation. By default it is executed anyway, listed in ``log.violations`` and warned about
+(PanelWarning, once per panel), since the drivers products ship with (luma.lcd, Pimoroni's, Adafruit's)
+send some commands early and real chips take them; ``strict=True`` ignores it instead and lists it in
+``log.ignored`` (the project's own tests run strict: its drivers must honour every wait).
+A command the chip's datasheet does not list is flagged in ``log.unknown`` (warned once) and its
+data dropped; a listed command the model does not act on (gamma, power, frame rate...) is stored
+in ``registers`` and named in ``log.unmodelled``.
 
 The glass is a window of GRAM (``Glass``): a module wires a smaller glass to part of the frame
 memory, sometimes mirrored, with a BGR colour filter, or as IPS needing INVON; drivers carry the
@@ -16,6 +24,7 @@ matching offsets and MADCTL values as data, and this model shows what a mismatch
 """
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -43,6 +52,33 @@ RESET_PULSE_MIN_US = 5             # shorter RST pulses are filtered as glitches
 
 _PARAM_COUNT = {CASET: 4, RASET: 4, MADCTL: 1, COLMOD: 1, TEON: 1, VSCSAD: 2}
 _READS = {RDDID, RDDPM, RDDMADCTL, RDDCOLMOD}
+# Commands whose effect the model implements (the rest of a chip's command list is stored only).
+_MODELLED = {NOP, SWRESET, SLPIN, SLPOUT, NORON, INVOFF, INVON, DISPOFF, DISPON, CASET, RASET, RAMWR,
+             TEOFF, TEON, MADCTL, COLMOD, RAMWRC, VSCSAD} | _READS
+
+# The MIPI DCS commands all three datasheets list (system function command tables).
+_DCS = {0x00, 0x01, 0x04, 0x09, 0x0A, 0x0B, 0x0C, 0x0D, 0x0E, 0x0F, 0x10, 0x11, 0x12, 0x13, 0x20, 0x21,
+        0x26, 0x28, 0x29, 0x2A, 0x2B, 0x2C, 0x2E, 0x30, 0x34, 0x35, 0x36, 0x37, 0x38, 0x39, 0x3A, 0x3C,
+        0xDA, 0xDB, 0xDC}
+# Each chip's command list: ST7789VW sections 9.1-9.2, ILI9341 8.2-8.4 (plus 0xEF, a register of the
+# vendor's power-on reference code that section 8 does not list), ST7735S 10.1-10.2.
+COMMANDS = {
+    "st7789": _DCS | {0x33, 0x3E, 0x44, 0x45, 0x51, 0x52, 0x53, 0x54, 0x55, 0x56, 0x5E, 0x5F, 0x68,
+                      0xB0, 0xB1, 0xB2, 0xB3, 0xB5, 0xB7, 0xB8, 0xBA, 0xBB, 0xC0, 0xC2, 0xC3, 0xC4, 0xC5,
+                      0xC6, 0xC7, 0xC8, 0xCA, 0xCC, 0xD0, 0xD2, 0xD4, 0xDF, 0xE0, 0xE1, 0xE2, 0xE3, 0xE4,
+                      0xE7, 0xE8, 0xE9, 0xEC, 0xFA, 0xFC},
+    "ili9341": _DCS | {0x2D, 0x33, 0x3E, 0x44, 0x45, 0x51, 0x52, 0x53, 0x54, 0x55, 0x56, 0x5E, 0x5F,
+                       0xB0, 0xB1, 0xB2, 0xB3, 0xB4, 0xB5, 0xB6, 0xB7, 0xB8, 0xC0, 0xC1, 0xC5, 0xC7, 0xD0,
+                       0xD2, 0xD3, 0xE0, 0xE1, 0xE2, 0xE3, 0xF6, 0xCB, 0xCF, 0xE8, 0xEA, 0xED, 0xF2, 0xF7,
+                       0xEF},
+    "st7735": _DCS | {0x2D, 0xB1, 0xB2, 0xB3, 0xB4, 0xB6, 0xC0, 0xC1, 0xC2, 0xC3, 0xC4, 0xC5, 0xC7, 0xD1,
+                      0xD2, 0xD9, 0xDE, 0xDF, 0xE0, 0xE1, 0xFC},
+}
+STRICT_DEFAULT = False  # Panel(strict=None) follows this; the project's tests set it True (tests/conftest.py)
+
+
+class PanelWarning(UserWarning):
+    """A simulated chip saw something a real one may not take: a command inside a datasheet wait, or an unknown command."""
 
 
 @dataclass(frozen=True)
@@ -135,19 +171,27 @@ def screen_to_glass(sx: float, sy: float, k: int, glass_w: int, glass_h: int) ->
 
 @dataclass
 class PanelLog:
-    """What the chip noticed: ignored commands (time_us, command, reason) and other remarks."""
+    """What the chip noticed: timing violations (time_us, command, rule), executed (``violations``)
+    or, strict, dropped (``ignored``); commands it does not know (time_us, command); commands it
+    stores without modelling them; other remarks."""
 
     ignored: list[tuple[int, int, str]] = field(default_factory=list)
+    violations: list[tuple[int, int, str]] = field(default_factory=list)
+    unknown: list[tuple[int, int]] = field(default_factory=list)
+    unmodelled: set[int] = field(default_factory=set)
     notes: list[tuple[int, str]] = field(default_factory=list)
 
 
 class Panel:
     """One panel controller on an SPI bus with its D/C and RST nets, driving a ``Glass``."""
 
-    def __init__(self, variant: str, clock: SimClock, dc: Net, rst: Net | None = None, *, seed: int = 0) -> None:
+    def __init__(self, variant: str, clock: SimClock, dc: Net, rst: Net | None = None, *, seed: int = 0,
+                 strict: bool | None = None) -> None:
         if variant not in VARIANTS:
             raise ValueError(f"unknown panel variant {variant!r}; known: {sorted(VARIANTS)}")
         self.variant = variant
+        self.strict = STRICT_DEFAULT if strict is None else strict
+        self._warned: set[str] = set()
         self.chip, self.glass = VARIANTS[variant]
         self.max_hz = self.chip.max_hz
         self.sck_hz = 0
@@ -223,9 +267,22 @@ class Panel:
         return out
 
     # -- commands ---------------------------------------------------------------------------
-    def _ignore(self, cmd: int, reason: str) -> None:
-        self.log.ignored.append((self.clock.now_us, cmd, reason))
-        self._cmd = None
+    def _warn_once(self, kind: str, message: str) -> None:
+        if kind not in self._warned:
+            self._warned.add(kind)
+            warnings.warn(PanelWarning(f"{self.variant}: {message}"), stacklevel=4)
+
+    def _violation(self, cmd: int, rule: str) -> bool:
+        """A timing rule broken: True if the command is dropped (strict), False if it runs anyway."""
+        t = self.clock.now_us
+        if self.strict:
+            self.log.ignored.append((t, cmd, rule))
+            self._cmd = None
+            return True
+        self.log.violations.append((t, cmd, rule))
+        self._warn_once("timing", f"command {cmd:#04x} at {t} us breaks a datasheet wait ({rule}); executed "
+                        "(strict=True would drop it); see Panel.log.violations")
+        return False
 
     def _command(self, cmd: int) -> None:
         t = self.clock.now_us
@@ -233,12 +290,22 @@ class Panel:
         self._pend = b""
         self._params = bytearray()
         self._read_out = b""
-        if t < self._busy_until:
-            return self._ignore(cmd, f"inside the wait window until {self._busy_until} us")
-        if cmd == SLPOUT and t < self._slpout_ok_at:
-            return self._ignore(cmd, f"SLPOUT before {self._slpout_ok_at} us (120 ms rule)")
-        if cmd == SLPIN and t < self._slpin_ok_at:
-            return self._ignore(cmd, f"SLPIN before {self._slpin_ok_at} us (120 ms rule)")
+        if cmd not in COMMANDS[self.chip.name]:
+            self.log.unknown.append((t, cmd))
+            self._warn_once("unknown", f"command {cmd:#04x} is not in the {self.chip.name} datasheet; its data "
+                            "is dropped (Panel.log.unknown)")
+            self._cmd = None
+            return
+        if t < self._busy_until and self._violation(cmd, f"inside the wait window until {self._busy_until} us"):
+            return
+        if cmd == SLPOUT and t < self._slpout_ok_at and self._violation(
+                cmd, f"SLPOUT before {self._slpout_ok_at} us (120 ms rule)"):
+            return
+        if cmd == SLPIN and t < self._slpin_ok_at and self._violation(
+                cmd, f"SLPIN before {self._slpin_ok_at} us (120 ms rule)"):
+            return
+        if cmd not in _MODELLED:
+            self.log.unmodelled.add(cmd)
         self._cmd = cmd
         if cmd == SWRESET:
             self._reset_state(t)

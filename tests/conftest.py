@@ -2,6 +2,7 @@
 import sys
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, settings
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -9,3 +10,11 @@ sys.path.insert(0, str(Path(__file__).parent))
 settings.register_profile("tinygl", max_examples=50, deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
 settings.load_profile("tinygl")
+
+
+@pytest.fixture(autouse=True)
+def strict_panels(monkeypatch):
+    """The project's drivers honour every datasheet wait: simulated panels drop early commands here
+    (tests of the lenient default ask for strict=False explicitly)."""
+    from tinygl.hostsim import panels
+    monkeypatch.setattr(panels, "STRICT_DEFAULT", True)

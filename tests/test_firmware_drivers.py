@@ -110,9 +110,10 @@ def test_init_sequence_order_and_waits(fw, driver, w, h, colmod, inv, madctl0):
     rst = [(lvl, ms) for pin, lvl, ms in fake.pin_log if pin == 12]
     assert rst[-2][0] == 0 and rst[-1][0] == 1
     t_reset = rst[-1][1]
-    assert names[0] == 0x11                                    # SLPOUT first
-    assert cmds[0][2] - t_reset >= 120                         # 120 ms after reset before SLPOUT
-    assert cmds[1][2] - cmds[0][2] >= 5                        # 5 ms after SLPOUT
+    s = names.index(0x11)                                      # SLPOUT (ILI9341: after its power registers)
+    assert cmds[0][2] - t_reset >= 5                           # 5 ms after reset before any command
+    assert cmds[s][2] - t_reset >= 120                         # 120 ms after reset before SLPOUT
+    assert cmds[s + 1][2] - cmds[s][2] >= 5                    # 5 ms after SLPOUT
     assert (0x3A, bytes([colmod])) in [(c, d) for c, d, _ in cmds]
     assert inv in names and (0x21 if inv == 0x20 else 0x20) not in names
     madctl = [d for c, d, _ in cmds if c == 0x36]
