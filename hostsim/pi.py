@@ -1,10 +1,14 @@
 """A simulated Raspberry Pi driving a panel directly: SPI0 via the spidev stand-in, D/C, RST and
-backlight via the gpiod stand-in, so tinygl's SpiDisplay can be tested byte for byte.
+backlight via the gpiod and RPi.GPIO stand-ins, so tinygl's SpiDisplay, and unmodified Pi
+programs (luma.lcd, Adafruit- and Pimoroni-style drivers), can be tested byte for byte.
 
-    with SimPi("st7789_240x240", dc=24, rst=25, bl=18) as pi:   # installs spidev/gpiod stand-ins
+    with SimPi("st7789_240x240", dc=24, rst=25, bl=18) as pi:   # installs spidev/gpiod/RPi.GPIO
         display = SpiDisplay(...)          # imports spidev and gpiod as on a Pi
         ...
         pi.panel.visible()                 # what the glass shows
+
+``strict`` is the panel model's (hostsim.panels): None follows ``panels.STRICT_DEFAULT``; False
+runs commands sent inside a datasheet wait and lists them in ``pi.panel.log.violations``.
 """
 from __future__ import annotations
 
@@ -12,6 +16,7 @@ import sys
 from typing import Any
 
 from tinygl.hostsim import gpiod as sim_gpiod
+from tinygl.hostsim import rpigpio as sim_rpigpio
 from tinygl.hostsim import spidev as sim_spidev
 from tinygl.hostsim.bus import Nets, SpiBus
 from tinygl.hostsim.clock import WallClock
@@ -23,7 +28,7 @@ class SimPi:
 
     def __init__(self, variant: str = "st7789_240x240", *, dc: int = 24, rst: int | None = 25,
                  bl: int | None = None, spi: tuple[int, int] = (0, 0), chip: str = "/dev/gpiochip0",
-                 seed: int = 0) -> None:
+                 seed: int = 0, strict: bool | None = None) -> None:
         self.clock = WallClock()
         self.nets = Nets()
         self.bus = SpiBus(self.clock, f"spi{spi[0]}")
@@ -32,7 +37,7 @@ class SimPi:
         rst_net = self.nets[rst] if rst is not None else None
         if rst_net is not None:
             rst_net.set_board_pull(1)
-        self.panel = Panel(variant, self.clock, self.nets[dc], rst_net, seed=seed)
+        self.panel = Panel(variant, self.clock, self.nets[dc], rst_net, seed=seed, strict=strict)
         self.bus.attach(self.panel, cs)
         self.bl = bl
         self.spi, self.chip = spi, chip
@@ -42,10 +47,11 @@ class SimPi:
         return None if self.bl is None else self.nets[self.bl].level()
 
     def install(self) -> "SimPi":
-        """Register the devices and put the stand-ins into sys.modules as spidev and gpiod."""
+        """Register the devices and put the stand-ins into sys.modules as spidev, gpiod and RPi.GPIO."""
         sim_spidev.attach(self.spi[0], self.spi[1], self.bus, self.nets[("ce", self.spi)])
         sim_gpiod.attach(self.chip, self.nets)
-        mods = {"spidev": sim_spidev, **sim_gpiod.modules()}
+        sim_rpigpio.attach(self.nets)
+        mods = {"spidev": sim_spidev, **sim_gpiod.modules(), **sim_rpigpio.modules()}
         for name, mod in mods.items():
             self._saved[name] = sys.modules.get(name)
             sys.modules[name] = mod
@@ -60,6 +66,7 @@ class SimPi:
         self._saved.clear()
         sim_spidev.detach_all()
         sim_gpiod.detach_all()
+        sim_rpigpio.detach_all()
 
     def __enter__(self) -> "SimPi":
         return self.install()
