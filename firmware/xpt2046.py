@@ -2,13 +2,14 @@
 
 Each conversion is 24 clocks: the control byte, one busy clock, 12 result bits MSB first and
 three zeros (datasheet Figure 12), so the reading is ((b1 << 8) | b2) >> 3 of the two reply
-bytes. (HARDWARE.md's "(b1 << 4) | (b2 >> 4)" drops the busy clock and halves every value.)
+bytes. (Reading it as "(b1 << 4) | (b2 >> 4)" would drop the busy clock and halve every value.)
 Shares the SPI bus with the panel (own chip select): each reading re-clocks the bus to the
 touch controller's ~2 MHz and restores the panel's rate afterwards. PENIRQ (active low) skips
-the SPI transaction when nobody touches. Filtering follows HARDWARE.md: the first conversion
+the SPI transaction when nobody touches. Filtering: the first conversion
 after switching channel is discarded, then the two closest of three are averaged.
+The constants and ``best_two_average`` are shared with the Raspberry Pi's touch reader
+(tinygl/display/pi_touch.py), so ``machine`` is imported only by the class that needs it.
 """
-import machine
 
 # Control bytes (XPT2046 datasheet table 5/6): start bit, channel, 12-bit, differential, PD=00
 # (power down between conversions, PENIRQ enabled).
@@ -36,6 +37,7 @@ class XPT2046:
     """read() -> (raw_x, raw_y, z) while touched, else None."""
 
     def __init__(self, spi, cs, irq=None, restore_baudrate=None, threshold=Z_THRESHOLD):
+        import machine
         self.spi = spi
         self.cs = machine.Pin(cs, machine.Pin.OUT, value=1)
         self.irq = machine.Pin(irq, machine.Pin.IN) if irq is not None else None

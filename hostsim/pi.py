@@ -7,7 +7,8 @@ programs (luma.lcd, Adafruit- and Pimoroni-style drivers), can be tested byte fo
         ...
         pi.panel.visible()                 # what the glass shows
 
-``strict`` is the panel model's (hostsim.panels): None follows ``panels.STRICT_DEFAULT``; False
+``touch=1, touch_irq=17`` adds an XPT2046 on /dev/spidev0.1 with PENIRQ on line 17 (press it with
+``pi.touch_surface.press(x, y)``, glass pixels). ``strict`` is the panel model's (hostsim.panels): None follows ``panels.STRICT_DEFAULT``; False
 runs commands sent inside a datasheet wait and lists them in ``pi.panel.log.violations``.
 """
 from __future__ import annotations
@@ -21,6 +22,7 @@ from tinygl.hostsim import spidev as sim_spidev
 from tinygl.hostsim.bus import Nets, SpiBus
 from tinygl.hostsim.clock import WallClock
 from tinygl.hostsim.panels import Panel
+from tinygl.hostsim.touch import XPT2046, RawMapping, TouchSurface
 
 
 class SimPi:
@@ -28,7 +30,8 @@ class SimPi:
 
     def __init__(self, variant: str = "st7789_240x240", *, dc: int = 24, rst: int | None = 25,
                  bl: int | None = None, spi: tuple[int, int] = (0, 0), chip: str = "/dev/gpiochip0",
-                 seed: int = 0, strict: bool | None = None) -> None:
+                 seed: int = 0, strict: bool | None = None, touch: int | None = None,
+                 touch_irq: int | None = None, touch_mapping: RawMapping | None = None) -> None:
         self.clock = WallClock()
         self.nets = Nets()
         self.bus = SpiBus(self.clock, f"spi{spi[0]}")
@@ -39,6 +42,16 @@ class SimPi:
             rst_net.set_board_pull(1)
         self.panel = Panel(variant, self.clock, self.nets[dc], rst_net, seed=seed, strict=strict)
         self.bus.attach(self.panel, cs)
+        self.touch_surface = TouchSurface(self.clock, self.panel.glass.width, self.panel.glass.height)
+        self.touch = None
+        self.touch_cs = (spi[0], touch)
+        if touch is not None:    # an XPT2046 on the same bus, its own CE, PENIRQ on a GPIO line
+            tcs = self.nets[("ce", self.touch_cs)]
+            tcs.set_board_pull(1)
+            irq = self.nets[touch_irq] if touch_irq is not None else None
+            self.touch = XPT2046(self.clock, self.touch_surface, irq, mapping=touch_mapping or RawMapping(),
+                                 seed=seed + 1)
+            self.bus.attach(self.touch, tcs)
         self.bl = bl
         self.spi, self.chip = spi, chip
         self._saved: dict[str, Any] = {}
@@ -49,6 +62,8 @@ class SimPi:
     def install(self) -> "SimPi":
         """Register the devices and put the stand-ins into sys.modules as spidev, gpiod and RPi.GPIO."""
         sim_spidev.attach(self.spi[0], self.spi[1], self.bus, self.nets[("ce", self.spi)])
+        if self.touch is not None:
+            sim_spidev.attach(*self.touch_cs, self.bus, self.nets[("ce", self.touch_cs)])
         sim_gpiod.attach(self.chip, self.nets)
         sim_rpigpio.attach(self.nets)
         mods = {"spidev": sim_spidev, **sim_gpiod.modules(), **sim_rpigpio.modules()}

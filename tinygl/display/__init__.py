@@ -4,6 +4,7 @@
     open_display("sim:pico-ili9341")
     open_display("serial:/dev/ttyACM0")               # or serial:socket://127.0.0.1:7777, serial:auto
     open_display("spi:0.0?dc=24&rst=25&panel=st7789") # Raspberry Pi, panel wired to SPI0 CE0
+    open_display("spi:0.0?dc=24&rst=25&panel=ili9341&touch=1&touch_irq=17")  # + XPT2046 on CE1
     open_display("png:out/")                          # PNG per frame + animated GIF
 """
 from __future__ import annotations
@@ -12,7 +13,7 @@ from urllib.parse import parse_qsl
 
 from tinygl.display.base import Display, LinkDisplay
 
-_SPI_INT = {"dc", "rst", "bl", "width", "height", "rotation", "speed_hz", "chunk"}
+_SPI_INT = {"dc", "rst", "bl", "width", "height", "rotation", "speed_hz", "chunk", "touch", "touch_irq"}
 
 
 def _spi_options(query: str) -> dict:

@@ -4,24 +4,38 @@ The panel drivers are the firmware's own (firmware/panel.py over the quirk table
 firmware/panels.py); this module only provides their PanelBus over spidev + gpiod and sends the
 delta encoder's dirty rectangles as CASET/RASET/RAMWR (SOLID ones through the driver's fill).
 The spidev and gpiod modules are injectable (hostsim's stand-ins in tests) and imported only
-when a display is opened, never at module import.
+when a display is opened, never at module import; missing, they name the extra to install.
+An XPT2046 on the same bus (``touch=`` its spidev device number, ``touch_irq=`` its PENIRQ line)
+gives touch events through ``events()`` (tinygl/display/pi_touch.py).
 """
 from __future__ import annotations
 
 import importlib
 import time
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 from tinygl.firmware import panels as panel_tables
 from tinygl.firmware import tglwire as w
 from tinygl.link.encoder import Encoder, as_frame
 from tinygl.display.base import Display
+from tinygl.input.events import Event
 
 DRIVERS = {"st7789": ("firmware.st7789", "ST7789"), "ili9341": ("firmware.ili9341", "ILI9341"),
            "st7735": ("firmware.st7735", "ST7735")}
 SPIDEV_BUFSIZ_PATH = "/sys/module/spidev/parameters/bufsiz"
 DEFAULT_BUFSIZ = 4096        # spidev's default bufsiz: the largest single transfer
 RAW_BAND_BYTES = 1 << 16     # pixel bytes per RAMWR band (the bus chunks them further)
+
+
+def import_pi_module(name: str) -> Any:
+    """spidev or gpiod, or an ImportError saying which extra brings them."""
+    try:
+        return importlib.import_module(name)
+    except ModuleNotFoundError as e:
+        if e.name != name:
+            raise
+        raise ModuleNotFoundError(f"the spi display needs the {name} module: pip install 'tinygl[spi]' "
+                                  "(on a Raspberry Pi; see docs/raspberry-pi.md)", name=name) from e
 
 
 def spidev_bufsiz() -> int:
@@ -34,7 +48,7 @@ def spidev_bufsiz() -> int:
 
 
 class SpidevBus:
-    """PanelBus (PROTOCOL.md section 2) over an opened spidev.SpiDev and a gpiod v2 line request.
+    """PanelBus (the interface of firmware/bus.py) over an opened spidev.SpiDev and a gpiod v2 line request.
 
     Chip select is the spidev device's own CE line. The backlight line is on/off (level > 0);
     gpiod has no PWM.
@@ -94,11 +108,12 @@ class SpiDisplay(Display):
                  rotation: int = 0, variant: str | None = None, speed_hz: int = 40_000_000,
                  chip: str = "/dev/gpiochip0", spidev: Any = None, gpiod: Any = None,
                  chunk: int | None = None, tile: tuple[int, int] = (16, 8),
-                 sleep: Callable[[float], None] = time.sleep) -> None:
+                 sleep: Callable[[float], None] = time.sleep, touch: int | None = None,
+                 touch_irq: int | None = None, touch_matrix: tuple | None = None, touch_swap_xy: bool = False) -> None:
         if panel not in DRIVERS:
             raise ValueError("unknown panel driver %r; known: %s" % (panel, ", ".join(sorted(DRIVERS))))
-        spidev = spidev or importlib.import_module("spidev")
-        gpiod = gpiod or importlib.import_module("gpiod")
+        spidev = spidev or import_pi_module("spidev")
+        gpiod = gpiod or import_pi_module("gpiod")
         line = importlib.import_module(gpiod.__name__ + ".line") if not hasattr(gpiod, "line") else gpiod.line
         self._spi = spidev.SpiDev()
         self._spi.open(bus, device)
@@ -117,9 +132,32 @@ class SpiDisplay(Display):
         self.panel = getattr(importlib.import_module(module), cls)(self.bus, width, height, rotation, variant)
         self.tile = tile
         self._closed = False
+        self.touch = self._touch_spi = self._irq_lines = None
+        if touch is not None:
+            self._open_touch(spidev, gpiod, line, bus, touch, touch_irq, chip, touch_matrix, touch_swap_xy)
         self.panel.init()
         self.bus.set_backlight(255)
         self._new_encoder()
+
+    def _open_touch(self, spidev: Any, gpiod: Any, line: Any, bus: int, device: int, irq: int | None,
+                    chip: str, matrix: tuple | None, swap_xy: bool) -> None:
+        """The XPT2046 on /dev/spidev<bus>.<device>, PENIRQ as a pulled-up input line."""
+        from tinygl.display.pi_touch import PiTouch
+
+        self._touch_spi = spidev.SpiDev()
+        self._touch_spi.open(bus, device)
+        self._touch_spi.mode = 0
+        irq_value = None
+        if irq is not None:
+            settings = gpiod.LineSettings(direction=line.Direction.INPUT, bias=line.Bias.PULL_UP)
+            self._irq_lines = gpiod.request_lines(chip, consumer="tinygl-touch", config={(irq,): settings})
+            irq_value = lambda: self._irq_lines.get_value(irq) == line.Value.ACTIVE  # noqa: E731
+        r0 = self.panel.variant["rotations"][0]
+        self.touch = PiTouch(self._touch_spi, irq_value, r0[1], r0[2], matrix, swap_xy)
+
+    def events(self) -> Iterator[Event]:
+        """Touch events of the XPT2046 (if one was given), in the panel's current rotation."""
+        return iter(self.touch.poll(self.panel.rotation) if self.touch is not None else ())
 
     def _new_encoder(self) -> None:
         self.width, self.height = self.panel.width, self.panel.height
@@ -159,3 +197,7 @@ class SpiDisplay(Display):
             self._closed = True
             self._lines.release()
             self._spi.close()
+            if self._touch_spi is not None:
+                self._touch_spi.close()
+            if self._irq_lines is not None:
+                self._irq_lines.release()
