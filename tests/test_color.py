@@ -31,3 +31,23 @@ def test_zoom_enlarges_by_nearest():
     img = to_image(fb, zoom=3)
     assert img.size == (6, 3)
     assert img.getpixel((2, 2)) == (255, 0, 0) and img.getpixel((3, 0)) == (0, 0, 255)
+
+
+def test_from_image_takes_any_pillow_mode():
+    from PIL import Image
+    rgba = Image.new("RGBA", (2, 1), (255, 128, 0, 10))         # alpha dropped
+    assert from_image(rgba).tolist() == [[(31 << 11) | (32 << 5), (31 << 11) | (32 << 5)]]  # 128*63/255 = 31.6
+    grey = Image.new("L", (1, 1), 200)                           # 200 -> r5 24 (24.3), g6 49 (49.4)
+    assert from_image(grey).tolist() == [[(24 << 11) | (49 << 5) | 24]]
+
+
+def test_every_display_shows_a_pillow_image(tmp_path):
+    from PIL import Image
+    from tinygl.display import open_display
+    img = Image.new("RGB", (8, 4), (0, 0, 255))
+    with open_display(f"png:{tmp_path}", width=8, height=4) as display:
+        display.show(img)
+    assert from_image(Image.open(tmp_path / "frame_00000.png")).tolist() == [[0x001F] * 8] * 4
+    import pytest
+    with open_display(f"png:{tmp_path}", width=9, height=4) as display, pytest.raises(ValueError, match="9x4"):
+        display.show(img)                                        # an 8x4 image on a 9x4 panel

@@ -1,7 +1,15 @@
 """RGB565 <-> 8-bit colour conversions and Pillow images of RGB565 frames.
 
-Expansion 5/6 -> 8 bits is by bit replication (as GL reads back a 565 buffer), so an image made
-by ``to_image`` converts back to the identical RGB565 frame with ``from_image``.
+``to_image(fb)`` makes a Pillow RGB image of an (H, W) uint16 frame; ``from_image(img)`` makes the
+frame of any Pillow image (converted to RGB first: alpha is dropped, palettes expanded), and every
+``display.show()`` accepts a Pillow image that way. Expansion 5/6 -> 8 bits is by bit replication
+(as GL reads back a 565 buffer) and reduction rounds to nearest, so ``from_image(to_image(fb))`` is
+``fb`` exactly.
+
+Pillow's own "BGR;16" raw mode (``Image.frombuffer("RGB", (w, h), fb.astype("<u2"), "raw",
+"BGR;16", 0, 1)``, unpacking native RGB565 words) is not used: it expands by x * 255 // 31, which
+differs from bit replication by one in some values (0x8410 -> (131, 129, 131), not (132, 130, 132)),
+and Pillow has no packer for the other direction (checked with Pillow 10.0 and 13.0).
 """
 from __future__ import annotations
 
@@ -40,6 +48,6 @@ def to_image(fb: np.ndarray, zoom: int = 1) -> Image.Image:
 
 
 def from_image(img: Image.Image) -> np.ndarray:
-    """The RGB565 frame that ``to_image`` made this image from (top bits of each channel)."""
-    rgb = np.asarray(img.convert("RGB"), dtype=np.uint16)
-    return ((rgb[..., 0] >> 3) << 11 | (rgb[..., 1] >> 2) << 5 | (rgb[..., 2] >> 3)).astype(np.uint16)
+    """The (H, W) RGB565 frame of a Pillow image (any mode, via RGB), each channel rounded to nearest;
+    for an image ``to_image`` made, exactly the frame it was made from."""
+    return rgb888_to_rgb565(np.asarray(img.convert("RGB")))

@@ -72,8 +72,11 @@ def frame_crc_be(frame: np.ndarray) -> int:
 
 
 def as_frame(fb, width: int, height: int) -> np.ndarray:
-    """Validate a frame (an (H, W) uint16 RGB565 array, or an object with .color) for this panel."""
+    """Validate a frame (an (H, W) uint16 RGB565 array, an object with .color, or a Pillow image) for this panel."""
     arr = getattr(fb, "color", fb)
+    if hasattr(arr, "getbands"):  # a Pillow image: its RGB565 frame (tinygl.color.from_image)
+        from tinygl.color import from_image
+        arr = from_image(arr)
     if not isinstance(arr, np.ndarray):
         raise TypeError("frame must be a numpy array of RGB565 uint16, got %s" % type(arr).__name__)
     if arr.dtype != np.uint16:
