@@ -1,7 +1,7 @@
 """cube (book 4.6 and 4.12): the colour cube spinning about one axis at a time, drawn with drawArrays.
 
 As in the book the rotation is built in the vertex shader from the uniform ``theta`` (degrees per
-axis). The printed shader's ``rz`` is Rz(-theta) (BOOK-NOTES.md); this one builds Rz(theta) and
+axis). The printed shader's ``rz`` is Rz(-theta); this one builds Rz(theta) and
 applies x, then y, then z, the same order as cube_spin's matrix. z is negated after the
 rotation so that the default view volume looks down -z (the book's ``gl_Position.z = -gl_Position.z``).
 A tap or button press cycles the rotation axis, as the book's three buttons do.

@@ -2,7 +2,7 @@
 sent as a model-view matrix uniform (uniformMatrix4fv of MV.js's flatten, column-major).
 
 The rotation order (x, then y, then z) matches cube.py's shader-built version, so both programs
-show the same frames (BOOK-NOTES.md: the printed versions disagree).
+show the same frames (the printed versions disagree).
 """
 import cube
 import numpy as np

@@ -2,7 +2,7 @@
 circles above it, drawn by changing the model-view matrix.
 
 The shaders and the shadow matrix are tinygl.shaders.book's: M has M[3][1] = -1/y_l and M[3][3] = 0
-(the printed code indexes the wrong elements, BOOK-NOTES.md).
+(the printed code indexes the wrong elements).
 """
 import numpy as np
 

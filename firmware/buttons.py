@@ -6,7 +6,7 @@ Button indices in events are the positions of the board's button names in sorted
 import machine
 import time
 
-DEBOUNCE_MS = 50  # HARDWARE.md: debounce about 50 ms
+DEBOUNCE_MS = 50  # contact bounce settles within about 50 ms
 LONG_MS = 1000  # long press after 1000 ms held
 
 DOWN = 1

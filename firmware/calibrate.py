@@ -1,7 +1,7 @@
 """3-point touch calibration: draw targets, fit the affine raw -> screen matrix, keep it in a file.
 
 The matrix (a, b, c, d, e, f) maps a raw touch reading to rotation-0 panel pixels:
-x = a*rx + b*ry + c, y = d*rx + e*ry + f (HARDWARE.md: XPT2046 axes are rotated or mirrored
+x = a*rx + b*ry + c, y = d*rx + e*ry + f (XPT2046 axes are rotated or mirrored
 against the glass). Three non-collinear targets determine it exactly (Cramer's rule). The file is
 one line of six numbers on the device filesystem, read back by inputs.py at boot.
 """

@@ -1,4 +1,4 @@
-"""The device's protocol engine (PROTOCOL.md): packets in, panel writes and replies out.
+"""The device's protocol engine (docs/protocol.md): packets in, panel writes and replies out.
 
 ``Device(board, write)`` builds the panel and inputs from a board dict (firmware/boards/), then
 ``feed(data)`` consumes received bytes, ``tick()`` polls inputs and re-sends unacknowledged

@@ -13,7 +13,7 @@ import tglwire as w
 
 TOUCH_POLL_MS = 10
 JOYSTICK_POLL_MS = 20
-RAW_RANGE = (200, 3900)  # XPT2046 raw span used until the device is calibrated (HARDWARE.md)
+RAW_RANGE = (200, 3900)  # XPT2046 raw span used until the device is calibrated
 
 
 def _i2c(cfg):

@@ -6,7 +6,7 @@ reports a new value only when it moved by more than the change threshold (or ret
 """
 import machine
 
-CENTRE_READS = 10  # HARDWARE.md: centre = average of ~10 reads at start
+CENTRE_READS = 10  # centre = average of ~10 reads at start
 DEAD_ZONE = 0.05  # 5 % of full deflection reads as centred
 CHANGE = 0.03  # report only changes larger than 3 % of full scale
 FULL = 32767

@@ -1,4 +1,4 @@
-"""Streaming RLE (encoding 1, PROTOCOL.md section 1) decoder for the device's hot path.
+"""Streaming RLE (encoding 1, docs/protocol.md section 2) decoder for the device's hot path.
 
 ``count`` validates a stream (pixels it decodes to) before anything is drawn; ``expand`` decodes
 into a preallocated chunk buffer, resuming from a small state array, so a rectangle of any size

@@ -34,7 +34,7 @@ from tinygl.hostsim.touch import (
 )
 
 FIRMWARE_DIR = Path(tglwire.__file__).resolve().parent  # the firmware package, in a checkout or installed
-# A resistive film mounted turned against the glass, as on common ILI9341 modules (HARDWARE.md).
+# A resistive film mounted turned against the glass, as on common ILI9341 modules.
 DEFAULT_XPT_MAPPING = RawMapping(x_range=(240, 3860), y_range=(190, 3880), swap_xy=True, invert_x=True)
 
 

@@ -2,7 +2,7 @@
 injection (``SimLink``, deterministic from a seed and the simulated clock), and real byte streams
 (a TCP socket or a pty pair) that pyserial opens exactly as it opens real hardware.
 
-``SimLink`` is the host transport (PROTOCOL.md section 3): ``write``, ``read(max_bytes, timeout)``
+``SimLink`` is the host transport (tinygl.link.session.Transport): ``write``, ``read(max_bytes, timeout)``
 in simulated seconds, ``clock()``, ``close()``. Bytes travel in USB-packet-sized chunks; each chunk
 leaves when the wire is free, takes ``len / bytes_per_s``, arrives ``latency_s`` later and is fed to
 the device's firmware then. Faults are drawn per chunk from a seeded generator, so a run with the
@@ -77,7 +77,7 @@ class LinkClosed(OSError):
 class SimLink:
     """Host end of an in-memory link to ``board`` (Transport interface, simulated time).
 
-    USB full-speed CDC through MicroPython's stdin reaches about 150 kB/s (HARDWARE.md); the
+    USB full-speed CDC through MicroPython's stdin reaches about 150 kB/s; the
     defaults model that, 64-byte packets and 1 ms latency.
     """
 

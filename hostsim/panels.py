@@ -112,7 +112,7 @@ ILI9341 = ChipSpec("ili9341", 240, 320, 40_000_000, (0x00, 0x93, 0x41))  # datas
 ST7735 = ChipSpec("st7735", 132, 162, 30_000_000, (0x7C, 0x89, 0xF0))    # datasheet ~15 MHz
 ST7735_128 = ChipSpec("st7735", 128, 160, 30_000_000, (0x7C, 0x89, 0xF0))  # GM pins strapped for 128x160
 
-# Module variants: controller + glass. Offsets follow HARDWARE.md and the common driver tables.
+# Module variants: controller + glass. Offsets follow the module makers' and the common drivers' tables.
 VARIANTS: dict[str, tuple[ChipSpec, Glass]] = {
     "st7789_240x240": (ST7789, Glass(240, 240, ips=True)),
     "st7789_240x320": (ST7789, Glass(240, 320, ips=True)),

@@ -1,6 +1,6 @@
 """Scripted stand-ins for the link tests: a protocol-v1 device model and a lossy in-memory link.
 
-Written from PROTOCOL.md independently of firmware/ and hostsim/, so the host side can be
+Written from docs/protocol.md independently of firmware/ and hostsim/, so the host side can be
 tested (and its faults scripted exactly) on its own.
 """
 import zlib
@@ -12,7 +12,7 @@ from tinygl.link import codec
 
 
 class FakeDevice:
-    """The device rules of PROTOCOL.md section 1 over a numpy panel."""
+    """The device rules of docs/protocol.md over a numpy panel."""
 
     def __init__(self, width=48, height=32, max_payload=256, window=4, rx=8192, encodings=7,
                  version=1, checks_crc=True):

@@ -1,6 +1,6 @@
 """Conformance: the same scenes through tinygl and through Mesa's llvmpipe (moderngl, headless EGL).
 
-The contract (DESIGN.md section 2): with dithering off, both renderings agree exactly in coverage
+The contract: with dithering off, both renderings agree exactly in coverage
 (the set of pixels differing from the clear colour) and within one RGB565 step per channel in
 colour. A failing scene writes tinygl's image, llvmpipe's and a diff (red: coverage differs,
 yellow: colour off by more than one step) to tests/_failures/ and names the first differing pixel.

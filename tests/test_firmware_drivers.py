@@ -3,7 +3,7 @@
 Init order and waits (SLPOUT 120 ms after reset, 5 ms after SLPOUT), COLMOD 16 bit, inversion
 per module, MADCTL per rotation checked with an independent model of the MADCTL address mapping
 (MV exchanges row/column counters, then MX/MY mirror; ST7789VW 8.12) and of where each module's
-glass sits in frame memory, CASET/RASET offsets against HARDWARE.md's figures.
+glass sits in frame memory, CASET/RASET offsets against the modules' published figures.
 """
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from firmware_fakes import Board, Firmware
 
 MY, MX, MV, BGR = 0x80, 0x40, 0x20, 0x08
 
-# How each module wires its glass to frame memory (independent facts, HARDWARE.md and module
+# How each module wires its glass to frame memory (independent facts, from the module
 # datasheets): glass (col0, row0, width, height) in memory, memory size, glass axes mirrored.
 MODULES = {
     "st7789_240x240": ((0, 0, 240, 240), (240, 320), (False, False)),

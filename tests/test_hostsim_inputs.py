@@ -20,7 +20,7 @@ def test_joystick_centre_rails_and_u16_scaling():
 
 
 def debounced_presses(levels, hold_us=50_000):
-    """A 50 ms debouncer written from HARDWARE.md: a change counts once it has held for hold_us."""
+    """A 50 ms debouncer written independently: a change counts once it has held for hold_us."""
     stable, cand, since, presses = 1, 1, 0, 0
     for t, level in levels:
         if level != cand:

@@ -127,7 +127,7 @@ def test_madctl_row_fill_direction(madctl):
         assert step == (0, (-1 if madctl & P.MX else 1))
 
 
-# Rotation tables (madctl, width, height, x_offset, y_offset) from HARDWARE.md / common drivers.
+# Rotation tables (madctl, width, height, x_offset, y_offset) from the common drivers' tables.
 ROT_240 = [(0x00, 240, 240, 0, 0), (0x60, 240, 240, 0, 0), (0xC0, 240, 240, 0, 80), (0xA0, 240, 240, 80, 0)]
 ROT_135 = [(0x00, 135, 240, 52, 40), (0x60, 240, 135, 40, 53), (0xC0, 135, 240, 53, 40), (0xA0, 240, 135, 40, 52)]
 
@@ -269,7 +269,7 @@ def test_unknown_variant_is_a_clear_error():
 
 
 # Rotation 0 of every module variant: (variant, MADCTL, INVON?, x_offset, y_offset, width, height),
-# offsets from HARDWARE.md (240x280 row +20, 170x320 col +35) and the common module tables
+# offsets from the module tables (240x280 row +20, 170x320 col +35) and the common module tables
 # (ILI9341 portrait is MX|BGR; ST7735 green tab MX|MY|BGR at (2, 1); 0.96" ST7735S IPS at (26, 1)).
 ROT0 = [
     ("st7789_240x320", 0x00, True, 0, 0, 240, 320),

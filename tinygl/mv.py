@@ -13,7 +13,7 @@ Quaternions (4.14) are vec4s (q0, q1, q2, q3) with the scalar first, as the book
 ``quat(angle, axis)``, ``multq``, ``addq``, ``conjugateq``, ``inverseq``, ``rotateq``,
 ``quatToMatrix``, ``matrixToQuat`` and ``slerp`` (the names of the book's Exercise 4.28).
 
-Where the book's printed formulas have slips (BOOK-NOTES.md) this module follows OpenGL:
+Where the book's printed formulas have slips this module follows OpenGL:
 ``perspective`` uses top = near * tan(fovy / 2); ``ortho(-1, 1, -1, 1, -1, 1)`` is
 diag(1, 1, -1, 1); ``mix`` is GLSL's (1 - s) a + s b.
 """

@@ -1,4 +1,4 @@
-"""Board configurations: one module per board, each holding one BOARD dict (PROTOCOL.md section 2)."""
+"""Board configurations: one module per board, each holding one BOARD dict (docs/hardware.md)."""
 
 NAMES = ("pico_st7789", "pico_ili9341", "esp32s3_st7789")
 

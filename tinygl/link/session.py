@@ -1,6 +1,6 @@
 """The host end of protocol v1: handshake, go-back-N sending with credits, upstream events.
 
-A Session owns a Transport (PROTOCOL.md section 3). Every wait is bounded by the transport's
+A Session holds a Transport (write, read(max_bytes, timeout), clock, close). Every wait is bounded by the transport's
 clock: no progress for the retransmission timeout (RFC 6298 from the measured send -> ACK
 delays, at most ``ack_timeout``) re-sends from the oldest unacknowledged packet, together with a
 duplicate-seq PING probe whose ACK shows the device is alive; the timeout only starts doubling

@@ -4,7 +4,7 @@ Each pair is a :class:`ShaderPair` ``(vertex, fragment)``, so
 ``tinygl.create_program(gl, *book.gouraud_blinn_phong)`` is the book's
 ``initShaders(gl, "vertex-shader", "fragment-shader")``. Names of attributes, uniforms and
 varyings are the book's, so its application code (getAttribLocation, getUniformLocation) ports
-unchanged. Where the printed shaders have slips (BOOK-NOTES.md) these follow OpenGL and say so.
+unchanged. Where the printed shaders have slips these follow OpenGL and say so.
 
 Lighting (6.8.3, 6.10) is done in eye coordinates: ``lightPosition`` is given in eye
 coordinates, a point light when its w is non-zero and a direction towards the light when w = 0
@@ -195,7 +195,7 @@ def shadow_matrix(light: Any) -> mv.Mat:
     """5.10.1's shadow projection onto y = 0 from a point light: T(l) M T(-l).
 
     M is the identity with M[3][1] = -1/y_l and M[3][3] = 0 (the printed code writes m[11] and
-    m[5], BOOK-NOTES.md). A light at height y_l = 0 has no such projection: ValueError.
+    m[5]). A light at height y_l = 0 has no such projection: ValueError.
     """
     lx, ly, lz = mv.vec3(light).tolist()
     if ly == 0.0:
