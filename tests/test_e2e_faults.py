@@ -104,7 +104,7 @@ def test_one_percent_dropped_bytes_shrink_bands_then_grow_back(board):
 
 
 def test_drops_from_the_first_frame_on_cost_retransmissions_not_the_link():
-    """The firmware engineer's case: 1 % drops from the handshake on (no packet was ever clean)."""
+    """A hard case: 1 % drops from the handshake on (no packet was ever clean)."""
     with SimDisplay("pico-st7789", seed=1, down=Faults(drop_rate=0.01), **LINK) as d:
         for fb in animation(d.height, d.width, 3, seed=4):
             st = show_checked(d, fb)
