@@ -94,6 +94,19 @@ class ReplBoard:
                     return
                 {"normal": self._normal, "raw": self._raw, "paste": self._paste}[self.mode](byte)
 
+    def reset(self) -> None:
+        """The reset button: MicroPython starts again and runs main.py (the USB port stays, as a
+        soft reset keeps it; the REPL state is lost)."""
+        with self.lock:
+            self._stop_firmware()
+            self.mode = "normal"
+            self._soft_reset(run_main=True)
+
+    def _stop_firmware(self) -> None:
+        if self.mode == "firmware":
+            self.board.device = None
+            self.board.boots += 1          # ends the firmware's tick loop (SimBoard checks its generation)
+
     # -- modes ---------------------------------------------------------------------------------
     def _banner(self) -> None:
         hw = self.board.hw
@@ -232,8 +245,7 @@ class ReplBoard:
     def _to_firmware(self, data: bytes) -> None:
         """Bytes for the running firmware; Ctrl-C during its boot grace drops back to the REPL."""
         if self.clock.now_us - self._firmware_since_us < boot_grace_ms() * 1000 and CTRL_C in data:
-            self.board.device = None
-            self.board.boots += 1          # stops the firmware's tick loop
+            self._stop_firmware()
             self.mode = "normal"
             self._out(cooked('Traceback (most recent call last):\n  File "main.py", in <module>\n'
                              "KeyboardInterrupt: \n"))

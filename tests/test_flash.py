@@ -147,3 +147,44 @@ def test_device_wire_module_compiles_with_micropythons_compiler(tmp_path):
     exe = Path(mpy_cross.__file__).parent / "mpy-cross"
     r = subprocess.run([str(exe), "-march=armv6m", str(src)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
+
+
+RP2_MICROPYTHON_1_23 = 6 | 3 << 8 | 4 << 10   # sys.implementation._mpy: mpy v6.3, arch 4 (armv6m)
+
+
+def test_precompiled_files_are_mpy_for_the_boards_cpu():
+    pytest.importorskip("mpy_cross", reason="pip install mpy-cross (MicroPython's compiler)")
+    from tinygl.device_files import mpy_mismatch, precompiled
+    files = precompiled(board_files("pico-st7789"), "pico-st7789")
+    assert {"main.py", "config.py", "boards/pico_st7789.py", "device.mpy", "tglwire.mpy", "rle_fast.mpy"} <= set(files)
+    assert "device.py" not in files and all(files[p][:2] == b"M\x06" for p in files if p.endswith(".mpy"))
+    assert files["rle_fast.mpy"][2] >> 2 == 4                    # viper code compiled for armv6m
+    assert all(mpy_mismatch(files[p], RP2_MICROPYTHON_1_23) is None for p in files if p.endswith(".mpy"))
+    esp32 = 6 | 3 << 8 | 10 << 10
+    assert "arch 4" in mpy_mismatch(files["rle_fast.mpy"], esp32)
+    assert "version 6, the board reads version 5" in mpy_mismatch(files["device.mpy"], 5 | 4 << 10)
+
+
+def test_flash_mpy_checks_the_boards_mpy_version_and_replaces_sources(pico):
+    pytest.importorskip("mpy_cross", reason="pip install mpy-cross (MicroPython's compiler)")
+    from tinygl.device_files import precompiled
+    from tinygl.link.errors import LinkError
+    board, port = pico
+    flash("pico-st7789", port, progress=lambda line: None)      # source first: device.py etc. on the board
+    with serial.serial_for_url(port, timeout=0.05) as stream:
+        repl = RawRepl(stream)
+        time.sleep(2.5)                                          # past main.py's boot grace: the firmware runs
+        # the firmware ignores Ctrl-C now, so the REPL is not reachable: the hint says what to do
+        with pytest.raises(ReplError, match="press reset and flash within 2 s"):
+            flash("pico-st7789", port, stream=stream, progress=lambda line: None, mpy=True)
+    board.reset()                                                # the reset button, then at once:
+    with serial.serial_for_url(port, timeout=0.05) as stream:
+        repl = RawRepl(stream)
+        repl.enter()                                             # Ctrl-C within the boot grace: the REPL
+        repl.exec(f"import sys\nsys.implementation._mpy = {RP2_MICROPYTHON_1_23}")   # an RP2040 on 1.23
+        # hostsim runs .py only: the copy and the checks are real, the boot after it cannot be
+        with pytest.raises(LinkError):
+            flash("pico-st7789", port, stream=stream, progress=lambda line: None, mpy=True)
+    on_board = {p.relative_to(board.board.fs_dir).as_posix(): p.read_bytes()
+                for p in board.board.fs_dir.rglob("*") if p.is_file()}
+    assert on_board == precompiled(board_files("pico-st7789"), "pico-st7789")   # and no stale .py left

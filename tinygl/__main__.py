@@ -71,7 +71,7 @@ def list_examples() -> int:
     return 0
 
 
-def flash_board(board: str, port: str | None) -> int:
+def flash_board(board: str, port: str | None, mpy: bool = False) -> int:
     """Copy the firmware, verify it, reset the board and report what answered the handshake."""
     from tinygl.display.serial import candidate_ports
     from tinygl.flash import flash
@@ -82,7 +82,7 @@ def flash_board(board: str, port: str | None) -> int:
             raise ValueError("give --port: %s" % (f"several serial ports ({', '.join(ports)})" if ports
                                                   else "no serial port found"))
         port = ports[0]
-    for line in flash(board, port).lines():
+    for line in flash(board, port, mpy=mpy).lines():
         print(line)
     return 0
 
@@ -107,7 +107,7 @@ def dispatch(args: argparse.Namespace, rest: list[str]) -> int:
     if args.command == "list":
         return list_examples()
     if args.command == "flash":
-        return flash_board(args.board, args.port)
+        return flash_board(args.board, args.port, args.mpy)
     if args.command == "devices":
         return list_devices(args.port)
     from tinygl.app import load_example, run
@@ -133,6 +133,7 @@ def main(argv: list[str] | None = None) -> int:
     p_flash = sub.add_parser("flash", parents=[common], help="copy the firmware to a MicroPython board and check it")
     p_flash.add_argument("--board", required=True, choices=board_names())
     p_flash.add_argument("--port", help="serial port or pyserial URL (default: the only serial port)")
+    p_flash.add_argument("--mpy", action="store_true", help="precompile with mpy-cross for the board's CPU")
     p_devices = sub.add_parser("devices", parents=[common], help="list the boards that answer the handshake")
     p_devices.add_argument("--port", action="append", default=[], help="also try this port or URL (repeatable)")
     args, rest = parser.parse_known_args(argv)

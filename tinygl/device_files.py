@@ -9,12 +9,17 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import shutil
+import subprocess
+import tempfile
 from pathlib import Path
 
 from tinygl.firmware import tglwire
 from tinygl.hostsim.board import board_module_name, load_board_config
 
 FIRMWARE_DIR = Path(tglwire.__file__).resolve().parent
+KEEP_SOURCE = {"main.py", "config.py"}  # main.py is what boots; config.py is edited by hand
+MPY_ARCH = {"rp2": ("armv6m", 4), "esp32": ("xtensawin", 10)}  # mpy-cross -march name, .mpy arch number
 PANEL_DRIVERS = {"st7789", "ili9341", "st7735"}
 TOUCH_DRIVERS = {"xpt2046", "ft6x36", "cst816s"}
 WIRE = "tglwire"
@@ -116,6 +121,62 @@ def board_files(board: str) -> dict[str, bytes]:
     files[f"boards/{module}.py"] = (FIRMWARE_DIR / "boards" / f"{module}.py").read_bytes()
     files["config.py"] = f'"""Which board this device is (written by tinygl flash)."""\nBOARD = "{module}"\n'.encode()
     return files
+
+
+def board_arch(board: str) -> tuple[str, int]:
+    """(mpy-cross -march, .mpy arch number) of the board's CPU: RP2040 Cortex-M0+ or ESP32-S3 Xtensa."""
+    return MPY_ARCH["esp32" if board.startswith("esp32") else "rp2"]
+
+
+def mpy_cross_exe() -> str:
+    """MicroPython's compiler: the one the mpy-cross package bundles, else mpy-cross on PATH."""
+    try:
+        import mpy_cross
+        bundled = Path(mpy_cross.__file__).parent / "mpy-cross"
+        if bundled.is_file():
+            return str(bundled)
+    except ImportError:
+        pass
+    found = shutil.which("mpy-cross")
+    if found is None:
+        raise ModuleNotFoundError("--mpy needs MicroPython's compiler: pip install mpy-cross", name="mpy_cross")
+    return found
+
+
+def precompiled(files: dict[str, bytes], board: str) -> dict[str, bytes]:
+    """``files`` with each flat module but main.py and config.py compiled to .mpy for the board's CPU
+    (viper code needs -march); boards/ stays source, as it is read as text by nothing but import."""
+    march = board_arch(board)[0]
+    exe = mpy_cross_exe()
+    out = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for path, data in files.items():
+            if path in KEEP_SOURCE or "/" in path:
+                out[path] = data
+                continue
+            src = Path(tmp) / path
+            src.write_bytes(data)
+            dst = src.with_suffix(".mpy")
+            cmd = [exe, f"-march={march}", "-s", path, "-o", str(dst), str(src)]  # -s: the name tracebacks show
+            r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
+            if r.returncode:
+                raise ValueError(f"mpy-cross failed on {path}: {(r.stderr or r.stdout).strip()}")
+            out[path[:-3] + ".mpy"] = dst.read_bytes()
+    return out
+
+
+def mpy_mismatch(data: bytes, device_mpy: int) -> str | None:
+    """Why a .mpy cannot load on a MicroPython whose ``sys.implementation._mpy`` is ``device_mpy``
+    (version | sub-version << 8 | arch << 10); None if it can. The header is "M", version, then
+    arch << 2 | sub-version, set only for files with native (viper) code."""
+    version, flags = data[1], data[2]
+    if data[:1] != b"M" or version != device_mpy & 0xFF:
+        return f".mpy version {version}, the board reads version {device_mpy & 0xFF}"
+    arch, sub = flags >> 2, flags & 3
+    if arch and (arch != device_mpy >> 10 or sub != (device_mpy >> 8) & 3):
+        return f"native code for arch {arch} (sub-version {sub}); the board is arch {device_mpy >> 10} " \
+               f"(sub-version {(device_mpy >> 8) & 3})"
+    return None
 
 
 def boot_grace_ms() -> int:

@@ -11,7 +11,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Callable
 
-from tinygl.device_files import board_files, boot_grace_ms, sha256_hex
+from tinygl.device_files import board_files, boot_grace_ms, mpy_mismatch, precompiled, sha256_hex
 from tinygl.firmware import tglwire as w
 from tinygl.rawrepl import ByteStream, RawRepl, ReplError
 
@@ -95,12 +95,30 @@ def handshake(url: str, timeout: float = HANDSHAKE_S) -> dict:
             transport.close()
 
 
+def check_mpy(repl: RawRepl, files: dict[str, bytes]) -> None:
+    """ReplError if the board's MicroPython cannot load the .mpy files (version, or arch of viper code)."""
+    device_mpy = int(repl.exec("import sys\nprint(getattr(sys.implementation, '_mpy', 0))").decode().strip() or 0)
+    for path, data in files.items():
+        why = path.endswith(".mpy") and mpy_mismatch(data, device_mpy)
+        if why:
+            raise ReplError(f"{path}: {why}; use the mpy-cross of the board's MicroPython version, or flash "
+                            "without --mpy")
+
+
+def remove_code(paths: list[str]) -> str:
+    """MicroPython code deleting files if present (a stale X.py would be imported before X.mpy)."""
+    return f"import os\nfor n in {paths!r}:\n try:\n  os.remove(n)\n except OSError:\n  pass"
+
+
 def flash(board: str, port: str, stream: ByteStream | None = None,
-          progress: Callable[[str], None] = print) -> FlashReport:
-    """Copy ``board``'s firmware to the board on ``port``, verify, soft-reset, handshake."""
+          progress: Callable[[str], None] = print, mpy: bool = False) -> FlashReport:
+    """Copy ``board``'s firmware to the board on ``port`` (``mpy``: precompiled with mpy-cross for its
+    CPU), verify, soft-reset, handshake."""
     import serial
 
     files = board_files(board)            # ValueError for an unknown board, before touching the port
+    if mpy:
+        files = precompiled(files, board)
     own = stream is None
     stream = stream or serial.serial_for_url(port, baudrate=115200, timeout=0.05)
     report = FlashReport(board, port)
@@ -112,6 +130,9 @@ def flash(board: str, port: str, stream: ByteStream | None = None,
             raise ReplError(f"{port}: no MicroPython raw REPL ({e}); if the board runs tinygl firmware, "
                             "press reset and flash within 2 s, or hold a board button while it boots") from e
         progress(f"{port}: MicroPython raw REPL; copying the {board} firmware")
+        if mpy:
+            check_mpy(repl, files)
+            repl.exec(remove_code([p[:-4] + ".py" for p in files if p.endswith(".mpy")]))
         report.files = copy_files(repl, files, progress)
         repl.leave_and_soft_reset()
     finally:
