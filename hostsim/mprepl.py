@@ -213,7 +213,8 @@ class ReplBoard:
         try:
             exec(compile(code, "<stdin>", "exec"), self.namespace)
         except SyntaxError as e:
-            err = f'Traceback (most recent call last):\n  File "<stdin>", line {e.lineno}\nSyntaxError: invalid syntax\n'
+            err = (f'Traceback (most recent call last):\n  File "<stdin>", line {e.lineno}\n'
+                   "SyntaxError: invalid syntax\n")
         except Exception as e:  # the board's code raised: report it the way MicroPython prints it
             line = [f.lineno for f in traceback.extract_tb(e.__traceback__) if f.filename == "<stdin>"][-1]
             err = (f'Traceback (most recent call last):\n  File "<stdin>", line {line}, in <module>\n'

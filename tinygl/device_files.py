@@ -43,11 +43,7 @@ def firmware_modules(board: str) -> list[str]:
     touch = config.get("touch") or {}
     if touch.get("driver"):
         wanted.add(touch["driver"])
-    if not config.get("joystick"):
-        skip_joystick = {"joystick"}
-    else:
-        skip_joystick = set()
-    unwanted = (PANEL_DRIVERS | TOUCH_DRIVERS) - wanted | skip_joystick
+    unwanted = ((PANEL_DRIVERS | TOUCH_DRIVERS) - wanted) | (set() if config.get("joystick") else {"joystick"})
     seen, todo = set(), ["main"]
     while todo:
         name = todo.pop()
@@ -183,7 +179,8 @@ def boot_grace_ms() -> int:
     """firmware/main.py's BOOT_GRACE_MS: after a reset, Ctrl-C (0x03 in any byte sent) still stops it."""
     tree = ast.parse((FIRMWARE_DIR / "main.py").read_text())
     for node in tree.body:
-        if isinstance(node, ast.Assign) and [t.id for t in node.targets if isinstance(t, ast.Name)] == ["BOOT_GRACE_MS"]:
+        names = [t.id for t in getattr(node, "targets", ()) if isinstance(t, ast.Name)]
+        if isinstance(node, ast.Assign) and names == ["BOOT_GRACE_MS"]:
             return int(ast.literal_eval(node.value))
     raise ValueError("firmware/main.py defines no BOOT_GRACE_MS")
 
