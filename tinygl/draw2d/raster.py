@@ -1,0 +1,186 @@
+"""The canvas's pixel loops (numba): clipped spans, Bresenham lines, midpoint circle extents and
+coverage blending in RGB565. Every kernel takes the clip as inclusive corners cx0, cy0, cx1, cy1
+already inside the framebuffer, and writes no pixel outside it."""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True, inline="always")
+def blend565(dst, color, a):
+    """``color`` over ``dst`` with coverage a (0..255), per 5/6-bit channel, rounded to nearest."""
+    if a >= 255:
+        return color
+    if a <= 0:
+        return dst
+    na = 255 - a
+    r = (((color >> 11) & 0x1F) * a + ((dst >> 11) & 0x1F) * na + 127) // 255
+    g = (((color >> 5) & 0x3F) * a + ((dst >> 5) & 0x3F) * na + 127) // 255
+    b = ((color & 0x1F) * a + (dst & 0x1F) * na + 127) // 255
+    return (r << 11) | (g << 5) | b
+
+
+@njit(cache=True)
+def fill_spans(fb, y0, xl, xr, color, cx0, cy0, cx1, cy1):
+    """Row y0 + i gets columns xl[i]..xr[i] (inclusive; empty if xr < xl). Returns the touched bbox
+    (x0, y0, x1, y1), x0 > x1 when nothing was written."""
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    c = np.uint16(color)
+    for i in range(xl.shape[0]):
+        y = y0 + i
+        if y < cy0 or y > cy1:
+            continue
+        a = max(xl[i], cx0)
+        b = min(xr[i], cx1)
+        if a > b:
+            continue
+        for x in range(a, b + 1):
+            fb[y, x] = c
+        bx0, bx1 = min(bx0, a), max(bx1, b)
+        by0, by1 = min(by0, y), max(by1, y)
+    return bx0, by0, bx1, by1
+
+
+@njit(cache=True)
+def plot_points(fb, xs, ys, color, cx0, cy0, cx1, cy1):
+    """Set the listed pixels that fall inside the clip; returns the touched bbox."""
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    c = np.uint16(color)
+    for i in range(xs.shape[0]):
+        x, y = xs[i], ys[i]
+        if cx0 <= x <= cx1 and cy0 <= y <= cy1:
+            fb[y, x] = c
+            bx0, bx1 = min(bx0, x), max(bx1, x)
+            by0, by1 = min(by0, y), max(by1, y)
+    return bx0, by0, bx1, by1
+
+
+@njit(cache=True)
+def bresenham_line(fb, x0, y0, x1, y1, color, cx0, cy0, cx1, cy1):
+    """Bresenham's line from (x0, y0) to (x1, y1), both ends drawn, any octant.
+
+    Step k of the major axis puts the minor coordinate at round(k * minor / major) with halves
+    rounded away from the start: exactly what the incremental decision variable produces
+    (tinygl.algorithms.bresenham), written in closed form so that only the steps that can fall
+    inside the clip are visited (a line a million pixels long off-screen costs nothing).
+    """
+    dx, dy = x1 - x0, y1 - y0
+    sx = 1 if dx >= 0 else -1
+    sy = 1 if dy >= 0 else -1
+    adx, ady = abs(dx), abs(dy)
+    xmajor = adx >= ady
+    n = adx if xmajor else ady          # steps; n + 1 pixels
+    m = ady if xmajor else adx
+    # the steps where the major coordinate is inside the clip
+    if xmajor:
+        lo_c, hi_c, start, s = cx0, cx1, x0, sx
+        lo_o, hi_o, ostart, so = cy0, cy1, y0, sy
+    else:
+        lo_c, hi_c, start, s = cy0, cy1, y0, sy
+        lo_o, hi_o, ostart, so = cx0, cx1, x0, sx
+    if s > 0:
+        k0, k1 = lo_c - start, hi_c - start
+    else:
+        k0, k1 = start - hi_c, start - lo_c
+    k0, k1 = max(k0, 0), min(k1, n)
+    # and where the minor coordinate is (a superset from floating point, checked per pixel below)
+    if m > 0:
+        if so > 0:
+            o0, o1 = lo_o - ostart, hi_o - ostart
+        else:
+            o0, o1 = ostart - hi_o, ostart - lo_o
+        ratio = n / m
+        k0 = max(k0, int(np.floor((o0 - 0.5) * ratio)) - 2)
+        k1 = min(k1, int(np.ceil((o1 + 0.5) * ratio)) + 2)
+    elif not lo_o <= ostart <= hi_o:
+        k1 = -1
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    c = np.uint16(color)
+    two_n = 2 * n
+    for k in range(k0, k1 + 1):
+        off = (2 * k * m + n) // two_n if n > 0 else 0
+        if xmajor:
+            x, y = x0 + sx * k, y0 + sy * off
+        else:
+            x, y = x0 + sx * off, y0 + sy * k
+        if cx0 <= x <= cx1 and cy0 <= y <= cy1:
+            fb[y, x] = c
+            bx0, bx1 = min(bx0, x), max(bx1, x)
+            by0, by1 = min(by0, y), max(by1, y)
+    return bx0, by0, bx1, by1
+
+
+@njit(cache=True)
+def midpoint_circle_octant(r):
+    """The midpoint circle algorithm's second-octant points (x, y), x from 0 up to y, of radius r:
+    (2, n) int64. The other seven octants are their reflections."""
+    n = int(r / np.sqrt(2.0)) + 2
+    out = np.empty((2, n), np.int64)
+    x, y, d, k = 0, r, 1 - r, 0
+    while x <= y:
+        out[0, k], out[1, k] = x, y
+        k += 1
+        if d < 0:
+            d += 2 * x + 3
+        else:
+            d += 2 * (x - y) + 5
+            y -= 1
+        x += 1
+    return out[:, :k]
+
+
+@njit(cache=True)
+def circle_extent(r):
+    """ext[dy] for dy = 0..r: the half-width of the midpoint circle of radius r at row offset dy
+    (its rightmost outline pixel), so a filled circle's rows hold exactly its outline's span."""
+    pts = midpoint_circle_octant(r)
+    ext = np.zeros(r + 1, np.int64)
+    for i in range(pts.shape[1]):
+        x, y = pts[0, i], pts[1, i]
+        ext[y] = max(ext[y], x)
+        ext[x] = max(ext[x], y)
+    return ext
+
+
+@njit(cache=True)
+def blit_coverage(fb, cov, x, y, color, cx0, cy0, cx1, cy1):
+    """Blend ``color`` into fb with the (h, w) uint8 coverage ``cov`` placed at (x, y); returns the
+    bbox of the pixels with nonzero coverage written."""
+    h, w = cov.shape
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    for j in range(max(0, cy0 - y), min(h, cy1 - y + 1)):
+        for i in range(max(0, cx0 - x), min(w, cx1 - x + 1)):
+            a = np.int64(cov[j, i])
+            if a == 0:
+                continue
+            px, py = x + i, y + j
+            fb[py, px] = np.uint16(blend565(np.int64(fb[py, px]), np.int64(color), a))
+            bx0, bx1 = min(bx0, px), max(bx1, px)
+            by0, by1 = min(by0, py), max(by1, py)
+    return bx0, by0, bx1, by1
+
+
+@njit(cache=True)
+def draw_glyphs(fb, atlas, table, glyphs, x, y, color, cx0, cy0, cx1, cy1):
+    """One line of text: glyph numbers ``glyphs`` of a font strip, pen starting at column x, line top
+    at row y, blended in ``color``; returns the bbox of the pixels written."""
+    h = atlas.shape[0]
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    pen = x
+    c = np.int64(color)
+    for g in glyphs:
+        sx, w, bearing, advance = table[g, 0], table[g, 1], table[g, 2], table[g, 3]
+        gx = pen + bearing
+        for j in range(max(0, cy0 - y), min(h, cy1 - y + 1)):
+            py = y + j
+            for i in range(max(0, cx0 - gx), min(w, cx1 - gx + 1)):
+                a = np.int64(atlas[j, sx + i])
+                if a == 0:
+                    continue
+                px = gx + i
+                fb[py, px] = np.uint16(blend565(np.int64(fb[py, px]), c, a))
+                bx0, bx1 = min(bx0, px), max(bx1, px)
+                by0, by1 = min(by0, py), max(by1, py)
+        pen += advance
+    return bx0, by0, bx1, by1
