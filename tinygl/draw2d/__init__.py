@@ -15,6 +15,8 @@ from tinygl.draw2d import colors
 from tinygl.draw2d.canvas import Canvas
 from tinygl.draw2d.colors import rgb
 from tinygl.draw2d.font import Font, builtin
+from tinygl.draw2d.geometry import Path
+from tinygl.draw2d.image import Sprite
 from tinygl.draw2d.rect import DirtyRegion, Rect
 
-__all__ = ["Canvas", "Font", "Rect", "DirtyRegion", "builtin", "colors", "rgb"]
+__all__ = ["Canvas", "Font", "Path", "Rect", "DirtyRegion", "Sprite", "builtin", "colors", "rgb"]

@@ -8,14 +8,17 @@ from typing import Iterator
 
 import numpy as np
 
-from tinygl.draw2d import raster
+from tinygl.color import to_image
+from tinygl.draw2d import geometry, raster
 from tinygl.draw2d.colors import as565
 from tinygl.draw2d.font import Font, builtin
+from tinygl.draw2d.image import Sprite
 from tinygl.draw2d.rect import DirtyRegion, Rect
 
 COORD_LIMIT = 1 << 24          # |coordinate| bound: keeps every integer product of the kernels in int64
 ALIGNS = ("left", "center", "right")
 VALIGNS = ("top", "middle", "baseline", "bottom")
+AA_SUBROWS = 8                 # sample rows per pixel row of antialiased fills (horizontal coverage is exact)
 
 
 def coord(v) -> int:
@@ -253,3 +256,149 @@ class Canvas:
                                    c, *self._cl())
             out = out.union(self._touch_bbox(b))
         return out
+
+    # -- polylines, polygons, curves -------------------------------------------------------------------
+    def _fill(self, contours: list[np.ndarray], color, rule: str = "nonzero", aa: bool = False) -> Rect:
+        if rule not in ("evenodd", "nonzero"):
+            raise ValueError("fill rule must be 'evenodd' or 'nonzero', got %r" % (rule,))
+        ex0, ey0, ex1, ey1 = geometry.edges(contours)
+        if aa:
+            b = raster.fill_polygon_aa(self.fb, ex0, ey0, ex1, ey1, rule == "nonzero", as565(color), AA_SUBROWS,
+                                       *self._cl())
+        else:
+            b = raster.fill_polygon(self.fb, ex0, ey0, ex1, ey1, rule == "nonzero", as565(color), *self._cl())
+        return self._touch_bbox(b)
+
+    def fill_polygon(self, points, color, rule: str = "evenodd", aa: bool = False) -> Rect:
+        """Fill a polygon ((N, 2) points) or several contours (a list of them: holes, glyphs) by the
+        even-odd or nonzero winding rule; concave and self-intersecting shapes included. A pixel is in
+        when its centre is (aa=True: blended by its area coverage)."""
+        contours = [geometry.as_points(points)] if _is_point_list(points) else [geometry.as_points(c) for c in points]
+        return self._fill(contours, color, rule, aa)
+
+    def polyline(self, points, color, width: float = 1, join: str = "miter", cap: str = "butt",
+                 closed: bool = False, aa: bool = False) -> Rect:
+        """Connected line segments: width 1 without aa is Bresenham per segment; otherwise the stroke
+        outline (joins miter/round/bevel, caps butt/square/round) filled by the nonzero rule."""
+        p = geometry.as_points(points)
+        if len(p) == 0:
+            return Rect(0, 0, 0, 0)
+        if width == 1 and not aa:
+            c = as565(color)
+            q = np.rint(p).astype(np.int64)
+            if closed:
+                q = np.concatenate([q, q[:1]])
+            out = self.line(q[0, 0], q[0, 1], q[0, 0], q[0, 1], c)
+            for (x0, y0), (x1, y1) in zip(q[:-1].tolist(), q[1:].tolist()):
+                out = out.union(self.line(x0, y0, x1, y1, c))
+            return out
+        return self._fill(geometry.stroke(p, float(width), join, cap, closed), color, "nonzero", aa)
+
+    def polygon(self, points, color, width: float = 1, join: str = "miter", aa: bool = False) -> Rect:
+        """The closed outline of a polygon."""
+        return self.polyline(points, color, width, join, "butt", True, aa)
+
+    def aa_line(self, x0, y0, x1, y1, color, width: float = 1.0, cap: str = "butt") -> Rect:
+        """A line ``width`` wide antialiased by the area each pixel has under it (end points may be fractional)."""
+        return self.polyline([(x0, y0), (x1, y1)], color, width, "miter", cap, False, True)
+
+    def ellipse(self, cx, cy, rx, ry, color) -> Rect:
+        """The midpoint ellipse of semi-axes rx, ry, one pixel wide."""
+        cx, cy, rx, ry = coord(cx), coord(cy), coord(rx), coord(ry)
+        if rx < 0 or ry < 0:
+            return Rect(cx, cy, 0, 0)
+        qx, qy = raster.midpoint_ellipse_quadrant(rx, ry)
+        xs = np.concatenate([cx + qx, cx - qx, cx - qx, cx + qx])
+        ys = np.concatenate([cy + qy, cy + qy, cy - qy, cy - qy])
+        return self._touch_bbox(raster.plot_points(self.fb, xs, ys, as565(color), *self._cl()))
+
+    def fill_ellipse(self, cx, cy, rx, ry, color, aa: bool = False) -> Rect:
+        """The filled ellipse: rows span the midpoint outline (aa=True: the true ellipse, area-sampled)."""
+        if aa:
+            return self._fill([geometry.ellipse_polygon(float(cx), float(cy), float(rx), float(ry))], color, aa=True)
+        cx, cy, rx, ry = coord(cx), coord(cy), coord(rx), coord(ry)
+        if rx < 0 or ry < 0:
+            return Rect(cx, cy, 0, 0)
+        ext = raster.ellipse_extent(rx, ry)
+        half = np.concatenate([ext[::-1], ext[1:]])
+        return self._touch_bbox(raster.fill_spans(self.fb, cy - ry, cx - half, cx + half, as565(color), *self._cl()))
+
+    def arc(self, cx, cy, radius, start: float, end: float, color, width: float = 1, aa: bool = False,
+            cap: str = "butt") -> Rect:
+        """The arc of the circle from angle ``start`` to ``end`` (degrees, clockwise on screen from 3 o'clock,
+        as Pillow's). Width 1 without aa: the midpoint circle's pixels in that angle range; otherwise a stroke."""
+        a0, a1 = float(start), float(end)
+        if not (math.isfinite(a0) and math.isfinite(a1)):
+            raise ValueError("arc angles must be finite")
+        if a1 < a0:
+            a1 += 360.0 * math.ceil((a0 - a1) / 360.0)
+        if width == 1 and not aa:
+            cx, cy, r = coord(cx), coord(cy), coord(radius)
+            if r < 0:
+                return Rect(cx, cy, 0, 0)
+            xs, ys = self._corner_points(cx, cy, cx, cy, r)
+            ang = np.degrees(np.arctan2(ys - cy, xs - cx))
+            rel = np.mod(ang - a0, 360.0)
+            keep = (rel <= a1 - a0) | (a1 - a0 >= 360.0)
+            return self._touch_bbox(raster.plot_points(self.fb, xs[keep], ys[keep], as565(color), *self._cl()))
+        pts = geometry.circle_polygon(float(cx), float(cy), float(radius), math.radians(a0), math.radians(a1))
+        return self.polyline(pts, color, width, "round", cap, a1 - a0 >= 360.0, aa)
+
+    def bezier(self, points, color, width: float = 1, aa: bool = False) -> Rect:
+        """A quadratic (3 control points) or cubic (4) Bezier curve, flattened and stroked."""
+        return self.polyline(geometry.bezier_points(geometry.as_points(points)), color, width, "round", "butt",
+                             False, aa)
+
+    def fill_path(self, path: geometry.Path, color, rule: str = "nonzero", aa: bool = False) -> Rect:
+        """Fill every subpath of ``path`` (open ones closed) as one shape."""
+        return self._fill([p for p, _ in path.polylines()], color, rule, aa)
+
+    def stroke_path(self, path: geometry.Path, color, width: float = 1, join: str = "miter", cap: str = "butt",
+                    aa: bool = False) -> Rect:
+        out = Rect(0, 0, 0, 0)
+        for p, closed in path.polylines():
+            out = out.union(self.polyline(p, color, width, join, cap, closed, aa))
+        return out
+
+    def flood_fill(self, x, y, color, connectivity: int = 4) -> Rect:
+        """Repaint the 4- or 8-connected region of (x, y)'s colour (within the clip) with ``color``."""
+        if connectivity not in (4, 8):
+            raise ValueError("connectivity must be 4 or 8, got %r" % (connectivity,))
+        b = raster.flood_fill(self.fb, coord(x), coord(y), as565(color), connectivity == 8, *self._cl())
+        return self._touch_bbox(b)
+
+    # -- images ---------------------------------------------------------------------------------------
+    def blit(self, src, x, y, key: int | None = None, alpha: int = 255) -> Rect:
+        """Copy an (h, w) uint16 RGB565 image to (x, y): pixels equal to ``key`` skipped, the rest blended
+        with constant ``alpha`` (255: copied)."""
+        x, y = coord(x), coord(y)
+        if key is None and alpha == 255:
+            s = np.asarray(src)
+            if s.ndim != 2 or s.dtype != np.uint16:
+                raise ValueError("RGB565 image must be an (h, w) uint16 array, got %s %s" % (s.shape, s.dtype))
+            r = Rect(x, y, s.shape[1], s.shape[0]).intersect(self._clip)
+            if not r.empty:
+                self.fb[r.y:r.bottom, r.x:r.right] = s[r.y - y:r.bottom - y, r.x - x:r.right - x]
+            return self._touch(r)
+        return self.sprite(Sprite.from_rgb565(src, key, alpha), x, y)
+
+    def blit_rgba(self, rgba, x, y) -> Rect:
+        """Blend an (h, w, 4) uint8 RGBA array or a Pillow image at (x, y) by its alpha."""
+        return self.sprite(Sprite.from_rgba(rgba), x, y)
+
+    def sprite(self, s: Sprite, x, y) -> Rect:
+        """Draw a Sprite at (x, y): its alpha blends it over the frame (0 skips, 255 copies)."""
+        b = raster.blend_image(self.fb, s.pixels, s.alpha, coord(x), coord(y), *self._cl())
+        return self._touch_bbox(b)
+
+    def to_image(self, zoom: int = 1):
+        """The framebuffer as a Pillow RGB image (5/6-bit channels expanded by bit replication)."""
+        return to_image(self.fb, zoom)
+
+
+def _is_point_list(points) -> bool:
+    """True for one polygon ((N, 2) numbers), False for a list of contours."""
+    try:
+        return np.asarray(points, dtype=np.float64).ndim == 2
+    except ValueError:       # ragged: contours of different lengths
+        return False

@@ -184,3 +184,222 @@ def draw_glyphs(fb, atlas, table, glyphs, x, y, color, cx0, cy0, cx1, cy1):
                 by0, by1 = min(by0, py), max(by1, py)
         pen += advance
     return bx0, by0, bx1, by1
+
+
+@njit(cache=True)
+def midpoint_ellipse_quadrant(rx, ry):
+    """The midpoint ellipse algorithm's first-quadrant points (x, y) of semi-axes rx, ry, from (0, ry)
+    round to (rx, 0): region 1 steps x while the slope is above -1, region 2 steps y. (2, n) int64."""
+    out = np.empty((2, 2 * (rx + ry) + 2), np.int64)
+    k = 0
+    rx2, ry2 = rx * rx, ry * ry
+    x, y = 0, ry
+    px, py = 0, 2 * rx2 * y
+    # region 1: decision at the midpoint (x + 1, y - 1/2), times 4 to stay in integers
+    d = 4 * ry2 - 4 * rx2 * ry + rx2
+    while px < py:
+        out[0, k], out[1, k] = x, y
+        k += 1
+        x += 1
+        px += 2 * ry2
+        if d < 0:
+            d += 4 * ry2 + 2 * 2 * px
+        else:
+            y -= 1
+            py -= 2 * rx2
+            d += 4 * ry2 + 2 * 2 * px - 2 * 2 * py
+    # region 2: decision at (x + 1/2, y - 1), times 4
+    d = ry2 * (2 * x + 1) * (2 * x + 1) + 4 * rx2 * (y - 1) * (y - 1) - 4 * rx2 * ry2
+    while y >= 0:
+        out[0, k], out[1, k] = x, y
+        k += 1
+        y -= 1
+        py -= 2 * rx2
+        if d > 0:
+            d += 4 * rx2 - 2 * py
+        else:
+            x += 1
+            px += 2 * ry2
+            d += 4 * rx2 - 2 * py + 2 * px
+    return out[:, :k]
+
+
+@njit(cache=True)
+def ellipse_extent(rx, ry):
+    """ext[dy], dy = 0..ry: the midpoint ellipse's half-width at row offset dy (rightmost outline pixel)."""
+    pts = midpoint_ellipse_quadrant(rx, ry)
+    ext = np.zeros(ry + 1, np.int64)
+    for i in range(pts.shape[1]):
+        x, y = pts[0, i], pts[1, i]
+        if 0 <= y <= ry:
+            ext[y] = max(ext[y], x)
+    return ext
+
+
+@njit(cache=True)
+def _crossings(ex0, ey0, ex1, ey1, ys, xs, ws):
+    """Edges crossing the horizontal line at ys (half-open in y), sorted by x: count, xs, winding."""
+    n = 0
+    for e in range(ex0.shape[0]):
+        a, b = ey0[e], ey1[e]
+        if (a <= ys < b) or (b <= ys < a):
+            xs[n] = ex0[e] + (ys - a) / (b - a) * (ex1[e] - ex0[e])
+            ws[n] = 1 if b > a else -1
+            n += 1
+    for i in range(1, n):          # insertion sort: a scan line crosses few edges
+        xv, wv = xs[i], ws[i]
+        j = i - 1
+        while j >= 0 and xs[j] > xv:
+            xs[j + 1], ws[j + 1] = xs[j], ws[j]
+            j -= 1
+        xs[j + 1], ws[j + 1] = xv, wv
+    return n
+
+
+@njit(cache=True)
+def fill_polygon(fb, ex0, ey0, ex1, ey1, nonzero, color, cx0, cy0, cx1, cy1):
+    """Scan-line fill of closed contours given as edges (x0, y0) -> (x1, y1), vertices on pixel centres:
+    pixel (px, py) is filled when its centre is inside by the even-odd or nonzero winding rule, edges
+    half-open (a centre exactly on a left or top edge is in, on a right or bottom edge out)."""
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    if ex0.shape[0] == 0:
+        return bx0, by0, bx1, by1
+    y_lo = max(cy0, int(np.ceil(min(ey0.min(), ey1.min()))))
+    y_hi = min(cy1, int(np.ceil(max(ey0.max(), ey1.max()))) - 1)
+    xs = np.empty(ex0.shape[0], np.float64)
+    ws = np.empty(ex0.shape[0], np.int64)
+    c = np.uint16(color)
+    for y in range(y_lo, y_hi + 1):
+        n = _crossings(ex0, ey0, ex1, ey1, np.float64(y), xs, ws)
+        wind = 0
+        for i in range(n - 1):
+            wind += ws[i]
+            inside = wind != 0 if nonzero else (i % 2) == 0
+            if not inside:
+                continue
+            a = max(int(np.ceil(xs[i])), cx0)
+            b = min(int(np.ceil(xs[i + 1])) - 1, cx1)
+            if a > b:
+                continue
+            for x in range(a, b + 1):
+                fb[y, x] = c
+            bx0, bx1 = min(bx0, a), max(bx1, b)
+            by0, by1 = min(by0, y), max(by1, y)
+    return bx0, by0, bx1, by1
+
+
+@njit(cache=True)
+def fill_polygon_aa(fb, ex0, ey0, ex1, ey1, nonzero, color, sub, cx0, cy0, cx1, cy1):
+    """The same shapes antialiased by area coverage: ``sub`` sample rows per pixel row, each
+    span's horizontal coverage of a pixel exact; the summed coverage blends ``color`` in."""
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    if ex0.shape[0] == 0 or cx0 > cx1:
+        return bx0, by0, bx1, by1
+    y_lo = max(cy0, int(np.floor(min(ey0.min(), ey1.min()) + 0.5)))
+    y_hi = min(cy1, int(np.ceil(max(ey0.max(), ey1.max()) - 0.5)))
+    x_min = min(ex0.min(), ex1.min())
+    x_max = max(ex0.max(), ex1.max())
+    xlo = max(cx0, int(np.floor(x_min + 0.5)))
+    xhi = min(cx1, int(np.ceil(x_max - 0.5)))
+    if xlo > xhi:
+        return bx0, by0, bx1, by1
+    xs = np.empty(ex0.shape[0], np.float64)
+    ws = np.empty(ex0.shape[0], np.int64)
+    acc = np.zeros(xhi - xlo + 1, np.float64)
+    c = np.int64(color)
+    for y in range(y_lo, y_hi + 1):
+        acc[:] = 0.0
+        for s in range(sub):
+            ys = y - 0.5 + (s + 0.5) / sub
+            n = _crossings(ex0, ey0, ex1, ey1, ys, xs, ws)
+            wind = 0
+            for i in range(n - 1):
+                wind += ws[i]
+                inside = wind != 0 if nonzero else (i % 2) == 0
+                if not inside:
+                    continue
+                # continuous span [l, r); pixel px covers [px - 0.5, px + 0.5)
+                l = max(xs[i], xlo - 0.5)
+                r = min(xs[i + 1], xhi + 0.5)
+                if l >= r:
+                    continue
+                pl = int(np.floor(l + 0.5))
+                pr = int(np.floor(r + 0.5))
+                if pl == pr:
+                    acc[pl - xlo] += r - l
+                else:
+                    acc[pl - xlo] += pl + 0.5 - l
+                    for px in range(pl + 1, min(pr, xhi + 1)):
+                        acc[px - xlo] += 1.0
+                    if pr <= xhi:
+                        acc[pr - xlo] += r - (pr - 0.5)
+        for i in range(acc.shape[0]):
+            a = np.int64(acc[i] / sub * 255.0 + 0.5)
+            if a <= 0:
+                continue
+            px = xlo + i
+            fb[y, px] = np.uint16(blend565(np.int64(fb[y, px]), c, min(a, 255)))
+            bx0, bx1 = min(bx0, px), max(bx1, px)
+            by0, by1 = min(by0, y), max(by1, y)
+    return bx0, by0, bx1, by1
+
+
+@njit(cache=True)
+def blend_image(fb, src, alpha, x, y, cx0, cy0, cx1, cy1):
+    """Blend an (h, w) RGB565 image with (h, w) uint8 alpha onto fb at (x, y); returns the touched bbox."""
+    h, w = src.shape
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    for j in range(max(0, cy0 - y), min(h, cy1 - y + 1)):
+        for i in range(max(0, cx0 - x), min(w, cx1 - x + 1)):
+            a = np.int64(alpha[j, i])
+            if a == 0:
+                continue
+            px, py = x + i, y + j
+            fb[py, px] = np.uint16(blend565(np.int64(fb[py, px]), np.int64(src[j, i]), a))
+            bx0, bx1 = min(bx0, px), max(bx1, px)
+            by0, by1 = min(by0, py), max(by1, py)
+    return bx0, by0, bx1, by1
+
+
+@njit(cache=True)
+def flood_fill(fb, x, y, color, eight, cx0, cy0, cx1, cy1):
+    """Replace the 4- or 8-connected region of (x, y)'s colour, inside the clip, by ``color``:
+    an explicit stack of seed pixels, each row run filled at once (no recursion)."""
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    if not (cx0 <= x <= cx1 and cy0 <= y <= cy1):
+        return bx0, by0, bx1, by1
+    old = fb[y, x]
+    c = np.uint16(color)
+    if old == c:
+        return bx0, by0, bx1, by1
+    # a pixel is pushed at most by the filled runs beside it in the rows above and below (<= 6)
+    stack = np.empty((2, 6 * (cx1 - cx0 + 1) * (cy1 - cy0 + 1) + 8), np.int64)
+    stack[0, 0], stack[1, 0] = x, y
+    top = 1
+    reach = 1 if eight else 0
+    while top > 0:
+        top -= 1
+        sx, sy = stack[0, top], stack[1, top]
+        if fb[sy, sx] != old:
+            continue
+        l = sx
+        while l > cx0 and fb[sy, l - 1] == old:
+            l -= 1
+        r = sx
+        while r < cx1 and fb[sy, r + 1] == old:
+            r += 1
+        for i in range(l, r + 1):
+            fb[sy, i] = c
+        bx0, bx1 = min(bx0, l), max(bx1, r)
+        by0, by1 = min(by0, sy), max(by1, sy)
+        for ny in (sy - 1, sy + 1):
+            if ny < cy0 or ny > cy1:
+                continue
+            i = max(cx0, l - reach)
+            end = min(cx1, r + reach)
+            while i <= end:
+                if fb[ny, i] == old and (i == end or fb[ny, i + 1] != old):
+                    stack[0, top], stack[1, top] = i, ny     # one seed per run of the old colour
+                    top += 1
+                i += 1
+    return bx0, by0, bx1, by1
