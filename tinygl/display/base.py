@@ -25,8 +25,12 @@ class Display:
     width: int
     height: int
 
-    def show(self, fb) -> dict:
-        """Put an (H, W) uint16 RGB565 frame on the panel; returns stats (bytes_sent, rects, encode_ms...)."""
+    def show(self, fb, dirty=None) -> dict:
+        """Put an (H, W) uint16 RGB565 frame on the panel; returns stats (bytes_sent, rects, encode_ms...).
+
+        ``dirty``: optional (x, y, w, h) rectangles holding every change since the last show (a
+        tinygl.draw2d canvas's ``take_dirty()``); link displays then compare and send only those.
+        """
         raise NotImplementedError
 
     def events(self) -> Iterator[Event]:
@@ -123,7 +127,7 @@ class LinkDisplay(Display):
             self._connect(resync=True)
             self._lost_session = False
 
-    def show(self, fb) -> dict:
+    def show(self, fb, dirty=None) -> dict:
         self._check_open()
         counters = dict(self.session.counters)
         t0 = self.transport.clock()
@@ -132,7 +136,7 @@ class LinkDisplay(Display):
         try:
             for _ in range(MAX_RESET_RECOVERIES + 1):
                 try:
-                    self._send(frame, stats)
+                    self._send(frame, stats, dirty)
                     break
                 except DeviceReset:
                     self._recover()
@@ -152,12 +156,12 @@ class LinkDisplay(Display):
         self._measure(stats["bytes_sent"], self.transport.clock() - t0)
         return stats
 
-    def _send(self, frame: np.ndarray, stats: dict) -> None:
+    def _send(self, frame: np.ndarray, stats: dict, dirty=None) -> None:
         mismatches = 0
         self.session.splitter = partial(self.encoder.split, frame)
         while True:
             self.encoder.set_max_payload(self.session.payload_cap)
-            enc = self.encoder.encode(frame, self._budget())
+            enc = self.encoder.encode(frame, self._budget(), dirty)
             stats["encode_ms"] += enc.encode_ms
             stats["full"] = stats["full"] or enc.full
             stats["deferred"] = enc.deferred

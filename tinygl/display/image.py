@@ -24,7 +24,8 @@ class ImageDisplay(Display):
         self._frames: list[Image.Image] = []
         self._closed = False
 
-    def show(self, fb) -> dict:
+    def show(self, fb, dirty=None) -> dict:
+        """Write the whole frame (a dirty hint changes nothing: every PNG is complete)."""
         if self._closed:
             raise ValueError("ImageDisplay is closed")
         t0 = time.perf_counter()

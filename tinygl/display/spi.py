@@ -128,9 +128,9 @@ class SpiDisplay(Display):
                                w.ENCMASK_RAW | w.ENCMASK_SOLID, self.tile)
         self.encoder.stale[:] = False
 
-    def show(self, fb) -> dict:
+    def show(self, fb, dirty=None) -> dict:
         before = self.bus.bytes_written
-        enc = self.encoder.encode(as_frame(fb, self.width, self.height))
+        enc = self.encoder.encode(as_frame(fb, self.width, self.height), dirty=dirty)
         for b in enc.bands:
             if b.encoding == w.ENC_SOLID:
                 self.panel.fill(b.x, b.y, b.w, b.h, (b.data[0] << 8) | b.data[1])

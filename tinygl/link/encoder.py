@@ -84,6 +84,19 @@ def as_frame(fb, width: int, height: int) -> np.ndarray:
     return arr
 
 
+def dirty_slices(dirty, width: int, height: int) -> list[tuple[slice, slice]]:
+    """The (x, y, w, h) rectangles of a dirty hint as (rows, columns) slices clipped to the frame."""
+    out = []
+    for rect in dirty:
+        try:
+            x, y, w, h = (int(v) for v in rect)
+        except (TypeError, ValueError):
+            raise TypeError("dirty rectangles must be (x, y, w, h) ints, got %r" % (rect,)) from None
+        out.append((slice(min(max(0, y), height), min(max(0, y + h), height)),
+                    slice(min(max(0, x), width), min(max(0, x + w), width))))
+    return out
+
+
 class Encoder:
     """Keeps the image the panel shows and turns each new frame into RECT bands.
 
@@ -138,11 +151,13 @@ class Encoder:
         t = np.logical_or.reduceat(d, np.arange(0, self.height, self.tile_h), axis=0)
         return np.logical_or.reduceat(t, np.arange(0, self.width, self.tile_w), axis=1)
 
-    def encode(self, fb, budget: int | None = None) -> EncodedFrame:
+    def encode(self, fb, budget: int | None = None, dirty=None) -> EncodedFrame:
         """Encode the changes from the panel copy to ``fb``; update the copy with what is sent.
 
         ``budget``: max wire bytes of RECT packets for this frame (at least one band is always
-        sent); None = unlimited.
+        sent); None = unlimited. ``dirty``: (x, y, w, h) rectangles holding every change the caller
+        made (tinygl.draw2d's dirty region): only they are compared and sent; changes outside wait
+        for a frame without a hint. A full refresh ignores the hint.
         """
         t0 = time.perf_counter()
         frame = np.ascontiguousarray(as_frame(fb, self.width, self.height))
@@ -150,19 +165,19 @@ class Encoder:
         if full:
             rects = np.array([[0, 0, self.width - 1, self.height - 1]], np.int32)
         else:
-            rects = tiles.find_rects(tiles.changed_mask(self.shadow, frame, self.stale), frame, self.room,
-                                     tiles.GAP, int(self.packet_cost))
+            rects = tiles.find_rects(self._changed(frame, dirty), frame, self.room, tiles.GAP, int(self.packet_cost))
         nb, used = bands.encode_rects(frame, rects, self.room, self.use_rle, self.use_solid,
                                       self._out, self._tab, self.use_delta)
         table = self._tab[:nb].copy()
         if budget is not None and nb:
             table = table[self._within_budget(table.tolist(), budget)]
         deferred = nb - len(table)
-        if deferred:
+        if deferred or (dirty is not None and not full):   # the copy takes only the bands sent
             for x, y, w, h in table[:, :4].tolist():
                 self.shadow[y:y + h, x:x + w] = frame[y:y + h, x:x + w]
                 self.stale[y:y + h, x:x + w] = False
-            self.age = np.where(self._tile_ages(frame), self.age + 1, 0)
+            if deferred:
+                self.age = np.where(self._tile_ages(frame), self.age + 1, 0)
         else:
             np.copyto(self.shadow, frame)
             self.stale[:] = False
@@ -170,6 +185,15 @@ class Encoder:
         crc = frame_crc_be(self.shadow)
         return EncodedFrame(table, self._out[:used].tobytes(), crc, full, deferred,
                             (time.perf_counter() - t0) * 1e3)
+
+    def _changed(self, frame: np.ndarray, dirty) -> np.ndarray:
+        """(H, W) bool: the pixels to send, compared only inside the dirty hint's rectangles if given."""
+        if dirty is None:
+            return tiles.changed_mask(self.shadow, frame, self.stale)
+        changed = np.zeros((self.height, self.width), bool)
+        for rows, cols in dirty_slices(dirty, self.width, self.height):
+            changed[rows, cols] = (self.shadow[rows, cols] != frame[rows, cols]) | self.stale[rows, cols]
+        return changed
 
     def _within_budget(self, tab: list, budget: int) -> list[int]:
         """Indices of the bands to send now: oldest pending change first, then screen order."""
