@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from contextlib import contextmanager
+from functools import lru_cache
 from typing import Iterator
 
 import numpy as np
@@ -23,6 +24,8 @@ AA_SUBROWS = 8                 # sample rows per pixel row of antialiased fills 
 
 def coord(v) -> int:
     """A coordinate as an int (floats round half up); a clear error for NaN, inf or absurd values."""
+    if type(v) is int and -COORD_LIMIT < v < COORD_LIMIT:      # the common case, first
+        return v
     if isinstance(v, (int, np.integer)):
         iv = int(v)
     else:
@@ -36,11 +39,6 @@ def coord(v) -> int:
     if not -COORD_LIMIT < iv < COORD_LIMIT:
         raise ValueError("coordinate %r outside +-%d" % (v, COORD_LIMIT))
     return iv
-
-
-def _bbox_rect(b) -> Rect:
-    x0, y0, x1, y1 = b
-    return Rect(x0, y0, max(0, x1 - x0 + 1), max(0, y1 - y0 + 1))
 
 
 class Canvas:
@@ -96,13 +94,18 @@ class Canvas:
         return c.x, c.y, c.right - 1, c.bottom - 1
 
     def _touch(self, r: Rect) -> Rect:
-        if r.empty:
+        if r.w <= 0 or r.h <= 0:
             return Rect(r.x, r.y, 0, 0)
         self.dirty.add(r)
         return r
 
     def _touch_bbox(self, b) -> Rect:
-        return self._touch(_bbox_rect(b))
+        x0, y0, x1, y1 = b
+        if x1 < x0 or y1 < y0:
+            return Rect(x0, y0, 0, 0)
+        r = Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1)
+        self.dirty.add(r)
+        return r
 
     def take_dirty(self) -> list[Rect]:
         """The rectangles drawn into since the last call (for ``display.show(fb, dirty=...)``)."""
@@ -111,10 +114,16 @@ class Canvas:
     # -- fills ------------------------------------------------------------------------------------
     def fill_rect(self, x, y, w, h, color) -> Rect:
         """Fill columns x..x+w-1, rows y..y+h-1."""
-        r = Rect(coord(x), coord(y), coord(w), coord(h)).intersect(self._clip)
-        if not r.empty:
-            self.fb[r.y:r.bottom, r.x:r.right] = as565(color)
-        return self._touch(r)
+        x, y, w, h = coord(x), coord(y), coord(w), coord(h)
+        c = self._clip
+        x0, y0 = max(x, c.x), max(y, c.y)
+        x1, y1 = min(x + w, c.x + c.w), min(y + h, c.y + c.h)
+        if x1 <= x0 or y1 <= y0:
+            return Rect(x0, y0, 0, 0)
+        self.fb[y0:y1, x0:x1] = as565(color)
+        r = Rect(x0, y0, x1 - x0, y1 - y0)
+        self.dirty.add(r)
+        return r
 
     def clear(self, color=0) -> Rect:
         """Fill the whole clip rectangle."""
@@ -144,14 +153,17 @@ class Canvas:
         out = out.union(self.fill_rect(x, y + t, t, h - 2 * t, color))
         return out.union(self.fill_rect(x + w - t, y + t, t, h - 2 * t, color))
 
-    def _round_spans(self, w: int, h: int, r: int) -> np.ndarray:
-        """Per row of a w x h rounded rectangle of corner radius r: the inset from each side."""
+    @staticmethod
+    @lru_cache(maxsize=256)
+    def _round_spans(h: int, r: int) -> np.ndarray:
+        """Per row of an h-row rounded rectangle of corner radius r: the inset from each side (read-only)."""
         inset = np.zeros(h, np.int64)
         if r > 0:
             ext = raster.circle_extent(r)
             top = r - ext[r - np.arange(r)]          # rows 0..r-1: offsets r..1 from the corner centre
             inset[:r] = top
             inset[h - r:] = top[::-1]
+        inset.flags.writeable = False
         return inset
 
     def fill_round_rect(self, x, y, w, h, radius, color) -> Rect:
@@ -160,7 +172,7 @@ class Canvas:
         if w <= 0 or h <= 0:
             return Rect(x, y, 0, 0)
         r = max(0, min(coord(radius), (min(w, h) - 1) // 2))
-        inset = self._round_spans(w, h, r)
+        inset = self._round_spans(h, r)
         b = raster.fill_spans(self.fb, y, x + inset, x + w - 1 - inset, as565(color), *self._cl())
         return self._touch_bbox(b)
 
@@ -284,14 +296,11 @@ class Canvas:
         if len(p) == 0:
             return Rect(0, 0, 0, 0)
         if width == 1 and not aa:
-            c = as565(color)
-            q = np.rint(p).astype(np.int64)
+            q = np.floor(p + 0.5).astype(np.int64)     # pixel coordinates, halves up (as coord())
             if closed:
                 q = np.concatenate([q, q[:1]])
-            out = self.line(q[0, 0], q[0, 1], q[0, 0], q[0, 1], c)
-            for (x0, y0), (x1, y1) in zip(q[:-1].tolist(), q[1:].tolist()):
-                out = out.union(self.line(x0, y0, x1, y1, c))
-            return out
+            xs, ys = np.ascontiguousarray(q[:, 0]), np.ascontiguousarray(q[:, 1])
+            return self._touch_bbox(raster.bresenham_polyline(self.fb, xs, ys, as565(color), *self._cl()))
         return self._fill(geometry.stroke(p, float(width), join, cap, closed), color, "nonzero", aa)
 
     def polygon(self, points, color, width: float = 1, join: str = "miter", aa: bool = False) -> Rect:
@@ -341,8 +350,20 @@ class Canvas:
             rel = np.mod(ang - a0, 360.0)
             keep = (rel <= a1 - a0) | (a1 - a0 >= 360.0)
             return self._touch_bbox(raster.plot_points(self.fb, xs[keep], ys[keep], as565(color), *self._cl()))
-        pts = geometry.circle_polygon(float(cx), float(cy), float(radius), math.radians(a0), math.radians(a1))
-        return self.polyline(pts, color, width, "round", cap, a1 - a0 >= 360.0, aa)
+        r, hw = float(radius), float(width) / 2
+        if not (math.isfinite(r) and math.isfinite(hw) and abs(r) < COORD_LIMIT and hw > 0):
+            raise ValueError("arc radius and width must be finite, width > 0")
+        if cap not in ("butt", "round"):
+            raise ValueError("arc cap must be 'butt' or 'round', got %r" % (cap,))
+        cl = self._cl()
+        b = raster.fill_sector(self.fb, float(cx), float(cy), r - hw, r + hw, math.radians(a0),
+                               math.radians(a1 - a0), bool(aa), as565(color), *cl)
+        out = self._touch_bbox(b)
+        if cap == "round" and a1 - a0 < 360.0:
+            for t in (math.radians(a0), math.radians(a1)):
+                out = out.union(self.fill_ellipse(cx + r * math.cos(t), cy + r * math.sin(t), hw, hw, color, aa=True)
+                                if aa else self.fill_circle(cx + r * math.cos(t), cy + r * math.sin(t), hw, color))
+        return out
 
     def bezier(self, points, color, width: float = 1, aa: bool = False) -> Rect:
         """A quadratic (3 control points) or cubic (4) Bezier curve, flattened and stroked."""

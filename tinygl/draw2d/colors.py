@@ -16,6 +16,8 @@ def rgb(r: int, g: int, b: int) -> int:
 
 def as565(color) -> int:
     """A colour argument as an RGB565 int: an int 0..0xFFFF is taken as RGB565, a 3-tuple as 8-bit RGB."""
+    if type(color) is int and 0 <= color <= 0xFFFF:      # the common case, first
+        return color
     if isinstance(color, tuple) and len(color) == 3:
         return rgb(*color)
     try:

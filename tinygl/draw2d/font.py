@@ -5,11 +5,12 @@ from __future__ import annotations
 
 import base64
 import zlib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
 
+RUN_CACHE = 1024     # strings whose glyph runs a font keeps (dashboards redraw the same labels)
 CHARSET = "".join(chr(c) for c in range(32, 127)) + "\u00b0\u00b1\u00b5"   # ASCII, degree, plus-minus, micro
 
 
@@ -23,20 +24,32 @@ class Font:
     atlas: np.ndarray            # (height, total width) uint8
     index: dict                  # char -> glyph number
     table: np.ndarray            # (glyphs, 4) int64: strip x, width, bearing, advance
+    _runs: dict = field(default_factory=dict, repr=False)     # text -> (glyph numbers, width): labels repeat
 
     @property
     def height(self) -> int:
         """Line height in pixels."""
         return self.ascent + self.descent
 
+    def _run(self, text: str) -> tuple[np.ndarray, int]:
+        run = self._runs.get(text)
+        if run is None:
+            q = self.index.get("?", 0)
+            glyphs = np.array([self.index.get(ch, q) for ch in text], np.int64)
+            glyphs.flags.writeable = False
+            run = (glyphs, int(self.table[glyphs, 3].sum()))
+            if len(self._runs) >= RUN_CACHE:
+                self._runs.clear()
+            self._runs[text] = run
+        return run
+
     def glyph_numbers(self, text: str) -> np.ndarray:
-        """Glyph number of each character; characters the font lacks show as '?'."""
-        q = self.index.get("?", 0)
-        return np.array([self.index.get(ch, q) for ch in text], np.int64)
+        """Glyph number of each character (read-only); characters the font lacks show as '?'."""
+        return self._run(text)[0]
 
     def measure(self, text: str) -> int:
         """Width in pixels of one line of ``text`` (the sum of the advances)."""
-        return int(self.table[self.glyph_numbers(text), 3].sum()) if text else 0
+        return self._run(text)[1]
 
     def size(self, text: str) -> tuple[int, int]:
         """(width, height) of ``text``, lines split at '\\n'."""

@@ -25,40 +25,50 @@ def as_points(points) -> np.ndarray:
 
 
 def edges(contours: list[np.ndarray]) -> tuple[np.ndarray, ...]:
-    """The closed contours' edges as four arrays x0, y0, x1, y1 (horizontal edges dropped)."""
-    parts = [(c, np.roll(c, -1, axis=0)) for c in contours if len(c) >= 2]
-    if not parts:
+    """The closed contours' edges as four arrays x0, y0, x1, y1 (horizontal edges dropped). Each item
+    is one contour (N, 2) or a stack of equal-length contours (K, N, 2)."""
+    a_parts, b_parts = [], []
+    for c in contours:
+        c = np.asarray(c, dtype=np.float64)
+        if c.shape[-2] < 2:
+            continue
+        a_parts.append(c.reshape(-1, 2))
+        b_parts.append(np.roll(c, -1, axis=-2).reshape(-1, 2))
+    if not a_parts:
         z = np.zeros(0)
         return z, z, z, z
-    a = np.concatenate([p for p, _ in parts])
-    b = np.concatenate([q for _, q in parts])
+    a, b = np.concatenate(a_parts), np.concatenate(b_parts)
     keep = a[:, 1] != b[:, 1]
     a, b = a[keep], b[keep]
     return (np.ascontiguousarray(a[:, 0]), np.ascontiguousarray(a[:, 1]),
             np.ascontiguousarray(b[:, 0]), np.ascontiguousarray(b[:, 1]))
 
 
-def signed_area(c: np.ndarray) -> float:
-    """Shoelace area, positive for counter-clockwise on screen (y down: clockwise as seen in y-up maths)."""
-    x, y = c[:, 0], c[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+def signed_area(c: np.ndarray) -> np.ndarray:
+    """Shoelace area of a contour (N, 2) or of each of a stack (K, N, 2): positive for counter-clockwise
+    on screen (y down; clockwise as seen in y-up maths)."""
+    x, y = c[..., 0], c[..., 1]
+    return 0.5 * (x * np.roll(y, -1, axis=-1) - np.roll(x, -1, axis=-1) * y).sum(axis=-1)
 
 
-def _oriented(c: np.ndarray) -> np.ndarray:
-    """The contour with positive signed area, so overlapping pieces add up under the nonzero rule."""
-    return c[::-1] if signed_area(c) < 0 else c
+def _oriented(pieces: np.ndarray) -> np.ndarray:
+    """The stack (K, N, 2) with every contour of positive area, so overlaps add up under the nonzero rule."""
+    flip = signed_area(pieces) < 0
+    pieces = pieces.copy()
+    pieces[flip] = pieces[flip, ::-1]
+    return pieces
 
 
-def circle_polygon(cx: float, cy: float, r: float, a0: float = 0.0, a1: float = 2 * math.pi) -> np.ndarray:
-    """Points of a circle (or of the arc from angle a0 to a1, radians, clockwise on screen from 3 o'clock)."""
-    n = int(min(MAX_SEGMENTS, max(8, math.ceil(abs(a1 - a0) * max(r, 1.0) / 1.5))))
-    t = np.linspace(a0, a1, n + 1)
-    if abs(a1 - a0) >= 2 * math.pi:
-        t = t[:-1]
-    return np.stack([cx + r * np.cos(t), cy + r * np.sin(t)], axis=1)
+def circles(centres: np.ndarray, r: float) -> np.ndarray:
+    """(K, n, 2) circles of radius r around the (K, 2) centres (n from the radius)."""
+    n = int(min(MAX_SEGMENTS, max(8, math.ceil(2 * math.pi * max(r, 1.0) / 1.5))))
+    t = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    ring = np.stack([np.cos(t), np.sin(t)], axis=1) * r
+    return centres[:, None, :] + ring[None, :, :]
 
 
 def ellipse_polygon(cx: float, cy: float, rx: float, ry: float) -> np.ndarray:
+    """Points around the ellipse of semi-axes rx, ry, chords about 1.5 pixels long."""
     n = int(min(MAX_SEGMENTS, max(8, math.ceil(2 * math.pi * max(rx, ry, 1.0) / 1.5))))
     t = np.linspace(0, 2 * math.pi, n, endpoint=False)
     return np.stack([cx + rx * np.cos(t), cy + ry * np.sin(t)], axis=1)
@@ -67,7 +77,7 @@ def ellipse_polygon(cx: float, cy: float, rx: float, ry: float) -> np.ndarray:
 def stroke(points: np.ndarray, width: float, join: str = "miter", cap: str = "butt",
            closed: bool = False) -> list[np.ndarray]:
     """Contours whose nonzero union is the polyline stroked ``width`` wide: a quad per segment,
-    a join piece on the outer side of each corner, caps at open ends."""
+    a join piece on the outer side of each corner, caps at open ends (all built as arrays)."""
     if join not in JOINS:
         raise ValueError("join must be one of %s, got %r" % (JOINS, join))
     if cap not in CAPS:
@@ -80,41 +90,36 @@ def stroke(points: np.ndarray, width: float, join: str = "miter", cap: str = "bu
     hw = width / 2.0
     if len(p) == 1:
         if cap == "round":
-            return [circle_polygon(p[0, 0], p[0, 1], hw)]
-        x, y = p[0]
-        return [np.array([[x - hw, y - hw], [x + hw, y - hw], [x + hw, y + hw], [x - hw, y + hw]])]
-    segs = [(p[i], p[(i + 1) % len(p)]) for i in range(len(p) if closed else len(p) - 1)]
-    out = []
-    normals = []
-    for k, (a, b) in enumerate(segs):
-        d = (b - a) / np.hypot(*(b - a))
-        n = np.array([-d[1], d[0]]) * hw
-        normals.append(n)
-        if not closed and cap == "square":
-            a = a - d * hw if k == 0 else a
-            b = b + d * hw if k == len(segs) - 1 else b
-        out.append(_oriented(np.array([a + n, b + n, b - n, a - n])))
-    corners = range(len(segs)) if closed else range(1, len(segs))
-    for k in corners:
-        v = segs[k][0]
-        n0, n1 = normals[k - 1], normals[k]
-        turn = n0[0] * n1[1] - n0[1] * n1[0]
+            return [circles(p, hw)]
+        return [p[:, None, :] + np.array([[-hw, -hw], [hw, -hw], [hw, hw], [-hw, hw]])[None]]
+    a = p if closed else p[:-1]
+    b = np.roll(p, -1, axis=0) if closed else p[1:]
+    d = (b - a) / np.hypot(*(b - a).T)[:, None]
+    n = np.stack([-d[:, 1], d[:, 0]], axis=1) * hw
+    if not closed and cap == "square":
+        a, b = a.copy(), b.copy()
+        a[0] -= d[0] * hw
+        b[-1] += d[-1] * hw
+    out = [_oriented(np.stack([a + n, b + n, b - n, a - n], axis=1))]
+    k = np.arange(len(a)) if closed else np.arange(1, len(a))
+    if len(k):
+        v, n0, n1 = p[k], n[k - 1], n[k]
         if join == "round":
-            out.append(circle_polygon(v[0], v[1], hw))
-            continue
-        if abs(turn) < 1e-12:
-            continue
-        side = -1.0 if turn > 0 else 1.0          # the outer side of the corner
-        e0, e1 = v + side * n0, v + side * n1
-        piece = [v, e0, e1]
-        if join == "miter":
-            m = n0 + n1                       # |m| = 2 hw cos(half the turn)
-            mm = float(np.dot(m, m))
-            if mm > 1e-12 and 2 * hw * hw / math.sqrt(mm) <= MITER_LIMIT * hw:
-                piece = [v, e0, v + side * m * (2 * hw * hw / mm), e1]    # the tip, 2 hw^2 / |m| from v
-        out.append(_oriented(np.array(piece)))
+            out.append(circles(v, hw))
+        else:
+            turn = n0[:, 0] * n1[:, 1] - n0[:, 1] * n1[:, 0]
+            side = np.where(turn > 0, -1.0, 1.0)[:, None]        # the outer side of each corner
+            e0, e1 = v + side * n0, v + side * n1
+            tip = (e0 + e1) / 2                                   # bevel: a flat quad
+            if join == "miter":
+                m = n0 + n1                                       # |m| = 2 hw cos(half the turn)
+                mm = (m * m).sum(axis=1)
+                ok = (mm > 1e-12) & (2 * hw * hw <= MITER_LIMIT * hw * np.sqrt(mm))
+                scale = np.where(ok, 2 * hw * hw / np.where(mm > 1e-12, mm, 1.0), 0.0)[:, None]
+                tip = np.where(ok[:, None], v + side * m * scale, tip)   # the tip, 2 hw^2 / |m| from v
+            out.append(_oriented(np.stack([v, e0, tip, e1], axis=1)))
     if not closed and cap == "round":
-        out += [circle_polygon(p[0, 0], p[0, 1], hw), circle_polygon(p[-1, 0], p[-1, 1], hw)]
+        out.append(circles(p[[0, -1]], hw))
     return out
 
 

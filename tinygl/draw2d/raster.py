@@ -403,3 +403,59 @@ def flood_fill(fb, x, y, color, eight, cx0, cy0, cx1, cy1):
                     top += 1
                 i += 1
     return bx0, by0, bx1, by1
+
+
+@njit(cache=True)
+def bresenham_polyline(fb, xs, ys, color, cx0, cy0, cx1, cy1):
+    """Bresenham segments between consecutive points (one call for a whole plot line)."""
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    for i in range(max(1, xs.shape[0] - 1)):
+        j = min(i + 1, xs.shape[0] - 1)
+        a0, a1, a2, a3 = bresenham_line(fb, xs[i], ys[i], xs[j], ys[j], color, cx0, cy0, cx1, cy1)
+        bx0, by0, bx1, by1 = min(bx0, a0), min(by0, a1), max(bx1, a2), max(by1, a3)
+    return bx0, by0, bx1, by1
+
+
+@njit(cache=True)
+def _edge_cover(dist):
+    """Coverage of a pixel whose centre is ``dist`` pixels inside a straight edge (negative: outside)."""
+    return min(1.0, max(0.0, dist + 0.5))
+
+
+@njit(cache=True)
+def fill_sector(fb, cx, cy, r_in, r_out, a0, sweep, aa, color, cx0, cy0, cx1, cy1):
+    """The ring r_in <= |p - c| < r_out between angles a0 and a0 + sweep (radians, clockwise on
+    screen from 3 o'clock), each pixel sampled at its centre; with ``aa`` blended by the coverage
+    of the nearest radial and angular boundary (exact for straight edges, close for arcs)."""
+    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
+    c = np.int64(color)
+    full = sweep >= 2 * np.pi
+    two_pi = 2 * np.pi
+    for py in range(max(cy0, int(np.floor(cy - r_out - 1))), min(cy1, int(np.ceil(cy + r_out + 1))) + 1):
+        for px in range(max(cx0, int(np.floor(cx - r_out - 1))), min(cx1, int(np.ceil(cx + r_out + 1))) + 1):
+            dx, dy = px - cx, py - cy
+            d = np.sqrt(dx * dx + dy * dy)
+            radial = min(d - r_in, r_out - d) if r_in > 0 else r_out - d
+            if radial < -0.5 or (not aa and (radial < 0 or d >= r_out)):   # the outer circle half-open
+                continue
+            cover = _edge_cover(radial) if aa else 1.0
+            if not full:
+                rel = (np.arctan2(dy, dx) - a0) % two_pi
+                if rel <= sweep:      # inside: distance to the nearer radial edge
+                    edge = min(rel, sweep - rel)
+                    side = d * np.sin(edge) if edge < np.pi / 2 else d
+                else:                 # outside: distance to the nearer edge, negative
+                    edge = min(rel - sweep, two_pi - rel)
+                    side = -(d * np.sin(edge) if edge < np.pi / 2 else d)
+                if not aa:
+                    if side < 0:
+                        continue
+                else:
+                    cover *= _edge_cover(side)
+            a = np.int64(cover * 255.0 + 0.5)
+            if a <= 0:
+                continue
+            fb[py, px] = np.uint16(blend565(np.int64(fb[py, px]), c, a))
+            bx0, bx1 = min(bx0, px), max(bx1, px)
+            by0, by1 = min(by0, py), max(by1, py)
+    return bx0, by0, bx1, by1

@@ -58,67 +58,88 @@ def bounds(x0: int, y0: int, x1: int, y1: int) -> Rect:
     return Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1)
 
 
+def _area(b: tuple[int, int, int, int]) -> int:
+    return (b[2] - b[0]) * (b[3] - b[1])
+
+
+def _join(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> tuple[int, int, int, int]:
+    return min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3])
+
+
+def _overlap_area(a: tuple[int, int, int, int], b: tuple[int, int, int, int]) -> int:
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    return w * h if w > 0 and h > 0 else 0
+
+
 class DirtyRegion:
     """The rectangles drawn into since the last take(): overlapping ones are merged while the union
-    costs no more pixels than the two apart, and the list stays at most MAX_DIRTY_RECTS long."""
+    costs no more pixels than the two apart, and the list stays at most MAX_DIRTY_RECTS long.
+    (Kept as (x0, y0, x1, y1) tuples, ends exclusive: add() runs once per drawing call.)"""
 
     def __init__(self) -> None:
-        self._rects: list[Rect] = []
+        self._boxes: list[tuple[int, int, int, int]] = []
 
-    def add(self, r: Rect) -> None:
-        if r.empty:
+    def add(self, r) -> None:
+        x, y, w, h = r
+        if w <= 0 or h <= 0:
             return
+        box = (x, y, x + w, y + h)
+        for q in self._boxes:                      # the common case: inside what is dirty already
+            if q[0] <= box[0] and q[1] <= box[1] and box[2] <= q[2] and box[3] <= q[3]:
+                return
         merged = True
         while merged:
             merged = False
-            for i, q in enumerate(self._rects):
-                u = q.union(r)
-                if u.area <= q.area + r.area - q.intersect(r).area:
-                    r = u
-                    del self._rects[i]
+            for i, q in enumerate(self._boxes):
+                u = _join(q, box)
+                if _area(u) <= _area(q) + _area(box) - _overlap_area(q, box):
+                    box = u
+                    del self._boxes[i]
                     merged = True
                     break
-        self._rects.append(r)
-        while len(self._rects) > MAX_DIRTY_RECTS:
+        self._boxes.append(box)
+        while len(self._boxes) > MAX_DIRTY_RECTS:
             self._merge_cheapest_pair()
 
     def _merge_cheapest_pair(self) -> None:
-        rs = self._rects
+        bs = self._boxes
         best = None
-        for i in range(len(rs)):
-            for j in range(i + 1, len(rs)):
-                waste = rs[i].union(rs[j]).area - rs[i].area - rs[j].area
+        for i in range(len(bs)):
+            for j in range(i + 1, len(bs)):
+                waste = _area(_join(bs[i], bs[j])) - _area(bs[i]) - _area(bs[j])
                 if best is None or waste < best[0]:
                     best = (waste, i, j)
         _, i, j = best
-        u = rs[i].union(rs[j])
-        del rs[j], rs[i]
-        self.add(u)
+        u = _join(bs[i], bs[j])
+        del bs[j], bs[i]
+        self.add(Rect(u[0], u[1], u[2] - u[0], u[3] - u[1]))
 
     def extend(self, rects: Iterable[Rect]) -> None:
         for r in rects:
-            self.add(Rect(*r))
+            self.add(r)
 
     @property
     def rects(self) -> list[Rect]:
         """The current dirty rectangles (a copy), in the order they were first touched."""
-        return list(self._rects)
+        return [Rect(b[0], b[1], b[2] - b[0], b[3] - b[1]) for b in self._boxes]
 
     @property
     def bbox(self) -> Rect:
         """One rectangle around all of them (empty when nothing is dirty)."""
-        out = Rect(0, 0, 0, 0)
-        for r in self._rects:
-            out = out.union(r)
-        return out
+        if not self._boxes:
+            return Rect(0, 0, 0, 0)
+        x0, y0 = min(b[0] for b in self._boxes), min(b[1] for b in self._boxes)
+        return Rect(x0, y0, max(b[2] for b in self._boxes) - x0, max(b[3] for b in self._boxes) - y0)
 
     def take(self) -> list[Rect]:
         """The dirty rectangles, and forget them (call once per frame sent)."""
-        rects, self._rects = self._rects, []
+        rects = self.rects
+        self._boxes = []
         return rects
 
     def __bool__(self) -> bool:
-        return bool(self._rects)
+        return bool(self._boxes)
 
     def __len__(self) -> int:
-        return len(self._rects)
+        return len(self._boxes)
