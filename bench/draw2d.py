@@ -56,8 +56,8 @@ class PillowDashboard:
         d = ImageDraw.Draw(img)
         d.text((4, 2), "tinygl dashboard", fill=(255, 255, 255), font=self.medium)
         d.text((236, 10), "frame %d" % frame, fill=(198, 195, 198), font=self.small, anchor="rm")
-        img.paste(self.icons[0], (150, 1), self.icons[0])
-        img.paste(self.icons[1], (172, 1), self.icons[1])
+        for icon, at in zip(self.icons, dash.SPRITE_AT):
+            img.paste(icon, at, icon)
         for i in range(dash.GAUGES):
             v = dash.gauge_value(i, frame)
             x, y, w, h = dash.gauge_box(i)

@@ -20,6 +20,7 @@ BACKGROUND = rgb(16, 20, 28)
 PANEL = rgb(30, 36, 48)
 TRACK = rgb(60, 66, 80)
 ARC_START, ARC_SWEEP = 135.0, 270.0      # degrees, clockwise from 3 o'clock: a gauge opens downwards
+SPRITE_AT = [(140, 1), (162, 1)]         # where the two icons sit in the title bar
 GAUGE_COLORS = [rgb(80, 200, 120), rgb(240, 190, 60), rgb(240, 90, 70)]
 
 
@@ -93,8 +94,8 @@ def draw(canvas: Canvas, sprites, frame: int) -> None:
     canvas.clear(BACKGROUND)
     canvas.text(4, 2, "tinygl dashboard", colors.WHITE, font="medium")
     canvas.text(236, 10, "frame %d" % frame, colors.LIGHT_GRAY, font="small", align="right", valign="middle")
-    canvas.sprite(sprites[0], 150, 1)
-    canvas.sprite(sprites[1], 172, 1)
+    for sprite, (x, y) in zip(sprites, SPRITE_AT):
+        canvas.sprite(sprite, x, y)
     for i in range(GAUGES):
         draw_gauge(canvas, i, gauge_value(i, frame))
     draw_plot(canvas, frame)
