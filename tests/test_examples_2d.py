@@ -12,7 +12,7 @@ from tinygl.app import frames, load_example
 from tinygl.input import Event, EventKind
 
 GOLDEN = [("dashboard", [0, 30]), ("clock", [0]), ("scrolling_plot", [39]), ("ch8_clipping", [0]),
-          ("ch8_fill", [20]), ("ch8_hidden", [4]), ("dither_compare", [0, 2, 3, 4])]
+          ("ch8_fill", [20]), ("ch8_hidden", [4]), ("dither_compare", [0, 2, 3, 4]), ("cube_hud", [20])]
 
 
 def render(name: str, wanted: list[int], size: int = 240) -> dict[int, np.ndarray]:
@@ -66,3 +66,12 @@ def test_dashboard_one_gauge_redraw_touches_only_its_box():
     assert [tuple(r) for r in canvas.take_dirty()] == [(box[0] + 1, box[1] + 1, box[2] - 2, box[3] - 2)]
     changed = np.argwhere(canvas.fb != before)
     assert changed.size and changed[:, 1].min() >= box[0] and changed[:, 0].max() < box[1] + box[3]
+
+
+def test_cube_hud_is_the_cube_frame_outside_its_panels():
+    """2D over 3D on one framebuffer: where the HUD does not draw, the pixels are the 3D pipeline's."""
+    hud, plain = render("cube_hud", [20])[20], render("cube", [20])[20]
+    outside = np.ones(hud.shape, bool)
+    outside[4:30, 4:236] = False
+    outside[184:236, 176:232] = False
+    assert np.array_equal(hud[outside], plain[outside]) and not np.array_equal(hud, plain)
