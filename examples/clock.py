@@ -1,4 +1,4 @@
-"""clock: an analogue clock face drawn with tinygl.draw2d — antialiased ring, 60 ticks, numerals and
+"""clock (2D): an analogue clock face drawn with tinygl.draw2d — antialiased ring, 60 ticks, numerals and
 tapered hands; one frame per second from 10:08:30 (frames are numbered, not timed)."""
 import math
 

@@ -1,4 +1,4 @@
-"""cube_hud: 3D and 2D on one frame — the book's spinning colour cube (cube.py) with a draw2d
+"""cube_hud (2D over 3D): one frame — the book's spinning colour cube (cube.py) with a draw2d
 heads-up display over it: a title, the rotation angles and a gauge of the current axis's angle."""
 import cube
 

@@ -1,4 +1,4 @@
-"""dashboard: a 2D instrument panel drawn with tinygl.draw2d — a title bar, 20 arc gauges with
+"""dashboard (2D): an instrument panel drawn with tinygl.draw2d — a title bar, 20 arc gauges with
 their readings, a 240-point line plot and two sprites (generated RGBA icons with soft edges).
 
 Every value is a function of the frame number, so each run gives the same frames. bench/draw2d.py

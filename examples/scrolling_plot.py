@@ -1,4 +1,4 @@
-"""scrolling_plot: a strip chart that scrolls one sample per frame, fed by the joystick's y axis
+"""scrolling_plot (2D): a strip chart that scrolls one sample per frame, fed by the joystick's y axis
 where the board has one (JOYSTICK events through on_event) and by a deterministic signal otherwise."""
 import math
 
