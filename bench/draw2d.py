@@ -11,6 +11,9 @@ One JSON line per case:
   {"case": "one_gauge", "full_bytes": ..., "diff_bytes": ..., "dirty_bytes": ..., "diff_ms": ..., "dirty_ms": ...}
       wire bytes (RECT packets) of one frame where gauge 7 changes: the whole frame raw, the encoder's
       own diff, and the diff restricted to canvas.take_dirty(); encode times (median).
+  {"case": "one_gauge_sim", "diff_bytes": ..., "dirty_bytes": ..., "diff_sim_ms": ..., "dirty_sim_ms": ...}
+      the same frame shown on the simulated board (glass CRC checked): bytes_sent of show() (framing,
+      FRAME_END and acknowledgements included) and simulated time of the call.
 
     .venv/bin/python bench/draw2d.py [--frames 30]
 """
@@ -131,12 +134,38 @@ def bench_one_gauge(repeats: int = 15) -> dict:
                 dirty_ms=round(statistics.median(times["dirty"]) * 1e3, 3))
 
 
+def bench_one_gauge_on_the_simulated_board() -> dict:
+    """The same one-gauge frame through SimDisplay (the firmware on a simulated Pico + ST7789 behind a
+    modelled link): bytes on the wire and simulated seconds of show(), with and without the hint."""
+    from tinygl.display.sim import SimDisplay
+    from tinygl.gl.framebuffer import frame_crc32
+
+    out = {}
+    for mode in ("diff", "dirty"):
+        with SimDisplay("pico-st7789") as d:
+            fb = np.zeros((d.height, d.width), np.uint16)
+            canvas = Canvas(fb)
+            dash.draw(canvas, dash.make_sprites(), 0)
+            d.show(fb)
+            canvas.take_dirty()
+            x, y, w, h = dash.gauge_box(7)
+            with canvas.clipped(x, y, w, h):
+                dash.draw_gauge(canvas, 7, dash.gauge_value(7, 0) + 0.2)
+            t0 = d.transport.clock()
+            st = d.show(fb, dirty=canvas.take_dirty() if mode == "dirty" else None)
+            assert d.board.crc32() == frame_crc32(fb)
+            out[mode + "_bytes"] = st["bytes_sent"]
+            out[mode + "_sim_ms"] = round((d.transport.clock() - t0) * 1e3, 2)
+    return dict(case="one_gauge_sim", board="pico-st7789", **out)
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--frames", type=int, default=30)
     args = parser.parse_args(argv)
     print(json.dumps(bench_dashboard(args.frames)))
     print(json.dumps(bench_one_gauge()))
+    print(json.dumps(bench_one_gauge_on_the_simulated_board()))
 
 
 if __name__ == "__main__":

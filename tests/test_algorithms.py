@@ -11,11 +11,14 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
+from gl_helpers import pass_program
+
 import tinygl
-from tinygl import fragment_shader, vertex_shader
 from tinygl import algorithms as alg
+from tinygl import app
+from tinygl.color import rgb565_to_float
 from tinygl.draw2d import Canvas
-from tinygl.pipeline.clip import Viewport, clip_triangles, plane_distances, VIEW_PLANES
+from tinygl.pipeline.clip import Viewport, clip_triangles, plane_distances
 
 N = 64
 RECT = (0.0, 0.0, 10.0, 10.0)
@@ -187,36 +190,17 @@ def test_flood_fill_4_and_8_and_the_canvas():
 
 
 # -- the pipeline as the reference -------------------------------------------------------------------------
-@vertex_shader(attributes={"vPosition": "vec4", "vColor": "vec4"}, varyings={"fColor": "vec4"})
-def vs(a, u):
-    return a["vPosition"], {"fColor": a["vColor"]}
-
-
-@fragment_shader(varyings={"fColor": "vec4"})
-def fs(v, u, b):
-    return v["fColor"]
-
-
-def rgb565_floats(c):
-    return ((c >> 11) & 31) / 31, ((c >> 5) & 63) / 63, (c & 31) / 31, 1.0
-
-
 def gl_frame(tris, colors, depth=False, cull=False):
     """Draw triangles given in panel pixel coordinates (x, row, z) with flat RGB565 colours."""
     gl = tinygl.create_context(N, N)
-    prog = tinygl.create_program(gl, vs, fs)
-    gl.useProgram(prog)
+    prog = pass_program(gl)
     pos, col = [], []
     for t, c in zip(tris, colors):
         for x, y, z in t:
             pos.append(((x + 0.5) / N * 2 - 1, (N - y - 0.5) / N * 2 - 1, 2 * z - 1, 1))
-            col.append(rgb565_floats(c))
-    for name, data in (("vPosition", pos), ("vColor", col)):
-        gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer())
-        gl.bufferData(gl.ARRAY_BUFFER, np.array(data, np.float32), gl.STATIC_DRAW)
-        loc = gl.getAttribLocation(prog, name)
-        gl.vertexAttribPointer(loc, 4, gl.FLOAT, False, 0, 0)
-        gl.enableVertexAttribArray(loc)
+            col.append((*rgb565_to_float(c), 1.0))
+    app.attribute(gl, prog, "vPosition", pos, 4)
+    app.attribute(gl, prog, "vColor", col, 4)
     gl.clearColor(0, 0, 0, 1)
     if depth:
         gl.enable(gl.DEPTH_TEST)

@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from golden import check_golden
+from test_examples import render
 
 import tinygl
 from tinygl.app import frames, load_example
@@ -13,15 +14,6 @@ from tinygl.input import Event, EventKind
 
 GOLDEN = [("dashboard", [0, 30]), ("clock", [0]), ("scrolling_plot", [39]), ("ch8_clipping", [0]),
           ("ch8_fill", [20]), ("ch8_hidden", [4]), ("dither_compare", [0, 2, 3, 4]), ("cube_hud", [20])]
-
-
-def render(name: str, wanted: list[int], size: int = 240) -> dict[int, np.ndarray]:
-    gl = tinygl.create_context(size, size)
-    out = {}
-    for n, fb in enumerate(frames(load_example(name), gl, max(wanted) + 1)):
-        if n in wanted:
-            out[n] = fb.copy()
-    return out
 
 
 @pytest.mark.parametrize("name,wanted", GOLDEN, ids=[g[0] for g in GOLDEN])

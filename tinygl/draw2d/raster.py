@@ -21,6 +21,21 @@ def blend565(dst, color, a):
     return (r << 11) | (g << 5) | b
 
 
+@njit(cache=True, inline="always")
+def _span(fb, y, a, b, c, bx0, by0, bx1, by1):
+    """Set row y's columns a..b to c; returns the bbox grown by them."""
+    for x in range(a, b + 1):
+        fb[y, x] = c
+    return min(bx0, a), min(by0, y), max(bx1, b), max(by1, y)
+
+
+@njit(cache=True, inline="always")
+def _blend_pixel(fb, px, py, color, a, bx0, by0, bx1, by1):
+    """Blend ``color`` at coverage a (0..255) into pixel (px, py); returns the bbox grown by it."""
+    fb[py, px] = np.uint16(blend565(np.int64(fb[py, px]), color, a))
+    return min(bx0, px), min(by0, py), max(bx1, px), max(by1, py)
+
+
 @njit(cache=True)
 def fill_spans(fb, y0, xl, xr, color, cx0, cy0, cx1, cy1):
     """Row y0 + i gets columns xl[i]..xr[i] (inclusive; empty if xr < xl). Returns the touched bbox
@@ -35,10 +50,7 @@ def fill_spans(fb, y0, xl, xr, color, cx0, cy0, cx1, cy1):
         b = min(xr[i], cx1)
         if a > b:
             continue
-        for x in range(a, b + 1):
-            fb[y, x] = c
-        bx0, bx1 = min(bx0, a), max(bx1, b)
-        by0, by1 = min(by0, y), max(by1, y)
+        bx0, by0, bx1, by1 = _span(fb, y, a, b, c, bx0, by0, bx1, by1)
     return bx0, by0, bx1, by1
 
 
@@ -50,9 +62,7 @@ def plot_points(fb, xs, ys, color, cx0, cy0, cx1, cy1):
     for i in range(xs.shape[0]):
         x, y = xs[i], ys[i]
         if cx0 <= x <= cx1 and cy0 <= y <= cy1:
-            fb[y, x] = c
-            bx0, bx1 = min(bx0, x), max(bx1, x)
-            by0, by1 = min(by0, y), max(by1, y)
+            bx0, by0, bx1, by1 = _span(fb, y, x, x, c, bx0, by0, bx1, by1)
     return bx0, by0, bx1, by1
 
 
@@ -105,9 +115,7 @@ def bresenham_line(fb, x0, y0, x1, y1, color, cx0, cy0, cx1, cy1):
         else:
             x, y = x0 + sx * off, y0 + sy * k
         if cx0 <= x <= cx1 and cy0 <= y <= cy1:
-            fb[y, x] = c
-            bx0, bx1 = min(bx0, x), max(bx1, x)
-            by0, by1 = min(by0, y), max(by1, y)
+            bx0, by0, bx1, by1 = _span(fb, y, x, x, c, bx0, by0, bx1, by1)
     return bx0, by0, bx1, by1
 
 
@@ -144,24 +152,6 @@ def circle_extent(r):
 
 
 @njit(cache=True)
-def blit_coverage(fb, cov, x, y, color, cx0, cy0, cx1, cy1):
-    """Blend ``color`` into fb with the (h, w) uint8 coverage ``cov`` placed at (x, y); returns the
-    bbox of the pixels with nonzero coverage written."""
-    h, w = cov.shape
-    bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
-    for j in range(max(0, cy0 - y), min(h, cy1 - y + 1)):
-        for i in range(max(0, cx0 - x), min(w, cx1 - x + 1)):
-            a = np.int64(cov[j, i])
-            if a == 0:
-                continue
-            px, py = x + i, y + j
-            fb[py, px] = np.uint16(blend565(np.int64(fb[py, px]), np.int64(color), a))
-            bx0, bx1 = min(bx0, px), max(bx1, px)
-            by0, by1 = min(by0, py), max(by1, py)
-    return bx0, by0, bx1, by1
-
-
-@njit(cache=True)
 def draw_glyphs(fb, atlas, table, glyphs, x, y, color, cx0, cy0, cx1, cy1):
     """One line of text: glyph numbers ``glyphs`` of a font strip, pen starting at column x, line top
     at row y, blended in ``color``; returns the bbox of the pixels written."""
@@ -178,10 +168,7 @@ def draw_glyphs(fb, atlas, table, glyphs, x, y, color, cx0, cy0, cx1, cy1):
                 a = np.int64(atlas[j, sx + i])
                 if a == 0:
                     continue
-                px = gx + i
-                fb[py, px] = np.uint16(blend565(np.int64(fb[py, px]), c, a))
-                bx0, bx1 = min(bx0, px), max(bx1, px)
-                by0, by1 = min(by0, py), max(by1, py)
+                bx0, by0, bx1, by1 = _blend_pixel(fb, gx + i, py, c, a, bx0, by0, bx1, by1)
         pen += advance
     return bx0, by0, bx1, by1
 
@@ -257,6 +244,21 @@ def _crossings(ex0, ey0, ex1, ey1, ys, xs, ws):
 
 
 @njit(cache=True)
+def _inside_spans(ex0, ey0, ex1, ey1, ys, nonzero, xs, ws, spans):
+    """The inside intervals [l, r) of the horizontal line at ys by the even-odd or nonzero rule, put in
+    spans[:k]; returns k."""
+    n = _crossings(ex0, ey0, ex1, ey1, ys, xs, ws)
+    k = 0
+    wind = 0
+    for i in range(n - 1):
+        wind += ws[i]
+        if (wind != 0) if nonzero else (i % 2) == 0:
+            spans[k, 0], spans[k, 1] = xs[i], xs[i + 1]
+            k += 1
+    return k
+
+
+@njit(cache=True)
 def fill_polygon(fb, ex0, ey0, ex1, ey1, nonzero, color, cx0, cy0, cx1, cy1):
     """Scan-line fill of closed contours given as edges (x0, y0) -> (x1, y1), vertices on pixel centres:
     pixel (px, py) is filled when its centre is inside by the even-odd or nonzero winding rule, edges
@@ -268,23 +270,14 @@ def fill_polygon(fb, ex0, ey0, ex1, ey1, nonzero, color, cx0, cy0, cx1, cy1):
     y_hi = min(cy1, int(np.ceil(max(ey0.max(), ey1.max()))) - 1)
     xs = np.empty(ex0.shape[0], np.float64)
     ws = np.empty(ex0.shape[0], np.int64)
+    spans = np.empty((ex0.shape[0], 2), np.float64)
     c = np.uint16(color)
     for y in range(y_lo, y_hi + 1):
-        n = _crossings(ex0, ey0, ex1, ey1, np.float64(y), xs, ws)
-        wind = 0
-        for i in range(n - 1):
-            wind += ws[i]
-            inside = wind != 0 if nonzero else (i % 2) == 0
-            if not inside:
-                continue
-            a = max(int(np.ceil(xs[i])), cx0)
-            b = min(int(np.ceil(xs[i + 1])) - 1, cx1)
-            if a > b:
-                continue
-            for x in range(a, b + 1):
-                fb[y, x] = c
-            bx0, bx1 = min(bx0, a), max(bx1, b)
-            by0, by1 = min(by0, y), max(by1, y)
+        for k in range(_inside_spans(ex0, ey0, ex1, ey1, np.float64(y), nonzero, xs, ws, spans)):
+            a = max(int(np.ceil(spans[k, 0])), cx0)
+            b = min(int(np.ceil(spans[k, 1])) - 1, cx1)
+            if a <= b:
+                bx0, by0, bx1, by1 = _span(fb, y, a, b, c, bx0, by0, bx1, by1)
     return bx0, by0, bx1, by1
 
 
@@ -305,22 +298,17 @@ def fill_polygon_aa(fb, ex0, ey0, ex1, ey1, nonzero, color, sub, cx0, cy0, cx1, 
         return bx0, by0, bx1, by1
     xs = np.empty(ex0.shape[0], np.float64)
     ws = np.empty(ex0.shape[0], np.int64)
+    spans = np.empty((ex0.shape[0], 2), np.float64)
     acc = np.zeros(xhi - xlo + 1, np.float64)
     c = np.int64(color)
     for y in range(y_lo, y_hi + 1):
         acc[:] = 0.0
         for s in range(sub):
             ys = y - 0.5 + (s + 0.5) / sub
-            n = _crossings(ex0, ey0, ex1, ey1, ys, xs, ws)
-            wind = 0
-            for i in range(n - 1):
-                wind += ws[i]
-                inside = wind != 0 if nonzero else (i % 2) == 0
-                if not inside:
-                    continue
+            for k in range(_inside_spans(ex0, ey0, ex1, ey1, ys, nonzero, xs, ws, spans)):
                 # continuous span [l, r); pixel px covers [px - 0.5, px + 0.5)
-                l = max(xs[i], xlo - 0.5)
-                r = min(xs[i + 1], xhi + 0.5)
+                l = max(spans[k, 0], xlo - 0.5)
+                r = min(spans[k, 1], xhi + 0.5)
                 if l >= r:
                     continue
                 pl = int(np.floor(l + 0.5))
@@ -337,10 +325,7 @@ def fill_polygon_aa(fb, ex0, ey0, ex1, ey1, nonzero, color, sub, cx0, cy0, cx1, 
             a = np.int64(acc[i] / sub * 255.0 + 0.5)
             if a <= 0:
                 continue
-            px = xlo + i
-            fb[y, px] = np.uint16(blend565(np.int64(fb[y, px]), c, min(a, 255)))
-            bx0, bx1 = min(bx0, px), max(bx1, px)
-            by0, by1 = min(by0, y), max(by1, y)
+            bx0, by0, bx1, by1 = _blend_pixel(fb, xlo + i, y, c, min(a, 255), bx0, by0, bx1, by1)
     return bx0, by0, bx1, by1
 
 
@@ -354,10 +339,7 @@ def blend_image(fb, src, alpha, x, y, cx0, cy0, cx1, cy1):
             a = np.int64(alpha[j, i])
             if a == 0:
                 continue
-            px, py = x + i, y + j
-            fb[py, px] = np.uint16(blend565(np.int64(fb[py, px]), np.int64(src[j, i]), a))
-            bx0, bx1 = min(bx0, px), max(bx1, px)
-            by0, by1 = min(by0, py), max(by1, py)
+            bx0, by0, bx1, by1 = _blend_pixel(fb, x + i, y + j, np.int64(src[j, i]), a, bx0, by0, bx1, by1)
     return bx0, by0, bx1, by1
 
 
@@ -388,10 +370,7 @@ def flood_fill(fb, x, y, color, eight, cx0, cy0, cx1, cy1):
         r = sx
         while r < cx1 and fb[sy, r + 1] == old:
             r += 1
-        for i in range(l, r + 1):
-            fb[sy, i] = c
-        bx0, bx1 = min(bx0, l), max(bx1, r)
-        by0, by1 = min(by0, sy), max(by1, sy)
+        bx0, by0, bx1, by1 = _span(fb, sy, l, r, c, bx0, by0, bx1, by1)
         for ny in (sy - 1, sy + 1):
             if ny < cy0 or ny > cy1:
                 continue
@@ -455,7 +434,5 @@ def fill_sector(fb, cx, cy, r_in, r_out, a0, sweep, aa, color, cx0, cy0, cx1, cy
             a = np.int64(cover * 255.0 + 0.5)
             if a <= 0:
                 continue
-            fb[py, px] = np.uint16(blend565(np.int64(fb[py, px]), c, a))
-            bx0, bx1 = min(bx0, px), max(bx1, px)
-            by0, by1 = min(by0, py), max(by1, py)
+            bx0, by0, bx1, by1 = _blend_pixel(fb, px, py, c, a, bx0, by0, bx1, by1)
     return bx0, by0, bx1, by1
