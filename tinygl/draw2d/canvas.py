@@ -261,12 +261,13 @@ class Canvas:
         box = self.text_box(x, y, text, f, align, valign)
         out = self.fill_rect(*box, bg) if bg is not None else Rect(box.x, box.y, 0, 0)
         c = as565(color)
-        for n, line in enumerate(text.split("\n")):
-            lw = f.measure(line)
+        cl = self._cl()
+        lines = text.split("\n") if "\n" in text else (text,)
+        for n, line in enumerate(lines):
+            glyphs, lw = f._run(line)
             lx = {"left": box.x, "center": box.x + (box.w - lw) // 2, "right": box.right - lw}[align]
-            b = raster.draw_glyphs(self.fb, f.atlas, f.table, f.glyph_numbers(line), lx, box.y + n * f.height,
-                                   c, *self._cl())
-            out = out.union(self._touch_bbox(b))
+            b = raster.draw_glyphs(self.fb, f.atlas, f.table, glyphs, lx, box.y + n * f.height, c, *cl)
+            out = out.union(self._touch_bbox(b)) if out.w else self._touch_bbox(b)
         return out
 
     # -- polylines, polygons, curves -------------------------------------------------------------------

@@ -402,37 +402,66 @@ def _edge_cover(dist):
 
 
 @njit(cache=True)
+def _sector_pixel(fb, px, py, cx, cy, r_in, r_out, a0, sweep, u, aa, c, bx0, by0, bx1, by1):
+    """One pixel of fill_sector: its coverage, blended in; returns the grown bbox. ``u`` holds the
+    unit vectors of the start and end angles (x0, y0, x1, y1)."""
+    two_pi = 2 * np.pi
+    dx, dy = px - cx, py - cy
+    d = np.sqrt(dx * dx + dy * dy)
+    radial = min(d - r_in, r_out - d) if r_in > 0 else r_out - d
+    if radial < -0.5 or (not aa and (radial < 0 or d >= r_out)):   # the outer circle half-open
+        return bx0, by0, bx1, by1
+    if not aa:                # the wedge by two cross products, no angle needed
+        if sweep >= two_pi:
+            return _blend_pixel(fb, px, py, c, 255, bx0, by0, bx1, by1)
+        u0x, u0y, u1x, u1y = u
+        if sweep <= np.pi:
+            inside = u0x * dy - u0y * dx >= 0 and dx * u1y - dy * u1x >= 0
+        else:                 # the complement of the (narrower) wedge from the end back to the start
+            inside = not (u1x * dy - u1y * dx > 0 and dx * u0y - dy * u0x > 0)
+        if not inside:
+            return bx0, by0, bx1, by1
+        return _blend_pixel(fb, px, py, c, 255, bx0, by0, bx1, by1)
+    cover = _edge_cover(radial)
+    if sweep < two_pi:
+        rel = (np.arctan2(dy, dx) - a0) % two_pi
+        if rel <= sweep:      # inside: distance to the nearer radial edge
+            edge = min(rel, sweep - rel)
+            side = d * np.sin(edge) if edge < np.pi / 2 else d
+        else:                 # outside: distance to the nearer edge, negative
+            edge = min(rel - sweep, two_pi - rel)
+            side = -(d * np.sin(edge) if edge < np.pi / 2 else d)
+        cover *= _edge_cover(side)
+    a = np.int64(cover * 255.0 + 0.5)
+    if a <= 0:
+        return bx0, by0, bx1, by1
+    return _blend_pixel(fb, px, py, c, a, bx0, by0, bx1, by1)
+
+
+@njit(cache=True)
 def fill_sector(fb, cx, cy, r_in, r_out, a0, sweep, aa, color, cx0, cy0, cx1, cy1):
     """The ring r_in <= |p - c| < r_out between angles a0 and a0 + sweep (radians, clockwise on
     screen from 3 o'clock), each pixel sampled at its centre; with ``aa`` blended by the coverage
-    of the nearest radial and angular boundary (exact for straight edges, close for arcs)."""
+    of the nearest radial and angular boundary (exact for straight edges, close for arcs). Each row
+    visits only the columns of the ring (its one or two runs), padded by a pixel."""
     bx0, by0, bx1, by1 = cx1 + 1, cy1 + 1, cx0 - 1, cy0 - 1
     c = np.int64(color)
-    full = sweep >= 2 * np.pi
-    two_pi = 2 * np.pi
-    for py in range(max(cy0, int(np.floor(cy - r_out - 1))), min(cy1, int(np.ceil(cy + r_out + 1))) + 1):
-        for px in range(max(cx0, int(np.floor(cx - r_out - 1))), min(cx1, int(np.ceil(cx + r_out + 1))) + 1):
-            dx, dy = px - cx, py - cy
-            d = np.sqrt(dx * dx + dy * dy)
-            radial = min(d - r_in, r_out - d) if r_in > 0 else r_out - d
-            if radial < -0.5 or (not aa and (radial < 0 or d >= r_out)):   # the outer circle half-open
-                continue
-            cover = _edge_cover(radial) if aa else 1.0
-            if not full:
-                rel = (np.arctan2(dy, dx) - a0) % two_pi
-                if rel <= sweep:      # inside: distance to the nearer radial edge
-                    edge = min(rel, sweep - rel)
-                    side = d * np.sin(edge) if edge < np.pi / 2 else d
-                else:                 # outside: distance to the nearer edge, negative
-                    edge = min(rel - sweep, two_pi - rel)
-                    side = -(d * np.sin(edge) if edge < np.pi / 2 else d)
-                if not aa:
-                    if side < 0:
-                        continue
-                else:
-                    cover *= _edge_cover(side)
-            a = np.int64(cover * 255.0 + 0.5)
-            if a <= 0:
-                continue
-            bx0, by0, bx1, by1 = _blend_pixel(fb, px, py, c, a, bx0, by0, bx1, by1)
+    pad = 0.5 if aa else 0.0
+    ro, ri = r_out + pad, r_in - pad
+    u = (np.cos(a0), np.sin(a0), np.cos(a0 + sweep), np.sin(a0 + sweep))
+    for py in range(max(cy0, int(np.floor(cy - ro)) - 1), min(cy1, int(np.ceil(cy + ro)) + 1) + 1):
+        dy2 = (py - cy) * (py - cy)
+        if dy2 > ro * ro:
+            continue
+        xo = np.sqrt(ro * ro - dy2)
+        xi = np.sqrt(ri * ri - dy2) if ri > 0 and dy2 < ri * ri else -1.0
+        lo, hi = int(np.floor(cx - xo)) - 1, int(np.ceil(cx + xo)) + 1
+        if xi > 3.0:          # two runs, left and right of the hole (apart by more than their padding)
+            runs = ((lo, int(np.ceil(cx - xi)) + 1), (int(np.floor(cx + xi)) - 1, hi))
+        else:
+            runs = ((lo, hi), (0, -1))
+        for a, b in runs:
+            for px in range(max(cx0, a), min(cx1, b) + 1):
+                bx0, by0, bx1, by1 = _sector_pixel(fb, px, py, cx, cy, r_in, r_out, a0, sweep, u, aa, c,
+                                                   bx0, by0, bx1, by1)
     return bx0, by0, bx1, by1
