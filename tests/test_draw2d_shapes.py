@@ -235,7 +235,10 @@ OPS = st.one_of(
     st.tuples(st.just("ellipse"), COORD, COORD, st.integers(0, 150), st.integers(0, 150)),
     st.tuples(st.just("fill_ellipse"), COORD, COORD, st.integers(0, 150), st.integers(0, 150)),
     st.tuples(st.just("arc"), COORD, COORD, st.integers(0, 150), st.floats(-720, 720), st.floats(-720, 720),
-              st.sampled_from([1, 5])),
+              st.sampled_from([1, 5]), st.booleans(), st.sampled_from(["butt", "round"])),
+    st.tuples(st.just("aa_line"), PT, PT, st.floats(0.5, 12)),
+    st.tuples(st.just("bezier"), st.lists(PT, min_size=4, max_size=4), st.floats(1, 6), st.booleans()),
+    st.tuples(st.just("aa_ellipse"), COORD, COORD, st.floats(0, 150), st.floats(0, 150)),
     st.tuples(st.just("flood_fill"), COORD, COORD),
     st.tuples(st.just("blit"), COORD, COORD, st.integers(1, 60), st.integers(1, 60)),
 )
@@ -252,7 +255,13 @@ def test_no_write_outside_the_clip_and_dirty_covers_every_change(ops, clip):
         elif name == "polyline":
             c.polyline(a[0], 0xFFFF, width=a[1], aa=a[2], join=a[3])
         elif name == "arc":
-            c.arc(*a[:5], 0xFFFF, width=a[5])
+            c.arc(*a[:5], 0xFFFF, width=a[5], aa=a[6], cap=a[7])
+        elif name == "aa_line":
+            c.aa_line(*a[0], *a[1], 0xFFFF, width=a[2])
+        elif name == "bezier":
+            c.bezier(a[0], 0xFFFF, width=a[1], aa=a[2])
+        elif name == "aa_ellipse":
+            c.fill_ellipse(*a, 0xFFFF, aa=True)
         elif name == "blit":
             c.blit(np.full((a[3], a[2]), 0xFFFF, np.uint16), a[0], a[1])
         else:
