@@ -1,0 +1,367 @@
+"""Texture sampling (OpenGL ES 2.0 section 3.7.7-3.7.9) as scalar numba functions, plus array wrappers.
+
+A texture reaches a draw packed as three arrays (``pack``): ``texels``, every image of the chain as RGBA8,
+flattened into one uint8 array; ``levels`` (faces * level count, 3) int64 rows (texel offset, width, height),
+face-major (a 2D texture has one face; a cube map six, in TEXTURE_CUBE_MAP_POSITIVE_X.. order); and
+``params`` int64 (kind, level count, min filter, mag filter, wrap s, wrap t) as the codes below. The
+batch form (``tinygl.shaders.glsl.texture2D``) and the compiled form call the same scalar functions,
+so both give the same bits. Arithmetic is float64 without fastmath.
+
+Where GL leaves latitude, tinygl follows Mesa llvmpipe's defaults (gallivm, no GALLIVM_PERF flags):
+- the LOD is computed per 2x2 quad from the coarse derivatives (dFdx = right - left, dFdy = upper - lower
+  of the quad), as rho^2 = max((w ds/dx)^2 + (h dt/dx)^2, (w ds/dy)^2 + (h dt/dy)^2) (the exact
+  length, not the max-of-abs approximation) and lod = log2(rho^2) / 2 with llvmpipe's piecewise-linear
+  log2 (exact at powers of two: e - 1 + m for rho^2 = m 2^e, 1 <= m < 2);
+- magnification when lod <= 0 (switch-over c = 0 for every filter pair, as GL 3.1+ allows);
+- a mipmap-nearest level is round(lod) with halves rounded up; mipmap-linear takes floor(lod) and its
+  fraction, clamped to the chain's ends (fraction 0 there);
+- cube maps ignore the wrap modes (CLAMP_TO_EDGE per face, no seamless filtering) and pick the major
+  axis with ties going to z, then y.
+Filter weights are the exact fractions of GL's formulas (llvmpipe's 8-bit weights differ by < 1/256).
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+# params layout
+P_KIND, P_LEVELS, P_MIN, P_MAG, P_WRAP_S, P_WRAP_T = 0, 1, 2, 3, 4, 5
+PARAMS_SIZE = 6
+# kinds
+KIND_INCOMPLETE, KIND_2D, KIND_CUBE = 0, 1, 2
+# filters (min: all six; mag: the first two)
+NEAREST, LINEAR, NEAREST_MIPMAP_NEAREST, LINEAR_MIPMAP_NEAREST, NEAREST_MIPMAP_LINEAR, LINEAR_MIPMAP_LINEAR = range(6)
+# wraps
+REPEAT, CLAMP_TO_EDGE, MIRRORED_REPEAT = 0, 1, 2
+# A LOD for "no derivative" (rho = 0) and for an infinite one; any value beyond +-(levels) acts the same.
+LOD_MAGNIFY = -1000.0
+LOD_MINIFY = 1000.0
+
+
+class BoundTexture(NamedTuple):
+    """One texture unit's state as a sampler uniform hands it to a shader (the packed arrays of ``pack``).
+
+    ``stage`` is "fragment" (implicit LOD from the 2x2 quads) or "vertex" (no derivatives: LOD 0).
+    """
+
+    unit: int
+    texels: np.ndarray
+    levels: np.ndarray
+    params: np.ndarray
+    stage: str = "fragment"
+
+    @property
+    def kind(self) -> int:
+        return int(self.params[P_KIND])
+
+    def in_stage(self, stage: str) -> "BoundTexture":
+        """The same texture as seen from a shader of ``stage``."""
+        return self._replace(stage=stage)
+
+
+def pack(images: list[list[np.ndarray]], kind: int, min_filter: int, mag_filter: int, wrap_s: int,
+         wrap_t: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(texels, levels, params) of a complete texture: images[face][level] are (h, w, 4) uint8, row 0 = t = 0.
+
+    Returns the packed texels; callers may replace their images by views of it (``level_views``).
+    """
+    rows, total = [], 0
+    for face in images:
+        for img in face:
+            h, w = img.shape[:2]
+            rows.append((total, w, h))
+            total += w * h
+    texels = np.empty(total * 4, np.uint8)
+    for (off, w, h), img in zip(rows, (img for face in images for img in face)):
+        texels[off * 4:(off + w * h) * 4] = img.reshape(-1)
+    levels = np.array(rows, np.int64).reshape(-1, 3)
+    params = np.array([kind, len(images[0]), min_filter, mag_filter, wrap_s, wrap_t], np.int64)
+    return texels, levels, params
+
+
+def level_views(texels: np.ndarray, levels: np.ndarray) -> list[np.ndarray]:
+    """The (h, w, 4) views of every image in a packed texel array, in ``levels`` order."""
+    return [texels[off * 4:(off + w * h) * 4].reshape(h, w, 4) for off, w, h in levels.tolist()]
+
+
+INCOMPLETE_TEXELS = np.zeros(4, np.uint8)
+INCOMPLETE_LEVELS = np.zeros((1, 3), np.int64)
+INCOMPLETE_PARAMS = np.zeros(PARAMS_SIZE, np.int64)
+
+
+@njit(cache=True)
+def fast_log2(x: float) -> float:
+    """llvmpipe's lp_build_fast_log2: floor(log2 x) - 1 + x / 2**floor(log2 x) (exact at powers of two)."""
+    m, e = math.frexp(x)  # x = m 2^e, 0.5 <= m < 1
+    return (e - 2) + 2.0 * m
+
+
+@njit(cache=True)
+def lod_from_rho2(rho2: float) -> float:
+    """lambda = log2(rho) from rho^2 (0 or NaN: magnify; infinite: minify as far as the chain goes)."""
+    if not rho2 > 0.0:
+        return LOD_MAGNIFY
+    if rho2 == np.inf:
+        return LOD_MINIFY
+    return 0.5 * fast_log2(rho2)
+
+
+@njit(cache=True)
+def lod_2d(levels, dsdx: float, dtdx: float, dsdy: float, dtdy: float) -> float:
+    """LOD of a 2D lookup from the derivatives of (s, t) along window x and y, scaled by the base level's size."""
+    w = float(levels[0, 1])
+    h = float(levels[0, 2])
+    ax, ay = dsdx * w, dtdx * h
+    bx, by = dsdy * w, dtdy * h
+    return lod_from_rho2(max(ax * ax + ay * ay, bx * bx + by * by))
+
+
+@njit(cache=True)
+def _floor_int(u: float) -> int:
+    """floor(u) as an int, for |u| < 2**62 (callers reduce larger values first)."""
+    i = int(u)
+    return i - 1 if i > u else i
+
+
+@njit(cache=True)
+def _mirror(s: float) -> float:
+    """GL's mirror: frac(s) when floor(s) is even, 1 - frac(s) when odd."""
+    f = s - 2.0 * math.floor(0.5 * s)  # in [0, 2)
+    return 2.0 - f if f > 1.0 else f
+
+
+@njit(cache=True)
+def _finite_coord(s: float) -> float:
+    """NaN -> 0 and infinities to a large finite value, so every later step stays defined."""
+    if s != s:
+        return 0.0
+    return min(max(s, -1e15), 1e15)
+
+
+@njit(cache=True)
+def _wrap_nearest(s: float, n: int, mode: int) -> int:
+    """Texel index of NEAREST filtering along one axis of n texels."""
+    s = _finite_coord(s)
+    if mode == REPEAT:
+        s = s - math.floor(s)
+        i = _floor_int(s * n)
+        return i - n if i >= n else i
+    if mode == MIRRORED_REPEAT:
+        s = _mirror(s)
+    i = _floor_int(s * n)
+    return min(max(i, 0), n - 1)
+
+
+@njit(cache=True)
+def _wrap_linear(s: float, n: int, mode: int):
+    """(i0, i1, alpha) of LINEAR filtering along one axis: u = s n - 1/2, the texels floor(u) and floor(u) + 1."""
+    s = _finite_coord(s)
+    if mode == REPEAT:
+        s = s - math.floor(s)
+    elif mode == MIRRORED_REPEAT:
+        s = _mirror(s)
+    u = s * n - 0.5
+    i0 = _floor_int(u)
+    a = u - i0
+    i1 = i0 + 1
+    if mode == REPEAT:
+        i0 = i0 % n
+        i1 = i1 % n
+    else:
+        i0 = min(max(i0, 0), n - 1)
+        i1 = min(max(i1, 0), n - 1)
+    return i0, i1, a
+
+
+@njit(cache=True)
+def _texel(texels, off: int, w: int, i: int, j: int):
+    """Texel (i, j) of an image at texel offset off and width w, as four floats in [0, 1]."""
+    k = (off + j * w + i) * 4
+    return texels[k] / 255.0, texels[k + 1] / 255.0, texels[k + 2] / 255.0, texels[k + 3] / 255.0
+
+
+@njit(cache=True)
+def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, wrap_s: int, wrap_t: int):
+    """NEAREST or LINEAR (bilinear) filtering of image ``levels[index]`` at (s, t)."""
+    off, w, h = levels[index, 0], levels[index, 1], levels[index, 2]
+    if not linear:
+        return _texel(texels, off, w, _wrap_nearest(s, w, wrap_s), _wrap_nearest(t, h, wrap_t))
+    i0, i1, a = _wrap_linear(s, w, wrap_s)
+    j0, j1, b = _wrap_linear(t, h, wrap_t)
+    r00, g00, b00, a00 = _texel(texels, off, w, i0, j0)
+    r10, g10, b10, a10 = _texel(texels, off, w, i1, j0)
+    r01, g01, b01, a01 = _texel(texels, off, w, i0, j1)
+    r11, g11, b11, a11 = _texel(texels, off, w, i1, j1)
+    w00 = (1.0 - a) * (1.0 - b)
+    w10 = a * (1.0 - b)
+    w01 = (1.0 - a) * b
+    w11 = a * b
+    return (((w00 * r00 + w10 * r10) + w01 * r01) + w11 * r11,
+            ((w00 * g00 + w10 * g10) + w01 * g01) + w11 * g11,
+            ((w00 * b00 + w10 * b10) + w01 * b01) + w11 * b11,
+            ((w00 * a00 + w10 * a10) + w01 * a01) + w11 * a11)
+
+
+@njit(cache=True)
+def sample_face(texels, levels, params, face: int, s: float, t: float, lod: float, wrap_s: int, wrap_t: int):
+    """Filter one face's mip chain at (s, t) with level of detail lod (min/mag and mipmap selection)."""
+    nlev = params[P_LEVELS]
+    base = face * nlev
+    if not lod > 0.0:  # magnification (NaN too): the mag filter on the base level
+        return sample_image(texels, levels, base, s, t, params[P_MAG] == LINEAR, wrap_s, wrap_t)
+    mode = params[P_MIN]
+    if mode <= LINEAR:
+        return sample_image(texels, levels, base, s, t, mode == LINEAR, wrap_s, wrap_t)
+    linear = mode == LINEAR_MIPMAP_NEAREST or mode == LINEAR_MIPMAP_LINEAR
+    last = nlev - 1
+    if mode <= LINEAR_MIPMAP_NEAREST:
+        level = min(_floor_int(min(lod, 1e6) + 0.5), last)
+        return sample_image(texels, levels, base + level, s, t, linear, wrap_s, wrap_t)
+    lod = min(lod, 1e6)
+    level = _floor_int(lod)
+    frac = lod - level
+    if level >= last:
+        return sample_image(texels, levels, base + last, s, t, linear, wrap_s, wrap_t)
+    r0, g0, b0, a0 = sample_image(texels, levels, base + level, s, t, linear, wrap_s, wrap_t)
+    if frac == 0.0:
+        return r0, g0, b0, a0
+    r1, g1, b1, a1 = sample_image(texels, levels, base + level + 1, s, t, linear, wrap_s, wrap_t)
+    k = 1.0 - frac
+    return k * r0 + frac * r1, k * g0 + frac * g1, k * b0 + frac * b1, k * a0 + frac * a1
+
+
+@njit(cache=True)
+def sample_2d(texels, levels, params, s: float, t: float, lod: float):
+    """texture2D: RGBA in [0, 1] of a 2D texture at (s, t) with level of detail lod; (0, 0, 0, 1) if incomplete."""
+    if params[P_KIND] != KIND_2D:
+        return 0.0, 0.0, 0.0, 1.0
+    return sample_face(texels, levels, params, 0, s, t, lod, params[P_WRAP_S], params[P_WRAP_T])
+
+
+@njit(cache=True)
+def cube_face(x: float, y: float, z: float):
+    """OpenGL's cube map face selection (ES 2.0 table 3.21): (face, sc, tc, ma) with ma the major axis value."""
+    ax, ay, az = abs(x), abs(y), abs(z)
+    if az >= ax and az >= ay:
+        if z >= 0.0:
+            return 4, x, -y, z
+        return 5, -x, -y, z
+    if ax > ay:
+        if x >= 0.0:
+            return 0, -z, -y, x
+        return 1, z, -y, x
+    if y >= 0.0:
+        return 2, x, z, y
+    return 3, x, -z, y
+
+
+@njit(cache=True)
+def _face_derivative(sc: float, ma: float, dsc: float, dma: float) -> float:
+    """d/dx of (sc / |ma| + 1) / 2, from the derivatives of sc and ma."""
+    m = abs(ma)
+    dm = dma if ma >= 0.0 else -dma
+    return 0.5 * (dsc * m - sc * dm) / (m * m)
+
+
+@njit(cache=True)
+def _face_terms(face: int, x: float, y: float, z: float):
+    """(sc, tc, ma) of a direction on a given face (the same table as cube_face, face fixed)."""
+    if face == 0:
+        return -z, -y, x
+    if face == 1:
+        return z, -y, x
+    if face == 2:
+        return x, z, y
+    if face == 3:
+        return x, -z, y
+    if face == 4:
+        return x, -y, z
+    return -x, -y, z
+
+
+@njit(cache=True)
+def lod_cube(levels, x: float, y: float, z: float, dxx: float, dxy: float, dxz: float, dyx: float, dyy: float,
+             dyz: float) -> float:
+    """LOD of a cube lookup of direction (x, y, z) whose derivatives along window x and y are dx*, dy*.
+
+    The face coordinates' derivatives follow from the quotient rule on the face the direction selects.
+    """
+    face, sc, tc, ma = cube_face(x, y, z)
+    if ma == 0.0:
+        return LOD_MAGNIFY
+    scx, tcx, max_ = _face_terms(face, dxx, dxy, dxz)
+    scy, tcy, may = _face_terms(face, dyx, dyy, dyz)
+    size = float(levels[0, 1])
+    ax = _face_derivative(sc, ma, scx, max_) * size
+    ay = _face_derivative(tc, ma, tcx, max_) * size
+    bx = _face_derivative(sc, ma, scy, may) * size
+    by = _face_derivative(tc, ma, tcy, may) * size
+    return lod_from_rho2(max(ax * ax + ay * ay, bx * bx + by * by))
+
+
+@njit(cache=True)
+def sample_cube(texels, levels, params, x: float, y: float, z: float, lod: float):
+    """textureCube: RGBA of a cube map in direction (x, y, z) with level of detail lod; (0, 0, 0, 1) if incomplete."""
+    if params[P_KIND] != KIND_CUBE:
+        return 0.0, 0.0, 0.0, 1.0
+    x, y, z = _finite_coord(x), _finite_coord(y), _finite_coord(z)
+    face, sc, tc, ma = cube_face(x, y, z)
+    if ma == 0.0:
+        s = t = 0.5
+    else:
+        s = 0.5 * (sc / abs(ma) + 1.0)
+        t = 0.5 * (tc / abs(ma) + 1.0)
+    return sample_face(texels, levels, params, face, s, t, lod, CLAMP_TO_EDGE, CLAMP_TO_EDGE)
+
+
+# -- array forms for the batch shaders ----------------------------------------------------------------------
+
+@njit(cache=True)
+def quad_lods_2d(levels, coords, out):
+    """Per-row LOD of 2D lookups whose rows form 2x2 quads (TL, TR, BL, BR in window x, y order): one LOD per
+    quad from its coarse derivatives, as llvmpipe computes it."""
+    for q in range(coords.shape[0] // 4):
+        r = 4 * q
+        s0, t0 = coords[r, 0], coords[r, 1]
+        lod = lod_2d(levels, coords[r + 1, 0] - s0, coords[r + 1, 1] - t0, coords[r + 2, 0] - s0,
+                     coords[r + 2, 1] - t0)
+        for k in range(4):
+            out[r + k] = lod
+
+
+@njit(cache=True)
+def pixel_lods_cube(levels, dirs, out):
+    """Per-row LOD of cube lookups whose rows form 2x2 quads; each row's own face with the quad's derivatives
+    (llvmpipe uses per-pixel LOD for mipmapped cube maps)."""
+    for q in range(dirs.shape[0] // 4):
+        r = 4 * q
+        dxx, dxy, dxz = dirs[r + 1, 0] - dirs[r, 0], dirs[r + 1, 1] - dirs[r, 1], dirs[r + 1, 2] - dirs[r, 2]
+        dyx, dyy, dyz = dirs[r + 2, 0] - dirs[r, 0], dirs[r + 2, 1] - dirs[r, 1], dirs[r + 2, 2] - dirs[r, 2]
+        for k in range(4):
+            out[r + k] = lod_cube(levels, dirs[r + k, 0], dirs[r + k, 1], dirs[r + k, 2], dxx, dxy, dxz, dyx, dyy,
+                                  dyz)
+
+
+@njit(cache=True)
+def sample_2d_rows(texels, levels, params, coords, lods, out):
+    """out[m] = sample_2d(coords[m], lods[m]) for every row."""
+    for m in range(coords.shape[0]):
+        r, g, b, a = sample_2d(texels, levels, params, coords[m, 0], coords[m, 1], lods[m])
+        out[m, 0] = r
+        out[m, 1] = g
+        out[m, 2] = b
+        out[m, 3] = a
+
+
+@njit(cache=True)
+def sample_cube_rows(texels, levels, params, dirs, lods, out):
+    """out[m] = sample_cube(dirs[m], lods[m]) for every row."""
+    for m in range(dirs.shape[0]):
+        r, g, b, a = sample_cube(texels, levels, params, dirs[m, 0], dirs[m, 1], dirs[m, 2], lods[m])
+        out[m, 0] = r
+        out[m, 1] = g
+        out[m, 2] = b
+        out[m, 3] = a
