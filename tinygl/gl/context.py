@@ -17,6 +17,7 @@ The context is composed of one mixin per group of calls, each in its own module 
     uniforms.UniformCalls           uniform*, uniformMatrix*fv, getUniform
     draws.DrawCalls                 drawArrays, drawElements: validation, vertex decoding, the pipeline call
     pixels.PixelCalls               clear, readPixels, pixelStorei
+    textures.TextureCalls           createTexture, bindTexture, texImage2D, texParameteri, generateMipmap, ...
 
 Call arguments convert to WebGL types in arguments.py; implementation limits are in limits.py.
 """
@@ -38,6 +39,7 @@ from tinygl.gl.pixels import CLEAR_BITS, PixelCalls
 from tinygl.gl.program_objects import ProgramObjects
 from tinygl.gl.shader_objects import Shader, ShaderObjects
 from tinygl.gl.state import BLEND_EQUATIONS, BLEND_FACTORS, CAP_FIELDS, DEPTH_FUNCS, OTHER_CAPS, FixedFunctionState
+from tinygl.gl.textures import TextureCalls
 from tinygl.gl.uniforms import UniformCalls
 from tinygl.gl.vertex_arrays import VertexArrays, VertexAttrib
 
@@ -49,7 +51,7 @@ __all__ = ["WebGLRenderingContext", "create_context", "Shader", "VertexAttrib", 
 
 
 class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects, VertexArrays, ShaderObjects,
-                            ProgramObjects, UniformCalls, DrawCalls, PixelCalls):
+                            ProgramObjects, UniformCalls, DrawCalls, PixelCalls, TextureCalls):
     """A WebGL 1 context drawing into an RGB565 + depth16 Framebuffer of width x height pixels."""
 
     def __init__(self, width: int, height: int) -> None:
@@ -66,6 +68,7 @@ class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects,
         self._init_buffers()
         self._init_vertex_arrays()
         self._init_programs()
+        self._init_textures()
 
     def isContextLost(self) -> bool:
         """A software context is never lost."""

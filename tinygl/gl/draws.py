@@ -103,6 +103,8 @@ class DrawCalls(ErrorState):
                       for name, location in program.attrib_locations.items()}
         uniforms = {name: np.copy(v) if isinstance(v, np.ndarray) else v
                     for name, v in program.uniform_values.items()}
+        if not self._sampler_uniforms(program, uniforms):  # textures.TextureCalls: units -> bound textures
+            return None
         from tinygl.pipeline.draw import draw  # looked up per call: tests swap in a recorder
 
         draw(program, attributes, uniforms, mode, indices, snapshot(self._state), self.default_framebuffer)

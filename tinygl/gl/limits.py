@@ -7,6 +7,8 @@ MAX_VIEWPORT = 4096
 # the geometry stage's guard band (|x|, |y| < GUARD_BAND_PX = 2 * MAX_VIEWPORT).
 VIEWPORT_BOUNDS = (-MAX_VIEWPORT, MAX_VIEWPORT - 1)
 MAX_TEXTURE_UNITS = 8
+MAX_TEXTURE_SIZE = 1024
+MAX_CUBE_MAP_TEXTURE_SIZE = 1024
 # Implementation limits past which a call records OUT_OF_MEMORY (which GL allows any command to
 # generate) instead of trying to allocate gigabytes: buffer stores, vertices per draw call (each
 # becomes rows of float64 attribute arrays) and pixels per readPixels result.

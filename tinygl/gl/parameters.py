@@ -12,11 +12,12 @@ import numpy as np
 from tinygl.gl import enums as E
 from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
-from tinygl.gl.limits import (MAX_TEXTURE_UNITS, MAX_VIEWPORT, RENDERER, SHADING_LANGUAGE_VERSION, VENDOR,
-                              VERSION)
+from tinygl.gl.limits import (MAX_CUBE_MAP_TEXTURE_SIZE, MAX_TEXTURE_SIZE, MAX_TEXTURE_UNITS, MAX_VIEWPORT,
+                              RENDERER, SHADING_LANGUAGE_VERSION, VENDOR, VERSION)
 from tinygl.gl.pixels import PIXEL_STORE_DEFAULTS
 from tinygl.gl.program import MAX_VERTEX_ATTRIBS
 from tinygl.gl.state import CAP_FIELDS, OTHER_CAPS
+from tinygl.gl.textures import TEXTURE_PARAMETERS
 from tinygl.pipeline import fixed
 
 
@@ -98,8 +99,9 @@ PARAMETERS: dict[int, Callable[[Any], Any]] = {
     E.MAX_TEXTURE_IMAGE_UNITS: lambda gl: MAX_TEXTURE_UNITS,
     E.MAX_VERTEX_TEXTURE_IMAGE_UNITS: lambda gl: MAX_TEXTURE_UNITS,
     E.MAX_COMBINED_TEXTURE_IMAGE_UNITS: lambda gl: MAX_TEXTURE_UNITS,
-    E.MAX_TEXTURE_SIZE: lambda gl: 1024,
-    E.MAX_CUBE_MAP_TEXTURE_SIZE: lambda gl: 1024,
+    E.MAX_TEXTURE_SIZE: lambda gl: MAX_TEXTURE_SIZE,
+    E.MAX_CUBE_MAP_TEXTURE_SIZE: lambda gl: MAX_CUBE_MAP_TEXTURE_SIZE,
+    **TEXTURE_PARAMETERS,
     E.MAX_RENDERBUFFER_SIZE: lambda gl: MAX_VIEWPORT,
     E.IMPLEMENTATION_COLOR_READ_FORMAT: lambda gl: E.RGB,
     E.IMPLEMENTATION_COLOR_READ_TYPE: lambda gl: E.UNSIGNED_SHORT_5_6_5,

@@ -431,7 +431,11 @@ class Program:
         out = {}
         for name, t in shader.uniforms.items():
             gtype = _TYPES[t]
-            out[name] = gtype.coerce(uniforms[name]) if name in uniforms else gtype.default()
+            value = uniforms.get(name)
+            if gtype.kind == "sampler" and hasattr(value, "in_stage"):  # sampler.BoundTexture, as this stage sees it
+                out[name] = value.in_stage(shader.role)
+            else:
+                out[name] = gtype.coerce(value) if name in uniforms else gtype.default()
         return out
 
     # -- queries --------------------------------------------------------------------------------
