@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.pipeline.assemble import LINES, POINTS, TRIANGLES, assemble_primitives, drop_invalid, primitive_table
 
 # Five vertices, expected primitives written out by hand from the spec's definitions.

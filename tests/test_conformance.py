@@ -26,7 +26,7 @@ from reference import scenes as S
 from reference.diamond_exit import diamond_exit, relaxed_rule_violations
 
 from tinygl.color import to_image
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 
 FAILURE_DIR = Path(__file__).parent / "_failures"
 TOLERANCE = 1  # RGB565 steps per channel

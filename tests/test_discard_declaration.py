@@ -6,12 +6,11 @@ quad shows through, pixel (x, y) of the checkerboard discarded when x + y is odd
 import numpy as np
 import pytest
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.framebuffer import Framebuffer
 from tinygl.gl.program import FragmentBuiltins, Program, ShaderError, fragment_shader, vertex_shader
 from tinygl.pipeline import draw as D
-from tinygl.pipeline.raster import NO_DISCARD_HINT
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 N = 8
 RED, GREEN = 0xF800, 0x07E0
@@ -50,11 +49,11 @@ def two_quads():
     return {"vPosition": pos, "vColor": color}
 
 
-def render(fs, extra=None):
+def render(fs, never_discards=False):
     fb = Framebuffer(N, N)
     fb.depth[:] = 0xFFFF
     state = RenderState(viewport=(0, 0, N, N), dither=False, depth_test=True, depth_func=E.LESS,
-                        extra=dict(extra or {}))
+                        fragment_never_discards=never_discards)
     D.draw(Program(vs, fs), two_quads(), {}, E.TRIANGLES, np.arange(12), state, fb)
     return fb
 
@@ -65,11 +64,11 @@ def checker_expected():
     return np.where((x + y) % 2 == 1, GREEN, RED).astype(np.uint16)
 
 
-@pytest.mark.parametrize("extra", [None, {NO_DISCARD_HINT: True}])
-def test_discarding_shader_lets_later_fragments_behind_through(extra):
+@pytest.mark.parametrize("never_discards", [False, True])
+def test_discarding_shader_lets_later_fragments_behind_through(never_discards):
     # If draw() ran the exact early depth test for this shader (or kept a caller's hint), the near quad's
     # discarded fragments would already have written depth on the rasterizer's copy and hidden the far quad.
-    fb = render(discarding, extra)
+    fb = render(discarding, never_discards)
     np.testing.assert_array_equal(fb.color, checker_expected())
 
 
@@ -85,13 +84,13 @@ def test_draw_sets_the_hint_from_the_declaration(monkeypatch):
     real = D.rasterize_triangles
 
     def spy(win, inv_w, state, *args):
-        seen.append(state.extra.get(NO_DISCARD_HINT, False))
+        seen.append(state.fragment_never_discards)
         return real(win, inv_w, state, *args)
 
     monkeypatch.setattr(D, "rasterize_triangles", spy)
     render(counting([]))
     render(discarding)
-    render(discarding, {NO_DISCARD_HINT: True})
+    render(discarding, True)
     assert seen == [True, False, False]
 
 

@@ -6,12 +6,12 @@ import sys
 import numpy as np
 import pytest
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.framebuffer import Framebuffer
 from tinygl.gl.program import Program, ShaderError, fragment_shader, vertex_shader
 from tinygl.pipeline import draw as D
 from tinygl.pipeline.fixed import GUARD_BAND_PX
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 RED = 0xF800
 
@@ -263,12 +263,12 @@ def test_stage_times_are_collected_when_asked():
 
 SCENE = """
 import numpy as np
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.framebuffer import Framebuffer, frame_crc32
 from tinygl.gl.program import Program, fragment_shader, vertex_shader
 from tinygl.pipeline.draw import draw
 from tinygl.pipeline.fixed import GUARD_BAND_PX
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 @vertex_shader(attributes={"p": "vec4", "c": "vec4"}, varyings={"fc": "vec4"})
 def vs(a, u):

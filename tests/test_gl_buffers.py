@@ -13,7 +13,7 @@ from gl_helpers import array_buffer, pass_program, recorder  # noqa: F401 (fixtu
 
 import tinygl
 from tinygl.gl import buffers as B
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 
 # type -> (struct code, size in bytes, bits, signed, sample values covering the extremes)
 TYPES = {

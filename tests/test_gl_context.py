@@ -8,7 +8,7 @@ import pytest
 from gl_helpers import array_buffer, pass_program, pass_vshader, recorder  # noqa: F401 (fixture)
 
 import tinygl
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 
 
 def test_every_enum_is_a_context_attribute():

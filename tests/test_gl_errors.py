@@ -12,7 +12,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import tinygl
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 
 INVALID_ENUM, INVALID_VALUE, INVALID_OPERATION = E.INVALID_ENUM, E.INVALID_VALUE, E.INVALID_OPERATION
 

@@ -7,7 +7,7 @@ from gl_helpers import pass_fshader, pass_vshader
 
 import tinygl
 from tinygl import ShaderError, fragment_shader, vertex_shader
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.program import FragmentBuiltins, LinkError, Program
 
 

@@ -6,11 +6,11 @@ import itertools
 import numpy as np
 import pytest
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.framebuffer import Framebuffer
 from tinygl.pipeline.ops import BAYER4, clear, write_fragments
 from tinygl.pipeline.raster import Fragments
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 W, H = 8, 6
 

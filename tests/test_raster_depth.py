@@ -10,11 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.framebuffer import Framebuffer, frame_crc32
 from tinygl.pipeline.ops import write_fragments
-from tinygl.pipeline.raster import NO_DISCARD_HINT, rasterize_lines, rasterize_points, rasterize_triangles
-from tinygl.pipeline.state import RenderState
+from tinygl.pipeline.raster import rasterize_lines, rasterize_points, rasterize_triangles
+from tinygl.core.state import RenderState
 
 W = H = 32
 ST = RenderState(viewport=(0, 0, W, H))
@@ -117,7 +117,7 @@ def test_early_depth_changes_no_pixel(func, depth_mask):
         fb = Framebuffer(W, H)
         fb.depth[:] = np.random.default_rng(1).integers(0, 65536, (H, W), dtype=np.uint16)
         st = RenderState(viewport=(0, 0, W, H), depth_test=True, depth_func=func, depth_mask=depth_mask,
-                         dither=False, extra={NO_DISCARD_HINT: hint})
+                         dither=False, fragment_never_discards=hint)
         count = 0
         for half in (win[:30], win[30:]):  # two draws, so the second sees the first's depth writes
             before = fb.depth.copy()
@@ -151,7 +151,7 @@ def test_early_depth_simulation_for_lines_and_points(kind):
     outs = []
     for early, hint in ((False, False), (True, True)):
         fb = Framebuffer(W, H)
-        st = RenderState(viewport=(0, 0, W, H), depth_test=True, depth_func=E.LEQUAL, extra={NO_DISCARD_HINT: hint})
+        st = RenderState(viewport=(0, 0, W, H), depth_test=True, depth_func=E.LEQUAL, fragment_never_discards=hint)
         dep = fb.depth if early else None
         if kind == "lines":
             f = rasterize_lines(win[:, :2], iw[:, :2], st, W, H, dep)
@@ -166,11 +166,11 @@ def test_early_depth_simulation_for_lines_and_points(kind):
 
 _DETERMINISM_SCRIPT = r"""
 import numpy as np
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.framebuffer import Framebuffer, frame_crc32
 from tinygl.pipeline.ops import clear, write_fragments
 from tinygl.pipeline.raster import rasterize_lines, rasterize_points, rasterize_triangles
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 rng = np.random.default_rng(11)
 W = H = 24
@@ -183,7 +183,7 @@ win = np.concatenate([rng.uniform(-4, 28, (12, 3, 2)), rng.uniform(0, 1, (12, 3,
 iw = rng.uniform(0.3, 3.0, (12, 3))
 f = rasterize_triangles(win, iw, st, W, H, fb.depth)
 write_fragments(fb, f, (f.bary @ rng.uniform(0, 1, (3, 4))) * f.frag_w[:, None] % 1.0, f.x % 5 != 0, st)
-hint = RenderState(**{**vars(st), "extra": {"fragment_never_discards": True}})
+hint = RenderState(**{**vars(st), "fragment_never_discards": True})
 g = rasterize_lines(win[:, :2], iw[:, :2], hint, W, H, fb.depth)
 write_fragments(fb, g, np.tile([0.9, 0.1, 0.4, 0.6], (len(g), 1)), None, hint)
 p = rasterize_points(win[:, 0], iw[:, 0], np.linspace(1, 7, 12), st, W, H)

@@ -11,11 +11,11 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.pipeline.fixed import GUARD_BAND_PX
 from tinygl.pipeline import raster
 from tinygl.pipeline.raster import rasterize_triangles
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 W = H = 16
 

@@ -16,7 +16,7 @@ from reference.diamond_exit import diamond_exit
 
 from tinygl.pipeline.fixed import POINT_SIZE_MAX
 from tinygl.pipeline.raster import rasterize_lines, rasterize_points
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 W = H = 16
 ST = RenderState(viewport=(0, 0, W, H))

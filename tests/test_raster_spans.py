@@ -14,10 +14,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numba import njit
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.pipeline import raster
 from tinygl.pipeline.fixed import DEPTH_RESOLUTION, FIXED_ONE, GUARD_BAND_PX, INCLUDE_LOWER_HORIZONTAL_EDGES, SUBPIXEL_BITS
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 W, H = 37, 29
 

@@ -10,27 +10,34 @@ deterministic fixed-point RGB565 renderer for small LCD panels.
 from __future__ import annotations
 
 import importlib
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from tinygl.gl.context import WebGLRenderingContext, create_context
-from tinygl.gl.framebuffer import frame_crc32
-from tinygl.gl.program import LinkError, ShaderError, create_program, fragment_shader, vertex_shader
+if TYPE_CHECKING:
+    from tinygl.gl.context import WebGLRenderingContext
+
+# The API's names, imported on first use (PEP 562): importing a part of tinygl (tinygl.pipeline, tinygl.core,
+# tinygl.link) must not load the whole WebGL context.
+_LAZY = {"create_context": "tinygl.gl.context", "WebGLRenderingContext": "tinygl.gl.context",
+         "frame_crc32": "tinygl.gl.framebuffer", "LinkError": "tinygl.gl.program", "ShaderError": "tinygl.gl.program",
+         "create_program": "tinygl.gl.program", "fragment_shader": "tinygl.gl.program",
+         "vertex_shader": "tinygl.gl.program", "mv": None}
 
 __version__ = "0.1.0"
 
 
-def framebuffer(gl: WebGLRenderingContext) -> np.ndarray:
+def framebuffer(gl: "WebGLRenderingContext") -> np.ndarray:
     """The context's (H, W) uint16 RGB565 colour array, row 0 at the panel's top (the same array every call)."""
-    return gl.default_framebuffer.color
+    return gl.default_framebuffer.color565
 
 
 def __getattr__(name: str) -> Any:
-    """Import ``tinygl.mv`` on first use, so ``import tinygl`` stays light."""
-    if name == "mv":
-        return importlib.import_module("tinygl.mv")
-    raise AttributeError(f"module 'tinygl' has no attribute {name!r}")
+    """The API's names and ``tinygl.mv``, imported on first use, so ``import tinygl`` stays light."""
+    if name not in _LAZY:
+        raise AttributeError(f"module 'tinygl' has no attribute {name!r}")
+    module = importlib.import_module(_LAZY[name] or f"tinygl.{name}")
+    return module if _LAZY[name] is None else getattr(module, name)
 
 
 __all__ = ["__version__", "create_context", "create_program", "framebuffer", "frame_crc32", "vertex_shader",

@@ -15,7 +15,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 
 # GL 3.x names WebGL lacks.
 _GL_RGB8 = 0x8051  # no alpha channel, as tinygl's RGB565 (ALPHA_BITS 0): destination alpha reads as 1

@@ -19,7 +19,7 @@ import numpy as np
 
 import tinygl
 from tinygl import fragment_shader, vertex_shader
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.shaders import book, glsl
 
 # --------------------------------------------------------------------------------------------------------

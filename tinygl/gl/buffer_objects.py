@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from tinygl.gl import buffers as B
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import MAX_BUFFER_BYTES

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 
 # vertexAttribPointer's types (WebGL 1.0 section 6.x: no INT/UNSIGNED_INT attributes) as little-endian dtypes.
 ATTRIB_DTYPES: dict[int, np.dtype] = {

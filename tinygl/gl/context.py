@@ -25,7 +25,7 @@ from __future__ import annotations
 from types import SimpleNamespace
 from typing import Any
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.arguments import INT32_MAX, INT32_MIN, as_glint
 from tinygl.gl.buffer_objects import BufferObjects
 from tinygl.gl.draws import MODES, DrawCalls

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from tinygl.gl import buffers as B
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.framebuffer import Framebuffer
@@ -18,7 +18,7 @@ from tinygl.gl.limits import MAX_DRAW_VERTICES
 from tinygl.gl.program import PER_VERTEX_WIDTHS, Program
 from tinygl.gl.state import snapshot
 from tinygl.gl.vertex_arrays import VertexAttrib
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_STRIP, E.TRIANGLE_FAN)
 

@@ -9,7 +9,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import (MAX_TEXTURE_UNITS, MAX_VIEWPORT, RENDERER, SHADING_LANGUAGE_VERSION, VENDOR,

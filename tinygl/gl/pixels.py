@@ -9,13 +9,13 @@ from typing import Any
 
 import numpy as np
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glboolean, as_glclampf, as_glint
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.framebuffer import Framebuffer
 from tinygl.gl.limits import MAX_READ_PIXELS
 from tinygl.gl.state import snapshot
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 CLEAR_BITS = E.COLOR_BUFFER_BIT | E.DEPTH_BUFFER_BIT | E.STENCIL_BUFFER_BIT
 PIXEL_STORE_DEFAULTS = {E.PACK_ALIGNMENT: 4, E.UNPACK_ALIGNMENT: 4, E.UNPACK_FLIP_Y_WEBGL: False,

@@ -15,7 +15,8 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
+from tinygl.core.builtins import FragmentBuiltins
 from tinygl.gl.buffers import fill_to_width
 
 MAX_VERTEX_ATTRIBS = 16  # WebGL guarantees at least 8
@@ -184,15 +185,6 @@ def fragment_shader(varyings: Mapping[str, str] | Callable | None = None,
     if callable(varyings) and uniforms is None:
         return FragmentShader(varyings, None, None, None, discard)
     return lambda fn: FragmentShader(fn, None, uniforms, varyings, discard)  # type: ignore[arg-type]
-
-
-@dataclass
-class FragmentBuiltins:
-    """GLSL's fragment built-ins for a batch of M fragments: gl_FragCoord (M,4), gl_FrontFacing (M,), gl_PointCoord (M,2)."""
-
-    FragCoord: np.ndarray
-    FrontFacing: np.ndarray
-    PointCoord: np.ndarray | None = None
 
 
 class UniformLocation:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.program import FragmentShader, VertexShader

@@ -1,6 +1,6 @@
 """The context's fixed-function state: enable/disable, viewport, scissor, depth, culling, polygon offset, blending.
 
-The setters validate as WebGL 1.0 does and write a live RenderState (tinygl.pipeline.state); draws
+The setters validate as WebGL 1.0 does and write a live RenderState (tinygl.core.state); draws
 and clears hand the pipeline a copy of it (snapshot), so later calls never change a past draw.
 """
 from __future__ import annotations
@@ -8,12 +8,12 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.arguments import (INT32_MAX, INT32_MIN, as_finite_glfloat, as_glboolean, as_glclampf, as_glfloat,
                                  as_glint)
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import MAX_VIEWPORT, VIEWPORT_BOUNDS
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 DEPTH_FUNCS = (E.NEVER, E.LESS, E.EQUAL, E.LEQUAL, E.GREATER, E.NOTEQUAL, E.GEQUAL, E.ALWAYS)
 BLEND_FACTORS = (E.ZERO, E.ONE, E.SRC_COLOR, E.ONE_MINUS_SRC_COLOR, E.DST_COLOR, E.ONE_MINUS_DST_COLOR,
@@ -28,9 +28,7 @@ OTHER_CAPS = (E.STENCIL_TEST, E.SAMPLE_ALPHA_TO_COVERAGE, E.SAMPLE_COVERAGE)
 
 def snapshot(state: RenderState) -> RenderState:
     """A copy of the fixed-function state for one pipeline call."""
-    copied = copy.copy(state)
-    copied.extra = dict(state.extra)
-    return copied
+    return copy.copy(state)  # every field is immutable (ints, tuples, frozen StencilFace)
 
 
 class FixedFunctionState(ErrorState):

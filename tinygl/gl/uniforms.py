@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.arguments import as_float_array, as_glboolean, round_to_glfloat
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import MAX_TEXTURE_UNITS

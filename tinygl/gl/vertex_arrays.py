@@ -11,7 +11,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from tinygl.gl import buffers as B
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.arguments import as_float_array, as_glboolean, as_glfloat, as_glint
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.program import MAX_VERTEX_ATTRIBS

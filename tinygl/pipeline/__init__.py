@@ -25,7 +25,7 @@ llvmpipe, the reference, does (the top-left rule in its y-down memory order, who
 Fixed-point formats, the fill rule and depth quantization live in ``fixed``; the fixed-function
 state a draw reads is ``state.RenderState``. docs/architecture.md follows one triangle through all of it.
 """
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 from tinygl.pipeline.assemble import assemble_primitives, drop_invalid
 from tinygl.pipeline.vertex import run_vertex_stage
 from tinygl.pipeline.clip import clip_and_project

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 
 POINTS, LINES, TRIANGLES = "points", "lines", "triangles"
 

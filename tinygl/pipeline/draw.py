@@ -15,12 +15,13 @@ import numpy as np
 from tinygl.pipeline import assemble as A
 from tinygl.pipeline.clip import Geometry, Viewport, clip_and_project
 from tinygl.pipeline.fragment import shade_and_write
-from tinygl.pipeline.raster import NO_DISCARD_HINT, Fragments, rasterize_lines, rasterize_points, rasterize_triangles
-from tinygl.pipeline.state import RenderState
+from tinygl.pipeline.raster import (Fragments, early_depth_plane, rasterize_lines, rasterize_points,
+                                   rasterize_triangles)
+from tinygl.core.state import RenderState
 from tinygl.pipeline.vertex import run_vertex_stage
 
 if TYPE_CHECKING:
-    from tinygl.gl.framebuffer import Framebuffer
+    from tinygl.core.targets import RenderTarget
     from tinygl.gl.program import Program
 
 # Accumulated seconds per stage ("vertex", "assemble", "clip", "raster", "fragment", "ops") when a dict.
@@ -35,7 +36,7 @@ def _vertex_count(attributes: dict[str, np.ndarray], indices: np.ndarray) -> int
 
 
 def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mode: int, indices: np.ndarray,
-         state: RenderState, fb: Framebuffer) -> None:
+         state: RenderState, fb: RenderTarget) -> None:
     """Render ``indices`` (vertex ids into ``attributes``, in draw order) as primitives of ``mode`` into ``fb``."""
     times = stage_times
     clock = perf_counter() if times is not None else 0.0
@@ -77,29 +78,24 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
 
 
 def _with_discard_hint(state: RenderState, program: Program) -> RenderState:
-    """state with state.extra[NO_DISCARD_HINT] True exactly when the program's fragment shader cannot discard.
+    """state with fragment_never_discards True exactly when the program's fragment shader cannot discard.
 
     The hint lets the rasterizer run the exact depth test (writes included, on a private copy of the depth
     buffer) before shading, so hidden fragments are never shaded; with a shader that may discard it would
-    be wrong (a discarded fragment must not write depth), so it is also removed if a caller set it.
+    be wrong (a discarded fragment must not write depth), so it is also cleared if a caller set it.
     """
     never = not program.may_discard
-    if bool(state.extra.get(NO_DISCARD_HINT, False)) == never:
-        return state
-    extra = {k: v for k, v in state.extra.items() if k != NO_DISCARD_HINT}
-    if never:
-        extra[NO_DISCARD_HINT] = True
-    return replace(state, extra=extra)
+    return state if state.fragment_never_discards == never else replace(state, fragment_never_discards=never)
 
 
 def _rasterize(kind: str, geo: Geometry, point_size: np.ndarray | None, state: RenderState,
-               fb: Framebuffer) -> Fragments:
+               fb: RenderTarget) -> Fragments:
     """Gather window coordinates per primitive and call the matching rasterizer.
 
     The depth buffer goes along as ``early_depth`` so the rasterizer can drop fragments certain to
     fail the depth test before they are shaded (it decides when that is safe).
     """
-    early = fb.depth if state.depth_test else None
+    early = early_depth_plane(state, fb)
     if kind == A.TRIANGLES:
         return rasterize_triangles(np.take(geo.win, geo.prims, axis=0), np.take(geo.inv_w, geo.prims), state,
                                    fb.width, fb.height, early)

@@ -13,14 +13,14 @@ from typing import TYPE_CHECKING, Callable
 import numpy as np
 from numba import njit
 
-from tinygl.gl.program import FragmentBuiltins
+from tinygl.core.builtins import FragmentBuiltins
 from tinygl.pipeline.ops import write_fragments
 from tinygl.pipeline.raster import Fragments
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 from tinygl.pipeline.vertex import unpack_varyings
 
 if TYPE_CHECKING:
-    from tinygl.gl.framebuffer import Framebuffer
+    from tinygl.core.targets import RenderTarget
     from tinygl.gl.program import Program
 
 # Fragments shaded per call of the fragment shader: large enough to amortise Python overhead,
@@ -125,7 +125,7 @@ def slice_fragments(frags: Fragments, lo: int, hi: int) -> Fragments:
 
 
 def shade_and_write(program: Program, uniforms: dict, varyings: np.ndarray, prims: np.ndarray, frags: Fragments,
-                    state: RenderState, fb: Framebuffer, timer: Callable[[str, float], None] | None = None) -> None:
+                    state: RenderState, fb: RenderTarget, timer: Callable[[str, float], None] | None = None) -> None:
     """Run the fragment shader over all fragments (in batches, in order) and hand each batch to ops.
 
     ``timer`` (optional) is called as ``timer(stage_name, seconds)`` to account shader and ops time.

@@ -1,29 +1,52 @@
-"""Per-fragment operations (OpenGL ES 2.0 chapter 4) into the RGB565 + DEPTH_COMPONENT16 framebuffer, and Clear.
+"""Per-fragment operations (OpenGL ES 2.0 chapter 4) into any render target (tinygl.core.targets), and Clear.
 
-Order as in section 4.1: scissor, depth test (4.1.5), blending (4.1.6), dither (4.1.7), colour mask (4.2.2),
-write. Fragments are processed strictly in order, so later fragments see earlier writes. Colour arithmetic
-is exact integer math on 8-bit values: the source colour is clamped and rounded to 8 bits, the destination
-RGB565 is expanded to 8 bits by bit replication, and RGB565 has no alpha, so destination alpha reads as 1.0
-(the GL rule for formats without alpha). Blend factors are 8-bit values too, so (S*Fs +- D*Fd) / 255 is
-rounded exactly (it can never be a tie) and equals the float formula rounded to 8 bits.
+One scalar routine, ``store_fragment``, does all of them for one fragment in section 4.1's order: scissor
+(4.1.2), stencil test and ops with separate front/back state (4.1.4), depth test (4.1.5), blending (4.1.6),
+dither (4.1.7), colour mask (4.2.2) and the store in the target's format. Every path that writes
+fragments calls it (the batch path's ``write_fragments`` loops over it), so they cannot drift apart.
+
+Colour arithmetic is exact integer math on 8-bit values: the source colour is clamped and rounded to 8
+bits, the destination is read expanded to 8 bits (RGB565 by bit replication; images store 8-bit values),
+and a format without alpha bits reads destination alpha as 1.0 (the GL rule). Blend factors are 8-bit
+values too, so (S*Fs +- D*Fd) / 255 is rounded exactly (it can never be a tie) and equals the float
+formula rounded to 8 bits. The result is quantised to the format's bits: dithered (4x4 Bayer) when
+dithering is on and a channel keeps fewer than 8 bits, else rounded; 8-bit channels store it exactly.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-from tinygl.gl import enums as E
-from tinygl.gl.framebuffer import Framebuffer
+from tinygl.core import enums as E
+from tinygl.core.state import RenderState, StencilFace
+from tinygl.core.targets import (INFO_BITS, INFO_FLIP_Y, INFO_HAS_8, INFO_HAS_565, INFO_HEIGHT, RenderTarget,
+                                 kernel_args)
 from tinygl.pipeline.fixed import COLOR8_MAX, DEPTH_MAX
 from tinygl.pipeline.raster import DEPTH_FUNC_CODES, Fragments, depth_passes
-from tinygl.pipeline.state import RenderState
 
-# Blend factors and equations as small integer codes for the kernel (depth funcs: raster.DEPTH_FUNC_CODES).
+# Blend factors, equations and stencil ops as small integer codes for the kernel (depth and stencil
+# funcs share raster.DEPTH_FUNC_CODES: the same eight comparisons).
 _FACTORS = {E.ZERO: 0, E.ONE: 1, E.SRC_COLOR: 2, E.ONE_MINUS_SRC_COLOR: 3, E.DST_COLOR: 4,
             E.ONE_MINUS_DST_COLOR: 5, E.SRC_ALPHA: 6, E.ONE_MINUS_SRC_ALPHA: 7, E.DST_ALPHA: 8,
             E.ONE_MINUS_DST_ALPHA: 9, E.CONSTANT_COLOR: 10, E.ONE_MINUS_CONSTANT_COLOR: 11,
             E.CONSTANT_ALPHA: 12, E.ONE_MINUS_CONSTANT_ALPHA: 13, E.SRC_ALPHA_SATURATE: 14}
 _EQUATIONS = {E.FUNC_ADD: 0, E.FUNC_SUBTRACT: 1, E.FUNC_REVERSE_SUBTRACT: 2}
+_STENCIL_OPS = {E.KEEP: 0, E.ZERO: 1, E.REPLACE: 2, E.INCR: 3, E.DECR: 4, E.INVERT: 5, E.INCR_WRAP: 6,
+                E.DECR_WRAP: 7}
+STENCIL_MAX = 0xFF  # STENCIL_INDEX8
+
+# Layout of the int64 ops_codes array (one per draw or batch, built by ops_codes()).
+OP_SCISSOR = 0  # 0..3: half-open window rectangle x0, y0, x1, y1 the fragment must lie in
+OP_DEPTH_TEST, OP_DEPTH_FUNC, OP_DEPTH_MASK = 4, 5, 6
+OP_STENCIL_TEST = 7
+OP_STENCIL_FRONT, OP_STENCIL_BACK = 8, 15  # each 7 codes: func, ref, value mask, write mask, fail, zfail, zpass
+OP_BLEND = 22
+OP_BLEND_FACTORS = 23  # 23..26: src rgb, dst rgb, src alpha, dst alpha
+OP_BLEND_EQ_RGB, OP_BLEND_EQ_ALPHA = 27, 28
+OP_BLEND_CONST = 29  # 29..32: the blend colour as 8-bit r, g, b, a
+OP_DITHER = 33
+OP_MASK = 34  # 34..37: colour mask r, g, b, a (1 = written)
+OPS_SIZE = 38
 
 # 4.1.7 dither: a 4x4 ordered (Bayer) matrix indexed [y & 3][x & 3] by window coordinates. Each entry b
 # becomes the rounding threshold (2b + 1) * 255 // 32 in (v * (2**bits - 1) + threshold) // 255, which picks
@@ -61,11 +84,28 @@ def _pack565(r8: int, g8: int, b8: int, thr: int) -> int:
 
 
 @njit(cache=True)
-def _factor(code: int, s: int, sa: int, d: int, c: int, ca: int) -> int:
-    """One colour channel's blend factor as an 8-bit value (255 = 1.0); destination alpha is 255.
+def expand_bits(q: int, bits: int) -> int:
+    """A bits-wide value as 8 bits by bit replication (5 bits: q << 3 | q >> 2; 1 bit: 0 or 255)."""
+    v = 0
+    shift = 8 - bits
+    while shift > -bits:
+        v |= (q << shift) if shift >= 0 else (q >> -shift)
+        shift -= bits
+    return v
 
-    Only the RGB factors matter: RGB565 stores no alpha, so the alpha blend result is never kept.
-    """
+
+@njit(cache=True)
+def quantize8(v8: int, bits: int, thr: int) -> int:
+    """An 8-bit value kept to ``bits`` bits (rounding threshold thr) and stored expanded back to 8 bits."""
+    if bits >= 8:
+        return v8
+    return expand_bits(div255(v8 * ((1 << bits) - 1) + thr), bits)
+
+
+@njit(cache=True)
+def _factor(code: int, s: int, sa: int, d: int, da: int, c: int, ca: int, alpha: bool) -> int:
+    """One channel's blend factor as an 8-bit value (255 = 1.0), ES 2.0 table 4.1; ``alpha`` for the alpha
+    channel (where SRC_ALPHA_SATURATE is 1)."""
     if code == 0:
         return 0
     if code == 1:
@@ -83,9 +123,9 @@ def _factor(code: int, s: int, sa: int, d: int, c: int, ca: int) -> int:
     if code == 7:
         return 255 - sa
     if code == 8:
-        return 255
+        return da
     if code == 9:
-        return 0
+        return 255 - da
     if code == 10:
         return c
     if code == 11:
@@ -94,7 +134,9 @@ def _factor(code: int, s: int, sa: int, d: int, c: int, ca: int) -> int:
         return ca
     if code == 13:
         return 255 - ca
-    return 0  # SRC_ALPHA_SATURATE: f = min(As, 1 - Ad) = 0 since Ad = 1
+    if alpha:
+        return 255
+    return min(sa, 255 - da)  # SRC_ALPHA_SATURATE: f = min(As, 1 - Ad)
 
 
 @njit(cache=True)
@@ -113,52 +155,115 @@ def _blend_channel(s: int, d: int, fs: int, fd: int, eq: int) -> int:
 
 
 @njit(cache=True)
-def _write_kernel(color, depth, xs, ys, ds, rgba, keep, use_keep, clip, depth_test, depth_func, depth_mask,
-                  blend, fsrc, fdst, eq, const8, dither, thresholds, mask565):
-    """Per-fragment operations for fragments i = 0.. in order, into colour/depth (rows top-down)."""
-    height = color.shape[0]
-    cx0, cy0, cx1, cy1 = clip[0], clip[1], clip[2], clip[3]
-    keep_bits = 0xFFFF & ~mask565
+def _stencil_op(op: int, s: int, ref: int) -> int:
+    """ES 2.0 section 4.1.4's stencil operation on the stored 8-bit value s."""
+    if op == 0:
+        return s
+    if op == 1:
+        return 0
+    if op == 2:
+        return ref
+    if op == 3:
+        return s + 1 if s < STENCIL_MAX else s
+    if op == 4:
+        return s - 1 if s > 0 else 0
+    if op == 5:
+        return ~s & STENCIL_MAX
+    if op == 6:
+        return (s + 1) & STENCIL_MAX
+    return (s - 1) & STENCIL_MAX
+
+
+@njit(cache=True)
+def _stencil_update(stencil, row: int, x: int, ops, face: int, which: int) -> None:
+    """Apply face's op number ``which`` (4 fail, 5 zfail, 6 zpass) through its write mask."""
+    s = np.int64(stencil[row, x])
+    new = _stencil_op(ops[face + which], s, ops[face + 1])
+    mask = ops[face + 3]
+    stencil[row, x] = (s & ~mask) | (new & mask)
+
+
+@njit(cache=True)
+def store_fragment(target, ops, x: int, y: int, depth16: int, front_facing: bool, r: float, g: float, b: float,
+                   a: float) -> None:
+    """All per-fragment operations for one fragment at window (x, y) with DEPTH_COMPONENT16 depth16 and
+    colour (r, g, b, a) floats, into ``target`` (targets.kernel_args) under ``ops`` (ops_codes())."""
+    color565, color8, depth, stencil, info = target
+    if x < ops[OP_SCISSOR] or y < ops[OP_SCISSOR + 1] or x >= ops[OP_SCISSOR + 2] or y >= ops[OP_SCISSOR + 3]:
+        return
+    row = info[INFO_HEIGHT] - 1 - y if info[INFO_FLIP_Y] else y
+    stencil_on = ops[OP_STENCIL_TEST] != 0
+    face = OP_STENCIL_FRONT if front_facing else OP_STENCIL_BACK
+    if stencil_on:
+        vmask = ops[face + 2]
+        if not depth_passes(ops[face], ops[face + 1] & vmask, np.int64(stencil[row, x]) & vmask):
+            _stencil_update(stencil, row, x, ops, face, 4)
+            return
+    if ops[OP_DEPTH_TEST]:
+        if not depth_passes(ops[OP_DEPTH_FUNC], depth16, depth[row, x]):
+            if stencil_on:
+                _stencil_update(stencil, row, x, ops, face, 5)
+            return
+        if ops[OP_DEPTH_MASK]:
+            depth[row, x] = depth16
+    if stencil_on:
+        _stencil_update(stencil, row, x, ops, face, 6)
+    m_r, m_g, m_b, m_a = ops[OP_MASK], ops[OP_MASK + 1], ops[OP_MASK + 2], ops[OP_MASK + 3]
+    mask565 = 0
+    if info[INFO_HAS_565]:
+        mask565 = (_MASK_R if m_r else 0) | (_MASK_G if m_g else 0) | (_MASK_B if m_b else 0)
+        if mask565 == 0:
+            return
+    elif not (info[INFO_HAS_8] and (m_r or m_g or m_b or m_a)):
+        return
+    sr, sg, sb, sa = _to8(r), _to8(g), _to8(b), _to8(a)
+    if info[INFO_HAS_565]:
+        old = np.int64(color565[row, x])
+        r5, g6, b5 = old >> 11, (old >> 5) & 63, old & 31
+        dr, dg, db, da = (r5 << 3) | (r5 >> 2), (g6 << 2) | (g6 >> 4), (b5 << 3) | (b5 >> 2), 255
+    else:
+        dr, dg, db = np.int64(color8[row, x, 0]), np.int64(color8[row, x, 1]), np.int64(color8[row, x, 2])
+        da = np.int64(color8[row, x, 3]) if info[INFO_BITS + 3] > 0 else 255
+    if ops[OP_BLEND]:
+        f_srgb, f_drgb, f_sa, f_da = (ops[OP_BLEND_FACTORS], ops[OP_BLEND_FACTORS + 1], ops[OP_BLEND_FACTORS + 2],
+                                      ops[OP_BLEND_FACTORS + 3])
+        cr, cg, cb, ca = ops[OP_BLEND_CONST], ops[OP_BLEND_CONST + 1], ops[OP_BLEND_CONST + 2], ops[OP_BLEND_CONST + 3]
+        eq = ops[OP_BLEND_EQ_RGB]
+        nr = _blend_channel(sr, dr, _factor(f_srgb, sr, sa, dr, da, cr, ca, False),
+                            _factor(f_drgb, sr, sa, dr, da, cr, ca, False), eq)
+        ng = _blend_channel(sg, dg, _factor(f_srgb, sg, sa, dg, da, cg, ca, False),
+                            _factor(f_drgb, sg, sa, dg, da, cg, ca, False), eq)
+        nb = _blend_channel(sb, db, _factor(f_srgb, sb, sa, db, da, cb, ca, False),
+                            _factor(f_drgb, sb, sa, db, da, cb, ca, False), eq)
+        sa = _blend_channel(sa, da, _factor(f_sa, sa, sa, da, da, ca, ca, True),
+                            _factor(f_da, sa, sa, da, da, ca, ca, True), ops[OP_BLEND_EQ_ALPHA])
+        sr, sg, sb = nr, ng, nb
+    thr = DITHER_THRESHOLDS[y & 3, x & 3] if ops[OP_DITHER] else ROUND_THRESHOLD
+    if info[INFO_HAS_565]:
+        c = _pack565(sr, sg, sb, thr)
+        color565[row, x] = (np.int64(color565[row, x]) & (0xFFFF & ~mask565)) | (c & mask565)
+        return
+    if m_r:
+        color8[row, x, 0] = quantize8(sr, info[INFO_BITS], thr)
+    if m_g:
+        color8[row, x, 1] = quantize8(sg, info[INFO_BITS + 1], thr)
+    if m_b:
+        color8[row, x, 2] = quantize8(sb, info[INFO_BITS + 2], thr)
+    if m_a and info[INFO_BITS + 3] > 0:
+        color8[row, x, 3] = quantize8(sa, info[INFO_BITS + 3], thr)
+
+
+@njit(cache=True)
+def _write_kernel(target, ops, xs, ys, ds, front, rgba, keep, use_keep):
+    """store_fragment for fragments i = 0.. in order (keep False = discarded)."""
     for i in range(xs.shape[0]):
         if use_keep and not keep[i]:
             continue
-        x = xs[i]
-        y = ys[i]
-        if x < cx0 or x >= cx1 or y < cy0 or y >= cy1:
-            continue
-        row = height - 1 - y
-        if depth_test:
-            if not depth_passes(depth_func, ds[i], depth[row, x]):
-                continue
-            if depth_mask:
-                depth[row, x] = ds[i]
-        if mask565 == 0:
-            continue
-        r = _to8(rgba[i, 0])
-        g = _to8(rgba[i, 1])
-        b = _to8(rgba[i, 2])
-        if blend:
-            a = _to8(rgba[i, 3])
-            old = np.int64(color[row, x])
-            r5 = old >> 11
-            g6 = (old >> 5) & 63
-            b5 = old & 31
-            dr = (r5 << 3) | (r5 >> 2)
-            dg = (g6 << 2) | (g6 >> 4)
-            db = (b5 << 3) | (b5 >> 2)
-            r = _blend_channel(r, dr, _factor(fsrc, r, a, dr, const8[0], const8[3]),
-                               _factor(fdst, r, a, dr, const8[0], const8[3]), eq)
-            g = _blend_channel(g, dg, _factor(fsrc, g, a, dg, const8[1], const8[3]),
-                               _factor(fdst, g, a, dg, const8[1], const8[3]), eq)
-            b = _blend_channel(b, db, _factor(fsrc, b, a, db, const8[2], const8[3]),
-                               _factor(fdst, b, a, db, const8[2], const8[3]), eq)
-        thr = thresholds[y & 3, x & 3] if dither else ROUND_THRESHOLD
-        c = _pack565(r, g, b, thr)
-        color[row, x] = (np.int64(color[row, x]) & keep_bits) | (c & mask565)
+        store_fragment(target, ops, xs[i], ys[i], ds[i], front[i], rgba[i, 0], rgba[i, 1], rgba[i, 2], rgba[i, 3])
 
 
-def _scissor_rect(state: RenderState, width: int, height: int) -> np.ndarray:
-    """Half-open [x0, x1) x [y0, y1) window rectangle the scissor test lets through (the whole buffer if off)."""
+def scissor_rect(state: RenderState, width: int, height: int) -> np.ndarray:
+    """Half-open [x0, x1) x [y0, y1) window rectangle the scissor test lets through (the whole target if off)."""
     x0, y0, x1, y1 = 0, 0, int(width), int(height)
     if state.scissor_test:
         sx, sy, sw, sh = (int(v) for v in state.scissor_box)
@@ -166,18 +271,49 @@ def _scissor_rect(state: RenderState, width: int, height: int) -> np.ndarray:
     return np.array([x0, y0, max(x1, x0), max(y1, y0)], np.int64)
 
 
-def _mask565(state: RenderState) -> int:
-    """The RGB565 bits colorMask lets through (alpha has no bits)."""
-    r, g, b, _a = state.color_mask
-    return (_MASK_R if r else 0) | (_MASK_G if g else 0) | (_MASK_B if b else 0)
-
-
 def _const8(rgba) -> np.ndarray:
     """A float RGBA colour (blend constant, clear colour) clamped and rounded to 8 bits per channel."""
     return np.array([int(np.floor(min(max(float(c), 0.0), 1.0) * 255.0 + 0.5)) for c in rgba], np.int64)
 
 
-def write_fragments(fb: Framebuffer, frags: Fragments, colors: np.ndarray, keep: np.ndarray | None,
+def _stencil_codes(face: StencilFace) -> list[int]:
+    """One face's 7 stencil codes; ref clamped to [0, 2**8 - 1] and masks cut to 8 bits (ES 2.0 4.1.4)."""
+    if face.func not in DEPTH_FUNC_CODES or not {face.fail, face.zfail, face.zpass} <= _STENCIL_OPS.keys():
+        raise ValueError("unsupported stencil func or op")
+    return [DEPTH_FUNC_CODES[face.func], min(max(int(face.ref), 0), STENCIL_MAX), int(face.value_mask) & STENCIL_MAX,
+            int(face.write_mask) & STENCIL_MAX, _STENCIL_OPS[face.fail], _STENCIL_OPS[face.zfail],
+            _STENCIL_OPS[face.zpass]]
+
+
+def ops_codes(state: RenderState, target: RenderTarget) -> np.ndarray:
+    """The int64 codes store_fragment reads (layout OP_*), from the state and what the target has: without a
+    depth (stencil) plane the depth (stencil) test is off, as GL specifies for a missing buffer."""
+    factors = (state.blend_src_rgb, state.blend_dst_rgb, state.blend_src_alpha, state.blend_dst_alpha)
+    equations = (state.blend_equation_rgb, state.blend_equation_alpha)
+    if state.blend and (any(f not in _FACTORS for f in factors) or any(e not in _EQUATIONS for e in equations)):
+        raise ValueError("unsupported blend factor or equation")
+    depth_test = bool(state.depth_test) and target.has_depth
+    if depth_test and state.depth_func not in DEPTH_FUNC_CODES:
+        raise ValueError("unsupported depth func")
+    codes = np.zeros(OPS_SIZE, np.int64)
+    codes[OP_SCISSOR:OP_SCISSOR + 4] = scissor_rect(state, target.width, target.height)
+    codes[OP_DEPTH_TEST] = depth_test
+    codes[OP_DEPTH_FUNC] = DEPTH_FUNC_CODES.get(state.depth_func, 0)
+    codes[OP_DEPTH_MASK] = bool(state.depth_mask)
+    codes[OP_STENCIL_TEST] = bool(state.stencil_test) and target.has_stencil
+    codes[OP_STENCIL_FRONT:OP_STENCIL_FRONT + 7] = _stencil_codes(state.stencil_front)
+    codes[OP_STENCIL_BACK:OP_STENCIL_BACK + 7] = _stencil_codes(state.stencil_back)
+    codes[OP_BLEND] = bool(state.blend)
+    codes[OP_BLEND_FACTORS:OP_BLEND_FACTORS + 4] = [_FACTORS.get(f, 0) for f in factors]
+    codes[OP_BLEND_EQ_RGB] = _EQUATIONS.get(equations[0], 0)
+    codes[OP_BLEND_EQ_ALPHA] = _EQUATIONS.get(equations[1], 0)
+    codes[OP_BLEND_CONST:OP_BLEND_CONST + 4] = _const8(state.blend_color)
+    codes[OP_DITHER] = bool(state.dither)
+    codes[OP_MASK:OP_MASK + 4] = [bool(m) for m in state.color_mask]
+    return codes
+
+
+def write_fragments(target: RenderTarget, frags: Fragments, colors: np.ndarray, keep: np.ndarray | None,
                     state: RenderState) -> None:
     """Apply the per-fragment operations to frags (colours (M, 4) floats 0..1; keep False = discarded)."""
     m = len(frags)
@@ -186,28 +322,20 @@ def write_fragments(fb: Framebuffer, frags: Fragments, colors: np.ndarray, keep:
     rgba = np.ascontiguousarray(colors, np.float64)
     if rgba.shape != (m, 4):
         raise ValueError(f"colors must have shape ({m}, 4), got {rgba.shape}")
-    if not (frags.y.shape == frags.depth.shape == (m,)):
-        raise ValueError("fragment arrays x, y, depth must have the same length")
+    if not (frags.y.shape == frags.depth.shape == frags.front_facing.shape == (m,)):
+        raise ValueError("fragment arrays x, y, depth, front_facing must have the same length")
     use_keep = keep is not None
     keep_arr = np.ascontiguousarray(keep, np.bool_) if use_keep else np.ones(1, np.bool_)
     if use_keep and keep_arr.shape != (m,):
         raise ValueError(f"keep must have shape ({m},), got {keep_arr.shape}")
-    blend = bool(state.blend)
-    if blend and (state.blend_src_rgb not in _FACTORS or state.blend_dst_rgb not in _FACTORS
-                  or state.blend_equation_rgb not in _EQUATIONS):
-        raise ValueError("unsupported blend factor or equation")
-    _write_kernel(fb.color, fb.depth, np.ascontiguousarray(frags.x, np.int32),
-                  np.ascontiguousarray(frags.y, np.int32), np.ascontiguousarray(frags.depth, np.uint16), rgba,
-                  keep_arr, use_keep, _scissor_rect(state, fb.width, fb.height), bool(state.depth_test),
-                  DEPTH_FUNC_CODES[state.depth_func], bool(state.depth_mask), blend,
-                  _FACTORS.get(state.blend_src_rgb, 1), _FACTORS.get(state.blend_dst_rgb, 0),
-                  _EQUATIONS.get(state.blend_equation_rgb, 0), _const8(state.blend_color), bool(state.dither),
-                  DITHER_THRESHOLDS, _mask565(state))
+    _write_kernel(kernel_args(target), ops_codes(state, target), np.ascontiguousarray(frags.x, np.int32),
+                  np.ascontiguousarray(frags.y, np.int32), np.ascontiguousarray(frags.depth, np.uint16),
+                  np.ascontiguousarray(frags.front_facing, np.bool_), rgba, keep_arr, use_keep)
 
 
 @njit(cache=True)
-def _clear_kernel(color, depth, clip, rgb8, dither, thresholds, mask565, depth_value, clear_color, clear_depth):
-    """Fill the window rectangle clip of colour (through mask565, dithered or not) and/or depth."""
+def _clear_565(color, clip, rgb8, dither, mask565):
+    """Fill the window rectangle clip of the panel plane (rows top-down) through mask565, dithered or not."""
     height = color.shape[0]
     keep_bits = 0xFFFF & ~mask565
     x0, x1 = clip[0], clip[2]
@@ -216,36 +344,61 @@ def _clear_kernel(color, depth, clip, rgb8, dither, thresholds, mask565, depth_v
     pattern = np.empty((4, max(x1, 0)), np.uint16)
     for j in range(4):
         for i in range(4):
-            value = _pack565(rgb8[0], rgb8[1], rgb8[2], thresholds[j, i] if dither else ROUND_THRESHOLD) & mask565
+            value = _pack565(rgb8[0], rgb8[1], rgb8[2], DITHER_THRESHOLDS[j, i] if dither else ROUND_THRESHOLD) & mask565
             for x in range(i, x1, 4):
                 pattern[j, x] = value
     for y in range(clip[1], clip[3]):
         row = height - 1 - y
-        if clear_color:
-            if keep_bits == 0:
-                color[row, x0:x1] = pattern[y & 3, x0:x1]
-            else:
-                for x in range(x0, x1):
-                    color[row, x] = (np.int64(color[row, x]) & keep_bits) | pattern[y & 3, x]
-        if clear_depth:
-            depth[row, x0:x1] = depth_value
+        if keep_bits == 0:
+            color[row, x0:x1] = pattern[y & 3, x0:x1]
+        else:
+            for x in range(x0, x1):
+                color[row, x] = (np.int64(color[row, x]) & keep_bits) | pattern[y & 3, x]
 
 
-def clear(fb: Framebuffer, state: RenderState, color: tuple | None, depth: float | None) -> None:
-    """glClear: color (r, g, b, a) floats and/or depth in [0, 1] (None = leave that buffer alone).
+@njit(cache=True)
+def _clear_image(color8, bits, flip_y, clip, rgba8, dither, mask):
+    """Fill the window rectangle clip of an RGBA image through the channel mask, quantised to its bits."""
+    height = color8.shape[0]
+    for y in range(clip[1], clip[3]):
+        row = height - 1 - y if flip_y else y
+        for x in range(clip[0], clip[2]):
+            thr = DITHER_THRESHOLDS[y & 3, x & 3] if dither else ROUND_THRESHOLD
+            for c in range(4):
+                if mask[c] and bits[c] > 0:
+                    color8[row, x, c] = quantize8(rgba8[c], bits[c], thr)
 
-    Honours the scissor test, the colour mask, dithering and the depth mask, as ES 2.0 section 4.2.3 says.
+
+@njit(cache=True)
+def _clear_plane(plane, flip_y, clip, value, write_mask):
+    """Fill the window rectangle clip of a depth or stencil plane with value through write_mask's bits."""
+    height = plane.shape[0]
+    for y in range(clip[1], clip[3]):
+        row = height - 1 - y if flip_y else y
+        for x in range(clip[0], clip[2]):
+            plane[row, x] = (np.int64(plane[row, x]) & ~write_mask) | (value & write_mask)
+
+
+def clear(target: RenderTarget, state: RenderState, color: tuple | None, depth: float | None,
+          stencil: int | None = None) -> None:
+    """glClear: color (r, g, b, a) floats, depth in [0, 1] and/or a stencil value (None = leave that plane).
+
+    Honours the scissor test, the colour mask, dithering, the depth mask and the front stencil write mask,
+    as ES 2.0 section 4.2.3 says; a plane the target lacks is left alone.
     """
-    mask = _mask565(state)
-    clear_color = color is not None and mask != 0
-    clear_depth = depth is not None and bool(state.depth_mask)
-    if not (clear_color or clear_depth):
-        return
-    rgb8 = _const8(color if color is not None else (0.0, 0.0, 0.0, 0.0))
-    dval = 0
-    if depth is not None:
+    clip = scissor_rect(state, target.width, target.height)
+    if color is not None and target.color565.size:
+        r, g, b, _a = state.color_mask
+        mask = (_MASK_R if r else 0) | (_MASK_G if g else 0) | (_MASK_B if b else 0)
+        if mask:
+            _clear_565(target.color565, clip, _const8(color), bool(state.dither), mask)
+    elif color is not None and target.color8.size:
+        _clear_image(target.color8, np.array(target.bits, np.int64), target.flip_y, clip, _const8(color),
+                     bool(state.dither), np.array(state.color_mask, np.bool_))
+    if depth is not None and state.depth_mask and target.has_depth:
         d = float(depth)
         d = 0.0 if not d > 0.0 else min(d, 1.0)
-        dval = int(np.floor(d * DEPTH_MAX + 0.5))
-    _clear_kernel(fb.color, fb.depth, _scissor_rect(state, fb.width, fb.height), rgb8, bool(state.dither),
-                  DITHER_THRESHOLDS, mask, dval, clear_color, clear_depth)
+        _clear_plane(target.depth, target.flip_y, clip, int(np.floor(d * DEPTH_MAX + 0.5)), 0xFFFF)
+    if stencil is not None and target.has_stencil:
+        _clear_plane(target.stencil, target.flip_y, clip, int(stencil) & STENCIL_MAX,
+                     int(state.stencil_front.write_mask) & STENCIL_MAX)

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.pipeline.fixed import (
     DEPTH_MAX,
     DEPTH_RESOLUTION,
@@ -33,7 +33,8 @@ from tinygl.pipeline.fixed import (
     snap_away,
     snap_even,
 )
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
+from tinygl.core.targets import RenderTarget
 
 # Coordinates beyond this (a broken guard band upstream, or garbage) drop the primitive instead of overflowing.
 _COORD_LIMIT = 2.0 * GUARD_BAND_PX
@@ -45,8 +46,6 @@ DEPTH_FUNC_CODES = {E.NEVER: 0, E.LESS: 1, E.EQUAL: 2, E.LEQUAL: 3, E.GREATER: 4
 _EARLY_OFF, _EARLY_REJECT, _EARLY_SIMULATE = 0, 1, 2
 # Funcs under which the stored depth only moves one way during a draw (or not at all).
 _MONOTONE_FUNCS = (E.NEVER, E.LESS, E.LEQUAL, E.GREATER, E.GEQUAL, E.EQUAL)
-# state.extra key the draw sets when the fragment shader cannot discard.
-NO_DISCARD_HINT = "fragment_never_discards"
 # Largest fragment capacity the simulate mode allocates up front (it must never run out mid-draw).
 _SIMULATE_CAP_LIMIT = 1 << 22
 # Largest buffer allocated up front; bigger draws grow the buffers as they fill.
@@ -142,13 +141,22 @@ def _clip_rect(state: RenderState, width: int, height: int) -> np.ndarray:
     return np.array([x0, y0, max(x1, x0), max(y1, y0)], np.int64)
 
 
+def early_depth_plane(state: RenderState, target: RenderTarget) -> np.ndarray | None:
+    """The depth plane a draw into ``target`` lets the rasterizer test early (rows top-down, as the kernels
+    index it), or None when early depth must not drop anything: no depth test or depth plane, or an active
+    stencil test (a fragment failing the depth test still runs its stencil op)."""
+    if not state.depth_test or not target.has_depth or (state.stencil_test and target.has_stencil):
+        return None
+    return target.depth if target.flip_y else target.depth[::-1]
+
+
 def _early_depth(state: RenderState, early_depth: np.ndarray | None, width: int, height: int, total: int):
     """How the rasterizer may drop fragments that write_fragments would drop anyway: (mode, func, write, buffer, cap).
 
     Without a hint, only under funcs where the stored depth changes monotonically during a draw (LESS/LEQUAL:
     it only decreases; GREATER/GEQUAL: only increases; EQUAL: never changes; NEVER): a fragment failing against
     the buffer as it was before the draw fails later too, with or without discard, blending or masks. With
-    state.extra[NO_DISCARD_HINT] every fragment the rasterizer emits reaches the depth test in order, so the
+    state.fragment_never_discards every fragment the rasterizer emits reaches the depth test in order, so the
     rasterizer can run that very test, writes included, on a private copy of fb.depth: exact for every func.
     Simulation needs capacity for every fragment up front (a resumed draw would see its own writes).
     """
@@ -158,7 +166,7 @@ def _early_depth(state: RenderState, early_depth: np.ndarray | None, width: int,
     if early_depth is None or not state.depth_test or state.depth_func not in DEPTH_FUNC_CODES:
         return _EARLY_OFF, 0, False, dummy, min(total, _INITIAL_CAP_LIMIT)
     func = DEPTH_FUNC_CODES[state.depth_func]
-    if state.extra.get(NO_DISCARD_HINT, False) and total <= _SIMULATE_CAP_LIMIT:
+    if state.fragment_never_discards and total <= _SIMULATE_CAP_LIMIT:
         return _EARLY_SIMULATE, func, bool(state.depth_mask), early_depth.copy(), total
     if state.depth_func in _MONOTONE_FUNCS:
         return _EARLY_REJECT, func, False, early_depth, min(total, _INITIAL_CAP_LIMIT)
