@@ -29,11 +29,11 @@ def test_default_framebuffer_planes():
 def test_image_target_without_depth():
     img = ColorImage(4, 2, BITS_RGBA4)
     t = RenderTarget(4, 2, color8=img)
-    assert t.color is img.pixels and not t.has_depth and not t.flip_y and t.bits == BITS_RGBA4
+    assert t.color is img.data and not t.has_depth and not t.flip_y and t.bits == BITS_RGBA4
     color565, color8, depth, stencil, info = kernel_args(t)
-    assert color565.size == 0 and depth.size == 0 and stencil.size == 0 and color8 is img.pixels
+    assert color565.size == 0 and depth.size == 0 and stencil.size == 0 and color8 is img.data
     assert info.tolist() == [4, 2, 0, 0, 1, 4, 4, 4, 4, 0, 0]
-    assert (ColorImage(2, 2, (8, 8, 8, 0)).pixels[..., 3] == 255).all()  # no alpha bits: alpha reads 1
+    assert (ColorImage(2, 2, (8, 8, 8, 0)).data[..., 3] == 255).all()  # no alpha bits: alpha reads 1
 
 
 def test_bad_plane_shapes_are_rejected():

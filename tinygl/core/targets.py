@@ -32,24 +32,25 @@ _NO_STENCIL = np.zeros((0, 0), np.uint8)
 
 
 class ColorImage:
-    """An RGBA image of a colour format: ``pixels`` (H, W, 4) uint8, row 0 = window/texture y 0.
+    """An RGBA image of a colour format: ``data`` (H, W, 4) uint8, row 0 = window/texture y 0.
 
-    The storage of one texture level or one colour renderbuffer: ``bits`` (r, g, b, a) says how many bits
-    each channel keeps; every stored value is already expanded to 8 bits (bit replication), a channel
-    without bits holds 0 (alpha: 255). A framebuffer object renders into it through RenderTarget.
+    The storage of one colour renderbuffer, and the interface of a texture level: ``bits`` (r, g, b, a) says
+    how many bits each channel keeps; every stored value is already expanded to 8 bits (bit replication), a
+    channel without bits holds 0 (alpha: 255). RenderTarget reads only width, height, bits and data, so any
+    object with those four (a texture level) can be rendered into.
     """
 
     def __init__(self, width: int, height: int, bits: tuple[int, int, int, int] = BITS_RGBA8,
-                 pixels: np.ndarray | None = None) -> None:
+                 data: np.ndarray | None = None) -> None:
         self.width, self.height = int(width), int(height)
         self.bits = tuple(int(b) for b in bits)
-        if pixels is None:
-            pixels = np.zeros((self.height, self.width, 4), np.uint8)
+        if data is None:
+            data = np.zeros((self.height, self.width, 4), np.uint8)
             if self.bits[3] == 0:
-                pixels[..., 3] = 255
-        if pixels.shape != (self.height, self.width, 4) or pixels.dtype != np.uint8:
-            raise ValueError(f"pixels must be ({self.height}, {self.width}, 4) uint8, got {pixels.shape} {pixels.dtype}")
-        self.pixels = pixels
+                data[..., 3] = 255
+        if data.shape != (self.height, self.width, 4) or data.dtype != np.uint8:
+            raise ValueError(f"data must be ({self.height}, {self.width}, 4) uint8, got {data.shape} {data.dtype}")
+        self.data = data
 
 
 class RenderTarget:
@@ -59,7 +60,7 @@ class RenderTarget:
     """
 
     def __init__(self, width: int, height: int, *, color565: np.ndarray | None = None,
-                 color8: ColorImage | None = None, depth: np.ndarray | None = None,
+                 color8: "ColorImage | None" = None, depth: np.ndarray | None = None,
                  stencil: np.ndarray | None = None, flip_y: bool = False) -> None:
         self.width, self.height = int(width), int(height)
         if color565 is not None and color8 is not None:
@@ -73,7 +74,7 @@ class RenderTarget:
             raise ValueError("colour image size differs from the target's")
         self.color565 = _NO_565 if color565 is None else color565
         self.image = color8
-        self.color8 = _NO_8 if color8 is None else color8.pixels
+        self.color8 = _NO_8 if color8 is None else color8.data
         self.depth = _NO_DEPTH if depth is None else depth
         self.stencil = _NO_STENCIL if stencil is None else stencil
         self.flip_y = bool(flip_y)
