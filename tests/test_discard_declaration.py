@@ -36,7 +36,7 @@ def counting(log):
     """A shader that cannot discard, logging how many fragments it shades."""
     @fragment_shader(varyings={"fColor": "vec4"})
     def fs(v, u, b):
-        log.append(len(b.FragCoord))
+        log.append(int((~b.HelperInvocation).sum()))  # covered fragments (helpers only complete 2x2 quads)
         return v["fColor"]
     return fs
 
@@ -83,9 +83,9 @@ def test_draw_sets_the_hint_from_the_declaration(monkeypatch):
     seen = []
     real = D.rasterize_triangles
 
-    def spy(win, inv_w, state, *args):
+    def spy(win, inv_w, state, *args, **kwargs):
         seen.append(state.fragment_never_discards)
-        return real(win, inv_w, state, *args)
+        return real(win, inv_w, state, *args, **kwargs)
 
     monkeypatch.setattr(D, "rasterize_triangles", spy)
     render(counting([]))

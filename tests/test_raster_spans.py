@@ -24,7 +24,7 @@ W, H = 37, 29
 
 @njit(cache=True)
 def _per_pixel_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, units, early, func, write, dbuf,
-                t0, n, ox, oy, od, op, ob, oz, ow, off):
+                t0, n, ox, oy, od, op, ob, oz, ow, off, oh):
     """raster._tri_kernel before the span computation: every pixel of a row tested until the covered run ends."""
     T = X.shape[0]
     cap = ox.shape[0]
@@ -127,7 +127,7 @@ def reference(win, inv_w, state, width, height, early_depth):
     n = raster._run(_per_pixel_kernel, win.shape[0], out, X, Y, live, win, inv_w, clip, front_ccw,
                     INCLUDE_LOWER_HORIZONTAL_EDGES, bool(state.polygon_offset_fill),
                     float(state.polygon_offset_factor), float(state.polygon_offset_units), early, func, write, dbuf)
-    return out.fragments(n)
+    return out.fragments(n, False)
 
 
 def _coord(kind: str, lo: float, hi: float):
@@ -172,7 +172,6 @@ def triangles(draw):
 
 @st.composite
 def states(draw):
-    extra = {raster.NO_DISCARD_HINT: draw(st.booleans())}
     return RenderState(
         viewport=draw(st.sampled_from([(0, 0, W, H), (3, 2, 20, 30), (-5, -5, 100, 100)])),
         scissor_test=draw(st.booleans()), scissor_box=(draw(st.integers(-2, W)), draw(st.integers(-2, H)),
@@ -181,7 +180,8 @@ def states(draw):
         depth_mask=draw(st.booleans()), cull_face=draw(st.booleans()),
         cull_face_mode=draw(st.sampled_from([E.BACK, E.FRONT, E.FRONT_AND_BACK])),
         front_face=draw(st.sampled_from([E.CCW, E.CW])), polygon_offset_fill=draw(st.booleans()),
-        polygon_offset_factor=draw(st.floats(-4, 4)), polygon_offset_units=draw(st.floats(-4, 4)), extra=extra)
+        polygon_offset_factor=draw(st.floats(-4, 4)), polygon_offset_units=draw(st.floats(-4, 4)),
+        fragment_never_discards=draw(st.booleans()))
 
 
 @settings(max_examples=300, deadline=None)

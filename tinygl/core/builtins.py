@@ -8,8 +8,10 @@ import numpy as np
 
 @dataclass
 class FragmentBuiltins:
-    """GLSL's fragment built-ins for a batch of M fragments: gl_FragCoord (M,4), gl_FrontFacing (M,), gl_PointCoord (M,2)."""
+    """GLSL's fragment built-ins for a batch of M fragments: gl_FragCoord (M,4), gl_FrontFacing (M,), gl_PointCoord (M,2),
+    and HelperInvocation (M,) bool (GLSL ES 3.1's gl_HelperInvocation): rows shaded only to complete a 2x2 quad."""
 
     FragCoord: np.ndarray
     FrontFacing: np.ndarray
     PointCoord: np.ndarray | None = None
+    HelperInvocation: np.ndarray | None = None

@@ -408,6 +408,8 @@ class Program:
             nan_rows = np.isnan(colors).any(axis=1)
             if discard is not None:
                 nan_rows &= ~discard
+            if builtins.HelperInvocation is not None:  # helpers are never written: their colour is never used
+                nan_rows &= ~builtins.HelperInvocation
             if nan_rows.any():
                 raise ShaderError(f"fragment shader '{fs.name}' returned NaN colour components for "
                                   f"{int(nan_rows.sum())} of {m} fragments")

@@ -98,10 +98,10 @@ def _rasterize(kind: str, geo: Geometry, point_size: np.ndarray | None, state: R
     early = early_depth_plane(state, fb)
     if kind == A.TRIANGLES:
         return rasterize_triangles(np.take(geo.win, geo.prims, axis=0), np.take(geo.inv_w, geo.prims), state,
-                                   fb.width, fb.height, early)
+                                   fb.width, fb.height, early, quads=True)
     if kind == A.LINES:
         return rasterize_lines(np.take(geo.win, geo.prims, axis=0), np.take(geo.inv_w, geo.prims), state,
-                               fb.width, fb.height, early)
+                               fb.width, fb.height, early, quads=True)
     ids = geo.prims[:, 0]
     size = np.ones(ids.shape[0]) if point_size is None else point_size[ids]   # gl_PointSize defaults to 1
-    return rasterize_points(geo.win[ids], geo.inv_w[ids], size, state, fb.width, fb.height, early)
+    return rasterize_points(geo.win[ids], geo.inv_w[ids], size, state, fb.width, fb.height, early, quads=True)

@@ -88,6 +88,7 @@ class _Builtins(FragmentBuiltins):
                  point_coord: np.ndarray) -> None:
         self.FrontFacing = frags.front_facing[lo:hi]
         self.PointCoord = point_coord
+        self.HelperInvocation = None if frags.helper is None else frags.helper[lo:hi]
         self._source = (varyings, prims, frags, lo, hi)
         self._coord: np.ndarray | None = None
 
@@ -120,13 +121,21 @@ def fragment_inputs(varyings: np.ndarray, prims: np.ndarray, frags: Fragments, l
 def slice_fragments(frags: Fragments, lo: int, hi: int) -> Fragments:
     """Fragments lo..hi-1 (views, no copies)."""
     pc = None if frags.point_coord is None else frags.point_coord[lo:hi]
+    helper = None if frags.helper is None else frags.helper[lo:hi]
     return Fragments(frags.x[lo:hi], frags.y[lo:hi], frags.depth[lo:hi], frags.prim[lo:hi], frags.bary[lo:hi],
-                     frags.frag_z[lo:hi], frags.frag_w[lo:hi], frags.front_facing[lo:hi], pc)
+                     frags.frag_z[lo:hi], frags.frag_w[lo:hi], frags.front_facing[lo:hi], pc, helper)
+
+
+def _kept(helper: np.ndarray | None, discard: np.ndarray | None) -> np.ndarray | None:
+    """The rows ops may write: not helpers (they only complete a quad) and not discarded; None = all."""
+    if helper is None:
+        return None if discard is None else ~discard
+    return ~helper if discard is None else ~(helper | discard)
 
 
 def shade_and_write(program: Program, uniforms: dict, varyings: np.ndarray, prims: np.ndarray, frags: Fragments,
                     state: RenderState, fb: RenderTarget, timer: Callable[[str, float], None] | None = None) -> None:
-    """Run the fragment shader over all fragments (in batches, in order) and hand each batch to ops.
+    """Run the fragment shader over all fragments (in batches of whole quads, in order) and hand each batch to ops.
 
     ``timer`` (optional) is called as ``timer(stage_name, seconds)`` to account shader and ops time.
     """
@@ -139,7 +148,7 @@ def shade_and_write(program: Program, uniforms: dict, varyings: np.ndarray, prim
         values, builtins = fragment_inputs(varyings, prims, frags, lo, hi)
         colors, discard = program.run_fragment(unpack_varyings(layout, values), uniforms, builtins)
         t1 = perf_counter() if timer else 0.0
-        write_fragments(fb, batch, colors, None if discard is None else ~discard, state)
+        write_fragments(fb, batch, colors, _kept(batch.helper, discard), state)
         if timer:
             timer("fragment", t1 - t0)
             timer("ops", perf_counter() - t1)

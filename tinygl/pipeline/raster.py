@@ -8,6 +8,10 @@ left and bottom edges on the panel, never on right or upper ones -- llvmpipe's t
 memory order, whose row 0 is window y = 0 when it renders into a framebuffer object. Barycentric weights,
 depth and 1/w are float64, evaluated from the vertices' planes at each pixel centre (never accumulated), so
 every run gives the same fragments bit for bit. Fragments come out in primitive order, each primitive's rows bottom to top.
+With ``quads=True`` (what draws use) they come as 2x2 quads aligned to even window x, y, in the order (x0, y0),
+(x0+1, y0), (x0, y0+1), (x0+1, y0+1), so fragment shaders get screen-space derivatives; pixels a quad holds only to
+complete itself (not covered, or certain to fail the early depth test) are flagged in ``Fragments.helper``. A
+primitive's quads are its own (never shared with another primitive); a line gives one quad per pixel it covers.
 """
 from __future__ import annotations
 
@@ -65,6 +69,8 @@ class Fragments:
     frag_w: np.ndarray  # (M,) float64 gl_FragCoord.w (interpolated 1 / w_clip)
     front_facing: np.ndarray  # (M,) bool
     point_coord: np.ndarray | None = None  # (M, 2) float64 gl_PointCoord for points, else None
+    # (M,) bool: rows that only complete a 2x2 quad (shaded for derivatives, never written); None: no quads
+    helper: np.ndarray | None = None
 
     def __len__(self) -> int:
         return int(self.x.shape[0])
@@ -73,7 +79,7 @@ class Fragments:
 class _Out:
     """Growable output buffers shared by the three kernels (capacity doubles when a kernel runs out)."""
 
-    NAMES = ("x", "y", "depth", "prim", "bary", "z", "w", "ff", "pc")  # pc (point coordinates) last
+    NAMES = ("x", "y", "depth", "prim", "bary", "z", "w", "ff", "hl", "pc")  # pc (point coordinates) last
 
     def __init__(self, cap: int, with_point_coord: bool) -> None:
         cap = max(int(cap), 64)
@@ -85,26 +91,28 @@ class _Out:
         self.z = np.empty(cap, np.float64)
         self.w = np.empty(cap, np.float64)
         self.ff = np.empty(cap, np.bool_)
+        self.hl = np.empty(cap, np.bool_)
         self.pc = np.empty((cap if with_point_coord else 1, 2), np.float64)
         self.with_pc = with_point_coord
 
     def arrays(self) -> tuple:
         """The buffers in kernel argument order (without pc unless this set has point coordinates)."""
-        return tuple(getattr(self, name) for name in self.NAMES[:9 if self.with_pc else 8])
+        return tuple(getattr(self, name) for name in self.NAMES[:10 if self.with_pc else 9])
 
     def grow(self, n: int) -> None:
         """Double the capacity, keeping the first n fragments."""
         cap = 2 * self.x.shape[0]
-        for name in self.NAMES[:9 if self.with_pc else 8]:
+        for name in self.NAMES[:10 if self.with_pc else 9]:
             old = getattr(self, name)
             new = np.empty((cap,) + old.shape[1:], old.dtype)
             new[:n] = old[:n]
             setattr(self, name, new)
 
-    def fragments(self, n: int) -> Fragments:
-        """The first n fragments, as views of these buffers."""
+    def fragments(self, n: int, quads: bool) -> Fragments:
+        """The first n fragments, as views of these buffers (with the helper flags if they form quads)."""
         return Fragments(self.x[:n], self.y[:n], self.depth[:n], self.prim[:n], self.bary[:n], self.z[:n],
-                         self.w[:n], self.ff[:n], self.pc[:n] if self.with_pc else None)
+                         self.w[:n], self.ff[:n], self.pc[:n] if self.with_pc else None,
+                         self.hl[:n] if quads else None)
 
     def unused(self) -> bool:
         """No Fragments (or other view) refers to these buffers any more: only this object holds them."""
@@ -260,7 +268,7 @@ def _tri_setup(win, inv_w, clip, cull_front, cull_back, front_ccw):
                                    min(Y[t, 0], Y[t, 1], Y[t, 2]), max(Y[t, 0], Y[t, 1], Y[t, 2]), clip)
         if ix0 < ix1 and iy0 < iy1:
             live[t] = True
-            total += (ix1 - ix0) * (iy1 - iy0)
+            total += (ix1 - ix0 + 2) * (iy1 - iy0 + 2)  # room for the quads around the box
     return X, Y, live, total
 
 
@@ -291,12 +299,13 @@ def _weight_planes(win, t, x0, x1, x2, y0, y1, y2):
 
 @njit(cache=True)
 def _tri_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, units, early, func, write, dbuf,
-                t0, n, ox, oy, od, op, ob, oz, ow, off):
+                q, t0, n, ox, oy, od, op, ob, oz, ow, off, oh):
     """Rasterize live triangles t0.. into the buffers from index n; returns (next triangle, count).
 
     If the buffers fill up, the partial triangle is rolled back and its index returned so the caller can grow
-    the buffers and resume. Each row's covered run [j0, j1) is found first from the three integer edge
-    functions, then only its pixels are visited, left to right.
+    the buffers and resume. Each row's covered run is found first from the three integer edge functions, then
+    only its pixels are visited, left to right; with q = 2 the pixels come as 2x2 quads (TL, TR, BL, BR in window
+    x, y), each of a band of two rows, helper pixels flagged in oh.
     """
     T = X.shape[0]
     cap = ox.shape[0]
@@ -330,65 +339,103 @@ def _tri_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, 
         sx0, sx1, sx2 = dy0 * FIXED_ONE, dy1 * FIXED_ONE, dy2 * FIXED_ONE
         nx = ix1 - ix0
         n_start = n
-        for iy in range(iy0, iy1):
-            py = iy << SUBPIXEL_BITS
-            # E_k + c_k at ix0; pixel ix0 + j is covered where every E_k + c_k - sx_k j >= 1.
-            a0 = dx0 * (py - y1) - dy0 * (px - x1) + c0
-            a1 = dx1 * (py - y2) - dy1 * (px - x2) + c1
-            a2 = dx2 * (py - y0) - dy2 * (px - x0) + c2
-            # The covered run [j0, j1) of the row: every pixel tested without a data-dependent branch (a
-            # mispredicted exit per row cost more than the tests); a row of a convex triangle is one run.
-            j0, j1 = nx, 0
-            for j in range(nx):
-                hit = ((a0 - 1) | (a1 - 1) | (a2 - 1)) >= 0  # all three > 0
-                j0 = min(j0, j if hit else nx)
-                j1 = j + 1 if hit else j1
-                a0 -= sx0
-                a1 -= sx1
-                a2 -= sx2
-            if j0 >= j1:
-                continue
-            r0 = g[1] * iy + g[2]
-            r1 = g[4] * iy + g[5]
-            r2 = g[7] * iy + g[8]
-            row = height - 1 - iy
-            for ix in range(ix0 + j0, ix0 + j1):
-                b0 = g[0] * ix + r0
-                b1 = g[3] * ix + r1
-                b2 = g[6] * ix + r2
-                z = b0 * z0 + b1 * z1 + b2 * z2 + offset
-                if z < 0.0:
-                    z = 0.0
-                elif z > 1.0:
-                    z = 1.0
-                d = _quantize_depth(z)
-                if early == 0 or depth_passes(func, d, dbuf[row, ix]):
-                    if n >= cap:
-                        return t, n_start
-                    if write:
-                        dbuf[row, ix] = d
-                    p0 = b0 * w0
-                    p1 = b1 * w1
-                    p2 = b2 * w2
-                    sw = p0 + p1 + p2
-                    if sw > 0.0 and sw < np.inf:
-                        r = 1.0 / sw
-                        ob[n, 0] = p0 * r
-                        ob[n, 1] = p1 * r
-                        ob[n, 2] = p2 * r
-                    else:
-                        ob[n, 0] = b0
-                        ob[n, 1] = b1
-                        ob[n, 2] = b2
-                    ox[n] = ix
-                    oy[n] = iy
-                    od[n] = d
-                    op[n] = t
-                    oz[n] = z
-                    ow[n] = sw
-                    off[n] = front
-                    n += 1
+        # Bands of q rows (q = 2: 2x2 quads at even window x, y; q = 1: single pixels). A block is emitted when
+        # one of its covered pixels may pass the early depth test; its other pixels are helpers.
+        for by in range(iy0 - (iy0 & (q - 1)), iy1, q):
+            lo0, hi0 = _row_run(by, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2,
+                                c0, c1, c2, sx0, sx1, sx2)
+            lo1, hi1 = lo0, lo0
+            if q == 2:
+                lo1, hi1 = _row_run(by + 1, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1,
+                                    x2, y2, c0, c1, c2, sx0, sx1, sx2)
+            if hi0 <= lo0:
+                lo, hi = lo1, hi1
+            elif hi1 <= lo1:
+                lo, hi = lo0, hi0
+            else:
+                lo, hi = min(lo0, lo1), max(hi0, hi1)
+            for bx in range(lo - (lo & (q - 1)), hi, q):
+                if n + q * q > cap:
+                    return t, n_start
+                alive = False
+                for k in range(q * q):
+                    ix = bx + (k & 1)
+                    iy = by + (k >> 1)
+                    covered = (lo0 <= ix < hi0) if k < 2 else (lo1 <= ix < hi1)
+                    m = n + k
+                    d = _tri_fragment(g, ix, iy, z0, z1, z2, w0, w1, w2, offset, m, ob, oz, ow)
+                    if covered and early != 0:
+                        row = height - 1 - iy
+                        covered = depth_passes(func, d, dbuf[row, ix])
+                        if covered and write:
+                            dbuf[row, ix] = d
+                    alive = alive or covered
+                    ox[m] = ix
+                    oy[m] = iy
+                    od[m] = d
+                    op[m] = t
+                    off[m] = front
+                    oh[m] = not covered
+                if alive:
+                    n += q * q
     return T, n
+
+
+@njit(cache=True)
+def _row_run(iy, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2, c0, c1, c2, sx0, sx1,
+             sx2):
+    """The covered pixels [lo, hi) of window row iy of a triangle (empty outside its box rows [iy0, iy1)).
+
+    Every pixel of the box row is tested without a data-dependent branch (a mispredicted exit per row cost
+    more than the tests); a row of a convex triangle is one run.
+    """
+    if iy < iy0 or iy >= iy1:
+        return ix0, ix0
+    py = iy << SUBPIXEL_BITS
+    # E_k + c_k at ix0; pixel ix0 + j is covered where every E_k + c_k - sx_k j >= 1.
+    a0 = dx0 * (py - y1) - dy0 * (px - x1) + c0
+    a1 = dx1 * (py - y2) - dy1 * (px - x2) + c1
+    a2 = dx2 * (py - y0) - dy2 * (px - x0) + c2
+    j0, j1 = nx, 0
+    for j in range(nx):
+        hit = ((a0 - 1) | (a1 - 1) | (a2 - 1)) >= 0  # all three > 0
+        j0 = min(j0, j if hit else nx)
+        j1 = j + 1 if hit else j1
+        a0 -= sx0
+        a1 -= sx1
+        a2 -= sx2
+    if j0 >= j1:
+        return ix0, ix0
+    return ix0 + j0, ix0 + j1
+
+
+@njit(cache=True)
+def _tri_fragment(g, ix, iy, z0, z1, z2, w0, w1, w2, offset, m, ob, oz, ow) -> int:
+    """Perspective-correct weights, z and 1/w of pixel (ix, iy) of a triangle into row m; returns its 16-bit depth."""
+    b0 = g[0] * ix + (g[1] * iy + g[2])
+    b1 = g[3] * ix + (g[4] * iy + g[5])
+    b2 = g[6] * ix + (g[7] * iy + g[8])
+    z = b0 * z0 + b1 * z1 + b2 * z2 + offset
+    if z < 0.0:
+        z = 0.0
+    elif z > 1.0:
+        z = 1.0
+    p0 = b0 * w0
+    p1 = b1 * w1
+    p2 = b2 * w2
+    sw = p0 + p1 + p2
+    if sw > 0.0 and sw < np.inf:
+        r = 1.0 / sw
+        ob[m, 0] = p0 * r
+        ob[m, 1] = p1 * r
+        ob[m, 2] = p2 * r
+    else:
+        ob[m, 0] = b0
+        ob[m, 1] = b1
+        ob[m, 2] = b2
+    oz[m] = z
+    ow[m] = sw
+    return _quantize_depth(z)
 
 
 def _checked(win, inv_w, k: int) -> tuple[np.ndarray, np.ndarray]:
@@ -414,7 +461,7 @@ def _run(kernel, count: int, out: _Out, *args) -> int:
 
 
 def rasterize_triangles(win: np.ndarray, inv_w: np.ndarray, state: RenderState, width: int, height: int,
-                        early_depth: np.ndarray | None = None) -> Fragments:
+                        early_depth: np.ndarray | None = None, quads: bool = False) -> Fragments:
     """Fragments of triangles given as window xyz (T, 3, 3) with per-vertex 1/w_clip (T, 3).
 
     Culling uses the signed area of the snapped vertices with state.front_face / cull_face_mode; zero-area
@@ -433,8 +480,8 @@ def rasterize_triangles(win: np.ndarray, inv_w: np.ndarray, state: RenderState, 
     out = _buffers(cap, False)
     n = _run(_tri_kernel, win.shape[0], out, X, Y, live, win, inv_w, clip, front_ccw,
              INCLUDE_LOWER_HORIZONTAL_EDGES, bool(state.polygon_offset_fill), float(state.polygon_offset_factor),
-             float(state.polygon_offset_units), early, func, write, dbuf)
-    return out.fragments(n)
+             float(state.polygon_offset_units), early, func, write, dbuf, 2 if quads else 1)
+    return out.fragments(n, quads)
 
 
 @njit(cache=True)
@@ -488,12 +535,12 @@ def _line_setup(win, inv_w):
             ok = ok and np.isfinite(win[t, k, 2]) and np.isfinite(inv_w[t, k])
         if ok:
             valid[t] = True
-            total += int(max(abs(win[t, 1, 0] - win[t, 0, 0]), abs(win[t, 1, 1] - win[t, 0, 1]))) + 3
+            total += 4 * (int(max(abs(win[t, 1, 0] - win[t, 0, 0]), abs(win[t, 1, 1] - win[t, 0, 1]))) + 3)
     return valid, total
 
 
 @njit(cache=True)
-def _line_kernel(win, IW, valid, clip, early, func, write, dbuf, t0, n, ox, oy, od, op, ob, oz, ow, off):
+def _line_kernel(win, IW, valid, clip, early, func, write, dbuf, q, t0, n, ox, oy, od, op, ob, oz, ow, off, oh):
     """Rasterize valid segments t0.. (window xyz endpoints (L, 2, 3)) into the buffers; resumable like _tri_kernel.
 
     Endpoints are snapped to the 1/4096 grid (LINE_SUBPIXEL_BITS). Along the major axis every pixel centre
@@ -543,38 +590,52 @@ def _line_kernel(win, IW, valid, clip, early, func, write, dbuf, t0, n, ox, oy, 
                 # Attributes vary along the major axis only, as in llvmpipe ("preferred wide-lines formula"),
                 # and extrapolate (unclamped, as llvmpipe) at end pixels whose centres lie beyond an endpoint.
                 f = (ca - a0) * inv_len
-                z = min(max((1.0 - f) * za + f * zb, 0.0), 1.0)
-                d = _quantize_depth(z)
+                d = _quantize_depth(min(max((1.0 - f) * za + f * zb, 0.0), 1.0))
                 if early != 0 and not depth_passes(func, d, dbuf[height - 1 - iy, ix]):
                     continue
-                if n >= cap:
+                if n + q * q > cap:
                     return t, n_start
                 if write:
                     dbuf[height - 1 - iy, ix] = d
-                p0 = (1.0 - f) * wa
-                p1 = f * wb
-                sw = p0 + p1
-                if sw > 0.0 and sw < np.inf:
-                    r = 1.0 / sw
-                    ob[n, 0] = p0 * r
-                    ob[n, 1] = p1 * r
-                else:
-                    ob[n, 0] = 1.0 - f
-                    ob[n, 1] = f
-                ob[n, 2] = 0.0
-                ox[n] = ix
-                oy[n] = iy
-                od[n] = d
-                op[n] = t
-                oz[n] = z
-                ow[n] = sw
-                off[n] = True
-                n += 1
+                # q = 2: the 2x2 quad holding the pixel, the other three as helpers (a quad per line pixel).
+                bx, by = ix - (ix & (q - 1)), iy - (iy & (q - 1))
+                for k in range(q * q):
+                    px, py = bx + (k & 1), by + (k >> 1)
+                    m = n + k
+                    major = (px if x_major else py) << LINE_SUBPIXEL_BITS  # ca for the pixel itself
+                    od[m] = _line_fragment(major, a0, inv_len, za, zb, wa, wb, m, ob, oz, ow)
+                    ox[m] = px
+                    oy[m] = py
+                    op[m] = t
+                    off[m] = True
+                    oh[m] = not (px == ix and py == iy)
+                n += q * q
     return L, n
 
 
+@njit(cache=True)
+def _line_fragment(ca, a0, inv_len, za, zb, wa, wb, m, ob, oz, ow) -> int:
+    """Weights, z and 1/w into row m of the line pixel whose major-axis centre is ca; returns its 16-bit depth."""
+    f = (ca - a0) * inv_len
+    z = min(max((1.0 - f) * za + f * zb, 0.0), 1.0)
+    p0 = (1.0 - f) * wa
+    p1 = f * wb
+    sw = p0 + p1
+    if sw > 0.0 and sw < np.inf:
+        r = 1.0 / sw
+        ob[m, 0] = p0 * r
+        ob[m, 1] = p1 * r
+    else:
+        ob[m, 0] = 1.0 - f
+        ob[m, 1] = f
+    ob[m, 2] = 0.0
+    oz[m] = z
+    ow[m] = sw
+    return _quantize_depth(z)
+
+
 def rasterize_lines(win: np.ndarray, inv_w: np.ndarray, state: RenderState, width: int, height: int,
-                    early_depth: np.ndarray | None = None) -> Fragments:
+                    early_depth: np.ndarray | None = None, quads: bool = False) -> Fragments:
     """Fragments of width-1 segments given as window xyz endpoints (L, 2, 3) with 1/w_clip (L, 2).
 
     GL's diamond-exit rule exactly (ties broken by the spec's -(eps, eps^2) perturbation); bary holds
@@ -585,12 +646,13 @@ def rasterize_lines(win: np.ndarray, inv_w: np.ndarray, state: RenderState, widt
     early, func, write, dbuf, cap = _early_depth(state, early_depth, width, height, total)
     out = _buffers(cap, False)
     n = _run(_line_kernel, win.shape[0], out, win, inv_w, valid, _clip_rect(state, width, height), early, func,
-             write, dbuf)
-    return out.fragments(n)
+             write, dbuf, 2 if quads else 1)
+    return out.fragments(n, quads)
 
 
 @njit(cache=True)
-def _point_kernel(win, IW, S, clip, lower, early, func, write, dbuf, t0, n, ox, oy, od, op, ob, oz, ow, off, opc):
+def _point_kernel(win, IW, S, clip, lower, early, func, write, dbuf, q, t0, n, ox, oy, od, op, ob, oz, ow, off, oh,
+                  opc):
     """Rasterize points t0.. as size x size squares (ES 2.0 section 3.3) into the buffers; resumable.
 
     Points with a non-finite or out-of-limit position or 1/w are skipped.
@@ -617,33 +679,41 @@ def _point_kernel(win, IW, S, clip, lower, early, func, write, dbuf, t0, n, ox, 
         z = min(max(win[t, 2], 0.0), 1.0)
         d = _quantize_depth(z)
         n_start = n
-        for iy in range(iy0, iy1):
-            row = height - 1 - iy
-            for ix in range(ix0, ix1):
-                if early == 0 or depth_passes(func, d, dbuf[row, ix]):
-                    if n >= cap:
-                        return t, n_start
-                    if write:
-                        dbuf[row, ix] = d
-                    ox[n] = ix
-                    oy[n] = iy
-                    od[n] = d
-                    op[n] = t
-                    ob[n, 0] = 1.0
-                    ob[n, 1] = 0.0
-                    ob[n, 2] = 0.0
-                    oz[n] = z
-                    ow[n] = IW[t]
-                    off[n] = True
+        for by in range(iy0 - (iy0 & (q - 1)), iy1, q):
+            for bx in range(ix0 - (ix0 & (q - 1)), ix1, q):
+                if n + q * q > cap:
+                    return t, n_start
+                alive = False
+                for k in range(q * q):
+                    ix, iy = bx + (k & 1), by + (k >> 1)
+                    covered = ix0 <= ix < ix1 and iy0 <= iy < iy1
+                    if covered and early != 0:
+                        covered = depth_passes(func, d, dbuf[height - 1 - iy, ix])
+                        if covered and write:
+                            dbuf[height - 1 - iy, ix] = d
+                    alive = alive or covered
+                    m = n + k
+                    ox[m] = ix
+                    oy[m] = iy
+                    od[m] = d
+                    op[m] = t
+                    ob[m, 0] = 1.0
+                    ob[m, 1] = 0.0
+                    ob[m, 2] = 0.0
+                    oz[m] = z
+                    ow[m] = IW[t]
+                    off[m] = True
+                    oh[m] = not covered
                     # gl_PointCoord: s to the right, t downwards (origin at the upper left, ES 2.0 3.3).
-                    opc[n, 0] = 0.5 + (ix + PIXEL_CENTER - x) / size
-                    opc[n, 1] = 0.5 - (iy + PIXEL_CENTER - y) / size
-                    n += 1
+                    opc[m, 0] = 0.5 + (ix + PIXEL_CENTER - x) / size
+                    opc[m, 1] = 0.5 - (iy + PIXEL_CENTER - y) / size
+                if alive:
+                    n += q * q
     return count, n
 
 
 def rasterize_points(win: np.ndarray, inv_w: np.ndarray, size: np.ndarray, state: RenderState, width: int,
-                     height: int, early_depth: np.ndarray | None = None) -> Fragments:
+                     height: int, early_depth: np.ndarray | None = None, quads: bool = False) -> Fragments:
     """Fragments of points: squares of side size (clamped to ALIASED_POINT_SIZE_RANGE) centred at each vertex.
 
     Covers the pixels whose centres fall inside (left/lower sides inclusive); point_coord is gl_PointCoord.
@@ -652,9 +722,9 @@ def rasterize_points(win: np.ndarray, inv_w: np.ndarray, size: np.ndarray, state
     win, inv_w = win[:, 0], inv_w[:, 0]
     size = np.broadcast_to(np.asarray(size, np.float64), (win.shape[0],))
     size = np.clip(np.nan_to_num(size, nan=POINT_SIZE_MIN), POINT_SIZE_MIN, POINT_SIZE_MAX)  # +inf -> max
-    total = int(((np.ceil(size) + 1) ** 2).sum())  # each square covers at most (ceil(size) + 1)^2 centres
+    total = int(((np.ceil(size) + 3) ** 2).sum())  # (ceil(size) + 1)^2 centres, widened to whole quads
     early, func, write, dbuf, cap = _early_depth(state, early_depth, width, height, total)
     out = _buffers(cap, True)
     n = _run(_point_kernel, win.shape[0], out, win, inv_w, size, _clip_rect(state, width, height),
-             INCLUDE_LOWER_HORIZONTAL_EDGES, early, func, write, dbuf)
-    return out.fragments(n)
+             INCLUDE_LOWER_HORIZONTAL_EDGES, early, func, write, dbuf, 2 if quads else 1)
+    return out.fragments(n, quads)
