@@ -17,6 +17,8 @@ import numpy as np
 
 from tinygl.core import enums as E
 
+from .textures import RawTextureGL
+
 # GL 3.x names WebGL lacks.
 _GL_RGB8 = 0x8051  # no alpha channel, as tinygl's RGB565 (ALPHA_BITS 0): destination alpha reads as 1
 _GL_DEPTH_COMPONENT16 = 0x81A5
@@ -105,6 +107,8 @@ class Llvmpipe:
         self._targets: dict[tuple[int, int], Any] = {}
         self._programs: dict[str, Any] = {}
         self._shared_buffers: dict[int, tuple[np.ndarray, Any]] = {}
+        self._texture_gl: RawTextureGL | None = None
+        self._live_textures: list[int] = []
         self.depth_bits = 0
 
     # -- framebuffer -------------------------------------------------------------------------------------
@@ -174,6 +178,12 @@ class Llvmpipe:
             if name not in prog:  # the GLSL compiler dropped an unused uniform
                 continue
             kind = types[name]
+            if kind.startswith("sampler"):  # a reference.textures.TextureSpec, uploaded for this draw
+                if self._texture_gl is None:
+                    self._texture_gl = RawTextureGL()
+                self._live_textures.append(self._texture_gl.upload(value))
+                prog[name].value = value.unit
+                continue
             if kind.startswith("mat"):
                 data = np.asarray(value, dtype=np.float32).T  # GL wants column-major
             elif kind in ("int", "bool") or kind.startswith(("ivec", "bvec")):
@@ -209,6 +219,9 @@ class Llvmpipe:
         vao.release()
         for buf in buffers:
             buf.release()
+        for texture in self._live_textures:
+            self._texture_gl.delete(texture)
+        self._live_textures.clear()
 
     def _clear(self, clear: Any, width: int, height: int) -> None:
         gl = self.gl

@@ -22,6 +22,8 @@ from tinygl import fragment_shader, vertex_shader
 from tinygl.core import enums as E
 from tinygl.shaders import book, glsl
 
+from .textures import upload_tinygl
+
 # --------------------------------------------------------------------------------------------------------
 # Data model
 # --------------------------------------------------------------------------------------------------------
@@ -501,7 +503,10 @@ def _apply_state(gl: Any, state: State, width: int, height: int) -> None:
 
 
 def _set_uniform(gl: Any, loc: Any, kind: str, value: Any) -> None:
-    if kind.startswith("mat"):
+    if kind.startswith("sampler"):  # a reference.textures.TextureSpec: created, bound to its unit
+        upload_tinygl(gl, value)
+        gl.uniform1i(loc, value.unit)
+    elif kind.startswith("mat"):
         n = int(kind[3])
         gl.__getattribute__(f"uniformMatrix{n}fv")(loc, False, f32(np.asarray(value).T.reshape(-1)))
     elif kind == "float":

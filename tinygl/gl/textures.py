@@ -472,7 +472,7 @@ class TextureCalls(ErrorState):
                 arrays = (S.INCOMPLETE_TEXELS, S.INCOMPLETE_LEVELS, S.INCOMPLETE_PARAMS)
             else:
                 arrays = texture.packed()
-            uniforms[name] = S.BoundTexture(unit, *arrays)
+            uniforms[name] = S.BoundTexture(unit, gtype.name == "samplerCube", *arrays)
         return True
 
 

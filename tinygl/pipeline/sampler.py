@@ -44,10 +44,12 @@ LOD_MINIFY = 1000.0
 class BoundTexture(NamedTuple):
     """One texture unit's state as a sampler uniform hands it to a shader (the packed arrays of ``pack``).
 
-    ``stage`` is "fragment" (implicit LOD from the 2x2 quads) or "vertex" (no derivatives: LOD 0).
+    ``cube`` is the uniform's type (samplerCube, else sampler2D); ``stage`` is "fragment" (implicit LOD from the
+    2x2 quads) or "vertex" (no derivatives: LOD 0).
     """
 
     unit: int
+    cube: bool
     texels: np.ndarray
     levels: np.ndarray
     params: np.ndarray

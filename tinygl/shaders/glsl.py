@@ -444,3 +444,11 @@ def mat4(*args: ArrayLike) -> np.ndarray:
     row-major ``mat4(...)`` with the same 16 numbers. ``mat4(s)`` is s times the identity.
     """
     return _matrix(4, args)
+
+
+# Texture lookups and derivatives (OES_standard_derivatives) live in their own module.
+from tinygl.shaders.glsl_texture import (dFdx, dFdy, fwidth, texture2D, texture2DLod, texture2DProj,  # noqa: E402
+                                         texture2DProjLod, textureCube, textureCubeLod)
+
+__all__ += ["dFdx", "dFdy", "fwidth", "texture2D", "texture2DProj", "texture2DLod", "texture2DProjLod",
+            "textureCube", "textureCubeLod"]
