@@ -36,6 +36,16 @@ def color_cube(face_colors: bool = False) -> tuple[np.ndarray, np.ndarray]:
     return points, colors
 
 
+#: Texture coordinates of each face's corners a, b, c, d (book 7.5.3: (0, 0), (0, 1), (1, 1), (1, 0)).
+QUAD_TEX_COORDS = np.array([[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]], dtype=np.float32)
+
+
+def cube_tex_coords() -> np.ndarray:
+    """The 36 texture coordinates quad() pushes beside color_cube()'s points (a, b, c, a, c, d per face; the printed
+    code pushes ``vertexColors[a]`` for d, a slip for ``texCoord[3]``)."""
+    return np.tile(QUAD_TEX_COORDS[[0, 1, 2, 0, 2, 3]], (len(CUBE_FACES), 1))
+
+
 def _mid(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return 0.5 * (a + b)
 
