@@ -22,8 +22,8 @@ class PipelineRecorder:
         self.draws.append(dict(program=program, attributes=attributes, uniforms=uniforms, mode=mode,
                                indices=np.array(indices), state=state, fb=fb))
 
-    def clear(self, fb, state, color, depth) -> None:
-        self.clears.append(dict(fb=fb, state=state, color=color, depth=depth))
+    def clear(self, fb, state, color, depth, stencil=None) -> None:
+        self.clears.append(dict(fb=fb, state=state, color=color, depth=depth, stencil=stencil))
 
 
 @pytest.fixture

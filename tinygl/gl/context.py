@@ -17,6 +17,8 @@ The context is composed of one mixin per group of calls, each in its own module 
     uniforms.UniformCalls           uniform*, uniformMatrix*fv, getUniform
     draws.DrawCalls                 drawArrays, drawElements: validation, vertex decoding, the pipeline call
     pixels.PixelCalls               clear, readPixels, pixelStorei
+    stencil.StencilCalls            stencilFunc/Op/Mask(Separate), clearStencil
+    framebuffer_objects.FramebufferObjects  framebuffers, renderbuffers, their attachments and status
 
 Call arguments convert to WebGL types in arguments.py; implementation limits are in limits.py.
 """
@@ -30,6 +32,7 @@ from tinygl.gl.arguments import INT32_MAX, INT32_MIN, as_glint
 from tinygl.gl.buffer_objects import BufferObjects
 from tinygl.gl.draws import MODES, DrawCalls
 from tinygl.gl.framebuffer import Framebuffer
+from tinygl.gl.framebuffer_objects import FramebufferObjects
 from tinygl.gl.limits import (MAX_BUFFER_BYTES, MAX_DRAW_VERTICES, MAX_READ_PIXELS, MAX_TEXTURE_UNITS,
                               MAX_VIEWPORT, RENDERER, SHADING_LANGUAGE_VERSION, VENDOR, VERSION,
                               VIEWPORT_BOUNDS)
@@ -37,30 +40,34 @@ from tinygl.gl.parameters import ParameterQueries
 from tinygl.gl.pixels import CLEAR_BITS, PixelCalls
 from tinygl.gl.program_objects import ProgramObjects
 from tinygl.gl.shader_objects import Shader, ShaderObjects
-from tinygl.gl.state import BLEND_EQUATIONS, BLEND_FACTORS, CAP_FIELDS, DEPTH_FUNCS, OTHER_CAPS, FixedFunctionState
+from tinygl.gl.state import BLEND_EQUATIONS, BLEND_FACTORS, CAP_FIELDS, DEPTH_FUNCS, FixedFunctionState
+from tinygl.gl.stencil import StencilCalls
 from tinygl.gl.uniforms import UniformCalls
 from tinygl.gl.vertex_arrays import VertexArrays, VertexAttrib
 
 # The names this module has always offered (limits, enum sets, object classes), now defined beside their calls.
 __all__ = ["WebGLRenderingContext", "create_context", "Shader", "VertexAttrib", "MAX_VIEWPORT", "VIEWPORT_BOUNDS",
            "MAX_TEXTURE_UNITS", "MAX_BUFFER_BYTES", "MAX_DRAW_VERTICES", "MAX_READ_PIXELS", "MODES", "DEPTH_FUNCS",
-           "BLEND_FACTORS", "BLEND_EQUATIONS", "CAP_FIELDS", "OTHER_CAPS", "CLEAR_BITS", "VENDOR", "RENDERER",
+           "BLEND_FACTORS", "BLEND_EQUATIONS", "CAP_FIELDS", "CLEAR_BITS", "VENDOR", "RENDERER",
            "VERSION", "SHADING_LANGUAGE_VERSION", "INT32_MIN", "INT32_MAX"]
 
 
 class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects, VertexArrays, ShaderObjects,
-                            ProgramObjects, UniformCalls, DrawCalls, PixelCalls):
-    """A WebGL 1 context drawing into an RGB565 + depth16 Framebuffer of width x height pixels."""
+                            ProgramObjects, UniformCalls, DrawCalls, PixelCalls, StencilCalls, FramebufferObjects):
+    """A WebGL 1 context drawing into an RGB565 + depth16 (+ stencil8) Framebuffer of width x height pixels,
+    or into a bound framebuffer object."""
 
-    def __init__(self, width: int, height: int) -> None:
+    def __init__(self, width: int, height: int, stencil: bool = False) -> None:
         width, height = as_glint(width), as_glint(height)
         if not (1 <= width <= MAX_VIEWPORT and 1 <= height <= MAX_VIEWPORT):
             raise ValueError(f"context size must be 1..{MAX_VIEWPORT} x 1..{MAX_VIEWPORT}, got {width} x {height}")
         self.drawingBufferWidth = width
         self.drawingBufferHeight = height
         self.canvas = SimpleNamespace(width=width, height=height)
-        self.default_framebuffer = Framebuffer(width, height)
+        self.default_framebuffer = Framebuffer(width, height, stencil=bool(stencil))
         self._init_errors()
+        self._init_stencil()
+        self._init_framebuffers()
         self._init_state(width, height)
         self._init_pixels()
         self._init_buffers()
@@ -72,8 +79,8 @@ class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects,
         return False
 
     def getContextAttributes(self) -> dict[str, Any]:
-        """The drawing buffer as created: RGB565 without alpha, 16-bit depth, no stencil or antialiasing."""
-        return {"alpha": False, "depth": True, "stencil": False, "antialias": False, "premultipliedAlpha": True,
+        """The drawing buffer as created: RGB565 without alpha, 16-bit depth, stencil8 if asked for, no antialiasing."""
+        return {"alpha": False, "depth": True, "stencil": self.default_framebuffer.has_stencil, "antialias": False, "premultipliedAlpha": True,
                 "preserveDrawingBuffer": True, "failIfMajorPerformanceCaveat": False, "desynchronized": False,
                 "powerPreference": "default"}
 
@@ -106,6 +113,12 @@ WebGLRenderingContext.FALSE = 0  # type: ignore[attr-defined]
 WebGLRenderingContext.TRUE = 1  # type: ignore[attr-defined]
 
 
-def create_context(width: int, height: int) -> WebGLRenderingContext:
-    """A WebGL 1 context over a width x height RGB565 framebuffer (WebGLUtils.setupWebGL(canvas) in the book)."""
-    return WebGLRenderingContext(width, height)
+def create_context(width: int, height: int, *, stencil: bool = False, antialias: bool = False) -> WebGLRenderingContext:
+    """A WebGL 1 context over a width x height RGB565 framebuffer (WebGLUtils.setupWebGL(canvas) in the book).
+
+    ``stencil=True`` adds a STENCIL_INDEX8 plane, as WebGL's context attribute does. ``antialias`` is a
+    request WebGL lets an implementation decline: tinygl has no multisampling, so it is accepted and
+    getContextAttributes() reports antialias False (SAMPLES 0).
+    """
+    del antialias  # declined, as WebGL allows; reported False
+    return WebGLRenderingContext(width, height, stencil=stencil)

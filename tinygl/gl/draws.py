@@ -13,7 +13,6 @@ from tinygl.gl import buffers as B
 from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
-from tinygl.gl.framebuffer import Framebuffer
 from tinygl.gl.limits import MAX_DRAW_VERTICES
 from tinygl.gl.program import PER_VERTEX_WIDTHS, Program
 from tinygl.gl.state import snapshot
@@ -26,7 +25,6 @@ MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_S
 class DrawCalls(ErrorState):
     """drawArrays and drawElements over the context's vertex arrays, current program and state."""
 
-    default_framebuffer: Framebuffer
     _state: RenderState  # state.FixedFunctionState
     _bindings: dict[int, B.Buffer | None]  # buffer_objects.BufferObjects: the ELEMENT_ARRAY_BUFFER
     _attribs: list[VertexAttrib]  # vertex_arrays.VertexArrays
@@ -96,8 +94,12 @@ class DrawCalls(ErrorState):
         return True
 
     def _draw(self, program: Program, mode: int, first: int, count: int, indices: np.ndarray) -> None:
-        """Decode vertices first..first+count-1 of every attribute the program reads and run the pipeline."""
+        """Decode vertices first..first+count-1 of every attribute the program reads and run the pipeline
+        into the bound framebuffer (INVALID_FRAMEBUFFER_OPERATION if incomplete; WebGL's stencil rule)."""
         assert program.vertex is not None
+        target = self._bound_target()
+        if target is None or not self._stencil_faces_agree(8 if target.has_stencil else 0):
+            return None
         attributes = {name: _attribute_rows(self._attribs[location], PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
                                             first, count)
                       for name, location in program.attrib_locations.items()}
@@ -105,7 +107,7 @@ class DrawCalls(ErrorState):
                     for name, v in program.uniform_values.items()}
         from tinygl.pipeline.draw import draw  # looked up per call: tests swap in a recorder
 
-        draw(program, attributes, uniforms, mode, indices, snapshot(self._state), self.default_framebuffer)
+        draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target)
 
 
 def _attribute_rows(attrib: VertexAttrib, width: int, first: int, count: int) -> np.ndarray:

@@ -16,7 +16,7 @@ from tinygl.gl.limits import (MAX_TEXTURE_UNITS, MAX_VIEWPORT, RENDERER, SHADING
                               VERSION)
 from tinygl.gl.pixels import PIXEL_STORE_DEFAULTS
 from tinygl.gl.program import MAX_VERTEX_ATTRIBS
-from tinygl.gl.state import CAP_FIELDS, OTHER_CAPS
+from tinygl.gl.state import CAP_FIELDS
 from tinygl.pipeline import fixed
 
 
@@ -47,19 +47,55 @@ def _capability(cap: int) -> Callable[[Any], bool]:
     return lambda gl: gl.isEnabled(cap)
 
 
+def _stencil(face: str, field: str) -> Callable[[Any], int]:
+    """getParameter of one face's stencil state."""
+    return lambda gl: getattr(getattr(gl._state, face), field)
+
+
+def _bound_bits(index: int) -> Callable[[Any], int]:
+    """RED/GREEN/BLUE/ALPHA_BITS of the bound framebuffer (0 for an incomplete one)."""
+    def bits(gl: Any) -> int:
+        target = gl._peek_target()
+        return 0 if target is None else target.bits[index]
+    return bits
+
+
+def _plane_bits(plane: str, count: int) -> Callable[[Any], int]:
+    """DEPTH_BITS / STENCIL_BITS of the bound framebuffer: count when it has that plane, else 0."""
+    def bits(gl: Any) -> int:
+        target = gl._peek_target()
+        return count if target is not None and getattr(target, plane).size else 0
+    return bits
+
+
+def _read_format(gl: Any, default_value: int, fbo_value: int) -> int:
+    """IMPLEMENTATION_COLOR_READ_*: the raw RGB565 words on the panel, RGBA/UNSIGNED_BYTE on an object."""
+    return default_value if gl._framebuffer is None else fbo_value
+
+
 def _pixel_store(pname: int) -> Callable[[Any], Any]:
     """getParameter of a pixelStorei parameter answers its current value."""
     return lambda gl: gl._pixel_store[pname]
 
 
 PARAMETERS: dict[int, Callable[[Any], Any]] = {
-    **{cap: _capability(cap) for cap in (*CAP_FIELDS, *OTHER_CAPS)},
+    **{cap: _capability(cap) for cap in CAP_FIELDS},
     **{pname: _pixel_store(pname) for pname in PIXEL_STORE_DEFAULTS},
     E.VIEWPORT: lambda gl: _i32s(gl._state.viewport),
     E.SCISSOR_BOX: lambda gl: _i32s(gl._state.scissor_box),
     E.COLOR_CLEAR_VALUE: lambda gl: _f32s(gl._clear_color),
     E.DEPTH_CLEAR_VALUE: lambda gl: gl._clear_depth,
-    E.STENCIL_CLEAR_VALUE: lambda gl: 0,
+    E.STENCIL_CLEAR_VALUE: lambda gl: gl._clear_stencil,
+    **{pname: _stencil("stencil_front", field) for pname, field in (
+        (E.STENCIL_FUNC, "func"), (E.STENCIL_REF, "ref"), (E.STENCIL_VALUE_MASK, "value_mask"),
+        (E.STENCIL_WRITEMASK, "write_mask"), (E.STENCIL_FAIL, "fail"), (E.STENCIL_PASS_DEPTH_FAIL, "zfail"),
+        (E.STENCIL_PASS_DEPTH_PASS, "zpass"))},
+    **{pname: _stencil("stencil_back", field) for pname, field in (
+        (E.STENCIL_BACK_FUNC, "func"), (E.STENCIL_BACK_REF, "ref"), (E.STENCIL_BACK_VALUE_MASK, "value_mask"),
+        (E.STENCIL_BACK_WRITEMASK, "write_mask"), (E.STENCIL_BACK_FAIL, "fail"),
+        (E.STENCIL_BACK_PASS_DEPTH_FAIL, "zfail"), (E.STENCIL_BACK_PASS_DEPTH_PASS, "zpass"))},
+    E.FRAMEBUFFER_BINDING: lambda gl: gl._framebuffer,
+    E.RENDERBUFFER_BINDING: lambda gl: gl._renderbuffer,
     E.DEPTH_RANGE: lambda gl: _f32s(gl._state.depth_range),
     E.DEPTH_FUNC: lambda gl: gl._state.depth_func,
     E.DEPTH_WRITEMASK: lambda gl: gl._state.depth_mask,
@@ -80,12 +116,12 @@ PARAMETERS: dict[int, Callable[[Any], Any]] = {
     E.ELEMENT_ARRAY_BUFFER_BINDING: lambda gl: gl._bindings[E.ELEMENT_ARRAY_BUFFER],
     E.CURRENT_PROGRAM: lambda gl: gl._program,
     E.SUBPIXEL_BITS: lambda gl: fixed.SUBPIXEL_BITS,
-    E.DEPTH_BITS: lambda gl: fixed.DEPTH_BITS,
-    E.RED_BITS: lambda gl: fixed.RED_BITS,
-    E.GREEN_BITS: lambda gl: fixed.GREEN_BITS,
-    E.BLUE_BITS: lambda gl: fixed.BLUE_BITS,
-    E.ALPHA_BITS: lambda gl: 0,
-    E.STENCIL_BITS: lambda gl: 0,
+    E.DEPTH_BITS: _plane_bits("depth", fixed.DEPTH_BITS),
+    E.RED_BITS: _bound_bits(0),
+    E.GREEN_BITS: _bound_bits(1),
+    E.BLUE_BITS: _bound_bits(2),
+    E.ALPHA_BITS: _bound_bits(3),
+    E.STENCIL_BITS: _plane_bits("stencil", 8),
     E.SAMPLE_BUFFERS: lambda gl: 0,
     E.SAMPLES: lambda gl: 0,
     E.MAX_VIEWPORT_DIMS: lambda gl: _i32s((MAX_VIEWPORT, MAX_VIEWPORT)),
@@ -101,12 +137,12 @@ PARAMETERS: dict[int, Callable[[Any], Any]] = {
     E.MAX_TEXTURE_SIZE: lambda gl: 1024,
     E.MAX_CUBE_MAP_TEXTURE_SIZE: lambda gl: 1024,
     E.MAX_RENDERBUFFER_SIZE: lambda gl: MAX_VIEWPORT,
-    E.IMPLEMENTATION_COLOR_READ_FORMAT: lambda gl: E.RGB,
-    E.IMPLEMENTATION_COLOR_READ_TYPE: lambda gl: E.UNSIGNED_SHORT_5_6_5,
+    E.IMPLEMENTATION_COLOR_READ_FORMAT: lambda gl: _read_format(gl, E.RGB, E.RGBA),
+    E.IMPLEMENTATION_COLOR_READ_TYPE: lambda gl: _read_format(gl, E.UNSIGNED_SHORT_5_6_5, E.UNSIGNED_BYTE),
     E.COMPRESSED_TEXTURE_FORMATS: lambda gl: np.zeros(0, dtype=np.uint32),
     E.GENERATE_MIPMAP_HINT: lambda gl: gl._hint,
-    E.SAMPLE_COVERAGE_VALUE: lambda gl: gl._sample_coverage[0],
-    E.SAMPLE_COVERAGE_INVERT: lambda gl: gl._sample_coverage[1],
+    E.SAMPLE_COVERAGE_VALUE: lambda gl: gl._state.sample_coverage_value,
+    E.SAMPLE_COVERAGE_INVERT: lambda gl: gl._state.sample_coverage_invert,
     E.VENDOR: lambda gl: VENDOR,
     E.RENDERER: lambda gl: RENDERER,
     E.VERSION: lambda gl: VERSION,

@@ -12,7 +12,7 @@ import numpy as np
 from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glboolean, as_glclampf, as_glint
 from tinygl.gl.errors import ErrorState
-from tinygl.gl.framebuffer import Framebuffer
+from tinygl.core.targets import RenderTarget
 from tinygl.gl.limits import MAX_READ_PIXELS
 from tinygl.gl.state import snapshot
 from tinygl.core.state import RenderState
@@ -26,10 +26,10 @@ PIXEL_STORE_DEFAULTS = {E.PACK_ALIGNMENT: 4, E.UNPACK_ALIGNMENT: 4, E.UNPACK_FLI
 class PixelCalls(ErrorState):
     """clearColor, clearDepth, clearStencil, clear, pixelStorei, readPixels."""
 
-    default_framebuffer: Framebuffer
     _state: RenderState  # state.FixedFunctionState: what clear's snapshot copies
     _clear_color: tuple[float, float, float, float]
     _clear_depth: float
+    _clear_stencil: int  # stencil.StencilCalls
     _pixel_store: dict[int, Any]
 
     def _init_pixels(self) -> None:
@@ -46,22 +46,23 @@ class PixelCalls(ErrorState):
         """The depth clear() writes, clamped to [0, 1]."""
         self._clear_depth = as_glclampf(depth)
 
-    def clearStencil(self, s: int) -> None:
-        """Accepted for porting; there is no stencil buffer (STENCIL_BITS is 0)."""
-        as_glint(s)
-
     def clear(self, mask: int) -> None:
-        """Clear the colour and/or depth buffer (COLOR_BUFFER_BIT | DEPTH_BUFFER_BIT), honouring scissor, mask, dither."""
+        """Clear the bound framebuffer's colour, depth and/or stencil (COLOR_/DEPTH_/STENCIL_BUFFER_BIT), honouring
+        scissor, colour mask, dither, depth mask and the front stencil write mask."""
         mask = as_glint(mask)
         if mask & ~CLEAR_BITS:
             return self._record(E.INVALID_VALUE)
+        target = self._bound_target()
+        if target is None:
+            return None
         color = self._clear_color if mask & E.COLOR_BUFFER_BIT else None
         depth = self._clear_depth if mask & E.DEPTH_BUFFER_BIT else None
-        if color is None and depth is None:
+        stencil = self._clear_stencil if mask & E.STENCIL_BUFFER_BIT and target.has_stencil else None
+        if color is None and depth is None and stencil is None:
             return None
         from tinygl.pipeline.ops import clear  # looked up per call: tests swap in a recorder
 
-        clear(self.default_framebuffer, snapshot(self._state), color, depth)
+        clear(target, snapshot(self._state), color, depth, stencil)
         return None
 
     def pixelStorei(self, pname: int, param: Any) -> None:
@@ -84,11 +85,12 @@ class PixelCalls(ErrorState):
 
     def readPixels(self, x: int, y: int, width: int, height: int, format: int, type: int,
                    pixels: np.ndarray | None = None) -> np.ndarray | None:
-        """Read a window rectangle (bottom-left origin) as RGBA/UNSIGNED_BYTE, rows bottom to top.
+        """Read a window rectangle (bottom-left origin) of the bound framebuffer as RGBA/UNSIGNED_BYTE, rows bottom to top.
 
-        Also RGB/UNSIGNED_SHORT_5_6_5 (the IMPLEMENTATION_COLOR_READ pair) gives the raw RGB565 words.
-        RGB565 expands to 8 bits by bit replication (r8 = r5 << 3 | r5 >> 2); alpha reads 255
-        (ALPHA_BITS is 0). Pixels outside the framebuffer are left untouched in ``pixels``, as the
+        On the default framebuffer RGB/UNSIGNED_SHORT_5_6_5 (its IMPLEMENTATION_COLOR_READ pair) gives the raw
+        RGB565 words; RGB565 expands to 8 bits by bit replication (r8 = r5 << 3 | r5 >> 2) and alpha reads
+        255 (ALPHA_BITS is 0). A framebuffer object's colour image reads back exactly as stored (its 8-bit
+        values; an RGBA8 texture gives back the very bytes drawn). Pixels outside the framebuffer are left untouched in ``pixels``, as the
         current WebGL spec ("Reading Pixels Outside the Framebuffer") says, and are 0 in a new array.
         Fills ``pixels`` (a C-contiguous uint8 / uint16 array, at least width*height*4 / *1 values)
         or returns a new (height, width, 4) / (height, width) array; None after an error.
@@ -102,8 +104,11 @@ class PixelCalls(ErrorState):
         if width < 0 or height < 0:
             self._record(E.INVALID_VALUE)
             return None
-        raw565 = (fmt, gl_type) == (E.RGB, E.UNSIGNED_SHORT_5_6_5)
-        if not raw565 and (fmt, gl_type) != (E.RGBA, E.UNSIGNED_BYTE):
+        target = self._bound_target()
+        if target is None:
+            return None
+        raw565 = (fmt, gl_type) == (E.RGB, E.UNSIGNED_SHORT_5_6_5) and target.color565.size > 0
+        if (not raw565 and (fmt, gl_type) != (E.RGBA, E.UNSIGNED_BYTE)) or target.color.size == 0:
             self._record(E.INVALID_OPERATION)
             return None
         dtype, channels = (np.uint16, 1) if raw565 else (np.uint8, 4)
@@ -121,23 +126,26 @@ class PixelCalls(ErrorState):
             out = np.zeros(shape, dtype=dtype)
         else:
             out = pixels.reshape(-1)[:width * height * channels].reshape(shape)  # a view: writes go to pixels
-        inside, words = self._read_window(x, y, width, height)
+        inside, values = _read_window(target, x, y, width, height)
         if raw565:
-            out[inside] = words
-        else:
+            out[inside] = values
+        elif target.color565.size:
             from tinygl.color import rgb565_to_rgb888  # imported here: Pillow stays out of import tinygl
 
-            out[inside + (slice(0, 3),)] = rgb565_to_rgb888(words)
+            out[inside + (slice(0, 3),)] = rgb565_to_rgb888(values)
             out[inside + (3,)] = 255
+        else:
+            out[inside] = values
         return out if pixels is None else pixels
 
-    def _read_window(self, x: int, y: int, width: int, height: int) -> tuple[tuple[slice, slice], np.ndarray]:
-        """The part of a window rectangle inside the framebuffer: its (rows, cols) slices within the
-        rectangle (row 0 = window row y, the bottom) and its RGB565 words."""
-        fb = self.default_framebuffer
-        x0, x1 = min(max(x, 0), fb.width), max(min(x + width, fb.width), 0)
-        y0, y1 = min(max(y, 0), fb.height), max(min(y + height, fb.height), 0)
-        x1, y1 = max(x1, x0), max(y1, y0)
-        rows = fb.height - 1 - np.arange(y0, y1)  # window y -> panel row
-        return (slice(y0 - y, y1 - y), slice(x0 - x, x1 - x)), fb.color[rows, x0:x1]
+
+def _read_window(target: RenderTarget, x: int, y: int, width: int,
+                 height: int) -> tuple[tuple[slice, slice], np.ndarray]:
+    """The part of a window rectangle inside the target: its (rows, cols) slices within the rectangle
+    (row 0 = window row y, the bottom) and its colour values (RGB565 words or RGBA bytes), rows bottom-up."""
+    x0, x1 = min(max(x, 0), target.width), max(min(x + width, target.width), 0)
+    y0, y1 = min(max(y, 0), target.height), max(min(y + height, target.height), 0)
+    x1, y1 = max(x1, x0), max(y1, y0)
+    rows = target.row_of(np.arange(y0, y1))
+    return (slice(y0 - y, y1 - y), slice(x0 - x, x1 - x)), target.color[rows, x0:x1]
 

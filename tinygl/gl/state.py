@@ -20,10 +20,11 @@ BLEND_FACTORS = (E.ZERO, E.ONE, E.SRC_COLOR, E.ONE_MINUS_SRC_COLOR, E.DST_COLOR,
                  E.SRC_ALPHA, E.ONE_MINUS_SRC_ALPHA, E.DST_ALPHA, E.ONE_MINUS_DST_ALPHA, E.CONSTANT_COLOR,
                  E.ONE_MINUS_CONSTANT_COLOR, E.CONSTANT_ALPHA, E.ONE_MINUS_CONSTANT_ALPHA, E.SRC_ALPHA_SATURATE)
 BLEND_EQUATIONS = (E.FUNC_ADD, E.FUNC_SUBTRACT, E.FUNC_REVERSE_SUBTRACT)
-# Capabilities that live in the RenderState; the others are accepted and remembered only.
+# Every capability of enable/disable/isEnabled, as its RenderState field.
 CAP_FIELDS = {E.BLEND: "blend", E.CULL_FACE: "cull_face", E.DEPTH_TEST: "depth_test", E.DITHER: "dither",
-              E.POLYGON_OFFSET_FILL: "polygon_offset_fill", E.SCISSOR_TEST: "scissor_test"}
-OTHER_CAPS = (E.STENCIL_TEST, E.SAMPLE_ALPHA_TO_COVERAGE, E.SAMPLE_COVERAGE)
+              E.POLYGON_OFFSET_FILL: "polygon_offset_fill", E.SCISSOR_TEST: "scissor_test",
+              E.STENCIL_TEST: "stencil_test", E.SAMPLE_ALPHA_TO_COVERAGE: "sample_alpha_to_coverage",
+              E.SAMPLE_COVERAGE: "sample_coverage"}
 
 
 def snapshot(state: RenderState) -> RenderState:
@@ -35,16 +36,12 @@ class FixedFunctionState(ErrorState):
     """The state setters of WebGL 1.0 chapter 5.14.3 and isEnabled, over a live RenderState."""
 
     _state: RenderState
-    _other_caps: dict[int, bool]
     _hint: int
-    _sample_coverage: tuple[float, bool]
 
     def _init_state(self, width: int, height: int) -> None:
         """WebGL's initial state, with viewport and scissor box covering the width x height drawing buffer."""
         self._state = RenderState(viewport=(0, 0, width, height), scissor_box=(0, 0, width, height))
-        self._other_caps = {cap: False for cap in OTHER_CAPS}
         self._hint = E.DONT_CARE
-        self._sample_coverage = (1.0, False)
 
     def _set(self, **fields: Any) -> None:
         """Update the live state; draws and clears hand the pipeline a copy (snapshot)."""
@@ -60,12 +57,10 @@ class FixedFunctionState(ErrorState):
         self._set_cap(cap, False)
 
     def _set_cap(self, cap: int, on: bool) -> None:
-        """enable / disable: a RenderState capability, a remembered-only one, or INVALID_ENUM."""
+        """enable / disable: a RenderState capability, or INVALID_ENUM."""
         cap = as_glint(cap)
         if cap in CAP_FIELDS:
             self._set(**{CAP_FIELDS[cap]: on})
-        elif cap in self._other_caps:
-            self._other_caps[cap] = on
         else:
             self._record(E.INVALID_ENUM)
 
@@ -74,8 +69,6 @@ class FixedFunctionState(ErrorState):
         cap = as_glint(cap)
         if cap in CAP_FIELDS:
             return bool(getattr(self._state, CAP_FIELDS[cap]))
-        if cap in self._other_caps:
-            return self._other_caps[cap]
         self._record(E.INVALID_ENUM)
         return False
 
@@ -191,6 +184,7 @@ class FixedFunctionState(ErrorState):
         return None
 
     def sampleCoverage(self, value: float, invert: bool) -> None:
-        """Remembered for getParameter; there is no multisampling (SAMPLES is 0), so it has no effect."""
-        self._sample_coverage = (as_glclampf(value), as_glboolean(invert))
+        """Accepted state only: stored for getParameter, but with no multisample buffer (SAMPLE_BUFFERS 0) the
+        coverage mask has no effect on rendering, as ES 2.0 section 4.1.3 specifies."""
+        self._set(sample_coverage_value=as_glclampf(value), sample_coverage_invert=as_glboolean(invert))
 

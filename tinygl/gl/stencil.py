@@ -1,0 +1,84 @@
+"""The context's stencil calls: stencilFunc(Separate), stencilOp(Separate), stencilMask(Separate), clearStencil.
+
+Each call validates as WebGL 1.0 does and replaces the face's StencilFace in the live RenderState
+(tinygl.core.state); the test and ops themselves run in tinygl.pipeline.ops.store_fragment.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+from tinygl.core import enums as E
+from tinygl.core.state import RenderState, StencilFace
+from tinygl.gl.arguments import as_glint
+from tinygl.gl.errors import ErrorState
+
+STENCIL_FUNCS = (E.NEVER, E.LESS, E.EQUAL, E.LEQUAL, E.GREATER, E.NOTEQUAL, E.GEQUAL, E.ALWAYS)
+STENCIL_OPS = (E.KEEP, E.ZERO, E.REPLACE, E.INCR, E.DECR, E.INVERT, E.INCR_WRAP, E.DECR_WRAP)
+FACES = {E.FRONT: ("stencil_front",), E.BACK: ("stencil_back",), E.FRONT_AND_BACK: ("stencil_front", "stencil_back")}
+GLUINT_MASK = 0xFFFFFFFF
+
+
+class StencilCalls(ErrorState):
+    """The stencil setters over the live RenderState (state.FixedFunctionState._state)."""
+
+    _state: RenderState
+    _clear_stencil: int
+
+    def _init_stencil(self) -> None:
+        """clearStencil's value starts at 0 (the faces' defaults are StencilFace's)."""
+        self._clear_stencil = 0
+
+    def _set_faces(self, face: int, **fields: int) -> None:
+        """Replace fields of the faces ``face`` names (FRONT, BACK, FRONT_AND_BACK; else INVALID_ENUM)."""
+        names = FACES.get(face)
+        if names is None:
+            return self._record(E.INVALID_ENUM)
+        for name in names:
+            setattr(self._state, name, replace(getattr(self._state, name), **fields))
+        return None
+
+    def stencilFunc(self, func: int, ref: int, mask: int) -> None:
+        """The stencil test of both faces: pass when (ref & mask) func (stored & mask)."""
+        self.stencilFuncSeparate(E.FRONT_AND_BACK, func, ref, mask)
+
+    def stencilFuncSeparate(self, face: int, func: int, ref: int, mask: int) -> None:
+        """The stencil test of one face (FRONT, BACK or FRONT_AND_BACK); ref is clamped to the stencil range at use."""
+        face, func, ref, mask = as_glint(face), as_glint(func), as_glint(ref), as_glint(mask)
+        if func not in STENCIL_FUNCS:
+            return self._record(E.INVALID_ENUM)
+        return self._set_faces(face, func=func, ref=ref, value_mask=mask & GLUINT_MASK)
+
+    def stencilOp(self, fail: int, zfail: int, zpass: int) -> None:
+        """What both faces do to the stored value on stencil fail, depth fail and depth pass."""
+        self.stencilOpSeparate(E.FRONT_AND_BACK, fail, zfail, zpass)
+
+    def stencilOpSeparate(self, face: int, fail: int, zfail: int, zpass: int) -> None:
+        """Stencil ops of one face: KEEP, ZERO, REPLACE, INCR, DECR, INVERT, INCR_WRAP, DECR_WRAP."""
+        face, ops = as_glint(face), tuple(as_glint(v) for v in (fail, zfail, zpass))
+        if any(op not in STENCIL_OPS for op in ops):
+            return self._record(E.INVALID_ENUM)
+        return self._set_faces(face, fail=ops[0], zfail=ops[1], zpass=ops[2])
+
+    def stencilMask(self, mask: int) -> None:
+        """Which stencil bits both faces (and clear, through the front mask) write."""
+        self.stencilMaskSeparate(E.FRONT_AND_BACK, mask)
+
+    def stencilMaskSeparate(self, face: int, mask: int) -> None:
+        """The stencil write mask of one face."""
+        return self._set_faces(as_glint(face), write_mask=as_glint(mask) & GLUINT_MASK)
+
+    def clearStencil(self, s: int) -> None:
+        """The value clear(STENCIL_BUFFER_BIT) writes (its low 8 bits reach the STENCIL_INDEX8 plane)."""
+        self._clear_stencil = as_glint(s)
+
+    def _stencil_faces_agree(self, bits: int) -> bool:
+        """WebGL 1.0 section 6.11: drawing with front and back ref, value mask or write mask that differ in the
+        bound stencil plane's ``bits`` (ref clamped to its range) is INVALID_OPERATION."""
+        top = (1 << bits) - 1
+
+        def key(f: StencilFace) -> tuple[int, int, int]:
+            return min(max(f.ref, 0), top), f.value_mask & top, f.write_mask & top
+        if key(self._state.stencil_front) != key(self._state.stencil_back):
+            self._record(E.INVALID_OPERATION)
+            return False
+        return True
