@@ -118,6 +118,6 @@ def fill_to_width(values: np.ndarray, width: int) -> np.ndarray:
     return out
 
 
-def decode_indices(data: bytes | bytearray, gl_type: int, offset: int, count: int) -> np.ndarray:
-    """count indices of drawElements' type from byte offset, as int64 (the caller checked the range)."""
-    return np.frombuffer(data, dtype=INDEX_DTYPES[gl_type], count=count, offset=offset).astype(np.int64)
+def decode_indices(data: bytes | bytearray, dtype: np.dtype, offset: int, count: int) -> np.ndarray:
+    """count indices of drawElements' index dtype from byte offset, as int64 (the caller checked the range)."""
+    return np.frombuffer(data, dtype=dtype, count=count, offset=offset).astype(np.int64)

@@ -19,6 +19,7 @@ The context is composed of one mixin per group of calls, each in its own module 
     pixels.PixelCalls               clear, readPixels, pixelStorei
     stencil.StencilCalls            stencilFunc/Op/Mask(Separate), clearStencil
     framebuffer_objects.FramebufferObjects  framebuffers, renderbuffers, their attachments and status
+    extensions.Extensions           getSupportedExtensions, getExtension, getShaderPrecisionFormat
 
 Call arguments convert to WebGL types in arguments.py; implementation limits are in limits.py.
 """
@@ -31,6 +32,7 @@ from tinygl.core import enums as E
 from tinygl.gl.arguments import INT32_MAX, INT32_MIN, as_glint
 from tinygl.gl.buffer_objects import BufferObjects
 from tinygl.gl.draws import MODES, DrawCalls
+from tinygl.gl.extensions import Extensions
 from tinygl.gl.framebuffer import Framebuffer
 from tinygl.gl.framebuffer_objects import FramebufferObjects
 from tinygl.gl.limits import (MAX_BUFFER_BYTES, MAX_DRAW_VERTICES, MAX_READ_PIXELS, MAX_TEXTURE_UNITS,
@@ -53,7 +55,8 @@ __all__ = ["WebGLRenderingContext", "create_context", "Shader", "VertexAttrib", 
 
 
 class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects, VertexArrays, ShaderObjects,
-                            ProgramObjects, UniformCalls, DrawCalls, PixelCalls, StencilCalls, FramebufferObjects):
+                            ProgramObjects, UniformCalls, DrawCalls, PixelCalls, StencilCalls, FramebufferObjects,
+                            Extensions):
     """A WebGL 1 context drawing into an RGB565 + depth16 (+ stencil8) Framebuffer of width x height pixels,
     or into a bound framebuffer object."""
 
@@ -68,6 +71,7 @@ class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects,
         self._init_errors()
         self._init_stencil()
         self._init_framebuffers()
+        self._init_extensions()
         self._init_state(width, height)
         self._init_pixels()
         self._init_buffers()
@@ -83,14 +87,6 @@ class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects,
         return {"alpha": False, "depth": True, "stencil": self.default_framebuffer.has_stencil, "antialias": False, "premultipliedAlpha": True,
                 "preserveDrawingBuffer": True, "failIfMajorPerformanceCaveat": False, "desynchronized": False,
                 "powerPreference": "default"}
-
-    def getSupportedExtensions(self) -> list[str]:
-        """No WebGL extensions are implemented."""
-        return []
-
-    def getExtension(self, name: str) -> None:
-        """No WebGL extensions are implemented: always None, as WebGL answers for an unknown name."""
-        return None
 
     def finish(self) -> None:
         """Drawing is synchronous: nothing to wait for."""

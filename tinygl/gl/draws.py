@@ -47,13 +47,15 @@ class DrawCalls(ErrorState):
         return self._draw(program, mode, first, count, np.arange(count, dtype=np.int64))
 
     def drawElements(self, mode: int, count: int, type: int, offset: int) -> None:
-        """Draw count indices of type (UNSIGNED_BYTE, UNSIGNED_SHORT) from byte offset of the ELEMENT_ARRAY_BUFFER."""
+        """Draw count indices of type (UNSIGNED_BYTE, UNSIGNED_SHORT; UNSIGNED_INT with OES_element_index_uint)
+        from byte offset of the ELEMENT_ARRAY_BUFFER."""
         mode, count, gl_type, offset = as_glint(mode), as_glint(count), as_glint(type), as_glint(offset)
-        if mode not in MODES or gl_type not in B.INDEX_DTYPES:
+        index_dtypes = self._index_dtypes()
+        if mode not in MODES or gl_type not in index_dtypes:
             return self._record(E.INVALID_ENUM)
         if count < 0 or offset < 0:
             return self._record(E.INVALID_VALUE)
-        item = B.INDEX_DTYPES[gl_type].itemsize
+        item = index_dtypes[gl_type].itemsize
         if offset % item:
             return self._record(E.INVALID_OPERATION)
         elements = self._bindings[E.ELEMENT_ARRAY_BUFFER]
@@ -64,7 +66,7 @@ class DrawCalls(ErrorState):
             return None
         if count > MAX_DRAW_VERTICES:
             return self._record(E.OUT_OF_MEMORY)
-        indices = B.decode_indices(elements.data, gl_type, offset, count)
+        indices = B.decode_indices(elements.data, index_dtypes[gl_type], offset, count)
         lo, hi = (int(indices.min()), int(indices.max())) if count else (0, -1)
         if not self._attribs_cover(program, hi + 1) or count == 0:
             return None
