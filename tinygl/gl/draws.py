@@ -13,7 +13,6 @@ from tinygl.gl import buffers as B
 from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
-from tinygl.gl.framebuffer import Framebuffer
 from tinygl.gl.limits import MAX_DRAW_VERTICES
 from tinygl.gl.program import PER_VERTEX_WIDTHS, Program
 from tinygl.gl.state import snapshot
@@ -26,7 +25,6 @@ MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_S
 class DrawCalls(ErrorState):
     """drawArrays and drawElements over the context's vertex arrays, current program and state."""
 
-    default_framebuffer: Framebuffer
     _state: RenderState  # state.FixedFunctionState
     _bindings: dict[int, B.Buffer | None]  # buffer_objects.BufferObjects: the ELEMENT_ARRAY_BUFFER
     _attribs: list[VertexAttrib]  # vertex_arrays.VertexArrays
@@ -49,13 +47,15 @@ class DrawCalls(ErrorState):
         return self._draw(program, mode, first, count, np.arange(count, dtype=np.int64))
 
     def drawElements(self, mode: int, count: int, type: int, offset: int) -> None:
-        """Draw count indices of type (UNSIGNED_BYTE, UNSIGNED_SHORT) from byte offset of the ELEMENT_ARRAY_BUFFER."""
+        """Draw count indices of type (UNSIGNED_BYTE, UNSIGNED_SHORT; UNSIGNED_INT with OES_element_index_uint)
+        from byte offset of the ELEMENT_ARRAY_BUFFER."""
         mode, count, gl_type, offset = as_glint(mode), as_glint(count), as_glint(type), as_glint(offset)
-        if mode not in MODES or gl_type not in B.INDEX_DTYPES:
+        index_dtypes = self._index_dtypes()
+        if mode not in MODES or gl_type not in index_dtypes:
             return self._record(E.INVALID_ENUM)
         if count < 0 or offset < 0:
             return self._record(E.INVALID_VALUE)
-        item = B.INDEX_DTYPES[gl_type].itemsize
+        item = index_dtypes[gl_type].itemsize
         if offset % item:
             return self._record(E.INVALID_OPERATION)
         elements = self._bindings[E.ELEMENT_ARRAY_BUFFER]
@@ -66,7 +66,7 @@ class DrawCalls(ErrorState):
             return None
         if count > MAX_DRAW_VERTICES:
             return self._record(E.OUT_OF_MEMORY)
-        indices = B.decode_indices(elements.data, gl_type, offset, count)
+        indices = B.decode_indices(elements.data, index_dtypes[gl_type], offset, count)
         lo, hi = (int(indices.min()), int(indices.max())) if count else (0, -1)
         if not self._attribs_cover(program, hi + 1) or count == 0:
             return None
@@ -96,8 +96,12 @@ class DrawCalls(ErrorState):
         return True
 
     def _draw(self, program: Program, mode: int, first: int, count: int, indices: np.ndarray) -> None:
-        """Decode vertices first..first+count-1 of every attribute the program reads and run the pipeline."""
+        """Decode vertices first..first+count-1 of every attribute the program reads and run the pipeline
+        into the bound framebuffer (INVALID_FRAMEBUFFER_OPERATION if incomplete; WebGL's stencil rule)."""
         assert program.vertex is not None
+        target = self._bound_target()
+        if target is None or not self._stencil_faces_agree(8 if target.has_stencil else 0):
+            return None
         attributes = {name: _attribute_rows(self._attribs[location], PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
                                             first, count)
                       for name, location in program.attrib_locations.items()}
@@ -107,7 +111,7 @@ class DrawCalls(ErrorState):
             return None
         from tinygl.pipeline.draw import draw  # looked up per call: tests swap in a recorder
 
-        draw(program, attributes, uniforms, mode, indices, snapshot(self._state), self.default_framebuffer)
+        draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target)
 
 
 def _attribute_rows(attrib: VertexAttrib, width: int, first: int, count: int) -> np.ndarray:

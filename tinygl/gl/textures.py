@@ -17,6 +17,7 @@ from tinygl.gl import texture_formats as F
 from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import MAX_CUBE_MAP_TEXTURE_SIZE, MAX_TEXTURE_SIZE, MAX_TEXTURE_UNITS
+from tinygl.gl.pixels import read_window
 from tinygl.pipeline import sampler as S
 
 CUBE_FACES = tuple(E.TEXTURE_CUBE_MAP_POSITIVE_X + i for i in range(6))
@@ -189,6 +190,7 @@ class TextureCalls(ErrorState):
         if texture is None or not self._owned(texture, Texture, "WebGLTexture"):
             return
         texture.deleted = True
+        self._detach_texture(texture)  # framebuffer_objects.FramebufferObjects
         for unit in self._units:
             for target, bound in unit.items():
                 if bound is texture:
@@ -379,21 +381,45 @@ class TextureCalls(ErrorState):
             return None
         return image
 
+    def compressedTexImage2D(self, target: int, level: int, internalformat: int, width: int, height: int,
+                             border: int, data: Any) -> None:
+        """No compressed format exists here (COMPRESSED_TEXTURE_FORMATS is empty): INVALID_ENUM, as in WebGL 1
+        without a compression extension."""
+        as_glint(internalformat)
+        self._record(E.INVALID_ENUM)
+
+    def compressedTexSubImage2D(self, target: int, level: int, xoffset: int, yoffset: int, width: int, height: int,
+                                format: int, data: Any) -> None:
+        """As compressedTexImage2D: no compressed format exists, INVALID_ENUM."""
+        as_glint(format)
+        self._record(E.INVALID_ENUM)
+
     # -- copies from the framebuffer ------------------------------------------------------------------------
-    def _framebuffer_rgba8(self, x: int, y: int, width: int, height: int) -> np.ndarray:
-        """The read framebuffer's colour in a window rectangle as (height, width, 4) RGBA8, row 0 = window y;
-        pixels outside the framebuffer are (0, 0, 0, 0), as WebGL specifies for copies."""
+    def _copy_source(self, fmt: int) -> Any:
+        """The bound framebuffer a copy reads (None after recording INVALID_FRAMEBUFFER_OPERATION, or
+        INVALID_OPERATION when it has no colour or lacks a component fmt needs: ES 2.0 3.7.2)."""
+        target = self._bound_target()  # framebuffer_objects.FramebufferObjects
+        if target is None:
+            return None
+        if target.color.size == 0 or (fmt in (E.ALPHA, E.LUMINANCE_ALPHA, E.RGBA) and target.bits[3] == 0):
+            self._record(E.INVALID_OPERATION)
+            return None
+        return target
+
+    @staticmethod
+    def _framebuffer_rgba8(target: Any, x: int, y: int, width: int, height: int) -> np.ndarray:
+        """A window rectangle of a target's colour as (height, width, 4) RGBA8, row 0 = window y; pixels outside
+        the framebuffer are (0, 0, 0, 0), as WebGL specifies for copies."""
         from tinygl.color import rgb565_to_rgb888
 
         out = np.zeros((height, width, 4), np.uint8)
-        inside, words = self._read_window(x, y, width, height)  # pixels.PixelCalls
-        out[inside + (slice(0, 3),)] = rgb565_to_rgb888(words)
-        out[inside + (3,)] = 255
+        inside, values = read_window(target, x, y, width, height)
+        if target.color565.size:
+            out[inside + (slice(0, 3),)] = rgb565_to_rgb888(values)
+            out[inside + (3,)] = 255
+        else:
+            out[inside] = values
         return out
-
-    def _framebuffer_has_alpha(self) -> bool:
-        """Whether the read framebuffer's colour buffer stores alpha (the RGB565 panel does not)."""
-        return False
 
     def copyTexImage2D(self, target: int, level: int, internalformat: int, x: int, y: int, width: int,
                        height: int, border: int) -> None:
@@ -408,9 +434,10 @@ class TextureCalls(ErrorState):
             return self._record(E.INVALID_VALUE)
         if fmt not in F.FORMATS:
             return self._record(E.INVALID_ENUM)
-        if fmt in (E.ALPHA, E.LUMINANCE_ALPHA, E.RGBA) and not self._framebuffer_has_alpha():
-            return self._record(E.INVALID_OPERATION)  # ES 2.0 3.7.2: components the framebuffer lacks
-        rgba = F.quantize(self._framebuffer_rgba8(x, y, width, height), fmt, E.UNSIGNED_BYTE)
+        source = self._copy_source(fmt)
+        if source is None:
+            return None
+        rgba = F.quantize(self._framebuffer_rgba8(source, x, y, width, height), fmt, E.UNSIGNED_BYTE)
         texture.set_image(face, level, TextureImage(width, height, fmt, E.UNSIGNED_BYTE, rgba))
         return None
 
@@ -422,9 +449,10 @@ class TextureCalls(ErrorState):
         image = self._sub_image(target, level, xoffset, yoffset, width, height)
         if image is None:
             return None
-        if image.format in (E.ALPHA, E.LUMINANCE_ALPHA, E.RGBA) and not self._framebuffer_has_alpha():
-            return self._record(E.INVALID_OPERATION)
-        rgba = F.quantize(self._framebuffer_rgba8(x, y, width, height), image.format, image.type)
+        source = self._copy_source(image.format)
+        if source is None:
+            return None
+        rgba = F.quantize(self._framebuffer_rgba8(source, x, y, width, height), image.format, image.type)
         image.data[yoffset:yoffset + height, xoffset:xoffset + width] = rgba
         return None
 
@@ -456,10 +484,12 @@ class TextureCalls(ErrorState):
     def _sampler_uniforms(self, program: Any, uniforms: dict) -> bool:
         """Replace each sampler uniform's unit number in ``uniforms`` by that unit's BoundTexture.
 
-        False (INVALID_OPERATION recorded) when two samplers of different types name the same unit, which
-        WebGL 1 forbids at draw time.
+        False (INVALID_OPERATION recorded) when two samplers of different types name the same unit, or a sampler
+        reads the texture the bound framebuffer draws into, which WebGL 1 forbids at draw time.
         """
         kinds: dict[int, str] = {}
+        fbo = self._framebuffer  # framebuffer_objects.FramebufferObjects
+        drawn = fbo.attachments.get(E.COLOR_ATTACHMENT0) if fbo is not None else None
         for name, gtype in program.uniform_types.items():
             if gtype.kind != "sampler":
                 continue
@@ -468,6 +498,9 @@ class TextureCalls(ErrorState):
                 self._record(E.INVALID_OPERATION)
                 return False
             texture = self._units[unit][_SAMPLER_TARGETS[gtype.name]]
+            if texture is not None and drawn is not None and drawn.texture is texture:
+                self._record(E.INVALID_OPERATION)  # WebGL 1 6.26: a feedback loop (sampling the texture drawn into)
+                return False
             if texture is None:
                 arrays = (S.INCOMPLETE_TEXELS, S.INCOMPLETE_LEVELS, S.INCOMPLETE_PARAMS)
             else:
