@@ -259,3 +259,92 @@ def test_sub_image_after_packing_reaches_the_sampler(gl):
     texels2, levels2, params2 = tex.packed()
     assert texels2 is texels  # no repack
     assert round(S.sample_2d(texels2, levels2, params2, 0.75, 0.5, 0.0)[0] * 255) == 200
+
+
+def _textured_quad_program(gl):
+    from tinygl import create_program, fragment_shader, vertex_shader
+    from tinygl.shaders.glsl import texture2D
+
+    @vertex_shader(attributes={"vPosition": "vec2"}, varyings={"fTex": "vec2"})
+    def vs(a, u):
+        p = a["vPosition"]
+        return np.column_stack([p, np.zeros(len(p)), np.ones(len(p))]), {"fTex": (p + 1.0) / 2.0}
+
+    @fragment_shader(varyings={"fTex": "vec2"}, uniforms={"tex": "sampler2D"})
+    def fs(v, u, b):
+        return texture2D(u["tex"], v["fTex"])
+
+    program = create_program(gl, vs, fs)
+    gl.useProgram(program)
+    gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer())
+    gl.bufferData(gl.ARRAY_BUFFER, np.array([-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1], np.float32), gl.STATIC_DRAW)
+    gl.vertexAttribPointer(0, 2, gl.FLOAT, False, 0, 0)
+    gl.enableVertexAttribArray(0)
+    return program
+
+
+def test_render_to_texture_then_sample_it(gl):
+    program = _textured_quad_program(gl)
+    target = _bound(gl)
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA, 8, 8, 0, gl.RGBA, gl.UNSIGNED_BYTE, None)
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST)
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST)
+    fbo = gl.createFramebuffer()
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fbo)
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.TEXTURE_2D, target, 0)
+    assert gl.checkFramebufferStatus(gl.FRAMEBUFFER) == gl.FRAMEBUFFER_COMPLETE
+    gl.viewport(0, 0, 8, 8)
+    gl.clearColor(0.2, 0.4, 0.6, 0.8)
+    gl.clear(gl.COLOR_BUFFER_BIT)
+    gl.uniform1i(gl.getUniformLocation(program, "tex"), 0)
+    gl.drawArrays(gl.TRIANGLES, 0, 6)
+    assert gl.getError() == gl.INVALID_OPERATION  # sampling the texture being drawn into: a feedback loop
+    copy = _bound(gl)
+    gl.copyTexImage2D(gl.TEXTURE_2D, 0, gl.RGBA, 0, 0, 8, 8, 0)  # the FBO has alpha: RGBA is allowed
+    assert gl.getError() == gl.NO_ERROR
+    assert copy.image(0, 0).data[3, 3].tolist() == [51, 102, 153, 204]
+    gl.bindFramebuffer(gl.FRAMEBUFFER, None)
+    gl.viewport(0, 0, 16, 16)
+    gl.bindTexture(gl.TEXTURE_2D, target)
+    gl.drawArrays(gl.TRIANGLES, 0, 6)
+    assert gl.getError() == gl.NO_ERROR
+    rgba = gl.readPixels(0, 0, 16, 16, gl.RGBA, gl.UNSIGNED_BYTE)
+    # (51, 102, 153) through RGB565 (dither on): within one 5/6-bit step of the texel everywhere
+    assert (np.abs(rgba[..., :3].astype(int) - [51, 102, 153]) <= 8).all()
+    # rendering into it again is seen by the next sampling (the attached level is the sampled storage)
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fbo)
+    gl.clearColor(1.0, 0.0, 0.0, 1.0)
+    gl.clear(gl.COLOR_BUFFER_BIT)
+    gl.bindFramebuffer(gl.FRAMEBUFFER, None)
+    gl.drawArrays(gl.TRIANGLES, 0, 6)
+    assert (gl.readPixels(0, 0, 16, 16, gl.RGBA, gl.UNSIGNED_BYTE)[..., :3] == [255, 0, 0]).all()
+
+
+def test_sampler_type_and_unit_rules(gl):
+    from tinygl import create_program, fragment_shader, vertex_shader
+    from tinygl.shaders.glsl import texture2D, textureCube
+
+    @vertex_shader(attributes={"vPosition": "vec2"})
+    def vs(a, u):
+        p = a["vPosition"]
+        return np.column_stack([p, np.zeros(len(p)), np.ones(len(p))])
+
+    @fragment_shader(uniforms={"flat": "sampler2D", "sky": "samplerCube"})
+    def fs(v, u, b):
+        m = len(b.FrontFacing)
+        return texture2D(u["flat"], np.zeros((m, 2))) + textureCube(u["sky"], np.ones((m, 3)))
+
+    program = create_program(gl, vs, fs)
+    gl.useProgram(program)
+    gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer())
+    gl.bufferData(gl.ARRAY_BUFFER, np.array([-1, -1, 1, -1, 1, 1], np.float32), gl.STATIC_DRAW)
+    gl.vertexAttribPointer(0, 2, gl.FLOAT, False, 0, 0)
+    gl.enableVertexAttribArray(0)
+    gl.drawArrays(gl.TRIANGLES, 0, 3)  # both samplers on unit 0, of different types
+    assert gl.getError() == gl.INVALID_OPERATION
+    gl.uniform1i(gl.getUniformLocation(program, "sky"), 1)
+    gl.drawArrays(gl.TRIANGLES, 0, 3)  # nothing bound: incomplete textures sample (0, 0, 0, 1) twice
+    assert gl.getError() == gl.NO_ERROR
+    assert (gl.readPixels(8, 4, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE)[0, 0] == [0, 0, 0, 255]).all()
+    gl.uniform1i(gl.getUniformLocation(program, "sky"), 8)
+    assert gl.getError() == gl.INVALID_VALUE  # no unit 8
