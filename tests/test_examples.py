@@ -18,6 +18,9 @@ GOLDEN = [
     ("cube", [0, 20]), ("cubev", [20]), ("cube_spin", [20]),
     ("ortho_viewer", [0, 9]), ("perspective_viewer", [0, 9]),
     ("shadow", [0, 15]), ("sombrero", [0]),
+    ("texture_cube1", [0, 20]), ("texture_cube2", [20]), ("texture_cube3", [20]), ("texture_cube4", [20]),
+    ("texture_filters", [0]), ("mipmap_levels", [0]), ("reflection_map", [0, 9]), ("bump_map", [0, 9]),
+    ("image_processing", [0, 1, 2]), ("render_to_texture", [0]), ("ping_pong", [0, 12]),
 ]
 
 

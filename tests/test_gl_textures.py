@@ -348,3 +348,30 @@ def test_sampler_type_and_unit_rules(gl):
     assert (gl.readPixels(8, 4, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE)[0, 0] == [0, 0, 0, 255]).all()
     gl.uniform1i(gl.getUniformLocation(program, "sky"), 8)
     assert gl.getError() == gl.INVALID_VALUE  # no unit 8
+
+
+TEXTURED_FRAME = """
+import tinygl
+from tinygl.app import frames, load_example
+gl = tinygl.create_context(40, 40)
+for n, fb in enumerate(frames(load_example("texture_cube4"), gl, 3)):
+    pass
+print(hex(tinygl.frame_crc32(fb)), int((fb != 0xFFFF).sum()))
+"""
+
+
+def test_textured_frames_are_the_same_bits_with_numba_jit_disabled():
+    """Multitextured, mipmapped, two units: the sampler run by CPython gives the compiled sampler's frame."""
+    import os
+    import subprocess
+    import sys
+
+    out = []
+    for jit_off in ("0", "1"):
+        env = dict(os.environ, NUMBA_DISABLE_JIT=jit_off)
+        res = subprocess.run([sys.executable, "-c", TEXTURED_FRAME], env=env, capture_output=True, text=True,
+                             timeout=600)
+        assert res.returncode == 0, res.stderr
+        out.append(res.stdout.split())
+    assert out[0] == out[1]
+    assert int(out[0][1]) > 300  # the cube covers part of the panel
