@@ -36,7 +36,7 @@ def counting(log):
     """A shader that cannot discard, logging how many fragments it shades."""
     @fragment_shader(varyings={"fColor": "vec4"})
     def fs(v, u, b):
-        log.append(int((~b.HelperInvocation).sum()))  # covered fragments (helpers only complete 2x2 quads)
+        log.append(len(b.FragCoord))
         return v["fColor"]
     return fs
 

@@ -25,8 +25,7 @@ def recording_fs(log):
     """A fragment shader that paints red and records what it was given."""
     @fragment_shader(varyings={"vClip": "vec4"})
     def fs(v, u, b):
-        covered = ~b.HelperInvocation  # what is written: helpers only complete the 2x2 quads
-        log.append((v["vClip"][covered], b.FragCoord[covered], b.FrontFacing[covered]))
+        log.append((v["vClip"].copy(), b.FragCoord.copy(), b.FrontFacing.copy()))
         return np.tile([1.0, 0.0, 0.0, 1.0], (len(b.FragCoord), 1))
     return fs
 

@@ -67,3 +67,32 @@ def test_stage_rules():
         glsl.texture2D(0, coords)
     cube = _levels_texture("vertex", cube=True)
     assert np.allclose(glsl.textureCubeLod(cube, np.array([[1.0, 0.2, 0.1]]), 1.0)[:, 0] * 255, 20.0)
+
+
+def test_derivatives_need_the_declaration_and_work_through_a_draw():
+    import tinygl
+    from tinygl import ShaderError, create_program, fragment_shader, vertex_shader
+
+    @vertex_shader(attributes={"vPosition": "vec2"}, varyings={"x": "float"})
+    def vs(a, u):
+        p = a["vPosition"]
+        return np.column_stack([p, np.zeros(len(p)), np.ones(len(p))]), {"x": p[:, 0]}
+
+    def body(v, u, b):
+        g = glsl.dFdx(v["x"])  # x goes -1..1 across 8 pixels: 0.25 per pixel
+        return np.column_stack([g * 2.0, np.zeros((len(g), 2)), np.ones((len(g), 1))])
+
+    gl = tinygl.create_context(8, 8)
+    gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer())
+    gl.bufferData(gl.ARRAY_BUFFER, np.array([-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1], np.float32), gl.STATIC_DRAW)
+    gl.vertexAttribPointer(0, 2, gl.FLOAT, False, 0, 0)
+    gl.enableVertexAttribArray(0)
+    gl.useProgram(create_program(gl, vs, fragment_shader(varyings={"x": "float"})(body)))
+    with pytest.raises(ShaderError, match="derivatives=True"):
+        gl.drawArrays(gl.TRIANGLES, 0, 6)
+    gl.useProgram(create_program(gl, vs, fragment_shader(varyings={"x": "float"}, derivatives=True)(body)))
+    gl.disable(gl.DITHER)
+    gl.drawArrays(gl.TRIANGLES, 0, 6)
+    assert gl.getError() == gl.NO_ERROR
+    red = gl.readPixels(0, 0, 8, 8, gl.RGBA, gl.UNSIGNED_BYTE)[..., 0]
+    assert (red == 132).all()  # 2 * 0.25 = 0.5 -> 128 in 8 bits -> 16 in 5 bits -> 132 read back

@@ -180,7 +180,7 @@ void main() { fragColor = textureProj(tex, fTex); }
 """
 
 
-@fragment_shader(varyings={"fTex": "vec4"}, uniforms={"tex": "sampler2D"})
+@fragment_shader(varyings={"fTex": "vec4"}, uniforms={"tex": "sampler2D"}, derivatives=True)
 def _derivative_fs(v: dict, u: dict, b: Any) -> np.ndarray:
     st = v["fTex"][:, :2]
     dx, dy = glsl.dFdx(st) * 20.0, glsl.dFdy(st) * 20.0

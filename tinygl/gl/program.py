@@ -18,6 +18,7 @@ import numpy as np
 from tinygl.core import enums as E
 from tinygl.core.builtins import FragmentBuiltins
 from tinygl.gl.buffers import fill_to_width
+from tinygl.shaders.glsl_texture import in_quads
 
 MAX_VERTEX_ATTRIBS = 16  # WebGL guarantees at least 8
 
@@ -149,17 +150,25 @@ class FragmentShader(_Shader):
 
     ``discard`` plays the part of a ``discard`` statement in GLSL source, which the compiler sees
     statically: a shader that cannot discard lets the rasterizer run the exact depth test before
-    shading, so hidden fragments are never shaded (see tinygl.pipeline.draw).
+    shading, so hidden fragments are never shaded (see tinygl.pipeline.draw). ``derivatives`` plays the
+    part of ``#extension GL_OES_standard_derivatives : enable``: the shader calls dFdx / dFdy / fwidth.
     """
 
     role = "fragment"
 
     def __init__(self, fn: Callable, attributes: Mapping[str, str] | None, uniforms: Mapping[str, str] | None,
-                 varyings: Mapping[str, str] | None, discard: bool = False) -> None:
+                 varyings: Mapping[str, str] | None, discard: bool = False, derivatives: bool = False) -> None:
         super().__init__(fn, attributes, uniforms, varyings)
-        if not isinstance(discard, bool):
-            raise ShaderError(f"fragment shader '{self.name}': discard must be True or False, got {discard!r}")
+        for flag, value in (("discard", discard), ("derivatives", derivatives)):
+            if not isinstance(value, bool):
+                raise ShaderError(f"fragment shader '{self.name}': {flag} must be True or False, got {value!r}")
         self.discard = discard
+        self.derivatives = derivatives
+
+    @property
+    def needs_quads(self) -> bool:
+        """Whether its fragments must come as 2x2 quads: it samples a texture (implicit LOD) or takes derivatives."""
+        return self.derivatives or any(_TYPES[t].kind == "sampler" for t in self.uniforms.values())
 
 
 def vertex_shader(attributes: Mapping[str, str] | Callable | None = None, uniforms: Mapping[str, str] | None = None,
@@ -175,16 +184,20 @@ def vertex_shader(attributes: Mapping[str, str] | Callable | None = None, unifor
 
 
 def fragment_shader(varyings: Mapping[str, str] | Callable | None = None,
-                    uniforms: Mapping[str, str] | None = None, discard: bool = False) -> Any:
+                    uniforms: Mapping[str, str] | None = None, discard: bool = False,
+                    derivatives: bool = False) -> Any:
     """Declare a Python function as a fragment shader reading ``varyings`` and ``uniforms``.
 
     Use as ``@fragment_shader(varyings={...}, uniforms={...})``, or bare ``@fragment_shader``.
     ``discard=True`` declares that the shader may discard (return ``(colors, discard_mask)``), as a
     ``discard`` statement in GLSL source would; without it, returning a mask is a ShaderError.
+    ``derivatives=True`` declares calls of glsl.dFdx / dFdy / fwidth (GLSL's ``#extension
+    GL_OES_standard_derivatives : enable``); without it they raise. A shader with a sampler uniform has
+    derivatives for its texture lookups either way.
     """
     if callable(varyings) and uniforms is None:
-        return FragmentShader(varyings, None, None, None, discard)
-    return lambda fn: FragmentShader(fn, None, uniforms, varyings, discard)  # type: ignore[arg-type]
+        return FragmentShader(varyings, None, None, None, discard, derivatives)
+    return lambda fn: FragmentShader(fn, None, uniforms, varyings, discard, derivatives)  # type: ignore[arg-type]
 
 
 class UniformLocation:
@@ -326,6 +339,11 @@ class Program:
         return locations
 
     @property
+    def needs_quads(self) -> bool:
+        """Whether draws must shade 2x2 quads (the fragment shader samples a texture or takes derivatives)."""
+        return getattr(self.fragment, "needs_quads", False)
+
+    @property
     def may_discard(self) -> bool:
         """Whether the fragment shader was declared ``discard=True`` (True while there is none, the safe answer)."""
         return getattr(self.fragment, "discard", True)
@@ -388,7 +406,8 @@ class Program:
         for name, t in fs.varyings.items():
             arr = np.asarray(varyings[name], dtype=np.float64)
             v[name] = arr.reshape(m, PER_VERTEX_WIDTHS[t])
-        result = _call(fs, v, self._uniforms_for(fs, uniforms), builtins)
+        with in_quads(builtins.HelperInvocation is not None and fs.needs_quads):
+            result = _call(fs, v, self._uniforms_for(fs, uniforms), builtins)
         discard = None
         if isinstance(result, tuple):
             if len(result) != 2:

@@ -70,7 +70,7 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     lap("clip")
     if geo.prims.shape[0] == 0:
         return
-    frags = _rasterize(kind, geo, verts.point_size, _with_discard_hint(state, program), fb)
+    frags = _rasterize(kind, geo, verts.point_size, _with_discard_hint(state, program), fb, program.needs_quads)
     lap("raster")
     if frags.x.shape[0]:
         shade_and_write(program, uniforms, geo.varyings, geo.prims, frags, state, fb,
@@ -89,7 +89,7 @@ def _with_discard_hint(state: RenderState, program: Program) -> RenderState:
 
 
 def _rasterize(kind: str, geo: Geometry, point_size: np.ndarray | None, state: RenderState,
-               fb: RenderTarget) -> Fragments:
+               fb: RenderTarget, quads: bool) -> Fragments:
     """Gather window coordinates per primitive and call the matching rasterizer.
 
     The depth buffer goes along as ``early_depth`` so the rasterizer can drop fragments certain to
@@ -98,10 +98,10 @@ def _rasterize(kind: str, geo: Geometry, point_size: np.ndarray | None, state: R
     early = early_depth_plane(state, fb)
     if kind == A.TRIANGLES:
         return rasterize_triangles(np.take(geo.win, geo.prims, axis=0), np.take(geo.inv_w, geo.prims), state,
-                                   fb.width, fb.height, early, quads=True)
+                                   fb.width, fb.height, early, quads=quads)
     if kind == A.LINES:
         return rasterize_lines(np.take(geo.win, geo.prims, axis=0), np.take(geo.inv_w, geo.prims), state,
-                               fb.width, fb.height, early, quads=True)
+                               fb.width, fb.height, early, quads=quads)
     ids = geo.prims[:, 0]
     size = np.ones(ids.shape[0]) if point_size is None else point_size[ids]   # gl_PointSize defaults to 1
-    return rasterize_points(geo.win[ids], geo.inv_w[ids], size, state, fb.width, fb.height, early, quads=True)
+    return rasterize_points(geo.win[ids], geo.inv_w[ids], size, state, fb.width, fb.height, early, quads=quads)

@@ -4,26 +4,47 @@ A fragment shader's rows come as 2x2 quads (TL, TR, BL, BR in window x, y: tinyg
 ``dFdx(v)`` is the difference along the fragment's own row of the quad (TR - TL or BR - BL) and ``dFdy(v)`` along
 its own column (BL - TL or BR - TR): "fine" derivatives, as llvmpipe's dFdx/dFdy are. texture2D's level of detail
 uses the quad's coarse derivatives (TR - TL, BL - TL for all four), as llvmpipe's sampler does
-(tinygl.pipeline.sampler). A sampler uniform arrives as a ``sampler.BoundTexture``; in a vertex shader there are
+(tinygl.pipeline.sampler). Draws shade quads only for fragment shaders that need them: one with a sampler
+uniform, or one declared ``derivatives=True`` (GLSL's ``#extension GL_OES_standard_derivatives``); dFdx in any
+other raises. A sampler uniform arrives as a ``sampler.BoundTexture``; in a vertex shader there are
 no derivatives: lookups use LOD 0, and texture2DLod / textureCubeLod give it explicitly. As in GLSL ES 1.00
 without EXT_shader_texture_lod, the Lod functions are vertex-shader only and the bias argument fragment-only.
 """
 from __future__ import annotations
 
-from typing import Any
+from contextlib import contextmanager
+from contextvars import ContextVar
+from typing import Any, Iterator
 
 import numpy as np
 
 from tinygl.pipeline import sampler as S
 
 ArrayLike = Any
+# Whether the fragment shader running now has its rows in 2x2 quads: set by Program.run_fragment around the
+# call (None outside a shader call: arrays handed to dFdx directly are taken as quads). Call state, not context
+# state: set and reset around each shader call, per thread.
+_ROWS_ARE_QUADS: ContextVar[bool | None] = ContextVar("rows_are_quads", default=None)
+
+
+@contextmanager
+def in_quads(quads: bool) -> Iterator[None]:
+    """Run a fragment shader call knowing whether its rows are 2x2 quads (derivatives need them)."""
+    token = _ROWS_ARE_QUADS.set(quads)
+    try:
+        yield
+    finally:
+        _ROWS_ARE_QUADS.reset(token)
 
 __all__ = ["dFdx", "dFdy", "fwidth", "texture2D", "texture2DProj", "texture2DLod", "texture2DProjLod",
-           "textureCube", "textureCubeLod"]
+           "textureCube", "textureCubeLod", "in_quads"]
 
 
 def _quad_rows(v: ArrayLike, what: str) -> np.ndarray | None:
     """v as (M, k) rows of whole quads, or None for a constant (one value for every fragment)."""
+    if _ROWS_ARE_QUADS.get() is False:
+        raise ValueError(f"{what} needs the fragment shader declared @fragment_shader(..., derivatives=True) "
+                         f"(GLSL's #extension GL_OES_standard_derivatives : enable)")
     a = np.asarray(v, dtype=np.float64)
     if a.ndim <= 1 and a.shape != (0,):
         return None
