@@ -29,6 +29,8 @@ from reference import scenes as S
 
 from tinygl.pipeline import draw as pipeline_draw
 
+import texture_cases  # noqa: E402 - beside this file
+
 SIZE = 240
 WARMUP = 3
 
@@ -39,7 +41,11 @@ CASES: dict[str, tuple[Callable[[float], S.Scene], int]] = {
     # 4**4 tetrahedra x 4 faces = 1024 triangles in the book's four colours
     "gasket4_l5": (lambda a: S.gasket_scene("gasket4_l5", SIZE, SIZE, 4, a), 1024),
     "cube_fullscreen": (lambda a: S.cube_scene("cube_fullscreen", SIZE, SIZE, a), 12),
+    # a full-panel perspective floor, 256x256 texture with mipmaps, LINEAR_MIPMAP_LINEAR
+    "textured_quad_trilinear": (lambda a: texture_cases.textured_quad_scene(SIZE, a), 2),
 }
+# cases with their own two-renderer timing loop (bench/texture_cases.py)
+OWN_LOOP_CASES = {"render_to_texture": texture_cases.run_render_to_texture}
 
 
 def _median_ms(samples: list[float]) -> float:
@@ -84,7 +90,8 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=30, help="timed frames per case (after warm-up)")
-    parser.add_argument("--case", action="append", choices=list(CASES), help="run only this case (repeatable)")
+    parser.add_argument("--case", action="append", choices=[*CASES, *OWN_LOOP_CASES],
+                        help="run only this case (repeatable)")
     parser.add_argument("--llvmpipe-threads", type=int, default=None,
                         help="LP_NUM_THREADS for llvmpipe (default: Mesa's, one per core); 0 = rasterize in the caller")
     args = parser.parse_args(argv)
@@ -94,8 +101,12 @@ def main(argv: list[str] | None = None) -> None:
     if reason is not None:
         print(f"# no llvmpipe reference ({reason}); reporting tinygl only", file=sys.stderr)
     ref = None if reason is not None else llvmpipe.reference()
-    for name in args.case or list(CASES):
-        print(json.dumps(run_case(name, max(args.frames, 1), ref)), flush=True)
+    for name in args.case or [*CASES, *OWN_LOOP_CASES]:
+        if name in OWN_LOOP_CASES:
+            result = OWN_LOOP_CASES[name](SIZE, max(args.frames, 1), WARMUP, ref)
+        else:
+            result = run_case(name, max(args.frames, 1), ref)
+        print(json.dumps(result), flush=True)
 
 
 if __name__ == "__main__":
