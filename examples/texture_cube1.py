@@ -44,13 +44,14 @@ def setup(gl, fragment):
                      "thetaLoc": gl.getUniformLocation(program, "theta")}
 
 
-def configure_texture(gl, program, image, name="texture", unit=0):
-    """The book's configureTexture: an image, flipped, mipmapped, NEAREST_MIPMAP_LINEAR / NEAREST, on a unit."""
+def configure_texture(gl, program, specify, name="texture", unit=0):
+    """The book's configureTexture: a new texture on a unit, its image given by ``specify(gl)`` (a texImage2D
+    call) with UNPACK_FLIP_Y_WEBGL, mipmapped, NEAREST_MIPMAP_LINEAR / NEAREST, its sampler set to the unit."""
     texture = gl.createTexture()
     gl.activeTexture(gl.TEXTURE0 + unit)
     gl.bindTexture(gl.TEXTURE_2D, texture)
     gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, True)
-    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGB, gl.RGB, gl.UNSIGNED_BYTE, image)
+    specify(gl)
     gl.generateMipmap(gl.TEXTURE_2D)
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST_MIPMAP_LINEAR)
     gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST)
@@ -60,7 +61,8 @@ def configure_texture(gl, program, image, name="texture", unit=0):
 
 def init(gl):
     program, scene = setup(gl, fshader)
-    configure_texture(gl, program, Image.open(IMAGE))
+    image = Image.open(IMAGE)
+    configure_texture(gl, program, lambda gl: gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGB, gl.RGB, gl.UNSIGNED_BYTE, image))
     return scene
 
 

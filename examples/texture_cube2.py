@@ -30,17 +30,9 @@ def fshader(v, u, b):
 
 
 def configure_texture(gl, program, texels, name, unit=0, size=TEX_SIZE):
-    """A size x size RGBA texture from an array, mipmapped as the book's textures are, bound to ``unit``."""
-    texture = gl.createTexture()
-    gl.activeTexture(gl.TEXTURE0 + unit)
-    gl.bindTexture(gl.TEXTURE_2D, texture)
-    gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, True)
-    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA, size, size, 0, gl.RGBA, gl.UNSIGNED_BYTE, texels)
-    gl.generateMipmap(gl.TEXTURE_2D)
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST_MIPMAP_LINEAR)
-    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MAG_FILTER, gl.NEAREST)
-    gl.uniform1i(gl.getUniformLocation(program, name), unit)
-    return texture
+    """texture_cube1's configureTexture with a size x size RGBA array (a Uint8Array) as the image."""
+    return base.configure_texture(gl, program, lambda gl: gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA, size, size, 0,
+                                                                      gl.RGBA, gl.UNSIGNED_BYTE, texels), name, unit)
 
 
 def init(gl):

@@ -18,7 +18,7 @@ from reference import scenes as S
 from reference.textures import (BIAS_FS_GLSL, CUBE_FS_GLSL, DERIVATIVE_FS_GLSL, PROJ_FS_GLSL, TEX2D_FS_GLSL,
                                 TEX_VS_GLSL, TextureSpec, _bias_fs, _cube_fs, _derivative_fs, _proj_fs, _tex2d_fs,
                                 _tex_vs, mip_chain)
-from test_conformance import assert_conforms
+from test_conformance import assert_conforms, ref, tiny  # noqa: F401 - the fixtures
 
 from tinygl.core import enums as E
 
@@ -125,19 +125,6 @@ def texture_scenes() -> list[S.Scene]:
 
 
 SCENES = {s.name: s for s in texture_scenes()}
-
-
-@pytest.fixture(scope="module")
-def ref() -> llvmpipe.Llvmpipe:
-    reason = llvmpipe.unavailable_reason()
-    if reason is not None:
-        pytest.skip(f"no Mesa llvmpipe reference through EGL on this machine ({reason})")
-    return llvmpipe.reference()
-
-
-@pytest.fixture(scope="module")
-def tiny() -> S.TinyglRenderer:
-    return S.TinyglRenderer()
 
 
 @pytest.mark.parametrize("name", list(SCENES))

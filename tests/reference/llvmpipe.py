@@ -17,8 +17,6 @@ import numpy as np
 
 from tinygl.core import enums as E
 
-from .textures import RawTextureGL
-
 # GL 3.x names WebGL lacks.
 _GL_RGB8 = 0x8051  # no alpha channel, as tinygl's RGB565 (ALPHA_BITS 0): destination alpha reads as 1
 _GL_DEPTH_COMPONENT16 = 0x81A5
@@ -107,8 +105,7 @@ class Llvmpipe:
         self._targets: dict[tuple[int, int], Any] = {}
         self._programs: dict[str, Any] = {}
         self._shared_buffers: dict[int, tuple[np.ndarray, Any]] = {}
-        self._texture_gl: RawTextureGL | None = None
-        self._live_textures: list[int] = []
+        self._texture_gl: Any = None  # reference.textures.RawTextureGL, made on the first textured draw
         self.depth_bits = 0
 
     # -- framebuffer -------------------------------------------------------------------------------------
@@ -178,10 +175,12 @@ class Llvmpipe:
             if name not in prog:  # the GLSL compiler dropped an unused uniform
                 continue
             kind = types[name]
-            if kind.startswith("sampler"):  # a reference.textures.TextureSpec, uploaded for this draw
+            if kind.startswith("sampler"):  # a reference.textures.TextureSpec, uploaded on first use
                 if self._texture_gl is None:
+                    from .textures import RawTextureGL  # imported here: textures.py builds on this module
+
                     self._texture_gl = RawTextureGL()
-                self._live_textures.append(self._texture_gl.upload(value))
+                self._texture_gl.bind(value)
                 prog[name].value = value.unit
                 continue
             if kind.startswith("mat"):
@@ -219,9 +218,7 @@ class Llvmpipe:
         vao.release()
         for buf in buffers:
             buf.release()
-        for texture in self._live_textures:
-            self._texture_gl.delete(texture)
-        self._live_textures.clear()
+
 
     def _clear(self, clear: Any, width: int, height: int) -> None:
         gl = self.gl

@@ -8,13 +8,15 @@ from __future__ import annotations
 
 import ctypes
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from tinygl import fragment_shader, vertex_shader
 from tinygl.core import enums as E
 from tinygl.shaders import glsl
+
+from .llvmpipe import _RawGL
 
 _GL_RGBA8 = 0x8058
 _GL_TEXTURE_MAX_LEVEL = 0x813D
@@ -55,8 +57,17 @@ def mip_chain(base: np.ndarray) -> tuple:
 
 
 def upload_tinygl(gl: Any, spec: TextureSpec) -> None:
-    """Create the texture in a tinygl context and bind it to its unit."""
+    """Bind the spec's texture in a tinygl context to its unit, created on the spec's first use there."""
+    created = getattr(gl, "_reference_textures", None)
+    if created is None:
+        created = gl._reference_textures = {}
+    if id(spec) in created:
+        gl.activeTexture(E.TEXTURE0 + spec.unit)
+        gl.bindTexture(spec.target, created[id(spec)][1])
+        gl.activeTexture(E.TEXTURE0)
+        return
     tex = gl.createTexture()
+    created[id(spec)] = (spec, tex)  # holding the spec keeps its id from being reused
     gl.activeTexture(E.TEXTURE0 + spec.unit)
     gl.bindTexture(spec.target, tex)
     gl.pixelStorei(E.UNPACK_ALIGNMENT, 1)
@@ -70,14 +81,13 @@ def upload_tinygl(gl: Any, spec: TextureSpec) -> None:
     gl.activeTexture(E.TEXTURE0)
 
 
-class RawTextureGL:
+class RawTextureGL(_RawGL):
     """The GL 3.3 texture entry points (through eglGetProcAddress) llvmpipe's side needs."""
 
-    _SIGNATURES = {
-        "glGenTextures": (None, ctypes.c_int, ctypes.POINTER(ctypes.c_uint)),
-        "glDeleteTextures": (None, ctypes.c_int, ctypes.POINTER(ctypes.c_uint)),
+    _SIGNATURES: ClassVar[dict[str, tuple]] = {
         "glActiveTexture": (None, ctypes.c_uint),
         "glDisable": (None, ctypes.c_uint),
+        "glGenTextures": (None, ctypes.c_int, ctypes.POINTER(ctypes.c_uint)),
         "glBindTexture": (None, ctypes.c_uint, ctypes.c_uint),
         "glPixelStorei": (None, ctypes.c_uint, ctypes.c_int),
         "glTexParameteri": (None, ctypes.c_uint, ctypes.c_uint, ctypes.c_int),
@@ -86,17 +96,19 @@ class RawTextureGL:
     }
 
     def __init__(self) -> None:
-        egl = ctypes.CDLL("libEGL.so.1")
-        egl.eglGetProcAddress.restype = ctypes.c_void_p
-        egl.eglGetProcAddress.argtypes = [ctypes.c_char_p]
-        for name, (restype, *args) in self._SIGNATURES.items():
-            address = egl.eglGetProcAddress(name.encode())
-            if not address:
-                raise RuntimeError(f"EGL has no entry point {name}")
-            setattr(self, name[2:], ctypes.CFUNCTYPE(restype, *args)(address))
+        super().__init__()
+        self._uploaded: dict[int, tuple[TextureSpec, int]] = {}
+
+    def bind(self, spec: TextureSpec) -> None:
+        """Bind the spec's texture to its unit, uploaded on its first use."""
+        if id(spec) not in self._uploaded:
+            self._uploaded[id(spec)] = (spec, self.upload(spec))  # holding the spec keeps its id unique
+        self.ActiveTexture(E.TEXTURE0 + spec.unit)
+        self.BindTexture(spec.target, self._uploaded[id(spec)][1])
+        self.ActiveTexture(E.TEXTURE0)
 
     def upload(self, spec: TextureSpec) -> int:
-        """Create and bind the texture on llvmpipe's side; returns its name (delete it after the draw)."""
+        """Create and bind the texture on llvmpipe's side; returns its name."""
         name = ctypes.c_uint()
         self.GenTextures(1, ctypes.byref(name))
         self.Disable(_GL_TEXTURE_CUBE_MAP_SEAMLESS)
@@ -115,8 +127,6 @@ class RawTextureGL:
         self.ActiveTexture(E.TEXTURE0)
         return name.value
 
-    def delete(self, name: int) -> None:
-        self.DeleteTextures(1, ctypes.byref(ctypes.c_uint(name)))
 
 
 # -- shaders ------------------------------------------------------------------------------------------------

@@ -242,14 +242,21 @@ class TextureCalls(ErrorState):
                 E.TEXTURE_WRAP_S: texture.wrap_s, E.TEXTURE_WRAP_T: texture.wrap_t}[pname]
 
     # -- image specification -------------------------------------------------------------------------------
-    def _image_target(self, target: int, level: int, width: int, height: int) -> tuple[Texture, int] | None:
-        """Validate an image target, level and size (records the error); the bound texture and the face."""
+    def _image_texture(self, target: int) -> Texture | None:
+        """The texture an image target (TEXTURE_2D or a cube face) of the active unit names, or None after
+        recording INVALID_ENUM (not an image target) or INVALID_OPERATION (nothing bound)."""
         if target not in IMAGE_TARGETS:
             self._record(E.INVALID_ENUM)
             return None
         texture = self._bound_texture(target)
         if texture is None:
             self._record(E.INVALID_OPERATION)
+        return texture
+
+    def _image_target(self, target: int, level: int, width: int, height: int) -> tuple[Texture, int] | None:
+        """Validate an image target, level and size (records the error); the bound texture and the face."""
+        texture = self._image_texture(target)
+        if texture is None:
             return None
         limit = MAX_CUBE_MAP_TEXTURE_SIZE if target in CUBE_FACES else MAX_TEXTURE_SIZE
         if level < 0 or level >= _mip_count(limit, limit) or width < 0 or height < 0 or \
@@ -362,12 +369,8 @@ class TextureCalls(ErrorState):
 
     def _sub_image(self, target: int, level: int, x: int, y: int, width: int, height: int) -> TextureImage | None:
         """The existing image a sub-image call updates, or None after recording the error."""
-        if target not in IMAGE_TARGETS:
-            self._record(E.INVALID_ENUM)
-            return None
-        texture = self._bound_texture(target)
+        texture = self._image_texture(target)
         if texture is None:
-            self._record(E.INVALID_OPERATION)
             return None
         if level < 0 or x < 0 or y < 0 or width < 0 or height < 0:
             self._record(E.INVALID_VALUE)
