@@ -29,6 +29,8 @@ MAG_FILTERS = {E.NEAREST: S.NEAREST, E.LINEAR: S.LINEAR}
 WRAPS = {E.REPEAT: S.REPEAT, E.CLAMP_TO_EDGE: S.CLAMP_TO_EDGE, E.MIRRORED_REPEAT: S.MIRRORED_REPEAT}
 _PARAM_VALUES = {E.TEXTURE_MIN_FILTER: MIN_FILTERS, E.TEXTURE_MAG_FILTER: MAG_FILTERS, E.TEXTURE_WRAP_S: WRAPS,
                  E.TEXTURE_WRAP_T: WRAPS}
+_PARAM_FIELDS = {E.TEXTURE_MIN_FILTER: "min_filter", E.TEXTURE_MAG_FILTER: "mag_filter", E.TEXTURE_WRAP_S: "wrap_s",
+                 E.TEXTURE_WRAP_T: "wrap_t"}
 _SAMPLER_TARGETS = {"sampler2D": E.TEXTURE_2D, "samplerCube": E.TEXTURE_CUBE_MAP}
 
 
@@ -213,33 +215,33 @@ class TextureCalls(ErrorState):
             raise TypeError(f"expected a number, got {type(param).__name__}") from None
         self._tex_parameter(target, pname, value)
 
-    def _tex_parameter(self, target: Any, pname: Any, param: Any) -> None:
-        target, pname, param = as_glint(target), as_glint(pname), as_glint(param)
-        if target not in (E.TEXTURE_2D, E.TEXTURE_CUBE_MAP) or pname not in _PARAM_VALUES:
-            return self._record(E.INVALID_ENUM)
-        texture = self._bound_texture(target)
-        if texture is None:
-            return self._record(E.INVALID_OPERATION)
-        if param not in _PARAM_VALUES[pname]:
-            return self._record(E.INVALID_ENUM)
-        field = {E.TEXTURE_MIN_FILTER: "min_filter", E.TEXTURE_MAG_FILTER: "mag_filter",
-                 E.TEXTURE_WRAP_S: "wrap_s", E.TEXTURE_WRAP_T: "wrap_t"}[pname]
-        setattr(texture, field, param)
-        texture.version += 1
-        return None
-
-    def getTexParameter(self, target: int, pname: int) -> int | None:
-        """The bound texture's filter or wrap mode (INVALID_ENUM for other names, INVALID_OPERATION if none is bound)."""
-        target, pname = as_glint(target), as_glint(pname)
+    def _parameter_texture(self, target: int, pname: int) -> Texture | None:
+        """The texture a parameter call names, or None after recording INVALID_ENUM (target or pname unknown)
+        or INVALID_OPERATION (nothing bound)."""
         if target not in (E.TEXTURE_2D, E.TEXTURE_CUBE_MAP) or pname not in _PARAM_VALUES:
             self._record(E.INVALID_ENUM)
             return None
         texture = self._bound_texture(target)
         if texture is None:
             self._record(E.INVALID_OPERATION)
+        return texture
+
+    def _tex_parameter(self, target: Any, pname: Any, param: Any) -> None:
+        target, pname, param = as_glint(target), as_glint(pname), as_glint(param)
+        texture = self._parameter_texture(target, pname)
+        if texture is None:
             return None
-        return {E.TEXTURE_MIN_FILTER: texture.min_filter, E.TEXTURE_MAG_FILTER: texture.mag_filter,
-                E.TEXTURE_WRAP_S: texture.wrap_s, E.TEXTURE_WRAP_T: texture.wrap_t}[pname]
+        if param not in _PARAM_VALUES[pname]:
+            return self._record(E.INVALID_ENUM)
+        setattr(texture, _PARAM_FIELDS[pname], param)
+        texture.version += 1
+        return None
+
+    def getTexParameter(self, target: int, pname: int) -> int | None:
+        """The bound texture's filter or wrap mode (INVALID_ENUM for other names, INVALID_OPERATION if none is bound)."""
+        target, pname = as_glint(target), as_glint(pname)
+        texture = self._parameter_texture(target, pname)
+        return None if texture is None else getattr(texture, _PARAM_FIELDS[pname])
 
     # -- image specification -------------------------------------------------------------------------------
     def _image_texture(self, target: int) -> Texture | None:
