@@ -1,9 +1,9 @@
 """Per-fragment operations (OpenGL ES 2.0 chapter 4) into any render target (tinygl.core.targets), and Clear.
 
-One scalar routine, ``store_fragment``, does all of them for one fragment in section 4.1's order: scissor
+One routine, ``store_fragments``, does all of them for a run of fragments, one after the other, in section 4.1's order: scissor
 (4.1.2), stencil test and ops with separate front/back state (4.1.4), depth test (4.1.5), blending (4.1.6),
 dither (4.1.7), colour mask (4.2.2) and the store in the target's format. Every path that writes
-fragments calls it (the batch path's ``write_fragments`` loops over it), so they cannot drift apart.
+fragments calls it (the batch path's ``write_fragments`` with the whole batch), so they cannot drift apart.
 
 Colour arithmetic is exact integer math on 8-bit values: the source colour is clamped and rounded to 8
 bits, the destination is read expanded to 8 bits (RGB565 by bit replication; images store 8-bit values),
@@ -175,91 +175,100 @@ def _stencil_op(op: int, s: int, ref: int) -> int:
 
 
 @njit(cache=True)
-def _stencil_update(stencil, row: int, x: int, ops, face: int, which: int) -> None:
-    """Apply face's op number ``which`` (4 fail, 5 zfail, 6 zpass) through its write mask."""
-    s = np.int64(stencil[row, x])
-    new = _stencil_op(ops[face + which], s, ops[face + 1])
-    mask = ops[face + 3]
-    stencil[row, x] = (s & ~mask) | (new & mask)
+def _blend(sr: int, sg: int, sb: int, sa: int, dr: int, dg: int, db: int, da: int, f_srgb: int, f_drgb: int,
+           f_sa: int, f_da: int, eq_rgb: int, eq_a: int, cr: int, cg: int, cb: int, ca: int) -> tuple:
+    """4.1.6 blending of 8-bit source and destination RGBA with 8-bit factors: the blended (r, g, b, a)."""
+    return (_blend_channel(sr, dr, _factor(f_srgb, sr, sa, dr, da, cr, ca, False),
+                           _factor(f_drgb, sr, sa, dr, da, cr, ca, False), eq_rgb),
+            _blend_channel(sg, dg, _factor(f_srgb, sg, sa, dg, da, cg, ca, False),
+                           _factor(f_drgb, sg, sa, dg, da, cg, ca, False), eq_rgb),
+            _blend_channel(sb, db, _factor(f_srgb, sb, sa, db, da, cb, ca, False),
+                           _factor(f_drgb, sb, sa, db, da, cb, ca, False), eq_rgb),
+            _blend_channel(sa, da, _factor(f_sa, sa, sa, da, da, ca, ca, True),
+                           _factor(f_da, sa, sa, da, da, ca, ca, True), eq_a))
 
 
 @njit(cache=True)
-def store_fragment(target, ops, x: int, y: int, depth16: int, front_facing: bool, r: float, g: float, b: float,
-                   a: float) -> None:
-    """All per-fragment operations for one fragment at window (x, y) with DEPTH_COMPONENT16 depth16 and
-    colour (r, g, b, a) floats, into ``target`` (targets.kernel_args) under ``ops`` (ops_codes())."""
+def store_fragments(target, ops, xs, ys, ds, front, rgba, keep, use_keep: bool, lo: int, hi: int) -> None:
+    """All per-fragment operations for fragments lo..hi-1 in order, into ``target`` (targets.kernel_args) under
+    ``ops`` (ops_codes()): fragment i at window (xs[i], ys[i]) with DEPTH_COMPONENT16 ds[i], front[i] facing,
+    colour rgba[i] floats, skipped when use_keep and not keep[i] (discarded).
+
+    The one routine every path stores fragments with; it takes a run of fragments rather than one because a
+    numba call that passes arrays reference-counts each of them, which per fragment cost 10x the work.
+    """
     color565, color8, depth, stencil, info = target
-    if x < ops[OP_SCISSOR] or y < ops[OP_SCISSOR + 1] or x >= ops[OP_SCISSOR + 2] or y >= ops[OP_SCISSOR + 3]:
-        return
-    row = info[INFO_HEIGHT] - 1 - y if info[INFO_FLIP_Y] else y
-    stencil_on = ops[OP_STENCIL_TEST] != 0
-    face = OP_STENCIL_FRONT if front_facing else OP_STENCIL_BACK
-    if stencil_on:
-        vmask = ops[face + 2]
-        if not depth_passes(ops[face], ops[face + 1] & vmask, np.int64(stencil[row, x]) & vmask):
-            _stencil_update(stencil, row, x, ops, face, 4)
-            return
-    if ops[OP_DEPTH_TEST]:
-        if not depth_passes(ops[OP_DEPTH_FUNC], depth16, depth[row, x]):
-            if stencil_on:
-                _stencil_update(stencil, row, x, ops, face, 5)
-            return
-        if ops[OP_DEPTH_MASK]:
-            depth[row, x] = depth16
-    if stencil_on:
-        _stencil_update(stencil, row, x, ops, face, 6)
-    m_r, m_g, m_b, m_a = ops[OP_MASK], ops[OP_MASK + 1], ops[OP_MASK + 2], ops[OP_MASK + 3]
-    mask565 = 0
-    if info[INFO_HAS_565]:
-        mask565 = (_MASK_R if m_r else 0) | (_MASK_G if m_g else 0) | (_MASK_B if m_b else 0)
-        if mask565 == 0:
-            return
-    elif not (info[INFO_HAS_8] and (m_r or m_g or m_b or m_a)):
-        return
-    sr, sg, sb, sa = _to8(r), _to8(g), _to8(b), _to8(a)
-    if info[INFO_HAS_565]:
-        old = np.int64(color565[row, x])
-        r5, g6, b5 = old >> 11, (old >> 5) & 63, old & 31
-        dr, dg, db, da = (r5 << 3) | (r5 >> 2), (g6 << 2) | (g6 >> 4), (b5 << 3) | (b5 >> 2), 255
-    else:
-        dr, dg, db = np.int64(color8[row, x, 0]), np.int64(color8[row, x, 1]), np.int64(color8[row, x, 2])
-        da = np.int64(color8[row, x, 3]) if info[INFO_BITS + 3] > 0 else 255
-    if ops[OP_BLEND]:
-        f_srgb, f_drgb, f_sa, f_da = (ops[OP_BLEND_FACTORS], ops[OP_BLEND_FACTORS + 1], ops[OP_BLEND_FACTORS + 2],
-                                      ops[OP_BLEND_FACTORS + 3])
-        cr, cg, cb, ca = ops[OP_BLEND_CONST], ops[OP_BLEND_CONST + 1], ops[OP_BLEND_CONST + 2], ops[OP_BLEND_CONST + 3]
-        eq = ops[OP_BLEND_EQ_RGB]
-        nr = _blend_channel(sr, dr, _factor(f_srgb, sr, sa, dr, da, cr, ca, False),
-                            _factor(f_drgb, sr, sa, dr, da, cr, ca, False), eq)
-        ng = _blend_channel(sg, dg, _factor(f_srgb, sg, sa, dg, da, cg, ca, False),
-                            _factor(f_drgb, sg, sa, dg, da, cg, ca, False), eq)
-        nb = _blend_channel(sb, db, _factor(f_srgb, sb, sa, db, da, cb, ca, False),
-                            _factor(f_drgb, sb, sa, db, da, cb, ca, False), eq)
-        sa = _blend_channel(sa, da, _factor(f_sa, sa, sa, da, da, ca, ca, True),
-                            _factor(f_da, sa, sa, da, da, ca, ca, True), ops[OP_BLEND_EQ_ALPHA])
-        sr, sg, sb = nr, ng, nb
-    thr = DITHER_THRESHOLDS[y & 3, x & 3] if ops[OP_DITHER] else ROUND_THRESHOLD
-    if info[INFO_HAS_565]:
-        c = _pack565(sr, sg, sb, thr)
-        color565[row, x] = (np.int64(color565[row, x]) & (0xFFFF & ~mask565)) | (c & mask565)
-        return
-    if m_r:
-        color8[row, x, 0] = quantize8(sr, info[INFO_BITS], thr)
-    if m_g:
-        color8[row, x, 1] = quantize8(sg, info[INFO_BITS + 1], thr)
-    if m_b:
-        color8[row, x, 2] = quantize8(sb, info[INFO_BITS + 2], thr)
-    if m_a and info[INFO_BITS + 3] > 0:
-        color8[row, x, 3] = quantize8(sa, info[INFO_BITS + 3], thr)
-
-
-@njit(cache=True)
-def _write_kernel(target, ops, xs, ys, ds, front, rgba, keep, use_keep):
-    """store_fragment for fragments i = 0.. in order (keep False = discarded)."""
-    for i in range(xs.shape[0]):
+    has565, height, flip = info[INFO_HAS_565] != 0, info[INFO_HEIGHT], info[INFO_FLIP_Y] != 0
+    cx0, cy0, cx1, cy1 = ops[OP_SCISSOR], ops[OP_SCISSOR + 1], ops[OP_SCISSOR + 2], ops[OP_SCISSOR + 3]
+    stencil_on, depth_on = ops[OP_STENCIL_TEST] != 0, ops[OP_DEPTH_TEST] != 0
+    m_r, m_g, m_b, m_a = ops[OP_MASK] != 0, ops[OP_MASK + 1] != 0, ops[OP_MASK + 2] != 0, ops[OP_MASK + 3] != 0
+    mask565 = (_MASK_R if m_r else 0) | (_MASK_G if m_g else 0) | (_MASK_B if m_b else 0)
+    r_bits, g_bits, b_bits, a_bits = info[INFO_BITS], info[INFO_BITS + 1], info[INFO_BITS + 2], info[INFO_BITS + 3]
+    writes_color = mask565 != 0 if has565 else (info[INFO_HAS_8] != 0 and (m_r or m_g or m_b or (m_a and a_bits > 0)))
+    # Every code in a local: the stores below could alias ``ops`` as far as the compiler knows, so reading
+    # the array inside the loop would reload it per fragment.
+    depth_func, depth_write = ops[OP_DEPTH_FUNC], depth_on and ops[OP_DEPTH_MASK] != 0
+    blend, dither = ops[OP_BLEND] != 0, ops[OP_DITHER] != 0
+    f_srgb, f_drgb = ops[OP_BLEND_FACTORS], ops[OP_BLEND_FACTORS + 1]
+    f_sa, f_da = ops[OP_BLEND_FACTORS + 2], ops[OP_BLEND_FACTORS + 3]
+    eq_rgb, eq_a = ops[OP_BLEND_EQ_RGB], ops[OP_BLEND_EQ_ALPHA]
+    cr, cg, cb, ca = ops[OP_BLEND_CONST], ops[OP_BLEND_CONST + 1], ops[OP_BLEND_CONST + 2], ops[OP_BLEND_CONST + 3]
+    sf = OP_STENCIL_FRONT
+    f_func, f_ref, f_vmask, f_wmask, f_fail, f_zfail, f_zpass = (ops[sf], ops[sf + 1], ops[sf + 2], ops[sf + 3],
+                                                                 ops[sf + 4], ops[sf + 5], ops[sf + 6])
+    sb_ = OP_STENCIL_BACK
+    b_func, b_ref, b_vmask, b_wmask, b_fail, b_zfail, b_zpass = (ops[sb_], ops[sb_ + 1], ops[sb_ + 2], ops[sb_ + 3],
+                                                                 ops[sb_ + 4], ops[sb_ + 5], ops[sb_ + 6])
+    for i in range(lo, hi):
         if use_keep and not keep[i]:
             continue
-        store_fragment(target, ops, xs[i], ys[i], ds[i], front[i], rgba[i, 0], rgba[i, 1], rgba[i, 2], rgba[i, 3])
+        x, y = np.int64(xs[i]), np.int64(ys[i])
+        if x < cx0 or y < cy0 or x >= cx1 or y >= cy1:
+            continue
+        row = height - 1 - y if flip else y
+        if stencil_on:  # 4.1.4: the face's test, then its fail / depth-fail / depth-pass op through its write mask
+            if front[i]:
+                func, ref, vmask, wmask, fail, zfail, zpass = f_func, f_ref, f_vmask, f_wmask, f_fail, f_zfail, f_zpass
+            else:
+                func, ref, vmask, wmask, fail, zfail, zpass = b_func, b_ref, b_vmask, b_wmask, b_fail, b_zfail, b_zpass
+            s = np.int64(stencil[row, x])
+            if not depth_passes(func, ref & vmask, s & vmask):
+                stencil[row, x] = (s & ~wmask) | (_stencil_op(fail, s, ref) & wmask)
+                continue
+            if depth_on and not depth_passes(depth_func, ds[i], depth[row, x]):
+                stencil[row, x] = (s & ~wmask) | (_stencil_op(zfail, s, ref) & wmask)
+                continue
+            stencil[row, x] = (s & ~wmask) | (_stencil_op(zpass, s, ref) & wmask)
+        elif depth_on and not depth_passes(depth_func, ds[i], depth[row, x]):
+            continue
+        if depth_write:
+            depth[row, x] = ds[i]
+        if not writes_color:
+            continue
+        sr, sg, sb, sa = _to8(rgba[i, 0]), _to8(rgba[i, 1]), _to8(rgba[i, 2]), _to8(rgba[i, 3])
+        if blend:
+            if has565:
+                old = np.int64(color565[row, x])
+                r5, g6, b5 = old >> 11, (old >> 5) & 63, old & 31
+                dr, dg, db, da = (r5 << 3) | (r5 >> 2), (g6 << 2) | (g6 >> 4), (b5 << 3) | (b5 >> 2), 255
+            else:
+                dr, dg, db = np.int64(color8[row, x, 0]), np.int64(color8[row, x, 1]), np.int64(color8[row, x, 2])
+                da = np.int64(color8[row, x, 3]) if a_bits > 0 else 255
+            sr, sg, sb, sa = _blend(sr, sg, sb, sa, dr, dg, db, da, f_srgb, f_drgb, f_sa, f_da, eq_rgb, eq_a,
+                                    cr, cg, cb, ca)
+        thr = DITHER_THRESHOLDS[y & 3, x & 3] if dither else ROUND_THRESHOLD
+        if has565:
+            c = _pack565(sr, sg, sb, thr)
+            color565[row, x] = (np.int64(color565[row, x]) & (0xFFFF & ~mask565)) | (c & mask565)
+            continue
+        if m_r:
+            color8[row, x, 0] = quantize8(sr, r_bits, thr)
+        if m_g:
+            color8[row, x, 1] = quantize8(sg, g_bits, thr)
+        if m_b:
+            color8[row, x, 2] = quantize8(sb, b_bits, thr)
+        if m_a and a_bits > 0:
+            color8[row, x, 3] = quantize8(sa, a_bits, thr)
 
 
 def scissor_rect(state: RenderState, width: int, height: int) -> np.ndarray:
@@ -286,7 +295,7 @@ def _stencil_codes(face: StencilFace) -> list[int]:
 
 
 def ops_codes(state: RenderState, target: RenderTarget) -> np.ndarray:
-    """The int64 codes store_fragment reads (layout OP_*), from the state and what the target has: without a
+    """The int64 codes store_fragments reads (layout OP_*), from the state and what the target has: without a
     depth (stencil) plane the depth (stencil) test is off, as GL specifies for a missing buffer."""
     factors = (state.blend_src_rgb, state.blend_dst_rgb, state.blend_src_alpha, state.blend_dst_alpha)
     equations = (state.blend_equation_rgb, state.blend_equation_alpha)
@@ -328,9 +337,9 @@ def write_fragments(target: RenderTarget, frags: Fragments, colors: np.ndarray, 
     keep_arr = np.ascontiguousarray(keep, np.bool_) if use_keep else np.ones(1, np.bool_)
     if use_keep and keep_arr.shape != (m,):
         raise ValueError(f"keep must have shape ({m},), got {keep_arr.shape}")
-    _write_kernel(kernel_args(target), ops_codes(state, target), np.ascontiguousarray(frags.x, np.int32),
-                  np.ascontiguousarray(frags.y, np.int32), np.ascontiguousarray(frags.depth, np.uint16),
-                  np.ascontiguousarray(frags.front_facing, np.bool_), rgba, keep_arr, use_keep)
+    store_fragments(kernel_args(target), ops_codes(state, target), np.ascontiguousarray(frags.x, np.int32),
+                    np.ascontiguousarray(frags.y, np.int32), np.ascontiguousarray(frags.depth, np.uint16),
+                    np.ascontiguousarray(frags.front_facing, np.bool_), rgba, keep_arr, use_keep, 0, m)
 
 
 @njit(cache=True)
