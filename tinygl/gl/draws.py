@@ -109,7 +109,10 @@ class DrawCalls(ErrorState):
                     for name, v in program.uniform_values.items()}
         from tinygl.pipeline.draw import draw  # looked up per call: tests swap in a recorder
 
-        draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target)
+        try:
+            draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target)
+        except MemoryError:  # GL lets any command fail so; what was drawn before the failure stays drawn
+            self._record(E.OUT_OF_MEMORY)
 
 
 def _attribute_rows(attrib: VertexAttrib, width: int, first: int, count: int) -> np.ndarray:

@@ -15,8 +15,8 @@ import numpy as np
 from tinygl.pipeline import assemble as A
 from tinygl.pipeline.clip import Geometry, Viewport, clip_and_project
 from tinygl.pipeline.fragment import shade_and_write
-from tinygl.pipeline.raster import (Fragments, early_depth_plane, rasterize_lines, rasterize_points,
-                                   rasterize_triangles)
+from tinygl.pipeline.raster import (Fragments, early_depth_plane, primitive_chunks, rasterize_lines,
+                                   rasterize_points, rasterize_triangles)
 from tinygl.core.state import RenderState
 from tinygl.pipeline.vertex import run_vertex_stage
 
@@ -70,11 +70,19 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     lap("clip")
     if geo.prims.shape[0] == 0:
         return
-    frags = _rasterize(kind, geo, verts.point_size, _with_discard_hint(state, program), fb)
-    lap("raster")
-    if frags.x.shape[0]:
-        shade_and_write(program, uniforms, geo.varyings, geo.prims, frags, state, fb,
-                        add if times is not None else None)
+    hinted = _with_discard_hint(state, program)
+    # Bounded memory: primitives in chunks of at most FRAGMENT_BUDGET estimated fragments, each rasterized,
+    # shaded and written before the next (in primitive order, so every later fragment sees earlier writes).
+    for lo, hi in primitive_chunks(kind, geo.win, geo.prims, verts.point_size, fb.width, fb.height):
+        chunk = replace(geo, prims=geo.prims[lo:hi])
+        frags = _rasterize(kind, chunk, verts.point_size, hinted, fb)
+        lap("raster")
+        if frags.x.shape[0]:
+            shade_and_write(program, uniforms, chunk.varyings, chunk.prims, frags, state, fb,
+                            add if times is not None else None)
+        del frags  # frees the rasterizer's pooled buffers for the next chunk
+        if times is not None:
+            clock = perf_counter()  # shade_and_write timed its own stages
 
 
 def _with_discard_hint(state: RenderState, program: Program) -> RenderState:

@@ -141,6 +141,34 @@ def _clip_rect(state: RenderState, width: int, height: int) -> np.ndarray:
     return np.array([x0, y0, max(x1, x0), max(y1, y0)], np.int64)
 
 
+# Estimated fragments per chunk of primitives a draw rasterizes and shades at once (draw.py): bounds the
+# fragment arrays (about 60 bytes per fragment) whatever the draw's size; one primitive larger than this
+# is a chunk of its own, itself bounded by the target's area.
+FRAGMENT_BUDGET = 1 << 18
+
+
+def primitive_chunks(kind: str, win: np.ndarray, prims: np.ndarray, point_size: np.ndarray | None, width: int,
+                     height: int, budget: int = FRAGMENT_BUDGET) -> list[tuple[int, int]]:
+    """Split primitives 0..P-1 into consecutive ranges [lo, hi) of at most ``budget`` estimated fragments each
+    (or one primitive): triangles by their window bounding box clipped to the target, lines by their longer
+    axis, points by their size squared."""
+    count = prims.shape[0]
+    if count == 0:
+        return []
+    xy = win[prims][..., :2]  # (P, k, 2)
+    if kind == "points":
+        size = np.ones(count) if point_size is None else np.nan_to_num(point_size[prims[:, 0]], nan=1.0)
+        estimate = (np.minimum(size, POINT_SIZE_MAX) + 2.0) ** 2
+    else:
+        lo = np.clip(np.nan_to_num(xy.min(axis=1), nan=0.0), 0.0, [width, height])
+        hi = np.clip(np.nan_to_num(xy.max(axis=1), nan=0.0), 0.0, [width, height])
+        extent = hi - lo + 2.0
+        estimate = extent.max(axis=1) if kind == "lines" else extent[:, 0] * extent[:, 1]
+    ends = np.searchsorted(np.cumsum(estimate), np.arange(1, int(estimate.sum() // budget) + 1) * float(budget))
+    cuts = sorted({0, count, *(int(e) + 1 for e in ends if e + 1 < count)})
+    return list(zip(cuts[:-1], cuts[1:]))
+
+
 def early_depth_plane(state: RenderState, target: RenderTarget) -> np.ndarray | None:
     """The depth plane a draw into ``target`` lets the rasterizer test early (rows top-down, as the kernels
     index it), or None when early depth must not drop anything: no depth test or depth plane, or an active
