@@ -290,11 +290,14 @@ void main() {
 
 @pytest.fixture(scope="module")
 def mesa():
-    moderngl = pytest.importorskip("moderngl")
+    from reference import llvmpipe
+
     try:
+        import moderngl
+
         ctx = moderngl.create_standalone_context(backend="egl")
-    except Exception as exc:  # noqa: BLE001 - no EGL/llvmpipe here: nothing to compare with
-        pytest.skip(f"no headless OpenGL: {exc}")
+    except Exception as exc:  # noqa: BLE001 - no moderngl/EGL/llvmpipe here: nothing to compare with
+        llvmpipe.require_or_skip(f"{type(exc).__name__}: {exc}")
     ctx.simple_framebuffer((1, 1)).use()  # transform feedback needs a complete framebuffer bound
     yield ctx
     ctx.release()

@@ -34,10 +34,7 @@ TOLERANCE = 1  # RGB565 steps per channel
 
 @pytest.fixture(scope="module")
 def ref() -> llvmpipe.Llvmpipe:
-    reason = llvmpipe.unavailable_reason()
-    if reason is not None:
-        pytest.skip(f"no Mesa llvmpipe reference through EGL on this machine ({reason})")
-    return llvmpipe.reference()
+    return llvmpipe.required()
 
 
 @pytest.fixture(scope="module")

@@ -307,9 +307,7 @@ def test_edge_cut_at_the_viewport_matches_llvmpipe(far_corner, side):
     (with a depth buffer) cuts it at the viewport, which decides those centres; tinygl must agree."""
     from reference import llvmpipe, scenes as S
 
-    reason = llvmpipe.unavailable_reason()
-    if reason is not None:
-        pytest.skip(f"no Mesa llvmpipe reference through EGL on this machine ({reason})")
+    llvmpipe.required()
     a = (0.5, 0.5)                          # the edge a -> far_corner passes through centres (0.5 + 3k, 0.5 + 2k)
     tri = [a, far_corner, (0.5, 120.0)] if side == "above" else [a, (150.0, 1.0), far_corner]
     scene = S.Scene("edge_cut", S.W, S.H, [S.Clear(S.BLACK), S.win_draw(tri, (1.0, 1.0, 1.0, 1.0))])
@@ -334,10 +332,7 @@ def test_random_clipped_triangles_match_llvmpipe():
     llvmpipe's coverage exactly and its colours within one RGB565 step."""
     from reference import llvmpipe, scenes as S
 
-    reason = llvmpipe.unavailable_reason()
-    if reason is not None:
-        pytest.skip(f"no Mesa llvmpipe reference through EGL on this machine ({reason})")
-    ref, tiny = llvmpipe.reference(), S.TinyglRenderer()
+    ref, tiny = llvmpipe.required(), S.TinyglRenderer()
     rng = np.random.default_rng(20261213)
 
     def channels(f):

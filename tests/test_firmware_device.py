@@ -456,7 +456,7 @@ def test_main_safe_mode_when_a_button_is_held_at_boot():
 
 @pytest.mark.parametrize("name", ["pico-st7789", "pico-ili9341", "esp32s3-st7789"])
 def test_on_hostsim_every_rotation_shows_the_frame_upright(name):
-    board_mod = pytest.importorskip("tinygl.hostsim.board")
+    from tinygl.hostsim import board as board_mod
     from tinygl.link.encoder import Encoder
 
     b = board_mod.SimBoard(name)
@@ -480,7 +480,7 @@ def test_on_hostsim_every_rotation_shows_the_frame_upright(name):
 
 
 def test_on_hostsim_calibrated_xpt2046_taps_land_within_a_pixel():
-    board_mod = pytest.importorskip("tinygl.hostsim.board")
+    from tinygl.hostsim import board as board_mod
     b = board_mod.SimBoard("pico-ili9341")
     b.feed(w.build_packet(w.HELLO, 0, w.pack_hello(1, 1, 5)))
     dev = b.device

@@ -201,10 +201,9 @@ def test_decode_matches_struct_unpack_on_random_bytes(gl_type, size, normalized,
 @pytest.fixture(scope="module")
 def llvmpipe_attribs():
     """A moderngl context, a pass-through transform-feedback program and raw vertexAttribPointer."""
-    moderngl = pytest.importorskip("moderngl")
     import ctypes
 
-    from reference.llvmpipe import _RawGL
+    from reference.llvmpipe import _RawGL, require_or_skip
 
     class AttribGL(_RawGL):
         _SIGNATURES = {
@@ -216,10 +215,12 @@ def llvmpipe_attribs():
         }
 
     try:
+        import moderngl
+
         ctx = moderngl.create_standalone_context(backend="egl")
         raw = AttribGL()
-    except Exception as exc:  # noqa: BLE001 - no EGL/Mesa on this machine
-        pytest.skip(f"no headless OpenGL: {exc}")
+    except Exception as exc:  # noqa: BLE001 - no moderngl/EGL/Mesa on this machine
+        require_or_skip(f"{type(exc).__name__}: {exc}")
     ctx.simple_framebuffer((1, 1)).use()
     prog = ctx.program(vertex_shader="#version 330\nin vec4 a; out vec4 o; void main() { o = a; }", varyings=["o"])
     return moderngl, ctx, raw, prog

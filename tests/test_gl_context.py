@@ -264,7 +264,6 @@ def test_zero_count_draws_nothing(recorder):
 def quad_scene(w: int = 8, h: int = 6):
     """A context with the pass-through program and a unit-colour quad buffer: 4 vec2 per quad, 3 quads:
     top half of clip space, left half, and the whole of it."""
-    pytest.importorskip("tinygl.pipeline.draw")
     gl = tinygl.create_context(w, h)
     program = pass_program(gl)
     quads = [(-1, 0, 1, 1), (-1, -1, 0, 1), (-1, -1, 1, 1)]  # x0, y0, x1, y1
@@ -313,7 +312,6 @@ def test_real_draw_clear_then_invalid_draw_changes_nothing():
 
 def test_real_draw_uniform_matrix_moves_geometry():
     """uniformMatrix4fv(flatten(translate(1, 0, 0))) moves the left-half quad to the right half."""
-    pytest.importorskip("tinygl.pipeline.draw")
 
     @tinygl.vertex_shader(attributes={"vPosition": "vec4"}, uniforms={"M": "mat4"})
     def moved(a, u):

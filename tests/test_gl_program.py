@@ -329,7 +329,6 @@ def test_shader_stays_callable_and_unlinked_program_refuses_to_run():
 
 def test_docs_shaders_examples_run():
     """The Python blocks of docs/shaders.md, run in order in one namespace, work as printed."""
-    pytest.importorskip("tinygl.pipeline.draw")
     import re
     from pathlib import Path
 

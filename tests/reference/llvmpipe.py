@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ctypes
 import functools
+import os
 from typing import Any, ClassVar
 
 import numpy as np
@@ -266,6 +267,35 @@ def unavailable_reason() -> str | None:
     """Why no llvmpipe reference can be created here, or None when it can."""
     shared = _shared()
     return shared if isinstance(shared, str) else None
+
+
+REQUIRE_ENV = "TINYGL_REQUIRE_REFERENCE"
+
+
+def require_or_skip(reason: str) -> None:
+    """A missing reference: a skip, or with TINYGL_REQUIRE_REFERENCE=1 (as .ci/run sets) a failure."""
+    import pytest
+
+    message = f"no Mesa llvmpipe reference through EGL on this machine ({reason})"
+    if os.environ.get(REQUIRE_ENV) == "1":
+        pytest.fail(f"{message}; {REQUIRE_ENV}=1 requires it", pytrace=False)
+    pytest.skip(message)
+
+
+def required() -> Llvmpipe:
+    """The process-wide llvmpipe renderer, or require_or_skip's skip / failure."""
+    reason = unavailable_reason()
+    if reason is not None:
+        require_or_skip(reason)
+    return reference()
+
+
+def version() -> str:
+    """The compared-against GL renderer and version ("llvmpipe (LLVM ...) / 4.5 (Core Profile) Mesa ...")."""
+    shared = _shared()
+    if isinstance(shared, str):
+        return f"unavailable ({shared})"
+    return f"{shared.renderer} / {shared.ctx.info['GL_VERSION']}"
 
 
 def reference() -> Llvmpipe:
