@@ -1,6 +1,6 @@
 """The texture cases of bench/raster.py, each a small self-contained piece beside llvmpipe in the same run.
 
-textured_quad_trilinear: a full-panel perspective floor, 256x256 mipmapped texture, LINEAR_MIPMAP_LINEAR (a
+textured_quad_trilinear: a perspective floor filling the panel, 256x256 mipmapped texture, LINEAR_MIPMAP_LINEAR (a
 tests/reference Scene, timed by bench/raster.py's run_case like the other scenes).
 render_to_texture: the six-coloured cube rendered into a 128x128 RGBA texture (with a depth renderbuffer), then
 that texture on a full-panel square; the same two passes through tinygl's API and through moderngl on llvmpipe,
@@ -22,8 +22,8 @@ import tinygl
 from tinygl.core import enums as E
 
 TEX2D = S.ShaderPair("bench_tex2d", _tex_vs, _tex2d_fs, TEX_VS_GLSL, TEX2D_FS_GLSL)
-_FLOOR = np.array([[-2.0, -1.0, -1.05, 1.0], [2.0, -1.0, -1.05, 1.0], [2.0, -1.0, -30.0, 1.0], [-2.0, -1.0, -30.0, 1.0]])
-_FLOOR_TEX = np.array([[0.0, 0.0, 0, 1], [4.0, 0.0, 0, 1], [4.0, 30.0, 0, 1], [0.0, 30.0, 0, 1]])
+_FLOOR = np.array([[-8.0, -1.0, -0.6, 1.0], [8.0, -1.0, -0.6, 1.0], [8.0, -1.0, -30.0, 1.0], [-8.0, -1.0, -30.0, 1.0]])
+_FLOOR_TEX = np.array([[0.0, 0.0, 0, 1], [16.0, 0.0, 0, 1], [16.0, 30.0, 0, 1], [0.0, 30.0, 0, 1]])
 _RNG_IMAGE = np.random.default_rng(5).integers(0, 256, (256, 256, 4)).astype(np.uint8)
 _RNG_IMAGE[..., 3] = 255
 _SPEC = TextureSpec((mip_chain(_RNG_IMAGE),), min_filter=E.LINEAR_MIPMAP_LINEAR, mag_filter=E.LINEAR)
@@ -31,8 +31,9 @@ RTT_SIZE = 128
 
 
 def textured_quad_scene(size: int, angle: float) -> S.Scene:
-    """The trilinear floor, turned by ``angle`` degrees about the view axis so every frame differs."""
-    mvp = S.perspective(60.0, 1.0, 0.5, 40.0) @ S.rotation((0.0, 0.0, 1.0), angle * 0.2)
+    """The trilinear floor seen 30 degrees from above (it fills all but a strip of sky: 53,800 of 57,600 pixels
+    at 240x240), pitched by angle / 20 degrees more so every frame differs."""
+    mvp = S.perspective(60.0, 1.0, 0.5, 40.0) @ S.rotation((1.0, 0.0, 0.0), 30.0 + angle * 0.05)
     draw = S.Draw(TEX2D, {"vPosition": S.frozen_f32(_FLOOR), "vTex": S.frozen_f32(_FLOOR_TEX)}, E.TRIANGLES,
                   {"mvp": mvp, "tex": _SPEC}, indices=np.array([0, 1, 2, 0, 2, 3], np.uint16))
     return S.Scene("textured_quad_trilinear", size, size, [S.Clear((0.1, 0.1, 0.1, 1.0)), draw])

@@ -68,8 +68,13 @@ def pack(images: list[list[np.ndarray]], kind: int, min_filter: int, mag_filter:
          wrap_t: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(texels, levels, params) of a complete texture: images[face][level] are (h, w, 4) uint8, row 0 = t = 0.
 
-    Returns the packed texels; callers may replace their images by views of it (``level_views``).
+    Returns the packed texels; callers may replace their images by views of it (``level_views``). REPEAT needs
+    power-of-two sizes (WebGL 1 makes other sizes incomplete), which the sampler's wrap relies on.
     """
+    if REPEAT in (wrap_s, wrap_t) and kind == KIND_2D:
+        for img in images[0]:
+            if img.shape[0] & (img.shape[0] - 1) or img.shape[1] & (img.shape[1] - 1):
+                raise ValueError(f"REPEAT needs power-of-two sizes, got {img.shape[1]}x{img.shape[0]}")
     rows, total = [], 0
     for face in images:
         for img in face:
@@ -147,10 +152,10 @@ def _finite_coord(s: float) -> float:
 def _wrap_nearest(s: float, n: int, mode: int) -> int:
     """Texel index of NEAREST filtering along one axis of n texels."""
     s = _finite_coord(s)
-    if mode == REPEAT:
+    if mode == REPEAT:  # only complete with power-of-two sizes (WebGL 1), so & (n - 1) is the modulo
         s = s - math.floor(s)
         i = _floor_int(s * n)
-        return i - n if i >= n else i
+        return i & (n - 1)
     if mode == MIRRORED_REPEAT:
         s = _mirror(s)
     i = _floor_int(s * n)
@@ -169,9 +174,9 @@ def _wrap_linear(s: float, n: int, mode: int):
     i0 = _floor_int(u)
     a = u - i0
     i1 = i0 + 1
-    if mode == REPEAT:
-        i0 = i0 % n
-        i1 = i1 % n
+    if mode == REPEAT:  # power-of-two n: & (n - 1) is the modulo, negative i0 included
+        i0 = i0 & (n - 1)
+        i1 = i1 & (n - 1)
     else:
         i0 = min(max(i0, 0), n - 1)
         i1 = min(max(i1, 0), n - 1)
@@ -180,9 +185,9 @@ def _wrap_linear(s: float, n: int, mode: int):
 
 @njit(cache=True)
 def _texel(texels, off: int, w: int, i: int, j: int):
-    """Texel (i, j) of an image at texel offset off and width w, as four floats in [0, 1]."""
+    """Texel (i, j) of an image at texel offset off and width w, as four floats 0..255."""
     k = (off + j * w + i) * 4
-    return texels[k] / 255.0, texels[k + 1] / 255.0, texels[k + 2] / 255.0, texels[k + 3] / 255.0
+    return float(texels[k]), float(texels[k + 1]), float(texels[k + 2]), float(texels[k + 3])
 
 
 @njit(cache=True)
@@ -190,7 +195,8 @@ def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, w
     """NEAREST or LINEAR (bilinear) filtering of image ``levels[index]`` at (s, t)."""
     off, w, h = levels[index, 0], levels[index, 1], levels[index, 2]
     if not linear:
-        return _texel(texels, off, w, _wrap_nearest(s, w, wrap_s), _wrap_nearest(t, h, wrap_t))
+        r, g, b, a = _texel(texels, off, w, _wrap_nearest(s, w, wrap_s), _wrap_nearest(t, h, wrap_t))
+        return r / 255.0, g / 255.0, b / 255.0, a / 255.0
     i0, i1, a = _wrap_linear(s, w, wrap_s)
     j0, j1, b = _wrap_linear(t, h, wrap_t)
     r00, g00, b00, a00 = _texel(texels, off, w, i0, j0)
@@ -201,10 +207,10 @@ def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, w
     w10 = a * (1.0 - b)
     w01 = (1.0 - a) * b
     w11 = a * b
-    return (((w00 * r00 + w10 * r10) + w01 * r01) + w11 * r11,
-            ((w00 * g00 + w10 * g10) + w01 * g01) + w11 * g11,
-            ((w00 * b00 + w10 * b10) + w01 * b01) + w11 * b11,
-            ((w00 * a00 + w10 * a10) + w01 * a01) + w11 * a11)
+    return ((((w00 * r00 + w10 * r10) + w01 * r01) + w11 * r11) / 255.0,
+            (((w00 * g00 + w10 * g10) + w01 * g01) + w11 * g11) / 255.0,
+            (((w00 * b00 + w10 * b10) + w01 * b01) + w11 * b11) / 255.0,
+            (((w00 * a00 + w10 * a10) + w01 * a01) + w11 * a11) / 255.0)
 
 
 @njit(cache=True)
