@@ -215,16 +215,20 @@ class TextureCalls(ErrorState):
             raise TypeError(f"expected a number, got {type(param).__name__}") from None
         self._tex_parameter(target, pname, value)
 
-    def _parameter_texture(self, target: int, pname: int) -> Texture | None:
-        """The texture a parameter call names, or None after recording INVALID_ENUM (target or pname unknown)
-        or INVALID_OPERATION (nothing bound)."""
-        if target not in (E.TEXTURE_2D, E.TEXTURE_CUBE_MAP) or pname not in _PARAM_VALUES:
+    def _texture_at(self, target: int, valid: bool) -> Texture | None:
+        """The active unit's texture for target, or None after recording INVALID_ENUM (``valid`` False: the
+        target or parameter name is unknown) or INVALID_OPERATION (nothing bound)."""
+        if not valid:
             self._record(E.INVALID_ENUM)
             return None
         texture = self._bound_texture(target)
         if texture is None:
             self._record(E.INVALID_OPERATION)
         return texture
+
+    def _parameter_texture(self, target: int, pname: int) -> Texture | None:
+        """The texture a parameter call names (TEXTURE_2D / TEXTURE_CUBE_MAP and a known pname)."""
+        return self._texture_at(target, target in (E.TEXTURE_2D, E.TEXTURE_CUBE_MAP) and pname in _PARAM_VALUES)
 
     def _tex_parameter(self, target: Any, pname: Any, param: Any) -> None:
         target, pname, param = as_glint(target), as_glint(pname), as_glint(param)
@@ -245,15 +249,8 @@ class TextureCalls(ErrorState):
 
     # -- image specification -------------------------------------------------------------------------------
     def _image_texture(self, target: int) -> Texture | None:
-        """The texture an image target (TEXTURE_2D or a cube face) of the active unit names, or None after
-        recording INVALID_ENUM (not an image target) or INVALID_OPERATION (nothing bound)."""
-        if target not in IMAGE_TARGETS:
-            self._record(E.INVALID_ENUM)
-            return None
-        texture = self._bound_texture(target)
-        if texture is None:
-            self._record(E.INVALID_OPERATION)
-        return texture
+        """The texture an image target (TEXTURE_2D or a cube face) of the active unit names."""
+        return self._texture_at(target, target in IMAGE_TARGETS)
 
     def _image_target(self, target: int, level: int, width: int, height: int) -> tuple[Texture, int] | None:
         """Validate an image target, level and size (records the error); the bound texture and the face."""
@@ -465,11 +462,9 @@ class TextureCalls(ErrorState):
     def generateMipmap(self, target: int) -> None:
         """Levels 1..q from level 0 by 2x2 box filtering (each level from the one above, rounded to its format)."""
         target = as_glint(target)
-        if target not in (E.TEXTURE_2D, E.TEXTURE_CUBE_MAP):
-            return self._record(E.INVALID_ENUM)
-        texture = self._bound_texture(target)
+        texture = self._texture_at(target, target in (E.TEXTURE_2D, E.TEXTURE_CUBE_MAP))
         if texture is None:
-            return self._record(E.INVALID_OPERATION)
+            return None
         bases = [texture.image(face, 0) for face in range(len(texture.faces))]
         first = bases[0]
         if any(b is None for b in bases) or first is None:
