@@ -99,14 +99,14 @@ INCOMPLETE_LEVELS = np.zeros((1, 3), np.int64)
 INCOMPLETE_PARAMS = np.zeros(PARAMS_SIZE, np.int64)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def fast_log2(x: float) -> float:
     """llvmpipe's lp_build_fast_log2: floor(log2 x) - 1 + x / 2**floor(log2 x) (exact at powers of two)."""
     m, e = math.frexp(x)  # x = m 2^e, 0.5 <= m < 1
     return (e - 2) + 2.0 * m
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def lod_from_rho2(rho2: float) -> float:
     """lambda = log2(rho) from rho^2 (0 or NaN: magnify; infinite: minify as far as the chain goes)."""
     if not rho2 > 0.0:
@@ -116,7 +116,7 @@ def lod_from_rho2(rho2: float) -> float:
     return 0.5 * fast_log2(rho2)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def lod_2d(levels, dsdx: float, dtdx: float, dsdy: float, dtdy: float) -> float:
     """LOD of a 2D lookup from the derivatives of (s, t) along window x and y, scaled by the base level's size."""
     w = float(levels[0, 1])
@@ -126,21 +126,21 @@ def lod_2d(levels, dsdx: float, dtdx: float, dsdy: float, dtdy: float) -> float:
     return lod_from_rho2(max(ax * ax + ay * ay, bx * bx + by * by))
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _floor_int(u: float) -> int:
     """floor(u) as an int, for |u| < 2**62 (callers reduce larger values first)."""
     i = int(u)
     return i - 1 if i > u else i
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _mirror(s: float) -> float:
     """GL's mirror: frac(s) when floor(s) is even, 1 - frac(s) when odd."""
     f = s - 2.0 * math.floor(0.5 * s)  # in [0, 2)
     return 2.0 - f if f > 1.0 else f
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _finite_coord(s: float) -> float:
     """NaN -> 0 and infinities to a large finite value, so every later step stays defined."""
     if s != s:
@@ -148,7 +148,7 @@ def _finite_coord(s: float) -> float:
     return min(max(s, -1e15), 1e15)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _wrap_nearest(s: float, n: int, mode: int) -> int:
     """Texel index of NEAREST filtering along one axis of n texels."""
     s = _finite_coord(s)
@@ -162,7 +162,7 @@ def _wrap_nearest(s: float, n: int, mode: int) -> int:
     return min(max(i, 0), n - 1)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _wrap_linear(s: float, n: int, mode: int):
     """(i0, i1, alpha) of LINEAR filtering along one axis: u = s n - 1/2, the texels floor(u) and floor(u) + 1."""
     s = _finite_coord(s)
@@ -183,14 +183,14 @@ def _wrap_linear(s: float, n: int, mode: int):
     return i0, i1, a
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _texel(texels, off: int, w: int, i: int, j: int):
     """Texel (i, j) of an image at texel offset off and width w, as four floats 0..255."""
     k = (off + j * w + i) * 4
     return float(texels[k]), float(texels[k + 1]), float(texels[k + 2]), float(texels[k + 3])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, wrap_s: int, wrap_t: int):
     """NEAREST or LINEAR (bilinear) filtering of image ``levels[index]`` at (s, t)."""
     off, w, h = levels[index, 0], levels[index, 1], levels[index, 2]
@@ -213,7 +213,7 @@ def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, w
             (((w00 * a00 + w10 * a10) + w01 * a01) + w11 * a11) / 255.0)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def sample_face(texels, levels, params, face: int, s: float, t: float, lod: float, wrap_s: int, wrap_t: int):
     """Filter one face's mip chain at (s, t) with level of detail lod (min/mag and mipmap selection)."""
     nlev = params[P_LEVELS]
@@ -241,7 +241,7 @@ def sample_face(texels, levels, params, face: int, s: float, t: float, lod: floa
     return k * r0 + frac * r1, k * g0 + frac * g1, k * b0 + frac * b1, k * a0 + frac * a1
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def sample_2d(texels, levels, params, s: float, t: float, lod: float):
     """texture2D: RGBA in [0, 1] of a 2D texture at (s, t) with level of detail lod; (0, 0, 0, 1) if incomplete."""
     if params[P_KIND] != KIND_2D:
@@ -249,7 +249,7 @@ def sample_2d(texels, levels, params, s: float, t: float, lod: float):
     return sample_face(texels, levels, params, 0, s, t, lod, params[P_WRAP_S], params[P_WRAP_T])
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def cube_face(x: float, y: float, z: float):
     """OpenGL's cube map face selection (ES 2.0 table 3.21): (face, sc, tc, ma) with ma the major axis value."""
     ax, ay, az = abs(x), abs(y), abs(z)
@@ -266,7 +266,7 @@ def cube_face(x: float, y: float, z: float):
     return 3, x, -z, y
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _face_derivative(sc: float, ma: float, dsc: float, dma: float) -> float:
     """d/dx of (sc / |ma| + 1) / 2, from the derivatives of sc and ma."""
     m = abs(ma)
@@ -274,7 +274,7 @@ def _face_derivative(sc: float, ma: float, dsc: float, dma: float) -> float:
     return 0.5 * (dsc * m - sc * dm) / (m * m)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _face_terms(face: int, x: float, y: float, z: float):
     """(sc, tc, ma) of a direction on a given face (the same table as cube_face, face fixed)."""
     if face == 0:
@@ -290,7 +290,7 @@ def _face_terms(face: int, x: float, y: float, z: float):
     return -x, -y, z
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def lod_cube(levels, x: float, y: float, z: float, dxx: float, dxy: float, dxz: float, dyx: float, dyy: float,
              dyz: float) -> float:
     """LOD of a cube lookup of direction (x, y, z) whose derivatives along window x and y are dx*, dy*.
@@ -310,7 +310,7 @@ def lod_cube(levels, x: float, y: float, z: float, dxx: float, dxy: float, dxz: 
     return lod_from_rho2(max(ax * ax + ay * ay, bx * bx + by * by))
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def sample_cube(texels, levels, params, x: float, y: float, z: float, lod: float):
     """textureCube: RGBA of a cube map in direction (x, y, z) with level of detail lod; (0, 0, 0, 1) if incomplete."""
     if params[P_KIND] != KIND_CUBE:
@@ -327,7 +327,7 @@ def sample_cube(texels, levels, params, x: float, y: float, z: float, lod: float
 
 # -- array forms for the batch shaders ----------------------------------------------------------------------
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def quad_lods_2d(levels, coords, out):
     """Per-row LOD of 2D lookups whose rows form 2x2 quads (TL, TR, BL, BR in window x, y order): one LOD per
     quad from its coarse derivatives, as llvmpipe computes it."""
@@ -340,7 +340,7 @@ def quad_lods_2d(levels, coords, out):
             out[r + k] = lod
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def pixel_lods_cube(levels, dirs, out):
     """Per-row LOD of cube lookups whose rows form 2x2 quads; each row's own face with the quad's derivatives
     (llvmpipe uses per-pixel LOD for mipmapped cube maps)."""
@@ -353,7 +353,7 @@ def pixel_lods_cube(levels, dirs, out):
                                   dyz)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def sample_2d_rows(texels, levels, params, coords, lods, out):
     """out[m] = sample_2d(coords[m], lods[m]) for every row."""
     for m in range(coords.shape[0]):
@@ -364,7 +364,7 @@ def sample_2d_rows(texels, levels, params, coords, lods, out):
         out[m, 3] = a
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def sample_cube_rows(texels, levels, params, dirs, lods, out):
     """out[m] = sample_cube(dirs[m], lods[m]) for every row."""
     for m in range(dirs.shape[0]):
