@@ -30,9 +30,17 @@ _GL_RENDERBUFFER_DEPTH_SIZE = 0x8D54
 _GL_PROGRAM_POINT_SIZE = 0x8642  # core profile: gl_PointSize is ignored unless enabled
 _GL_DITHER = 0x0BD0
 _GL_DEPTH_COMPONENT = 0x1902
+_GL_DEPTH24_STENCIL8 = 0x88F0
+_GL_DEPTH_STENCIL_ATTACHMENT = 0x821A
 
 # Capabilities a scene may enable (everything else stays disabled, as WebGL starts, except dither).
-_CAPS = (E.DEPTH_TEST, E.CULL_FACE, E.BLEND, E.SCISSOR_TEST, E.POLYGON_OFFSET_FILL)
+_CAPS = (E.DEPTH_TEST, E.CULL_FACE, E.BLEND, E.SCISSOR_TEST, E.POLYGON_OFFSET_FILL, E.STENCIL_TEST)
+# Scene.target -> (colour renderbuffer format, depth format, depth attachment point): GL's names of the formats.
+_TARGET_FORMATS = {"panel": (_GL_RGB8, _GL_DEPTH_COMPONENT16, _GL_DEPTH_ATTACHMENT),
+                   "stencil": (_GL_RGB8, _GL_DEPTH24_STENCIL8, _GL_DEPTH_STENCIL_ATTACHMENT),
+                   "RGBA4": (E.RGBA4, _GL_DEPTH_COMPONENT16, _GL_DEPTH_ATTACHMENT),
+                   "RGB5_A1": (E.RGB5_A1, _GL_DEPTH_COMPONENT16, _GL_DEPTH_ATTACHMENT),
+                   "RGB565": (E.RGB565, _GL_DEPTH_COMPONENT16, _GL_DEPTH_ATTACHMENT)}
 
 
 def rgba8_to_rgb565(rgba: np.ndarray) -> np.ndarray:
@@ -76,6 +84,10 @@ class _RawGL:
         "glClear": (None, ctypes.c_uint),
         "glFinish": (None,),
         "glGetError": (ctypes.c_uint,),
+        "glStencilFuncSeparate": (None, ctypes.c_uint, ctypes.c_uint, ctypes.c_int, ctypes.c_uint),
+        "glStencilOpSeparate": (None, ctypes.c_uint, ctypes.c_uint, ctypes.c_uint, ctypes.c_uint),
+        "glStencilMaskSeparate": (None, ctypes.c_uint, ctypes.c_uint),
+        "glClearStencil": (None, ctypes.c_int),
         "glReadPixels": (None, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_uint,
                          ctypes.c_uint, ctypes.c_void_p),
     }
@@ -109,21 +121,22 @@ class Llvmpipe:
         self.depth_bits = 0
 
     # -- framebuffer -------------------------------------------------------------------------------------
-    def target(self, width: int, height: int) -> Any:
+    def target(self, width: int, height: int, kind: str = "panel") -> Any:
         """The offscreen RGB8 + 16-bit depth framebuffer of this size (created once, moderngl-wrapped).
 
         Where DEPTH_COMPONENT16 cannot be attached, moderngl's 24-bit depth renderbuffer stands in
         (``depth_bits`` says which; the harness's own test then fails, naming it).
         """
-        key = (width, height)
+        key = (width, height, kind)
         if key not in self._targets:
             gl = self.gl
+            color_format, depth_format, depth_point = _TARGET_FORMATS[kind]
             rbs = (ctypes.c_uint * 2)()
             gl.GenRenderbuffers(2, rbs)
             gl.BindRenderbuffer(_GL_RENDERBUFFER, rbs[0])
-            gl.RenderbufferStorage(_GL_RENDERBUFFER, _GL_RGB8, width, height)
+            gl.RenderbufferStorage(_GL_RENDERBUFFER, color_format, width, height)
             gl.BindRenderbuffer(_GL_RENDERBUFFER, rbs[1])
-            gl.RenderbufferStorage(_GL_RENDERBUFFER, _GL_DEPTH_COMPONENT16, width, height)
+            gl.RenderbufferStorage(_GL_RENDERBUFFER, depth_format, width, height)
             bits = ctypes.c_int()
             gl.GetRenderbufferParameteriv(_GL_RENDERBUFFER, _GL_RENDERBUFFER_DEPTH_SIZE, ctypes.byref(bits))
             self.depth_bits = bits.value
@@ -131,9 +144,11 @@ class Llvmpipe:
             gl.GenFramebuffers(1, ctypes.byref(fbo))
             gl.BindFramebuffer(_GL_FRAMEBUFFER, fbo.value)
             gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_COLOR_ATTACHMENT0, _GL_RENDERBUFFER, rbs[0])
-            gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_DEPTH_ATTACHMENT, _GL_RENDERBUFFER, rbs[1])
+            gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, depth_point, _GL_RENDERBUFFER, rbs[1])
             if gl.CheckFramebufferStatus(_GL_FRAMEBUFFER) == _GL_FRAMEBUFFER_COMPLETE:
                 self._targets[key] = self.ctx.detect_framebuffer(fbo.value)
+            elif kind != "panel":
+                raise RuntimeError(f"llvmpipe cannot render into a {kind} framebuffer")
             else:  # no 16-bit depth here: moderngl's own RGB8 + 24-bit depth framebuffer
                 self._targets[key] = self.ctx.simple_framebuffer((width, height), components=3)
                 self.gl.BindRenderbuffer(_GL_RENDERBUFFER, self._targets[key].depth_attachment.glo)
@@ -168,6 +183,10 @@ class Llvmpipe:
         gl.ColorMask(*(int(m) for m in state.color_mask))
         gl.PolygonOffset(*state.polygon_offset)
         gl.LineWidth(1.0)
+        for face, (func, ref, mask, fail, zfail, zpass, write_mask) in zip((E.FRONT, E.BACK), state.stencil):
+            gl.StencilFuncSeparate(face, func, ref, mask)
+            gl.StencilOpSeparate(face, fail, zfail, zpass)
+            gl.StencilMaskSeparate(face, write_mask)
 
     def _set_uniforms(self, prog: Any, shaders: Any, uniforms: dict) -> None:
         types = shaders.uniform_types
@@ -222,13 +241,16 @@ class Llvmpipe:
         if clear.depth is not None:
             gl.ClearDepth(clear.depth)
             bits |= E.DEPTH_BUFFER_BIT
+        if getattr(clear, "stencil", None) is not None:
+            gl.ClearStencil(clear.stencil)
+            bits |= E.STENCIL_BUFFER_BIT
         gl.Clear(bits)
 
     # -- rendering ---------------------------------------------------------------------------------------
     def render_rgba8(self, scene: Any) -> np.ndarray:
         """Draw ``scene`` and return the framebuffer as (H, W, 4) uint8 in GL order (row 0 = bottom)."""
         w, h = scene.width, scene.height
-        fbo = self.target(w, h)
+        fbo = self.target(w, h, getattr(scene, "target", "panel"))
         self.gl.BindFramebuffer(_GL_FRAMEBUFFER, fbo.glo)
         for step in scene.steps:
             (self._clear if step.is_clear else self._draw)(step, w, h)

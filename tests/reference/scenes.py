@@ -60,6 +60,9 @@ class State:
     front_face: int = E.CCW
     color_mask: tuple[bool, bool, bool, bool] = (True, True, True, True)
     polygon_offset: tuple[float, float] = (0.0, 0.0)
+    # (front, back) stencil faces, each (func, ref, value mask, fail, zfail, zpass, write mask); used with
+    # STENCIL_TEST in enable on a scene whose target has a stencil plane.
+    stencil: tuple[tuple[int, ...], tuple[int, ...]] = ((E.ALWAYS, 0, 0xFF, E.KEEP, E.KEEP, E.KEEP, 0xFF),) * 2
 
 
 def blend(src: int, dst: int, **kw: Any) -> State:
@@ -74,6 +77,7 @@ class Clear:
     color: tuple[float, float, float, float] | None = (0.0, 0.0, 0.0, 1.0)
     depth: float | None = 1.0
     state: State = field(default_factory=State)
+    stencil: int | None = None
     is_clear = True
 
 
@@ -113,6 +117,10 @@ class Scene:
     note: str = ""
     # Line scenes: the window-space segments drawn, for the diamond-exit reference (tests/reference/diamond_exit.py).
     segments: list | None = None
+    # What is drawn into: "panel" (RGB565 / llvmpipe RGB8, depth16), "stencil" (the same plus stencil8;
+    # llvmpipe DEPTH24_STENCIL8), or a framebuffer object with a colour renderbuffer of that WebGL format
+    # ("RGBA4", "RGB5_A1", "RGB565") and DEPTH_COMPONENT16 on both sides.
+    target: str = "panel"
 
 
 # --------------------------------------------------------------------------------------------------------
@@ -479,7 +487,8 @@ def cube_scene(name: str, width: int, height: int, angle: float) -> Scene:
 # tinygl side: the scene through the public WebGL-style API
 # --------------------------------------------------------------------------------------------------------
 
-_CAPS = (E.DEPTH_TEST, E.CULL_FACE, E.BLEND, E.SCISSOR_TEST, E.POLYGON_OFFSET_FILL)
+_CAPS = (E.DEPTH_TEST, E.CULL_FACE, E.BLEND, E.SCISSOR_TEST, E.POLYGON_OFFSET_FILL, E.STENCIL_TEST)
+FBO_FORMATS = {"RGBA4": E.RGBA4, "RGB5_A1": E.RGB5_A1, "RGB565": E.RGB565}
 
 
 def _apply_state(gl: Any, state: State, width: int, height: int) -> None:
@@ -498,6 +507,10 @@ def _apply_state(gl: Any, state: State, width: int, height: int) -> None:
     gl.frontFace(state.front_face)
     gl.colorMask(*state.color_mask)
     gl.polygonOffset(*state.polygon_offset)
+    for face, (func, ref, mask, fail, zfail, zpass, write_mask) in zip((E.FRONT, E.BACK), state.stencil):
+        gl.stencilFuncSeparate(face, func, ref, mask)
+        gl.stencilOpSeparate(face, fail, zfail, zpass)
+        gl.stencilMaskSeparate(face, write_mask)
 
 
 def _set_uniform(gl: Any, loc: Any, kind: str, value: Any) -> None:
@@ -519,17 +532,26 @@ class TinyglRenderer:
 
     def __init__(self) -> None:
         self._contexts: dict[tuple[int, int], Any] = {}
-        self._programs: dict[tuple[int, int, str], Any] = {}
+        self._programs: dict[tuple[int, str], Any] = {}
         self._buffers: dict[tuple[int, int], tuple[np.ndarray, Any]] = {}
 
-    def context(self, width: int, height: int) -> Any:
-        """The tinygl context for this panel size."""
-        if (width, height) not in self._contexts:
-            self._contexts[(width, height)] = tinygl.create_context(width, height)
-        return self._contexts[(width, height)]
+    def context(self, width: int, height: int, target: str = "panel") -> Any:
+        """The tinygl context for this panel size and target (a framebuffer object bound for FBO_FORMATS)."""
+        key = (width, height, target)
+        if key not in self._contexts:
+            gl = tinygl.create_context(width, height, stencil=target == "stencil")
+            if target in FBO_FORMATS:
+                gl.bindFramebuffer(E.FRAMEBUFFER, gl.createFramebuffer())
+                for fmt, point in ((FBO_FORMATS[target], E.COLOR_ATTACHMENT0), (E.DEPTH_COMPONENT16, E.DEPTH_ATTACHMENT)):
+                    rb = gl.createRenderbuffer()
+                    gl.bindRenderbuffer(E.RENDERBUFFER, rb)
+                    gl.renderbufferStorage(E.RENDERBUFFER, fmt, width, height)
+                    gl.framebufferRenderbuffer(E.FRAMEBUFFER, point, E.RENDERBUFFER, rb)
+            self._contexts[key] = gl
+        return self._contexts[key]
 
     def _program(self, gl: Any, width: int, height: int, shaders: ShaderPair) -> Any:
-        key = (width, height, shaders.name)
+        key = (id(gl), shaders.name)  # one context per size and target: programs belong to their context
         if key not in self._programs:
             self._programs[key] = tinygl.create_program(gl, shaders.vertex, shaders.fragment)
         return self._programs[key]
@@ -582,11 +604,14 @@ class TinyglRenderer:
         if clear.depth is not None:
             gl.clearDepth(clear.depth)
             bits |= E.DEPTH_BUFFER_BIT
+        if clear.stencil is not None:
+            gl.clearStencil(clear.stencil)
+            bits |= E.STENCIL_BUFFER_BIT
         gl.clear(bits)
 
     def render_context(self, scene: Scene) -> Any:
         """Draw ``scene`` and return the context it was drawn in (for readPixels)."""
-        gl = self.context(scene.width, scene.height)
+        gl = self.context(scene.width, scene.height, scene.target)
         for step in scene.steps:
             (self._clear if step.is_clear else self._draw)(gl, step, scene.width, scene.height)
         error = gl.getError()
@@ -597,6 +622,11 @@ class TinyglRenderer:
     def render(self, scene: Scene) -> np.ndarray:
         """Draw ``scene``; (H, W) uint16 RGB565 with row 0 at the top."""
         return np.array(tinygl.framebuffer(self.render_context(scene)), dtype=np.uint16)
+
+    def render_rgba8(self, scene: Scene) -> np.ndarray:
+        """Draw ``scene``; readPixels(RGBA, UNSIGNED_BYTE) of its target, (H, W, 4), row 0 = window y 0."""
+        gl = self.render_context(scene)
+        return gl.readPixels(0, 0, scene.width, scene.height, E.RGBA, E.UNSIGNED_BYTE)
 
 
 # --------------------------------------------------------------------------------------------------------
