@@ -18,6 +18,8 @@ GOLDEN = [
     ("cube", [0, 20]), ("cubev", [20]), ("cube_spin", [20]),
     ("ortho_viewer", [0, 9]), ("perspective_viewer", [0, 9]),
     ("shadow", [0, 15]), ("sombrero", [0]),
+    ("shadedCube", [0, 20]), ("shadedSphere1", [0]), ("shadedSphere2", [0]), ("shadedSphere3", [0]),
+    ("shadedSphere4", [0]), ("cartoon", [0]),
 ]
 
 
