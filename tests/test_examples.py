@@ -19,7 +19,7 @@ GOLDEN = [
     ("ortho_viewer", [0, 9]), ("perspective_viewer", [0, 9]),
     ("shadow", [0, 15]), ("sombrero", [0]),
     ("shadedCube", [0, 20]), ("shadedSphere1", [0]), ("shadedSphere2", [0]), ("shadedSphere3", [0]),
-    ("shadedSphere4", [0]), ("cartoon", [0]),
+    ("shadedSphere4", [0]), ("cartoon", [0]), ("translucent", [0, 15]),
 ]
 
 
