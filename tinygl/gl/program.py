@@ -10,7 +10,8 @@ the shader returns so that a wrong shape fails here, naming the shader, not deep
 from __future__ import annotations
 
 import keyword
-from dataclasses import dataclass
+import re
+from dataclasses import dataclass, replace
 from typing import Any, Callable, Mapping
 
 import numpy as np
@@ -39,9 +40,14 @@ class GLSLType:
     kind: str  # "float", "int", "bool", "mat" or "sampler"
     components: int  # number of scalars (mat4: 16)
     setter_size: int  # the N of uniformN{f,i} (matN: the N of uniformMatrixNfv)
+    length: int = 0  # an array uniform's element count (GLSL ``uniform vec4 lights[3]``: "vec4[3]"); 0: no array
 
     def default(self) -> Any:
-        """The value of a uniform that was never set: zero, as GL initialises uniforms."""
+        """The value of a uniform that was never set: zero, as GL initialises uniforms; an array uniform is
+        (length,) for scalars or (length, components) for vectors."""
+        if self.length:
+            shape = (self.length,) if self.components == 1 else (self.length, self.components)
+            return np.zeros(shape, dtype={"float": np.float64, "int": np.int64, "bool": bool}[self.kind])
         if self.kind == "mat":
             return np.zeros((self.setter_size, self.setter_size))
         if self.components == 1:
@@ -49,7 +55,10 @@ class GLSLType:
         return np.zeros(self.components, dtype={"float": np.float64, "int": np.int64, "bool": bool}[self.kind])
 
     def coerce(self, value: Any) -> Any:
-        """A uniform value in the form shaders receive (float, int, bool, (N,) array or (N,N) matrix)."""
+        """A uniform value in the form shaders receive (float, int, bool, (N,) array or (N,N) matrix; an array
+        uniform as (length,) or (length, N))."""
+        if self.length:
+            return np.array(value, dtype=self.default().dtype).reshape(self.default().shape)
         if self.kind == "mat":
             return np.array(value, dtype=np.float64).reshape(self.setter_size, self.setter_size)
         if self.components == 1:
@@ -87,8 +96,42 @@ PER_VERTEX_WIDTHS = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4}
 
 
 def glsl_type(name: str) -> GLSLType:
-    """The GLSLType called ``name`` (KeyError for a type the shader contract does not know)."""
-    return _TYPES[name]
+    """The GLSLType called ``name`` (KeyError for a type the shader contract does not know), including
+    arrays of scalars and vectors as uniforms declare them ("vec4[3]": GLSL ``uniform vec4 name[3]``)."""
+    if name in _TYPES:
+        return _TYPES[name]
+    match = _ARRAY_TYPE.match(name)
+    if match is None or match.group(1) not in _ARRAY_ELEMENTS or int(match.group(2)) < 1:
+        raise KeyError(name)
+    return replace(_TYPES[match.group(1)], name=name, length=int(match.group(2)))
+
+
+_ARRAY_TYPE = re.compile(r"^(\w+)\[(\d+)\]$")
+# Array uniforms tinygl supports: of scalars and vectors (matrix and sampler arrays are not supported).
+_ARRAY_ELEMENTS = tuple(name for name, t in _TYPES.items() if t.kind in ("float", "int", "bool"))
+
+
+class _UniformTypes(Mapping):
+    """The type names a uniform may be declared with: _TYPES plus arrays "T[n]" of _ARRAY_ELEMENTS."""
+
+    def __getitem__(self, name: str) -> GLSLType:
+        return glsl_type(name)
+
+    def __iter__(self):
+        return iter([*_TYPES, *(f"{t}[n]" for t in _ARRAY_ELEMENTS)])
+
+    def __len__(self) -> int:
+        return len(_TYPES) + len(_ARRAY_ELEMENTS)
+
+    def __contains__(self, name: object) -> bool:
+        try:
+            glsl_type(str(name))
+        except KeyError:
+            return False
+        return isinstance(name, str)
+
+
+UNIFORM_TYPES = _UniformTypes()
 
 
 def _check_declarations(role: str, fn_name: str, kind: str, decl: Mapping[str, str] | None,
@@ -123,7 +166,7 @@ class _Shader:
         self.fn = fn
         self.name = getattr(fn, "__name__", repr(fn))
         self.attributes = _check_declarations(self.role, self.name, "attributes", attributes, PER_VERTEX_WIDTHS)
-        self.uniforms = _check_declarations(self.role, self.name, "uniforms", uniforms, _TYPES)
+        self.uniforms = _check_declarations(self.role, self.name, "uniforms", uniforms, UNIFORM_TYPES)
         self.varyings = _check_declarations(self.role, self.name, "varyings", varyings, PER_VERTEX_WIDTHS)
         if len(self.attributes) > MAX_VERTEX_ATTRIBS:
             raise ShaderError(f"{self.role} shader '{self.name}' declares {len(self.attributes)} attributes; "
@@ -188,21 +231,24 @@ def fragment_shader(varyings: Mapping[str, str] | Callable | None = None,
 
 
 class UniformLocation:
-    """WebGLUniformLocation: names one uniform of one linking of one program."""
+    """WebGLUniformLocation: names one uniform of one linking of one program (an array's element ``index``)."""
 
-    def __init__(self, program: "Program", name: str, gtype: GLSLType, generation: int) -> None:
+    def __init__(self, program: "Program", name: str, gtype: GLSLType, generation: int, index: int = 0) -> None:
         self.program = program
         self.name = name
         self.type = gtype
         self.generation = generation
+        self.index = index
 
     def __repr__(self) -> str:
-        return f"<WebGLUniformLocation {self.name!r} ({self.type.name})>"
+        element = f"[{self.index}]" if self.type.length else ""
+        return f"<WebGLUniformLocation {self.name!r}{element} ({self.type.name})>"
 
 
 @dataclass(frozen=True)
 class ActiveInfo:
-    """WebGLActiveInfo: name, size (array length, always 1 here) and type enum of an active attribute or uniform."""
+    """WebGLActiveInfo: name (an array's as "name[0]"), size (array length, else 1) and type enum of an active
+    attribute or uniform."""
 
     name: str
     size: int
@@ -283,7 +329,7 @@ class Program:
         vs, fs = self.vertex, self.fragment
         assert vs is not None and fs is not None
         self.attrib_locations = self._assign_locations(list(vs.attributes))
-        self.uniform_types = {name: _TYPES[t] for name, t in {**vs.uniforms, **fs.uniforms}.items()}
+        self.uniform_types = {name: glsl_type(t) for name, t in {**vs.uniforms, **fs.uniforms}.items()}
         self.uniform_values = {name: t.default() for name, t in self.uniform_types.items()}
         self.varying_layout = [(name, PER_VERTEX_WIDTHS[t]) for name, t in vs.varyings.items() if name in fs.varyings]
         self.generation += 1
@@ -422,7 +468,7 @@ class Program:
         """The uniforms one shader declared, each in its contract form, zero where unset (as in GL)."""
         out = {}
         for name, t in shader.uniforms.items():
-            gtype = _TYPES[t]
+            gtype = glsl_type(t)
             out[name] = gtype.coerce(uniforms[name]) if name in uniforms else gtype.default()
         return out
 
@@ -436,7 +482,7 @@ class Program:
 
     def active_uniforms(self) -> list[ActiveInfo]:
         """The linked program's uniforms, vertex shader's first, in declaration order."""
-        return [ActiveInfo(n, 1, t.enum) for n, t in self.uniform_types.items()]
+        return [ActiveInfo(f"{n}[0]" if t.length else n, t.length or 1, t.enum) for n, t in self.uniform_types.items()]
 
     def __repr__(self) -> str:
         names = f"{getattr(self.vertex, 'name', None)}, {getattr(self.fragment, 'name', None)}"

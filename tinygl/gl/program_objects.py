@@ -5,6 +5,8 @@ tinygl.gl.program.
 """
 from __future__ import annotations
 
+import re
+
 from typing import Any
 
 from tinygl.core import enums as E
@@ -13,6 +15,8 @@ from tinygl.gl.errors import ErrorState
 from tinygl.gl.program import MAX_VERTEX_ATTRIBS, ActiveInfo, Program, UniformLocation
 from tinygl.gl.shader_objects import Shader
 
+
+_ELEMENT = re.compile(r"^(\w+)\[(\d+)\]$")
 
 class ProgramObjects(ErrorState):
     """createProgram, attach/detachShader, linkProgram, useProgram, locations, getProgramParameter and kin."""
@@ -128,11 +132,19 @@ class ProgramObjects(ErrorState):
         return program.attrib_locations.get(str(name), -1)
 
     def getUniformLocation(self, program: Program, name: str) -> UniformLocation | None:
-        """A WebGLUniformLocation for uniform name of a linked program, None if it has none."""
+        """A WebGLUniformLocation for uniform name of a linked program, None if it has none; for an array
+        uniform, "name" and "name[0]" name its first element, "name[i]" element i."""
         if not self._linked(program):
             return None
-        gtype = program.uniform_types.get(str(name))
-        return None if gtype is None else UniformLocation(program, str(name), gtype, program.generation)
+        name = str(name)
+        base, index = name, 0
+        match = _ELEMENT.match(name)
+        if match is not None:  # "lights[2]": element 2 of an array uniform (WebGL 1.0 5.14.10)
+            base, index = match.group(1), int(match.group(2))
+        gtype = program.uniform_types.get(base)
+        if gtype is None or (match is not None and not index < gtype.length):
+            return None
+        return UniformLocation(program, base, gtype, program.generation, index)
 
     def getActiveAttrib(self, program: Program, index: int) -> ActiveInfo | None:
         """WebGLActiveInfo of active attribute index (INVALID_VALUE past the end)."""

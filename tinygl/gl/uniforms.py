@@ -1,7 +1,7 @@
 """The context's uniform calls: uniform{1,2,3,4}{f,i}[v], uniformMatrix{2,3,4}fv and getUniform.
 
-Values are checked against the uniform's GLSL type as WebGL does (setter kind and size must fit,
-no uniform arrays), rounded to GLfloat / truncated to GLint, and stored in the program's
+Values are checked against the uniform's GLSL type as WebGL does (setter kind and size must fit;
+several elements only into an array uniform, from the location's element on), rounded to GLfloat / truncated to GLint, and stored in the program's
 uniform_values in the form shaders receive them; matrices arrive column-major, as mv.flatten gives them.
 """
 from __future__ import annotations
@@ -45,7 +45,7 @@ class UniformCalls(ErrorState):
         gtype = location.type
         fits = gtype.setter_size == n and gtype.kind != "mat" and (
             gtype.kind == "bool" or (gtype.kind == "float") == (kind == "f"))
-        if not fits or flat.size != n:  # no uniform arrays: more than one element is INVALID_OPERATION
+        if not fits or (flat.size != n and not gtype.length):  # several elements need an array uniform
             return self._record(E.INVALID_OPERATION)
         if gtype.kind == "sampler" and not 0 <= flat[0] < MAX_TEXTURE_UNITS:
             return self._record(E.INVALID_VALUE)
@@ -55,6 +55,12 @@ class UniformCalls(ErrorState):
             flat = np.trunc(np.nan_to_num(flat, nan=0.0, posinf=0.0, neginf=0.0))
         if gtype.kind == "bool":
             flat = flat != 0
+        if gtype.length:  # elements index.. of the array; values past its end are ignored (ES 2.0 2.10.4)
+            array = np.array(location.program.uniform_values[location.name])
+            rows = flat.reshape(-1, n)[:gtype.length - location.index]
+            array[location.index:location.index + len(rows)] = rows if n > 1 else rows[:, 0]
+            location.program.uniform_values[location.name] = array
+            return None
         location.program.uniform_values[location.name] = gtype.coerce(flat)
         return None
 
@@ -168,6 +174,8 @@ class UniformCalls(ErrorState):
             self._record(E.INVALID_OPERATION)
             return None
         value, gtype = program.uniform_values[location.name], location.type
+        if gtype.length:  # one element, as WebGL's getUniform of "name[i]"
+            value = value[location.index]
         if gtype.kind == "mat":
             return np.asarray(value, dtype=np.float32).T.reshape(-1)
         if gtype.components == 1:
