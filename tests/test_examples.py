@@ -20,6 +20,7 @@ GOLDEN = [
     ("shadow", [0, 15]), ("sombrero", [0]),
     ("shadedCube", [0, 20]), ("shadedSphere1", [0]), ("shadedSphere2", [0]), ("shadedSphere3", [0]),
     ("shadedSphere4", [0]), ("cartoon", [0]), ("translucent", [0, 15]),
+    ("lights", [0, 10]),
 ]
 
 
