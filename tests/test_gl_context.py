@@ -347,7 +347,8 @@ def test_small_queries_and_pixel_store():
     assert gl.getParameter(gl.UNPACK_FLIP_Y_WEBGL) is True
     assert gl.isContextLost() is False
     assert gl.getContextAttributes()["alpha"] is False and gl.getContextAttributes()["depth"] is True
-    assert gl.getSupportedExtensions() == ["OES_element_index_uint"] and gl.getExtension("OES_vertex_array_object") is None
+    assert gl.getSupportedExtensions() == ["OES_element_index_uint", "OES_vertex_array_object", "ANGLE_instanced_arrays"]
+    assert gl.getExtension("WEBGL_depth_texture") is None
     assert gl.getError() == gl.NO_ERROR
 
 

@@ -20,6 +20,7 @@ The context is composed of one mixin per group of calls, each in its own module 
     stencil.StencilCalls            stencilFunc/Op/Mask(Separate), clearStencil
     framebuffer_objects.FramebufferObjects  framebuffers, renderbuffers, their attachments and status
     extensions.Extensions           getSupportedExtensions, getExtension, getShaderPrecisionFormat
+    vertex_array_objects.VertexArrayObjects  OES_vertex_array_object and ANGLE_instanced_arrays' state
 
 Call arguments convert to WebGL types in arguments.py; implementation limits are in limits.py.
 """
@@ -33,6 +34,7 @@ from tinygl.gl.arguments import INT32_MAX, INT32_MIN, as_glint
 from tinygl.gl.buffer_objects import BufferObjects
 from tinygl.gl.draws import MODES, DrawCalls
 from tinygl.gl.extensions import Extensions
+from tinygl.gl.vertex_array_objects import VertexArrayObjects
 from tinygl.gl.framebuffer import Framebuffer
 from tinygl.gl.framebuffer_objects import FramebufferObjects
 from tinygl.gl.limits import (MAX_BUFFER_BYTES, MAX_DRAW_VERTICES, MAX_READ_PIXELS, MAX_TEXTURE_UNITS,
@@ -56,7 +58,7 @@ __all__ = ["WebGLRenderingContext", "create_context", "Shader", "VertexAttrib", 
 
 class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects, VertexArrays, ShaderObjects,
                             ProgramObjects, UniformCalls, DrawCalls, PixelCalls, StencilCalls, FramebufferObjects,
-                            Extensions):
+                            Extensions, VertexArrayObjects):
     """A WebGL 1 context drawing into an RGB565 + depth16 (+ stencil8) Framebuffer of width x height pixels,
     or into a bound framebuffer object."""
 
@@ -76,6 +78,7 @@ class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects,
         self._init_pixels()
         self._init_buffers()
         self._init_vertex_arrays()
+        self._init_vertex_array_objects()
         self._init_programs()
 
     def isContextLost(self) -> bool:
@@ -84,7 +87,8 @@ class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects,
 
     def getContextAttributes(self) -> dict[str, Any]:
         """The drawing buffer as created: RGB565 without alpha, 16-bit depth, stencil8 if asked for, no antialiasing."""
-        return {"alpha": False, "depth": True, "stencil": self.default_framebuffer.has_stencil, "antialias": False, "premultipliedAlpha": True,
+        return {"alpha": False, "depth": True, "stencil": self.default_framebuffer.has_stencil, "antialias": False,
+                "premultipliedAlpha": True,
                 "preserveDrawingBuffer": True, "failIfMajorPerformanceCaveat": False, "desynchronized": False,
                 "powerPreference": "default"}
 

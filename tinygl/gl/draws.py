@@ -32,28 +32,36 @@ class DrawCalls(ErrorState):
 
     def drawArrays(self, mode: int, first: int, count: int) -> None:
         """Draw vertices first..first+count-1 as primitives of mode."""
-        mode, first, count = as_glint(mode), as_glint(first), as_glint(count)
-        if mode not in MODES:
-            return self._record(E.INVALID_ENUM)
-        if first < 0 or count < 0:
-            return self._record(E.INVALID_VALUE)
-        program = self._draw_program()
-        if program is None or not self._attribs_cover(program, first + count if count else 0):
-            return None
-        if count == 0:
-            return None
-        if count > MAX_DRAW_VERTICES:
-            return self._record(E.OUT_OF_MEMORY)
-        return self._draw(program, mode, first, count, np.arange(count, dtype=np.int64))
+        self._draw_arrays(mode, first, count, None)
 
     def drawElements(self, mode: int, count: int, type: int, offset: int) -> None:
         """Draw count indices of type (UNSIGNED_BYTE, UNSIGNED_SHORT; UNSIGNED_INT with OES_element_index_uint)
         from byte offset of the ELEMENT_ARRAY_BUFFER."""
+        self._draw_elements(mode, count, type, offset, None)
+
+    def _draw_arrays(self, mode: int, first: int, count: int, instances: int | None) -> None:
+        """drawArrays, or with ``instances`` (ANGLE_instanced_arrays' primcount) drawArraysInstancedANGLE."""
+        mode, first, count = as_glint(mode), as_glint(first), as_glint(count)
+        if mode not in MODES:
+            return self._record(E.INVALID_ENUM)
+        if first < 0 or count < 0 or (instances is not None and instances < 0):
+            return self._record(E.INVALID_VALUE)
+        program = self._draw_program()
+        if program is None or not self._attribs_cover(program, first + count if count else 0, instances):
+            return None
+        if count == 0 or instances == 0:
+            return None
+        if count > MAX_DRAW_VERTICES:
+            return self._record(E.OUT_OF_MEMORY)
+        return self._draw(program, mode, first, count, np.arange(count, dtype=np.int64), instances)
+
+    def _draw_elements(self, mode: int, count: int, type: int, offset: int, instances: int | None) -> None:
+        """drawElements, or with ``instances`` drawElementsInstancedANGLE."""
         mode, count, gl_type, offset = as_glint(mode), as_glint(count), as_glint(type), as_glint(offset)
         index_dtypes = self._index_dtypes()
         if mode not in MODES or gl_type not in index_dtypes:
             return self._record(E.INVALID_ENUM)
-        if count < 0 or offset < 0:
+        if count < 0 or offset < 0 or (instances is not None and instances < 0):
             return self._record(E.INVALID_VALUE)
         item = index_dtypes[gl_type].itemsize
         if offset % item:
@@ -68,9 +76,9 @@ class DrawCalls(ErrorState):
             return self._record(E.OUT_OF_MEMORY)
         indices = B.decode_indices(elements.data, index_dtypes[gl_type], offset, count)
         lo, hi = (int(indices.min()), int(indices.max())) if count else (0, -1)
-        if not self._attribs_cover(program, hi + 1) or count == 0:
+        if not self._attribs_cover(program, hi + 1, instances) or count == 0 or instances == 0:
             return None
-        return self._draw(program, mode, lo, hi - lo + 1, indices - lo)
+        return self._draw(program, mode, lo, hi - lo + 1, indices - lo, instances)
 
     def _draw_program(self) -> Program | None:
         """The current program, or INVALID_OPERATION when there is none (or it no longer links)."""
@@ -79,40 +87,61 @@ class DrawCalls(ErrorState):
             return None
         return self._program
 
-    def _attribs_cover(self, program: Program, vertices: int) -> bool:
+    def _attribs_cover(self, program: Program, vertices: int, instances: int | None = None) -> bool:
         """WebGL 1.0 section 6.5: every enabled array needs a buffer, and those the program reads must
-        hold ``vertices`` vertices; otherwise INVALID_OPERATION (never an out-of-bounds read)."""
+        hold ``vertices`` vertices (an instanced array: ceil(instances / divisor) elements); otherwise
+        INVALID_OPERATION (never an out-of-bounds read). An instanced draw also needs one enabled array the
+        program reads with divisor 0 (ANGLE_instanced_arrays in WebGL)."""
         used = set(program.attrib_locations.values())
+        per_vertex = False
         for index, attrib in enumerate(self._attribs):
             if not attrib.enabled:
                 continue
             if attrib.buffer is None:
                 self._record(E.INVALID_OPERATION)
                 return False
-            need = B.attrib_bytes_needed(attrib.size, attrib.type, attrib.stride, attrib.offset, vertices)
+            elements = vertices if not attrib.divisor else -(-(instances or 1) // attrib.divisor)
+            need = B.attrib_bytes_needed(attrib.size, attrib.type, attrib.stride, attrib.offset, elements)
             if index in used and need > len(attrib.buffer.data):
                 self._record(E.INVALID_OPERATION)
                 return False
+            per_vertex |= index in used and attrib.divisor == 0
+        if instances is not None and not per_vertex:
+            self._record(E.INVALID_OPERATION)
+            return False
         return True
 
-    def _draw(self, program: Program, mode: int, first: int, count: int, indices: np.ndarray) -> None:
+    def _draw(self, program: Program, mode: int, first: int, count: int, indices: np.ndarray,
+              instances: int | None = None) -> None:
         """Decode vertices first..first+count-1 of every attribute the program reads and run the pipeline
-        into the bound framebuffer (INVALID_FRAMEBUFFER_OPERATION if incomplete; WebGL's stencil rule)."""
+        into the bound framebuffer (INVALID_FRAMEBUFFER_OPERATION if incomplete; WebGL's stencil rule), once
+        per instance for an instanced draw (an array with divisor d gives every vertex its element i // d)."""
         assert program.vertex is not None
         target = self._bound_target()
         if target is None or not self._stencil_faces_agree(8 if target.has_stencil else 0):
             return None
-        attributes = {name: _attribute_rows(self._attribs[location], PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
+        per_vertex = {name: _attribute_rows(self._attribs[location], PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
                                             first, count)
-                      for name, location in program.attrib_locations.items()}
+                      for name, location in program.attrib_locations.items()
+                      if not (self._attribs[location].enabled and self._attribs[location].divisor)}
         uniforms = {name: np.copy(v) if isinstance(v, np.ndarray) else v
                     for name, v in program.uniform_values.items()}
         from tinygl.pipeline.draw import draw  # looked up per call: tests swap in a recorder
 
-        try:
-            draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target)
-        except MemoryError:  # GL lets any command fail so; what was drawn before the failure stays drawn
-            self._record(E.OUT_OF_MEMORY)
+        for instance in range(instances or 1):
+            attributes = dict(per_vertex)
+            for name, location in program.attrib_locations.items():
+                attrib = self._attribs[location]
+                if name not in attributes:  # instanced: this instance's element for every vertex
+                    element = _attribute_rows(attrib, PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
+                                              instance // attrib.divisor, 1)
+                    attributes[name] = np.repeat(element, count, axis=0)
+            try:
+                draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target)
+            except MemoryError:  # GL lets any command fail so; what was drawn before the failure stays drawn
+                self._record(E.OUT_OF_MEMORY)
+                return None
+        return None
 
 
 def _attribute_rows(attrib: VertexAttrib, width: int, first: int, count: int) -> np.ndarray:

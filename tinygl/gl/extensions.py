@@ -1,7 +1,8 @@
 """The context's WebGL extensions (getSupportedExtensions / getExtension) and getShaderPrecisionFormat.
 
-Only extensions that work are listed. OES_element_index_uint: once getExtension has returned it,
-drawElements accepts UNSIGNED_INT indices (WebGL's rule: an extension is enabled by asking for it).
+Only extensions that work are listed, each enabled by asking for it (WebGL's rule): OES_element_index_uint
+(drawElements takes UNSIGNED_INT indices), OES_vertex_array_object and ANGLE_instanced_arrays (their
+objects' methods; tinygl.gl.vertex_array_objects).
 """
 from __future__ import annotations
 
@@ -15,9 +16,11 @@ from tinygl.core import enums as E
 from tinygl.gl import buffers as B
 from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
+from tinygl.gl.vertex_array_objects import ANGLEInstancedArrays, OESVertexArrayObject
 
 UINT_INDEX = np.dtype("<u4")
-SUPPORTED_EXTENSIONS = ("OES_element_index_uint",)
+SUPPORTED_EXTENSIONS = {"OES_element_index_uint": lambda gl: SimpleNamespace(name="OES_element_index_uint"),
+                        "OES_vertex_array_object": OESVertexArrayObject, "ANGLE_instanced_arrays": ANGLEInstancedArrays}
 PRECISIONS = (E.LOW_FLOAT, E.MEDIUM_FLOAT, E.HIGH_FLOAT, E.LOW_INT, E.MEDIUM_INT, E.HIGH_INT)
 
 
@@ -54,7 +57,9 @@ class Extensions(ErrorState):
         as WebGL matches names)."""
         for known in SUPPORTED_EXTENSIONS:
             if str(name).lower() == known.lower():
-                return self._enabled_extensions.setdefault(known, SimpleNamespace(name=known))
+                if known not in self._enabled_extensions:
+                    self._enabled_extensions[known] = SUPPORTED_EXTENSIONS[known](self)
+                return self._enabled_extensions[known]
         return None
 
     def _index_dtypes(self) -> dict[int, np.dtype]:

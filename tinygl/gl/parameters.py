@@ -17,6 +17,7 @@ from tinygl.gl.limits import (MAX_TEXTURE_UNITS, MAX_VIEWPORT, RENDERER, SHADING
 from tinygl.gl.pixels import PIXEL_STORE_DEFAULTS
 from tinygl.gl.program import MAX_VERTEX_ATTRIBS
 from tinygl.gl.state import CAP_FIELDS
+from tinygl.gl.vertex_array_objects import VERTEX_ARRAY_BINDING_OES
 from tinygl.pipeline import fixed
 
 
@@ -73,6 +74,15 @@ def _read_format(gl: Any, default_value: int, fbo_value: int) -> int:
     return default_value if gl._framebuffer is None else fbo_value
 
 
+def _vertex_array_binding(gl: Any) -> Any:
+    """VERTEX_ARRAY_BINDING_OES: the bound vertex array object (None: the default); INVALID_ENUM until
+    OES_vertex_array_object is enabled."""
+    if "OES_vertex_array_object" not in gl._enabled_extensions:
+        gl._record(E.INVALID_ENUM)
+        return None
+    return gl._vao
+
+
 def _pixel_store(pname: int) -> Callable[[Any], Any]:
     """getParameter of a pixelStorei parameter answers its current value."""
     return lambda gl: gl._pixel_store[pname]
@@ -95,6 +105,7 @@ PARAMETERS: dict[int, Callable[[Any], Any]] = {
         (E.STENCIL_BACK_WRITEMASK, "write_mask"), (E.STENCIL_BACK_FAIL, "fail"),
         (E.STENCIL_BACK_PASS_DEPTH_FAIL, "zfail"), (E.STENCIL_BACK_PASS_DEPTH_PASS, "zpass"))},
     E.FRAMEBUFFER_BINDING: lambda gl: gl._framebuffer,
+    VERTEX_ARRAY_BINDING_OES: _vertex_array_binding,
     E.RENDERBUFFER_BINDING: lambda gl: gl._renderbuffer,
     E.DEPTH_RANGE: lambda gl: _f32s(gl._state.depth_range),
     E.DEPTH_FUNC: lambda gl: gl._state.depth_func,

@@ -16,6 +16,8 @@ from tinygl.gl.arguments import as_float_array, as_glboolean, as_glfloat, as_gli
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.program import MAX_VERTEX_ATTRIBS
 
+VERTEX_ATTRIB_ARRAY_DIVISOR_ANGLE = 0x88FE  # ANGLE_instanced_arrays' pname, answered once it is enabled
+
 
 @dataclasses.dataclass
 class VertexAttrib:
@@ -29,6 +31,7 @@ class VertexAttrib:
     stride: int = 0
     offset: int = 0
     current: tuple[float, float, float, float] = B.ATTRIB_DEFAULT
+    divisor: int = 0  # ANGLE_instanced_arrays: advance once per this many instances (0: per vertex)
     # The last draw's decoded rows, (key, read-only (N, width) float64), reused while the key matches (gl.draws).
     decoded: tuple[tuple, np.ndarray] | None = dataclasses.field(default=None, repr=False, compare=False)
 
@@ -149,6 +152,8 @@ class VertexArrays(ErrorState):
             E.VERTEX_ATTRIB_ARRAY_NORMALIZED: lambda: attrib.normalized,
             E.CURRENT_VERTEX_ATTRIB: lambda: np.array(attrib.current, dtype=np.float32),
         }
+        if "ANGLE_instanced_arrays" in getattr(self, "_enabled_extensions", {}):
+            fields[VERTEX_ATTRIB_ARRAY_DIVISOR_ANGLE] = lambda: attrib.divisor
         getter = fields.get(as_glint(pname))
         if getter is None:
             self._record(E.INVALID_ENUM)
