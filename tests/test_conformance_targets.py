@@ -17,9 +17,8 @@ import numpy as np
 import pytest
 from hypothesis import given, seed, settings
 from hypothesis import strategies as st
-from reference import llvmpipe
 from reference import scenes as S
-from test_conformance import assert_conforms
+from test_conformance import assert_conforms, ref, tiny  # noqa: F401 - ref and tiny are the shared fixtures
 
 from tinygl.core import enums as E
 
@@ -29,16 +28,6 @@ FACTORS = [E.ZERO, E.ONE, E.SRC_COLOR, E.ONE_MINUS_SRC_COLOR, E.DST_COLOR, E.ONE
            E.ONE_MINUS_SRC_ALPHA, E.DST_ALPHA, E.ONE_MINUS_DST_ALPHA, E.CONSTANT_COLOR, E.ONE_MINUS_CONSTANT_COLOR,
            E.CONSTANT_ALPHA, E.ONE_MINUS_CONSTANT_ALPHA]
 BITS = {"RGBA4": (4, 4, 4, 4), "RGB5_A1": (5, 5, 5, 1), "RGB565": (5, 6, 5, 0)}
-
-
-@pytest.fixture(scope="module")
-def ref() -> llvmpipe.Llvmpipe:
-    return llvmpipe.required()
-
-
-@pytest.fixture(scope="module")
-def tiny() -> S.TinyglRenderer:
-    return S.TinyglRenderer()
 
 
 

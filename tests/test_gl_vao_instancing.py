@@ -15,6 +15,17 @@ def setup(gl):
     return prog, gl.getAttribLocation(prog, "vPosition"), gl.getAttribLocation(prog, "vColor")
 
 
+def instanced_arrays(gl, ext, colors, divisor):
+    """The pass-through program with TRI per vertex and ``colors`` per ``divisor`` instances."""
+    prog, pos, col = setup(gl)
+    for loc, data in ((pos, TRI), (col, np.array(colors, np.float32))):
+        array_buffer(gl, data)
+        gl.vertexAttribPointer(loc, 4, gl.FLOAT, False, 0, 0)
+        gl.enableVertexAttribArray(loc)
+    ext.vertexAttribDivisorANGLE(col, divisor)
+    return pos, col
+
+
 def test_vao_keeps_pointer_and_element_state_but_not_current_values():
     gl = tinygl.create_context(8, 8)
     ext = gl.getExtension("OES_vertex_array_object")
@@ -55,15 +66,8 @@ def test_instanced_draw_gives_each_instance_its_divisor_element():
     gl = tinygl.create_context(8, 8)
     gl.disable(gl.DITHER)
     ext = gl.getExtension("ANGLE_instanced_arrays")
-    prog, pos, col = setup(gl)
-    array_buffer(gl, TRI)
-    gl.vertexAttribPointer(pos, 4, gl.FLOAT, False, 0, 0)
-    gl.enableVertexAttribArray(pos)
-    # two instances, one colour each; the second also moves... by colour only (same place): last one wins
-    array_buffer(gl, np.array([[1, 0, 0, 1], [0, 0, 1, 1]], np.float32))
-    gl.vertexAttribPointer(col, 4, gl.FLOAT, False, 0, 0)
-    gl.enableVertexAttribArray(col)
-    ext.vertexAttribDivisorANGLE(col, 1)
+    # two instances in the same place, one colour each: the last one drawn wins
+    pos, col = instanced_arrays(gl, ext, [[1, 0, 0, 1], [0, 0, 1, 1]], 1)
     assert gl.getVertexAttrib(col, ext.VERTEX_ATTRIB_ARRAY_DIVISOR_ANGLE) == 1
     ext.drawArraysInstancedANGLE(gl.TRIANGLES, 0, 3, 2)
     assert gl.getError() == gl.NO_ERROR
@@ -82,7 +86,6 @@ def test_instanced_draw_gives_each_instance_its_divisor_element():
 def test_instanced_elements_draw_counts_instances():
     gl = tinygl.create_context(8, 8)
     ext = gl.getExtension("ANGLE_instanced_arrays")
-    prog, pos, col = setup(gl)
     seen = []
     from tinygl.pipeline import draw as D
     real = D.draw
@@ -93,13 +96,7 @@ def test_instanced_elements_draw_counts_instances():
 
     D.draw = spy
     try:
-        array_buffer(gl, TRI)
-        gl.vertexAttribPointer(pos, 4, gl.FLOAT, False, 0, 0)
-        gl.enableVertexAttribArray(pos)
-        array_buffer(gl, np.array([[1, 0, 0, 1], [0, 1, 0, 1]], np.float32))
-        gl.vertexAttribPointer(col, 4, gl.FLOAT, False, 0, 0)
-        gl.enableVertexAttribArray(col)
-        ext.vertexAttribDivisorANGLE(col, 2)  # one colour per two instances
+        instanced_arrays(gl, ext, [[1, 0, 0, 1], [0, 1, 0, 1]], 2)  # one colour per two instances
         elements = gl.createBuffer()
         gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, elements)
         gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, np.array([0, 1, 2], np.uint16), gl.STATIC_DRAW)

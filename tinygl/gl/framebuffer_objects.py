@@ -180,25 +180,24 @@ class FramebufferObjects(ErrorState):
 
     def bindFramebuffer(self, target: int, fbo: FramebufferObject | None) -> None:
         """Draw into (and read from) fbo, or with None the default framebuffer."""
-        if as_glint(target) != E.FRAMEBUFFER:
-            return self._record(E.INVALID_ENUM)
-        if fbo is not None:
-            if not self._owned(fbo, FramebufferObject, "WebGLFramebuffer"):
-                return None
-            fbo.bound_once = True
-        self._framebuffer = fbo
-        return None
+        if self._bindable(target, E.FRAMEBUFFER, fbo, FramebufferObject, "WebGLFramebuffer"):
+            self._framebuffer = fbo
 
     def bindRenderbuffer(self, target: int, rb: Renderbuffer | None) -> None:
         """The renderbuffer renderbufferStorage and getRenderbufferParameter act on."""
-        if as_glint(target) != E.RENDERBUFFER:
-            return self._record(E.INVALID_ENUM)
-        if rb is not None:
-            if not self._owned(rb, Renderbuffer, "WebGLRenderbuffer"):
-                return None
-            rb.bound_once = True
-        self._renderbuffer = rb
-        return None
+        if self._bindable(target, E.RENDERBUFFER, rb, Renderbuffer, "WebGLRenderbuffer"):
+            self._renderbuffer = rb
+
+    def _bindable(self, target: int, expected: int, obj: Any, cls: type, what: str) -> bool:
+        """A bind call's checks: the target (INVALID_ENUM) and the object (this context's, live); marks it bound."""
+        if as_glint(target) != expected:
+            self._record(E.INVALID_ENUM)
+            return False
+        if obj is not None:
+            if not self._owned(obj, cls, what):
+                return False
+            obj.bound_once = True
+        return True
 
     def deleteFramebuffer(self, fbo: FramebufferObject | None) -> None:
         """Delete a framebuffer object; deleting the bound one binds the default framebuffer."""
