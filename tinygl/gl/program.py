@@ -211,7 +211,7 @@ class FragmentShader(_Shader):
     @property
     def needs_quads(self) -> bool:
         """Whether its fragments must come as 2x2 quads: it samples a texture (implicit LOD) or takes derivatives."""
-        return self.derivatives or any(_TYPES[t].kind == "sampler" for t in self.uniforms.values())
+        return self.derivatives or any(glsl_type(t).kind == "sampler" for t in self.uniforms.values())
 
 
 def vertex_shader(attributes: Mapping[str, str] | Callable | None = None, uniforms: Mapping[str, str] | None = None,
