@@ -375,3 +375,35 @@ def test_textured_frames_are_the_same_bits_with_numba_jit_disabled():
         out.append(res.stdout.split())
     assert out[0] == out[1]
     assert int(out[0][1]) > 300  # the cube covers part of the panel
+
+
+def test_vertex_shader_texture_fetch_through_a_draw(gl):
+    """texture2DLod in a vertex shader (MAX_VERTEX_TEXTURE_IMAGE_UNITS > 0): a 1x1 texture's red moves the
+    triangle right by red * 1.0 in NDC, so the drawn pixels show where it landed."""
+    from tinygl import create_program, fragment_shader, vertex_shader
+    from tinygl.shaders.glsl import texture2DLod
+
+    @vertex_shader(attributes={"vPosition": "vec2"}, uniforms={"shift": "sampler2D"})
+    def vs(a, u):
+        p = a["vPosition"]
+        dx = texture2DLod(u["shift"], np.zeros((len(p), 2)), 0.0)[:, 0]
+        return np.column_stack([p[:, 0] + dx, p[:, 1], np.zeros(len(p)), np.ones(len(p))])
+
+    @fragment_shader
+    def fs(v, u, b):
+        return np.array([1.0, 1.0, 1.0, 1.0])
+
+    assert gl.getParameter(gl.MAX_VERTEX_TEXTURE_IMAGE_UNITS) > 0
+    program = create_program(gl, vs, fs)
+    gl.useProgram(program)
+    gl.bindBuffer(gl.ARRAY_BUFFER, gl.createBuffer())
+    gl.bufferData(gl.ARRAY_BUFFER, np.array([-1, -1, 0, -1, -1, 1], np.float32), gl.STATIC_DRAW)
+    gl.vertexAttribPointer(0, 2, gl.FLOAT, False, 0, 0)
+    gl.enableVertexAttribArray(0)
+    _bound(gl)
+    gl.texParameteri(gl.TEXTURE_2D, gl.TEXTURE_MIN_FILTER, gl.NEAREST)
+    gl.texImage2D(gl.TEXTURE_2D, 0, gl.RGBA, 1, 1, 0, gl.RGBA, gl.UNSIGNED_BYTE, np.array([255, 0, 0, 255], np.uint8))
+    gl.drawArrays(gl.TRIANGLES, 0, 3)
+    assert gl.getError() == gl.NO_ERROR
+    lit = tinygl.framebuffer(gl) != 0
+    assert lit.any() and not lit[:, :8].any()  # shifted by 1.0 NDC = 8 pixels: the left half stays dark
