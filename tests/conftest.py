@@ -18,3 +18,10 @@ def strict_panels(monkeypatch):
     (tests of the lenient default ask for strict=False explicitly)."""
     from tinygl.hostsim import panels
     monkeypatch.setattr(panels, "STRICT_DEFAULT", True)
+
+
+def pytest_report_header(config) -> str:
+    """Name the Mesa llvmpipe the conformance tests compare against (or why there is none)."""
+    from reference import llvmpipe
+
+    return f"reference: {llvmpipe.version()} (TINYGL_REQUIRE_REFERENCE={llvmpipe.os.environ.get(llvmpipe.REQUIRE_ENV, '0')})"

@@ -7,7 +7,7 @@ from gl_helpers import pass_fshader, pass_vshader
 
 import tinygl
 from tinygl import ShaderError, fragment_shader, vertex_shader
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.program import FragmentBuiltins, LinkError, Program
 
 
@@ -329,7 +329,6 @@ def test_shader_stays_callable_and_unlinked_program_refuses_to_run():
 
 def test_docs_shaders_examples_run():
     """The Python blocks of docs/shaders.md, run in order in one namespace, work as printed."""
-    pytest.importorskip("tinygl.pipeline.draw")
     import re
     from pathlib import Path
 

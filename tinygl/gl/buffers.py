@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 
 # vertexAttribPointer's types (WebGL 1.0 section 6.x: no INT/UNSIGNED_INT attributes) as little-endian dtypes.
 ATTRIB_DTYPES: dict[int, np.dtype] = {
@@ -118,6 +118,6 @@ def fill_to_width(values: np.ndarray, width: int) -> np.ndarray:
     return out
 
 
-def decode_indices(data: bytes | bytearray, gl_type: int, offset: int, count: int) -> np.ndarray:
-    """count indices of drawElements' type from byte offset, as int64 (the caller checked the range)."""
-    return np.frombuffer(data, dtype=INDEX_DTYPES[gl_type], count=count, offset=offset).astype(np.int64)
+def decode_indices(data: bytes | bytearray, dtype: np.dtype, offset: int, count: int) -> np.ndarray:
+    """count indices of drawElements' index dtype from byte offset, as int64 (the caller checked the range)."""
+    return np.frombuffer(data, dtype=dtype, count=count, offset=offset).astype(np.int64)

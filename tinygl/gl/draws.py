@@ -10,15 +10,14 @@ from __future__ import annotations
 import numpy as np
 
 from tinygl.gl import buffers as B
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
-from tinygl.gl.framebuffer import Framebuffer
 from tinygl.gl.limits import MAX_DRAW_VERTICES
 from tinygl.gl.program import PER_VERTEX_WIDTHS, Program
 from tinygl.gl.state import snapshot
 from tinygl.gl.vertex_arrays import VertexAttrib
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
 
 MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_STRIP, E.TRIANGLE_FAN)
 
@@ -26,7 +25,6 @@ MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_S
 class DrawCalls(ErrorState):
     """drawArrays and drawElements over the context's vertex arrays, current program and state."""
 
-    default_framebuffer: Framebuffer
     _state: RenderState  # state.FixedFunctionState
     _bindings: dict[int, B.Buffer | None]  # buffer_objects.BufferObjects: the ELEMENT_ARRAY_BUFFER
     _attribs: list[VertexAttrib]  # vertex_arrays.VertexArrays
@@ -34,28 +32,38 @@ class DrawCalls(ErrorState):
 
     def drawArrays(self, mode: int, first: int, count: int) -> None:
         """Draw vertices first..first+count-1 as primitives of mode."""
+        self._draw_arrays(mode, first, count, None)
+
+    def drawElements(self, mode: int, count: int, type: int, offset: int) -> None:
+        """Draw count indices of type (UNSIGNED_BYTE, UNSIGNED_SHORT; UNSIGNED_INT with OES_element_index_uint)
+        from byte offset of the ELEMENT_ARRAY_BUFFER."""
+        self._draw_elements(mode, count, type, offset, None)
+
+    def _draw_arrays(self, mode: int, first: int, count: int, instances: int | None) -> None:
+        """drawArrays, or with ``instances`` (ANGLE_instanced_arrays' primcount) drawArraysInstancedANGLE."""
         mode, first, count = as_glint(mode), as_glint(first), as_glint(count)
         if mode not in MODES:
             return self._record(E.INVALID_ENUM)
-        if first < 0 or count < 0:
+        if first < 0 or count < 0 or (instances is not None and instances < 0):
             return self._record(E.INVALID_VALUE)
         program = self._draw_program()
-        if program is None or not self._attribs_cover(program, first + count if count else 0):
+        if program is None or not self._attribs_cover(program, first + count if count else 0, instances):
             return None
-        if count == 0:
+        if count == 0 or instances == 0:
             return None
         if count > MAX_DRAW_VERTICES:
             return self._record(E.OUT_OF_MEMORY)
-        return self._draw(program, mode, first, count, np.arange(count, dtype=np.int64))
+        return self._draw(program, mode, first, count, np.arange(count, dtype=np.int64), instances)
 
-    def drawElements(self, mode: int, count: int, type: int, offset: int) -> None:
-        """Draw count indices of type (UNSIGNED_BYTE, UNSIGNED_SHORT) from byte offset of the ELEMENT_ARRAY_BUFFER."""
+    def _draw_elements(self, mode: int, count: int, type: int, offset: int, instances: int | None) -> None:
+        """drawElements, or with ``instances`` drawElementsInstancedANGLE."""
         mode, count, gl_type, offset = as_glint(mode), as_glint(count), as_glint(type), as_glint(offset)
-        if mode not in MODES or gl_type not in B.INDEX_DTYPES:
+        index_dtypes = self._index_dtypes()
+        if mode not in MODES or gl_type not in index_dtypes:
             return self._record(E.INVALID_ENUM)
-        if count < 0 or offset < 0:
+        if count < 0 or offset < 0 or (instances is not None and instances < 0):
             return self._record(E.INVALID_VALUE)
-        item = B.INDEX_DTYPES[gl_type].itemsize
+        item = index_dtypes[gl_type].itemsize
         if offset % item:
             return self._record(E.INVALID_OPERATION)
         elements = self._bindings[E.ELEMENT_ARRAY_BUFFER]
@@ -66,11 +74,11 @@ class DrawCalls(ErrorState):
             return None
         if count > MAX_DRAW_VERTICES:
             return self._record(E.OUT_OF_MEMORY)
-        indices = B.decode_indices(elements.data, gl_type, offset, count)
+        indices = B.decode_indices(elements.data, index_dtypes[gl_type], offset, count)
         lo, hi = (int(indices.min()), int(indices.max())) if count else (0, -1)
-        if not self._attribs_cover(program, hi + 1) or count == 0:
+        if not self._attribs_cover(program, hi + 1, instances) or count == 0 or instances == 0:
             return None
-        return self._draw(program, mode, lo, hi - lo + 1, indices - lo)
+        return self._draw(program, mode, lo, hi - lo + 1, indices - lo, instances)
 
     def _draw_program(self) -> Program | None:
         """The current program, or INVALID_OPERATION when there is none (or it no longer links)."""
@@ -79,33 +87,63 @@ class DrawCalls(ErrorState):
             return None
         return self._program
 
-    def _attribs_cover(self, program: Program, vertices: int) -> bool:
+    def _attribs_cover(self, program: Program, vertices: int, instances: int | None = None) -> bool:
         """WebGL 1.0 section 6.5: every enabled array needs a buffer, and those the program reads must
-        hold ``vertices`` vertices; otherwise INVALID_OPERATION (never an out-of-bounds read)."""
+        hold ``vertices`` vertices (an instanced array: ceil(instances / divisor) elements); otherwise
+        INVALID_OPERATION (never an out-of-bounds read). An instanced draw also needs one enabled array the
+        program reads with divisor 0 (ANGLE_instanced_arrays in WebGL)."""
         used = set(program.attrib_locations.values())
+        per_vertex = False
         for index, attrib in enumerate(self._attribs):
             if not attrib.enabled:
                 continue
             if attrib.buffer is None:
                 self._record(E.INVALID_OPERATION)
                 return False
-            need = B.attrib_bytes_needed(attrib.size, attrib.type, attrib.stride, attrib.offset, vertices)
+            elements = vertices if not attrib.divisor else -(-(instances or 1) // attrib.divisor)
+            need = B.attrib_bytes_needed(attrib.size, attrib.type, attrib.stride, attrib.offset, elements)
             if index in used and need > len(attrib.buffer.data):
                 self._record(E.INVALID_OPERATION)
                 return False
+            per_vertex |= index in used and attrib.divisor == 0
+        if instances is not None and not per_vertex:
+            self._record(E.INVALID_OPERATION)
+            return False
         return True
 
-    def _draw(self, program: Program, mode: int, first: int, count: int, indices: np.ndarray) -> None:
-        """Decode vertices first..first+count-1 of every attribute the program reads and run the pipeline."""
+    def _draw(self, program: Program, mode: int, first: int, count: int, indices: np.ndarray,
+              instances: int | None = None) -> None:
+        """Decode vertices first..first+count-1 of every attribute the program reads and run the pipeline
+        into the bound framebuffer (INVALID_FRAMEBUFFER_OPERATION if incomplete; WebGL's stencil rule), once
+        per instance for an instanced draw (an array with divisor d gives every vertex its element i // d)."""
         assert program.vertex is not None
-        attributes = {name: _attribute_rows(self._attribs[location], PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
+        target = self._bound_target()
+        if target is None or not self._stencil_faces_agree(8 if target.has_stencil else 0):
+            return None
+        per_vertex = {name: _attribute_rows(self._attribs[location], PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
                                             first, count)
-                      for name, location in program.attrib_locations.items()}
+                      for name, location in program.attrib_locations.items()
+                      if not (self._attribs[location].enabled and self._attribs[location].divisor)}
         uniforms = {name: np.copy(v) if isinstance(v, np.ndarray) else v
                     for name, v in program.uniform_values.items()}
+        if not self._sampler_uniforms(program, uniforms):  # textures.TextureCalls: units -> bound textures
+            return None
         from tinygl.pipeline.draw import draw  # looked up per call: tests swap in a recorder
 
-        draw(program, attributes, uniforms, mode, indices, snapshot(self._state), self.default_framebuffer)
+        for instance in range(instances or 1):
+            attributes = dict(per_vertex)
+            for name, location in program.attrib_locations.items():
+                attrib = self._attribs[location]
+                if name not in attributes:  # instanced: this instance's element for every vertex
+                    element = _attribute_rows(attrib, PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
+                                              instance // attrib.divisor, 1)
+                    attributes[name] = np.repeat(element, count, axis=0)
+            try:
+                draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target)
+            except MemoryError:  # GL lets any command fail so; what was drawn before the failure stays drawn
+                self._record(E.OUT_OF_MEMORY)
+                return None
+        return None
 
 
 def _attribute_rows(attrib: VertexAttrib, width: int, first: int, count: int) -> np.ndarray:

@@ -8,6 +8,10 @@ left and bottom edges on the panel, never on right or upper ones -- llvmpipe's t
 memory order, whose row 0 is window y = 0 when it renders into a framebuffer object. Barycentric weights,
 depth and 1/w are float64, evaluated from the vertices' planes at each pixel centre (never accumulated), so
 every run gives the same fragments bit for bit. Fragments come out in primitive order, each primitive's rows bottom to top.
+With ``quads=True`` (what draws use) they come as 2x2 quads aligned to even window x, y, in the order (x0, y0),
+(x0+1, y0), (x0, y0+1), (x0+1, y0+1), so fragment shaders get screen-space derivatives; pixels a quad holds only to
+complete itself (not covered, or certain to fail the early depth test) are flagged in ``Fragments.helper``. A
+primitive's quads are its own (never shared with another primitive); a line gives one quad per pixel it covers.
 """
 from __future__ import annotations
 
@@ -17,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from tinygl.gl import enums as E
+from tinygl.core import enums as E
 from tinygl.pipeline.fixed import (
     DEPTH_MAX,
     DEPTH_RESOLUTION,
@@ -33,7 +37,8 @@ from tinygl.pipeline.fixed import (
     snap_away,
     snap_even,
 )
-from tinygl.pipeline.state import RenderState
+from tinygl.core.state import RenderState
+from tinygl.core.targets import RenderTarget
 
 # Coordinates beyond this (a broken guard band upstream, or garbage) drop the primitive instead of overflowing.
 _COORD_LIMIT = 2.0 * GUARD_BAND_PX
@@ -45,8 +50,6 @@ DEPTH_FUNC_CODES = {E.NEVER: 0, E.LESS: 1, E.EQUAL: 2, E.LEQUAL: 3, E.GREATER: 4
 _EARLY_OFF, _EARLY_REJECT, _EARLY_SIMULATE = 0, 1, 2
 # Funcs under which the stored depth only moves one way during a draw (or not at all).
 _MONOTONE_FUNCS = (E.NEVER, E.LESS, E.LEQUAL, E.GREATER, E.GEQUAL, E.EQUAL)
-# state.extra key the draw sets when the fragment shader cannot discard.
-NO_DISCARD_HINT = "fragment_never_discards"
 # Largest fragment capacity the simulate mode allocates up front (it must never run out mid-draw).
 _SIMULATE_CAP_LIMIT = 1 << 22
 # Largest buffer allocated up front; bigger draws grow the buffers as they fill.
@@ -66,6 +69,8 @@ class Fragments:
     frag_w: np.ndarray  # (M,) float64 gl_FragCoord.w (interpolated 1 / w_clip)
     front_facing: np.ndarray  # (M,) bool
     point_coord: np.ndarray | None = None  # (M, 2) float64 gl_PointCoord for points, else None
+    # (M,) bool: rows that only complete a 2x2 quad (shaded for derivatives, never written); None: no quads
+    helper: np.ndarray | None = None
 
     def __len__(self) -> int:
         return int(self.x.shape[0])
@@ -74,7 +79,7 @@ class Fragments:
 class _Out:
     """Growable output buffers shared by the three kernels (capacity doubles when a kernel runs out)."""
 
-    NAMES = ("x", "y", "depth", "prim", "bary", "z", "w", "ff", "pc")  # pc (point coordinates) last
+    NAMES = ("x", "y", "depth", "prim", "bary", "z", "w", "ff", "hl", "pc")  # pc (point coordinates) last
 
     def __init__(self, cap: int, with_point_coord: bool) -> None:
         cap = max(int(cap), 64)
@@ -86,26 +91,28 @@ class _Out:
         self.z = np.empty(cap, np.float64)
         self.w = np.empty(cap, np.float64)
         self.ff = np.empty(cap, np.bool_)
+        self.hl = np.empty(cap, np.bool_)
         self.pc = np.empty((cap if with_point_coord else 1, 2), np.float64)
         self.with_pc = with_point_coord
 
     def arrays(self) -> tuple:
         """The buffers in kernel argument order (without pc unless this set has point coordinates)."""
-        return tuple(getattr(self, name) for name in self.NAMES[:9 if self.with_pc else 8])
+        return tuple(getattr(self, name) for name in self.NAMES[:10 if self.with_pc else 9])
 
     def grow(self, n: int) -> None:
         """Double the capacity, keeping the first n fragments."""
         cap = 2 * self.x.shape[0]
-        for name in self.NAMES[:9 if self.with_pc else 8]:
+        for name in self.NAMES[:10 if self.with_pc else 9]:
             old = getattr(self, name)
             new = np.empty((cap,) + old.shape[1:], old.dtype)
             new[:n] = old[:n]
             setattr(self, name, new)
 
-    def fragments(self, n: int) -> Fragments:
-        """The first n fragments, as views of these buffers."""
+    def fragments(self, n: int, quads: bool) -> Fragments:
+        """The first n fragments, as views of these buffers (with the helper flags if they form quads)."""
         return Fragments(self.x[:n], self.y[:n], self.depth[:n], self.prim[:n], self.bary[:n], self.z[:n],
-                         self.w[:n], self.ff[:n], self.pc[:n] if self.with_pc else None)
+                         self.w[:n], self.ff[:n], self.pc[:n] if self.with_pc else None,
+                         self.hl[:n] if quads else None)
 
     def unused(self) -> bool:
         """No Fragments (or other view) refers to these buffers any more: only this object holds them."""
@@ -142,13 +149,50 @@ def _clip_rect(state: RenderState, width: int, height: int) -> np.ndarray:
     return np.array([x0, y0, max(x1, x0), max(y1, y0)], np.int64)
 
 
+# Estimated fragments per chunk of primitives a draw rasterizes and shades at once (draw.py): bounds the
+# fragment arrays (about 60 bytes per fragment) whatever the draw's size; one primitive larger than this
+# is a chunk of its own, itself bounded by the target's area.
+FRAGMENT_BUDGET = 1 << 18
+
+
+def primitive_chunks(kind: str, win: np.ndarray, prims: np.ndarray, point_size: np.ndarray | None, width: int,
+                     height: int, budget: int = FRAGMENT_BUDGET) -> list[tuple[int, int]]:
+    """Split primitives 0..P-1 into consecutive ranges [lo, hi) of at most ``budget`` estimated fragments each
+    (or one primitive): triangles by their window bounding box clipped to the target, lines by their longer
+    axis, points by their size squared."""
+    count = prims.shape[0]
+    if count == 0:
+        return []
+    xy = win[prims][..., :2]  # (P, k, 2)
+    if kind == "points":
+        size = np.ones(count) if point_size is None else np.nan_to_num(point_size[prims[:, 0]], nan=1.0)
+        estimate = (np.minimum(size, POINT_SIZE_MAX) + 2.0) ** 2
+    else:
+        lo = np.clip(np.nan_to_num(xy.min(axis=1), nan=0.0), 0.0, [width, height])
+        hi = np.clip(np.nan_to_num(xy.max(axis=1), nan=0.0), 0.0, [width, height])
+        extent = hi - lo + 2.0
+        estimate = extent.max(axis=1) if kind == "lines" else extent[:, 0] * extent[:, 1]
+    ends = np.searchsorted(np.cumsum(estimate), np.arange(1, int(estimate.sum() // budget) + 1) * float(budget))
+    cuts = sorted({0, count, *(int(e) + 1 for e in ends if e + 1 < count)})
+    return list(zip(cuts[:-1], cuts[1:]))
+
+
+def early_depth_plane(state: RenderState, target: RenderTarget) -> np.ndarray | None:
+    """The depth plane a draw into ``target`` lets the rasterizer test early (rows top-down, as the kernels
+    index it), or None when early depth must not drop anything: no depth test or depth plane, or an active
+    stencil test (a fragment failing the depth test still runs its stencil op)."""
+    if not state.depth_test or not target.has_depth or (state.stencil_test and target.has_stencil):
+        return None
+    return target.depth if target.flip_y else target.depth[::-1]
+
+
 def _early_depth(state: RenderState, early_depth: np.ndarray | None, width: int, height: int, total: int):
     """How the rasterizer may drop fragments that write_fragments would drop anyway: (mode, func, write, buffer, cap).
 
     Without a hint, only under funcs where the stored depth changes monotonically during a draw (LESS/LEQUAL:
     it only decreases; GREATER/GEQUAL: only increases; EQUAL: never changes; NEVER): a fragment failing against
     the buffer as it was before the draw fails later too, with or without discard, blending or masks. With
-    state.extra[NO_DISCARD_HINT] every fragment the rasterizer emits reaches the depth test in order, so the
+    state.fragment_never_discards every fragment the rasterizer emits reaches the depth test in order, so the
     rasterizer can run that very test, writes included, on a private copy of fb.depth: exact for every func.
     Simulation needs capacity for every fragment up front (a resumed draw would see its own writes).
     """
@@ -158,7 +202,7 @@ def _early_depth(state: RenderState, early_depth: np.ndarray | None, width: int,
     if early_depth is None or not state.depth_test or state.depth_func not in DEPTH_FUNC_CODES:
         return _EARLY_OFF, 0, False, dummy, min(total, _INITIAL_CAP_LIMIT)
     func = DEPTH_FUNC_CODES[state.depth_func]
-    if state.extra.get(NO_DISCARD_HINT, False) and total <= _SIMULATE_CAP_LIMIT:
+    if state.fragment_never_discards and total <= _SIMULATE_CAP_LIMIT:
         return _EARLY_SIMULATE, func, bool(state.depth_mask), early_depth.copy(), total
     if state.depth_func in _MONOTONE_FUNCS:
         return _EARLY_REJECT, func, False, early_depth, min(total, _INITIAL_CAP_LIMIT)
@@ -252,7 +296,7 @@ def _tri_setup(win, inv_w, clip, cull_front, cull_back, front_ccw):
                                    min(Y[t, 0], Y[t, 1], Y[t, 2]), max(Y[t, 0], Y[t, 1], Y[t, 2]), clip)
         if ix0 < ix1 and iy0 < iy1:
             live[t] = True
-            total += (ix1 - ix0) * (iy1 - iy0)
+            total += (ix1 - ix0 + 2) * (iy1 - iy0 + 2)  # room for the quads around the box
     return X, Y, live, total
 
 
@@ -283,12 +327,13 @@ def _weight_planes(win, t, x0, x1, x2, y0, y1, y2):
 
 @njit(cache=True)
 def _tri_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, units, early, func, write, dbuf,
-                t0, n, ox, oy, od, op, ob, oz, ow, off):
+                q, t0, n, ox, oy, od, op, ob, oz, ow, off, oh):
     """Rasterize live triangles t0.. into the buffers from index n; returns (next triangle, count).
 
     If the buffers fill up, the partial triangle is rolled back and its index returned so the caller can grow
-    the buffers and resume. Each row's covered run [j0, j1) is found first from the three integer edge
-    functions, then only its pixels are visited, left to right.
+    the buffers and resume. Each row's covered run is found first from the three integer edge functions, then
+    only its pixels are visited, left to right; with q = 2 the pixels come as 2x2 quads (TL, TR, BL, BR in window
+    x, y), each of a band of two rows, helper pixels flagged in oh.
     """
     T = X.shape[0]
     cap = ox.shape[0]
@@ -322,65 +367,103 @@ def _tri_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, 
         sx0, sx1, sx2 = dy0 * FIXED_ONE, dy1 * FIXED_ONE, dy2 * FIXED_ONE
         nx = ix1 - ix0
         n_start = n
-        for iy in range(iy0, iy1):
-            py = iy << SUBPIXEL_BITS
-            # E_k + c_k at ix0; pixel ix0 + j is covered where every E_k + c_k - sx_k j >= 1.
-            a0 = dx0 * (py - y1) - dy0 * (px - x1) + c0
-            a1 = dx1 * (py - y2) - dy1 * (px - x2) + c1
-            a2 = dx2 * (py - y0) - dy2 * (px - x0) + c2
-            # The covered run [j0, j1) of the row: every pixel tested without a data-dependent branch (a
-            # mispredicted exit per row cost more than the tests); a row of a convex triangle is one run.
-            j0, j1 = nx, 0
-            for j in range(nx):
-                hit = ((a0 - 1) | (a1 - 1) | (a2 - 1)) >= 0  # all three > 0
-                j0 = min(j0, j if hit else nx)
-                j1 = j + 1 if hit else j1
-                a0 -= sx0
-                a1 -= sx1
-                a2 -= sx2
-            if j0 >= j1:
-                continue
-            r0 = g[1] * iy + g[2]
-            r1 = g[4] * iy + g[5]
-            r2 = g[7] * iy + g[8]
-            row = height - 1 - iy
-            for ix in range(ix0 + j0, ix0 + j1):
-                b0 = g[0] * ix + r0
-                b1 = g[3] * ix + r1
-                b2 = g[6] * ix + r2
-                z = b0 * z0 + b1 * z1 + b2 * z2 + offset
-                if z < 0.0:
-                    z = 0.0
-                elif z > 1.0:
-                    z = 1.0
-                d = _quantize_depth(z)
-                if early == 0 or depth_passes(func, d, dbuf[row, ix]):
-                    if n >= cap:
-                        return t, n_start
-                    if write:
-                        dbuf[row, ix] = d
-                    p0 = b0 * w0
-                    p1 = b1 * w1
-                    p2 = b2 * w2
-                    sw = p0 + p1 + p2
-                    if sw > 0.0 and sw < np.inf:
-                        r = 1.0 / sw
-                        ob[n, 0] = p0 * r
-                        ob[n, 1] = p1 * r
-                        ob[n, 2] = p2 * r
-                    else:
-                        ob[n, 0] = b0
-                        ob[n, 1] = b1
-                        ob[n, 2] = b2
-                    ox[n] = ix
-                    oy[n] = iy
-                    od[n] = d
-                    op[n] = t
-                    oz[n] = z
-                    ow[n] = sw
-                    off[n] = front
-                    n += 1
+        # Bands of q rows (q = 2: 2x2 quads at even window x, y; q = 1: single pixels). A block is emitted when
+        # one of its covered pixels may pass the early depth test; its other pixels are helpers.
+        for by in range(iy0 - (iy0 & (q - 1)), iy1, q):
+            lo0, hi0 = _row_run(by, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2,
+                                c0, c1, c2, sx0, sx1, sx2)
+            lo1, hi1 = lo0, lo0
+            if q == 2:
+                lo1, hi1 = _row_run(by + 1, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1,
+                                    x2, y2, c0, c1, c2, sx0, sx1, sx2)
+            if hi0 <= lo0:
+                lo, hi = lo1, hi1
+            elif hi1 <= lo1:
+                lo, hi = lo0, hi0
+            else:
+                lo, hi = min(lo0, lo1), max(hi0, hi1)
+            for bx in range(lo - (lo & (q - 1)), hi, q):
+                if n + q * q > cap:
+                    return t, n_start
+                alive = False
+                for k in range(q * q):
+                    ix = bx + (k & 1)
+                    iy = by + (k >> 1)
+                    covered = (lo0 <= ix < hi0) if k < 2 else (lo1 <= ix < hi1)
+                    m = n + k
+                    d = _tri_fragment(g, ix, iy, z0, z1, z2, w0, w1, w2, offset, m, ob, oz, ow)
+                    if covered and early != 0:
+                        row = height - 1 - iy
+                        covered = depth_passes(func, d, dbuf[row, ix])
+                        if covered and write:
+                            dbuf[row, ix] = d
+                    alive = alive or covered
+                    ox[m] = ix
+                    oy[m] = iy
+                    od[m] = d
+                    op[m] = t
+                    off[m] = front
+                    oh[m] = not covered
+                if alive:
+                    n += q * q
     return T, n
+
+
+@njit(cache=True)
+def _row_run(iy, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2, c0, c1, c2, sx0, sx1,
+             sx2):
+    """The covered pixels [lo, hi) of window row iy of a triangle (empty outside its box rows [iy0, iy1)).
+
+    Every pixel of the box row is tested without a data-dependent branch (a mispredicted exit per row cost
+    more than the tests); a row of a convex triangle is one run.
+    """
+    if iy < iy0 or iy >= iy1:
+        return ix0, ix0
+    py = iy << SUBPIXEL_BITS
+    # E_k + c_k at ix0; pixel ix0 + j is covered where every E_k + c_k - sx_k j >= 1.
+    a0 = dx0 * (py - y1) - dy0 * (px - x1) + c0
+    a1 = dx1 * (py - y2) - dy1 * (px - x2) + c1
+    a2 = dx2 * (py - y0) - dy2 * (px - x0) + c2
+    j0, j1 = nx, 0
+    for j in range(nx):
+        hit = ((a0 - 1) | (a1 - 1) | (a2 - 1)) >= 0  # all three > 0
+        j0 = min(j0, j if hit else nx)
+        j1 = j + 1 if hit else j1
+        a0 -= sx0
+        a1 -= sx1
+        a2 -= sx2
+    if j0 >= j1:
+        return ix0, ix0
+    return ix0 + j0, ix0 + j1
+
+
+@njit(cache=True)
+def _tri_fragment(g, ix, iy, z0, z1, z2, w0, w1, w2, offset, m, ob, oz, ow) -> int:
+    """Perspective-correct weights, z and 1/w of pixel (ix, iy) of a triangle into row m; returns its 16-bit depth."""
+    b0 = g[0] * ix + (g[1] * iy + g[2])
+    b1 = g[3] * ix + (g[4] * iy + g[5])
+    b2 = g[6] * ix + (g[7] * iy + g[8])
+    z = b0 * z0 + b1 * z1 + b2 * z2 + offset
+    if z < 0.0:
+        z = 0.0
+    elif z > 1.0:
+        z = 1.0
+    p0 = b0 * w0
+    p1 = b1 * w1
+    p2 = b2 * w2
+    sw = p0 + p1 + p2
+    if sw > 0.0 and sw < np.inf:
+        r = 1.0 / sw
+        ob[m, 0] = p0 * r
+        ob[m, 1] = p1 * r
+        ob[m, 2] = p2 * r
+    else:
+        ob[m, 0] = b0
+        ob[m, 1] = b1
+        ob[m, 2] = b2
+    oz[m] = z
+    ow[m] = sw
+    return _quantize_depth(z)
 
 
 def _checked(win, inv_w, k: int) -> tuple[np.ndarray, np.ndarray]:
@@ -406,7 +489,7 @@ def _run(kernel, count: int, out: _Out, *args) -> int:
 
 
 def rasterize_triangles(win: np.ndarray, inv_w: np.ndarray, state: RenderState, width: int, height: int,
-                        early_depth: np.ndarray | None = None) -> Fragments:
+                        early_depth: np.ndarray | None = None, quads: bool = False) -> Fragments:
     """Fragments of triangles given as window xyz (T, 3, 3) with per-vertex 1/w_clip (T, 3).
 
     Culling uses the signed area of the snapped vertices with state.front_face / cull_face_mode; zero-area
@@ -425,8 +508,8 @@ def rasterize_triangles(win: np.ndarray, inv_w: np.ndarray, state: RenderState, 
     out = _buffers(cap, False)
     n = _run(_tri_kernel, win.shape[0], out, X, Y, live, win, inv_w, clip, front_ccw,
              INCLUDE_LOWER_HORIZONTAL_EDGES, bool(state.polygon_offset_fill), float(state.polygon_offset_factor),
-             float(state.polygon_offset_units), early, func, write, dbuf)
-    return out.fragments(n)
+             float(state.polygon_offset_units), early, func, write, dbuf, 2 if quads else 1)
+    return out.fragments(n, quads)
 
 
 @njit(cache=True)
@@ -480,12 +563,12 @@ def _line_setup(win, inv_w):
             ok = ok and np.isfinite(win[t, k, 2]) and np.isfinite(inv_w[t, k])
         if ok:
             valid[t] = True
-            total += int(max(abs(win[t, 1, 0] - win[t, 0, 0]), abs(win[t, 1, 1] - win[t, 0, 1]))) + 3
+            total += 4 * (int(max(abs(win[t, 1, 0] - win[t, 0, 0]), abs(win[t, 1, 1] - win[t, 0, 1]))) + 3)
     return valid, total
 
 
 @njit(cache=True)
-def _line_kernel(win, IW, valid, clip, early, func, write, dbuf, t0, n, ox, oy, od, op, ob, oz, ow, off):
+def _line_kernel(win, IW, valid, clip, early, func, write, dbuf, q, t0, n, ox, oy, od, op, ob, oz, ow, off, oh):
     """Rasterize valid segments t0.. (window xyz endpoints (L, 2, 3)) into the buffers; resumable like _tri_kernel.
 
     Endpoints are snapped to the 1/4096 grid (LINE_SUBPIXEL_BITS). Along the major axis every pixel centre
@@ -535,38 +618,52 @@ def _line_kernel(win, IW, valid, clip, early, func, write, dbuf, t0, n, ox, oy, 
                 # Attributes vary along the major axis only, as in llvmpipe ("preferred wide-lines formula"),
                 # and extrapolate (unclamped, as llvmpipe) at end pixels whose centres lie beyond an endpoint.
                 f = (ca - a0) * inv_len
-                z = min(max((1.0 - f) * za + f * zb, 0.0), 1.0)
-                d = _quantize_depth(z)
+                d = _quantize_depth(min(max((1.0 - f) * za + f * zb, 0.0), 1.0))
                 if early != 0 and not depth_passes(func, d, dbuf[height - 1 - iy, ix]):
                     continue
-                if n >= cap:
+                if n + q * q > cap:
                     return t, n_start
                 if write:
                     dbuf[height - 1 - iy, ix] = d
-                p0 = (1.0 - f) * wa
-                p1 = f * wb
-                sw = p0 + p1
-                if sw > 0.0 and sw < np.inf:
-                    r = 1.0 / sw
-                    ob[n, 0] = p0 * r
-                    ob[n, 1] = p1 * r
-                else:
-                    ob[n, 0] = 1.0 - f
-                    ob[n, 1] = f
-                ob[n, 2] = 0.0
-                ox[n] = ix
-                oy[n] = iy
-                od[n] = d
-                op[n] = t
-                oz[n] = z
-                ow[n] = sw
-                off[n] = True
-                n += 1
+                # q = 2: the 2x2 quad holding the pixel, the other three as helpers (a quad per line pixel).
+                bx, by = ix - (ix & (q - 1)), iy - (iy & (q - 1))
+                for k in range(q * q):
+                    px, py = bx + (k & 1), by + (k >> 1)
+                    m = n + k
+                    major = (px if x_major else py) << LINE_SUBPIXEL_BITS  # ca for the pixel itself
+                    od[m] = _line_fragment(major, a0, inv_len, za, zb, wa, wb, m, ob, oz, ow)
+                    ox[m] = px
+                    oy[m] = py
+                    op[m] = t
+                    off[m] = True
+                    oh[m] = not (px == ix and py == iy)
+                n += q * q
     return L, n
 
 
+@njit(cache=True)
+def _line_fragment(ca, a0, inv_len, za, zb, wa, wb, m, ob, oz, ow) -> int:
+    """Weights, z and 1/w into row m of the line pixel whose major-axis centre is ca; returns its 16-bit depth."""
+    f = (ca - a0) * inv_len
+    z = min(max((1.0 - f) * za + f * zb, 0.0), 1.0)
+    p0 = (1.0 - f) * wa
+    p1 = f * wb
+    sw = p0 + p1
+    if sw > 0.0 and sw < np.inf:
+        r = 1.0 / sw
+        ob[m, 0] = p0 * r
+        ob[m, 1] = p1 * r
+    else:
+        ob[m, 0] = 1.0 - f
+        ob[m, 1] = f
+    ob[m, 2] = 0.0
+    oz[m] = z
+    ow[m] = sw
+    return _quantize_depth(z)
+
+
 def rasterize_lines(win: np.ndarray, inv_w: np.ndarray, state: RenderState, width: int, height: int,
-                    early_depth: np.ndarray | None = None) -> Fragments:
+                    early_depth: np.ndarray | None = None, quads: bool = False) -> Fragments:
     """Fragments of width-1 segments given as window xyz endpoints (L, 2, 3) with 1/w_clip (L, 2).
 
     GL's diamond-exit rule exactly (ties broken by the spec's -(eps, eps^2) perturbation); bary holds
@@ -577,12 +674,13 @@ def rasterize_lines(win: np.ndarray, inv_w: np.ndarray, state: RenderState, widt
     early, func, write, dbuf, cap = _early_depth(state, early_depth, width, height, total)
     out = _buffers(cap, False)
     n = _run(_line_kernel, win.shape[0], out, win, inv_w, valid, _clip_rect(state, width, height), early, func,
-             write, dbuf)
-    return out.fragments(n)
+             write, dbuf, 2 if quads else 1)
+    return out.fragments(n, quads)
 
 
 @njit(cache=True)
-def _point_kernel(win, IW, S, clip, lower, early, func, write, dbuf, t0, n, ox, oy, od, op, ob, oz, ow, off, opc):
+def _point_kernel(win, IW, S, clip, lower, early, func, write, dbuf, q, t0, n, ox, oy, od, op, ob, oz, ow, off, oh,
+                  opc):
     """Rasterize points t0.. as size x size squares (ES 2.0 section 3.3) into the buffers; resumable.
 
     Points with a non-finite or out-of-limit position or 1/w are skipped.
@@ -609,33 +707,41 @@ def _point_kernel(win, IW, S, clip, lower, early, func, write, dbuf, t0, n, ox, 
         z = min(max(win[t, 2], 0.0), 1.0)
         d = _quantize_depth(z)
         n_start = n
-        for iy in range(iy0, iy1):
-            row = height - 1 - iy
-            for ix in range(ix0, ix1):
-                if early == 0 or depth_passes(func, d, dbuf[row, ix]):
-                    if n >= cap:
-                        return t, n_start
-                    if write:
-                        dbuf[row, ix] = d
-                    ox[n] = ix
-                    oy[n] = iy
-                    od[n] = d
-                    op[n] = t
-                    ob[n, 0] = 1.0
-                    ob[n, 1] = 0.0
-                    ob[n, 2] = 0.0
-                    oz[n] = z
-                    ow[n] = IW[t]
-                    off[n] = True
+        for by in range(iy0 - (iy0 & (q - 1)), iy1, q):
+            for bx in range(ix0 - (ix0 & (q - 1)), ix1, q):
+                if n + q * q > cap:
+                    return t, n_start
+                alive = False
+                for k in range(q * q):
+                    ix, iy = bx + (k & 1), by + (k >> 1)
+                    covered = ix0 <= ix < ix1 and iy0 <= iy < iy1
+                    if covered and early != 0:
+                        covered = depth_passes(func, d, dbuf[height - 1 - iy, ix])
+                        if covered and write:
+                            dbuf[height - 1 - iy, ix] = d
+                    alive = alive or covered
+                    m = n + k
+                    ox[m] = ix
+                    oy[m] = iy
+                    od[m] = d
+                    op[m] = t
+                    ob[m, 0] = 1.0
+                    ob[m, 1] = 0.0
+                    ob[m, 2] = 0.0
+                    oz[m] = z
+                    ow[m] = IW[t]
+                    off[m] = True
+                    oh[m] = not covered
                     # gl_PointCoord: s to the right, t downwards (origin at the upper left, ES 2.0 3.3).
-                    opc[n, 0] = 0.5 + (ix + PIXEL_CENTER - x) / size
-                    opc[n, 1] = 0.5 - (iy + PIXEL_CENTER - y) / size
-                    n += 1
+                    opc[m, 0] = 0.5 + (ix + PIXEL_CENTER - x) / size
+                    opc[m, 1] = 0.5 - (iy + PIXEL_CENTER - y) / size
+                if alive:
+                    n += q * q
     return count, n
 
 
 def rasterize_points(win: np.ndarray, inv_w: np.ndarray, size: np.ndarray, state: RenderState, width: int,
-                     height: int, early_depth: np.ndarray | None = None) -> Fragments:
+                     height: int, early_depth: np.ndarray | None = None, quads: bool = False) -> Fragments:
     """Fragments of points: squares of side size (clamped to ALIASED_POINT_SIZE_RANGE) centred at each vertex.
 
     Covers the pixels whose centres fall inside (left/lower sides inclusive); point_coord is gl_PointCoord.
@@ -644,9 +750,9 @@ def rasterize_points(win: np.ndarray, inv_w: np.ndarray, size: np.ndarray, state
     win, inv_w = win[:, 0], inv_w[:, 0]
     size = np.broadcast_to(np.asarray(size, np.float64), (win.shape[0],))
     size = np.clip(np.nan_to_num(size, nan=POINT_SIZE_MIN), POINT_SIZE_MIN, POINT_SIZE_MAX)  # +inf -> max
-    total = int(((np.ceil(size) + 1) ** 2).sum())  # each square covers at most (ceil(size) + 1)^2 centres
+    total = int(((np.ceil(size) + 3) ** 2).sum())  # (ceil(size) + 1)^2 centres, widened to whole quads
     early, func, write, dbuf, cap = _early_depth(state, early_depth, width, height, total)
     out = _buffers(cap, True)
     n = _run(_point_kernel, win.shape[0], out, win, inv_w, size, _clip_rect(state, width, height),
-             INCLUDE_LOWER_HORIZONTAL_EDGES, early, func, write, dbuf)
-    return out.fragments(n)
+             INCLUDE_LOWER_HORIZONTAL_EDGES, early, func, write, dbuf, 2 if quads else 1)
+    return out.fragments(n, quads)
