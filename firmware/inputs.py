@@ -44,15 +44,20 @@ def make_touch(cfg, panel_cfg):
 
 def default_matrix(cfg, width, height):
     """Raw -> rotation-0 pixels before calibration: identity for capacitive controllers
-    (they report pixels), the nominal raw span stretched over the glass for XPT2046."""
+    (they report pixels), the nominal raw span stretched over the glass for XPT2046, with the
+    board's ``swap_xy`` / ``invert_x`` / ``invert_y`` saying how its film is mounted."""
     if cfg["driver"] != "xpt2046":
         return (1.0, 0.0, 0.0, 0.0, 1.0, 0.0)
     lo, hi = RAW_RANGE
+    # Each screen axis is one raw channel stretched over the glass: x from raw X (raw Y when
+    # swap_xy), reversed when the film is mounted mirrored on that axis (invert_x / invert_y).
     sx = (width - 1) / (hi - lo)
     sy = (height - 1) / (hi - lo)
+    ax, cx = (-sx, (width - 1) + lo * sx) if cfg.get("invert_x") else (sx, -lo * sx)
+    ay, cy = (-sy, (height - 1) + lo * sy) if cfg.get("invert_y") else (sy, -lo * sy)
     if cfg.get("swap_xy"):
-        return (0.0, sx, -lo * sx, sy, 0.0, -lo * sy)
-    return (sx, 0.0, -lo * sx, 0.0, sy, -lo * sy)
+        return (0.0, ax, cx, ay, 0.0, cy)
+    return (ax, 0.0, cx, 0.0, ay, cy)
 
 
 def rotate_point(u, v, rotation, w0, h0):

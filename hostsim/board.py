@@ -38,6 +38,32 @@ FIRMWARE_DIR = Path(tglwire.__file__).resolve().parent  # the firmware package, 
 DEFAULT_XPT_MAPPING = RawMapping(x_range=(240, 3860), y_range=(190, 3880), swap_xy=True, invert_x=True)
 
 
+# I2C (id, sda, scl) choices for a touch controller added in simulation (RP2040 datasheet 1.4.3
+# function table: I2C1 on GP2/3, GP6/7, GP10/11, GP14/15, GP18/19, GP26/27).
+ADDED_TOUCH_I2C = ((1, 6, 7), (1, 2, 3), (1, 14, 15), (1, 26, 27), (1, 10, 11), (1, 18, 19))
+
+
+def _pins_used(value: Any) -> set[int]:
+    if isinstance(value, dict):
+        return set().union(*(_pins_used(v) for k, v in value.items() if k not in ("id", "baudrate", "freq",
+                                                                                  "width", "height", "rotation")))
+    return {value} if isinstance(value, int) and not isinstance(value, bool) else set()
+
+
+def added_touch(config: dict, platform: str) -> dict:
+    """An FT6x36 touch entry on pins the board leaves free: what the simulator gives every board
+    whose real hardware has no touch screen (the capacitive module's INT and RST on free GPIOs)."""
+    used = set().union(*(_pins_used(config.get(k) or {}) for k in ("panel", "joystick", "buttons")))
+    for bus_id, sda, scl in ADDED_TOUCH_I2C:
+        if {sda, scl} & used or any(bus_id == (v or {}).get("i2c", {}).get("id") for v in config.values()
+                                    if isinstance(v, dict)):
+            continue
+        spare = [p for p in range(29 if platform == "rp2" else 48) if p not in used | {sda, scl}]
+        return {"driver": "ft6x36", "i2c": {"id": bus_id, "scl": scl, "sda": sda, "freq": 400_000},
+                "irq": spare[0], "rst": spare[1]}
+    raise ValueError(f"board {config.get('name')!r}: no free I2C pins for a simulated touch controller")
+
+
 def board_module_name(name: str) -> str:
     """"pico-st7789" -> "pico_st7789" (the file name in firmware/boards/)."""
     return name.replace("-", "_")
@@ -64,10 +90,14 @@ class SimBoard:
     def __init__(self, name: str = "pico-st7789", *, seed: int = 0, clock: SimClock | None = None,
                  touch_driver: str | None = None, touch_mapping: RawMapping | None = None,
                  calibration: tuple[float, ...] | None = None, fs_dir: str | Path | None = None,
-                 tick_us: int | None = 2_000, boot: bool = True) -> None:
+                 tick_us: int | None = 2_000, boot: bool = True, sim_touch: bool = True) -> None:
         self.name = name
         self.config = load_board_config(name)
         self._touch_override = None
+        self.sim_touch = None         # the touch entry added to a board that has none (sim_touch=True)
+        if sim_touch and not self.config.get("touch"):
+            self.sim_touch = added_touch(self.config, "esp32" if name.startswith("esp32") else "rp2")
+            self.config["touch"] = self.sim_touch
         if touch_driver and touch_driver != (self.config.get("touch") or {}).get("driver"):
             if touch_driver not in ("ft6x36", "cst816s") or "i2c" not in (self.config.get("touch") or {}):
                 raise ValueError(f"board {name!r} has no I2C touch controller to replace with {touch_driver!r}")
@@ -173,6 +203,10 @@ class SimBoard:
             # The board file's own advice for other touch modules: change its touch driver.
             with open(self.fs_dir / "boards" / f"{self.module}.py", "a") as f:
                 f.write(f'\nBOARD["touch"]["driver"] = "{self._touch_override}"\n')
+        if self.sim_touch:
+            # As a user would who adds a touch module to the board: one more entry in its file.
+            with open(self.fs_dir / "boards" / f"{self.module}.py", "a") as f:
+                f.write(f"\nBOARD[\"touch\"] = {self.sim_touch!r}\n")
         if calibration is not None:
             self.set_calibration(calibration)
 

@@ -1,6 +1,7 @@
 """The one display interface (show / events / close) and its implementation over a link Session."""
 from __future__ import annotations
 
+import time
 from functools import partial
 from typing import Callable, Iterator, TypeVar
 
@@ -32,6 +33,14 @@ class Display:
     def events(self) -> Iterator[Event]:
         """Input events received since the last call (touch, joystick, buttons)."""
         return iter(())
+
+    def clock(self) -> float:
+        """Seconds on the display's clock (simulated time for a simulated board)."""
+        return time.monotonic()
+
+    def wait(self, seconds: float) -> None:
+        """Let ``seconds`` pass on the display's clock, taking in what the device sends meanwhile."""
+        time.sleep(max(0.0, seconds))
 
     def close(self) -> None:
         """Release the device; idempotent."""
@@ -71,6 +80,7 @@ class LinkDisplay(Display):
         self._ping_token = 0
         self._closed = False
         self._lost_session = False  # a LinkTimeout left the session unusable: handshake first
+        self.connections = 0        # handshakes so far: more than one means the panel was redrawn
         try:
             self._connect()
         except BaseException:
@@ -84,6 +94,7 @@ class LinkDisplay(Display):
 
     def _connect(self, resync: bool = False) -> None:
         info = self.session.handshake(resync=resync)
+        self.connections += 1
         self.width, self.height = info["width"], info["height"]
         self.encoder = Encoder(self.width, self.height, info["max_payload"], info["encodings"] | w.ENCMASK_RAW,
                                self.tile)
@@ -195,6 +206,14 @@ class LinkDisplay(Display):
         self._reliably(lambda: self.session.poll(0.0))
         while self.session.events:
             yield self.session.events.popleft()
+
+    def clock(self) -> float:
+        return self.transport.clock()
+
+    def wait(self, seconds: float) -> None:
+        end = self.transport.clock() + max(0.0, seconds)
+        while (left := end - self.transport.clock()) > 0:
+            self._reliably(lambda: self.session.poll(left))
 
     def ping(self) -> float:
         """Round-trip time in seconds (transport clock)."""
