@@ -18,6 +18,7 @@ MAX_RESET_RECOVERIES = 3  # device resets survived within one show() before givi
 T = TypeVar("T")
 MIN_RATE_SAMPLE = 4096    # bytes: smaller frames say more about latency than about throughput
 MAX_PACKET_COST = 4096    # bytes: cap of the latency part of a packet's cost
+CLOCK_RESOLUTION_S = 1e-6  # wait() stops this close to its end (a simulated clock counts whole microseconds)
 
 
 class Display:
@@ -216,7 +217,7 @@ class LinkDisplay(Display):
 
     def wait(self, seconds: float) -> None:
         end = self.transport.clock() + max(0.0, seconds)
-        while (left := end - self.transport.clock()) > 0:
+        while (left := end - self.transport.clock()) >= CLOCK_RESOLUTION_S:
             self._reliably(lambda: self.session.poll(left))
 
     def ping(self) -> float:
