@@ -26,6 +26,12 @@ def framebuffer(gl: WebGLRenderingContext) -> np.ndarray:
     return gl.default_framebuffer.color
 
 
+def run(app: Any, display: Any = "sim", **options: Any) -> Any:
+    """Run an interactive app (``start(window)``) or an init/render example on a display: tinygl.loop.run."""
+    from tinygl.loop import run as run_loop
+    return run_loop(app, display, **options)
+
+
 def __getattr__(name: str) -> Any:
     """Import ``tinygl.mv`` on first use, so ``import tinygl`` stays light."""
     if name == "mv":
@@ -33,5 +39,5 @@ def __getattr__(name: str) -> Any:
     raise AttributeError(f"module 'tinygl' has no attribute {name!r}")
 
 
-__all__ = ["__version__", "create_context", "create_program", "framebuffer", "frame_crc32", "vertex_shader",
+__all__ = ["__version__", "create_context", "create_program", "framebuffer", "frame_crc32", "run", "vertex_shader",
            "fragment_shader", "ShaderError", "LinkError", "mv", "WebGLRenderingContext"]

@@ -2,7 +2,9 @@
 
 An example is a module (or object) with ``init(gl) -> scene`` and ``render(gl, scene, frame)``,
 and optionally ``on_event(scene, event)`` and ``FRAMES`` (how many frames make one run). Frames are
-numbered, not timed, so every run of an example gives the same pixels.
+numbered, not timed, so every run of an example gives the same pixels. An interactive example
+instead has ``start(window)`` (tinygl.loop: listeners, timers, requestAnimFrame) and optionally
+``KEYMAP`` (board button -> key for its keydown listeners).
 """
 from __future__ import annotations
 
@@ -44,6 +46,9 @@ def parse_args(argv: list[str] | None, frames_default: int) -> argparse.Namespac
     parser.add_argument("--frames", type=int, default=frames_default, help="frames to render")
     parser.add_argument("--fps", type=float, default=0.0, help="frame-rate cap (0: as fast as the link allows)")
     parser.add_argument("--size", default=None, help="WxH for displays without a fixed size (png)")
+    parser.add_argument("--seconds", type=float, default=None,
+                        help="interactive examples: stop after this long (default: until the window closes)")
+    parser.add_argument("--fps-overlay", action="store_true", help="interactive examples: show the frame rate")
     return parser.parse_args(argv)
 
 
@@ -59,6 +64,8 @@ def run(example: ModuleType, argv: list[str] | None = None) -> list[dict]:
     import tinygl
     from tinygl.display import open_display
 
+    if hasattr(example, "start"):
+        return _run_interactive(example, argv)
     args = parse_args(argv, getattr(example, "FRAMES", 1))
     width, height = _size(args.size)
     stats = []
@@ -75,6 +82,35 @@ def run(example: ModuleType, argv: list[str] | None = None) -> list[dict]:
     print(f"{name}: {len(stats)} frames on {args.display} in {elapsed:.2f} s"
           + (f", {sent / max(1, len(stats)) / 1024:.1f} KiB per frame sent" if sent else ""))
     return stats
+
+
+def _run_interactive(example: ModuleType, argv: list[str] | None) -> list[dict]:
+    """An example written for tinygl.loop (``start(window)``): run it until --frames / --seconds, or
+    until its simulated window is closed (``--display "sim:BOARD?window=1"``)."""
+    from tinygl.display import open_display
+    from tinygl.loop import run as run_loop
+
+    args = parse_args(argv, 0)
+    width, height = _size(args.size)
+    with open_display(args.display, width=width, height=height) as display:
+        window = run_loop(example, display, frames=args.frames or None, seconds=args.seconds,
+                          keymap=getattr(example, "KEYMAP", None), fps_overlay=args.fps_overlay)
+    name = (example.__doc__ or example.__name__).split()[0]
+    print(f"{name}: {window.frames} frames on {args.display} in {window.now() / 1000:.2f} s "
+          f"({window.fps:.1f} fps at the end)")
+    return window.stats
+
+
+def dynamic_attribute(gl, program, name: str, size: int, capacity: int):
+    """An attribute buffer of ``capacity`` vertices to fill with bufferSubData as input arrives
+    (the book's ``gl.bufferData(gl.ARRAY_BUFFER, 8 * maxNumVertices, gl.STATIC_DRAW)``)."""
+    buffer = gl.createBuffer()
+    gl.bindBuffer(gl.ARRAY_BUFFER, buffer)
+    gl.bufferData(gl.ARRAY_BUFFER, 4 * size * capacity, gl.STATIC_DRAW)
+    location = gl.getAttribLocation(program, name)
+    gl.vertexAttribPointer(location, size, gl.FLOAT, False, 0, 0)
+    gl.enableVertexAttribArray(location)
+    return buffer
 
 
 def setup_program(gl, vshader, fshader, clear_color=(1.0, 1.0, 1.0, 1.0), depth_test: bool = False):
