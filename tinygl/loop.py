@@ -88,6 +88,7 @@ class Window(EventTarget):
         self._shown_at: deque[float] = deque()
         self.stats: list[dict] = []
         self.stopped = False
+        self.state: Any = None               # what the app's start(window) returned
 
     # -- time ----------------------------------------------------------------------------------
     def now(self) -> float:
@@ -288,12 +289,13 @@ def run(app, display: Any = "sim", *, frames: int | None = None, seconds: float 
     try:
         window = Window(disp, fixed_dt=fixed_dt, keymap=keymap, fps_overlay=fps_overlay, on_present=on_present)
         if hasattr(app, "start"):
-            app.start(window)
+            window.state = app.start(window)
         else:
             _wrap_frame_example(app, window)
             if frames is None and seconds is None and until is None:
                 frames = getattr(app, "FRAMES", None)
         window.dispatchEvent(InputEvent("load", window.now(), width=disp.width, height=disp.height))
+        window.present()                  # what init drew, as the page shows the canvas after onload
         window.run(frames, seconds, until)
         return window
     finally:

@@ -183,6 +183,7 @@ class Slider(Widget):
         canvas.fill_rect(a, cy - 1, k - a + 1, 3, style.accent)
         r = max(3, self.h // 2 - 2)
         canvas.fill_circle(k, cy, r, style.focus if focus is not None else style.text)
+        canvas.circle(k, cy, r, style.face)
         if self.label:
             canvas.text(self.x, self.y, self.label, style.text, font=style.font)
 
