@@ -2,6 +2,7 @@
 
     python -m tinygl.hostsim --board pico-st7789 --listen socket://127.0.0.1:7777 [--capture DIR] [--headless]
     python -m tinygl.hostsim --board pico-ili9341 --pty        # prints the pty path to open
+    python -m tinygl.hostsim ... --input taps.jsonl --control socket://127.0.0.1:7778   # scripted fingers
 
 Any tinygl program then opens it as real hardware: serial:socket://127.0.0.1:7777 or serial:<pty path>.
 """
@@ -29,7 +30,36 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--zoom", type=int, default=2, help="viewer zoom factor")
     p.add_argument("--seed", type=int, default=0, help="seed for power-on GRAM, touch noise, bounce")
     p.add_argument("--touch", choices=["ft6x36", "cst816s"], help="capacitive controller for boards with I2C touch")
+    p.add_argument("--input", metavar="FILE", help="timed gestures, one JSON line each (hostsim/script.py), "
+                                                   "counted from when the first client connects")
+    p.add_argument("--control", metavar="URL", help="socket://HOST:PORT accepting gesture lines while serving")
     return p.parse_args(argv)
+
+
+def start_inputs(board: SimBoard, server: StreamServer, args: argparse.Namespace) -> list:
+    """--input (a gesture file played once a client is connected) and --control (a socket);
+    returns the functions that stop them."""
+    from tinygl.hostsim.control import ControlServer
+    from tinygl.hostsim.script import parse, schedule
+
+    stops = []
+    if args.input:
+        with open(args.input) as f:
+            actions = parse(f)
+
+        def play() -> None:
+            while not done.wait(0.01):
+                if server.connected:
+                    schedule(board, actions)
+                    return
+        done = threading.Event()
+        threading.Thread(target=play, name="hostsim-input", daemon=True).start()
+        stops.append(done.set)
+    if args.control:
+        control = ControlServer(board, args.control).start()
+        print(f"hostsim: control on {control.url}", flush=True)
+        stops.append(control.stop)
+    return stops
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -45,6 +75,11 @@ def main(argv: list[str] | None = None) -> int:
     done = threading.Event()
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: done.set())
+    try:
+        inputs = start_inputs(board, server, args)
+    except (ValueError, OSError) as e:
+        print(f"hostsim: {e}", file=sys.stderr)
+        return 2
     print(f"hostsim: {args.board} listening on {server.url}", flush=True)
     server.start()
     try:
@@ -63,6 +98,8 @@ def main(argv: list[str] | None = None) -> int:
             viewer.run()
     finally:
         server.stop()
+        for stop in inputs:
+            stop()
         if gif is not None:
             gif.save(args.gif)
         if capture is not None:

@@ -236,6 +236,11 @@ class StreamServer:
             except OSError:
                 self._drop_client()
 
+    @property
+    def connected(self) -> bool:
+        """A client is connected (a pty counts as connected from the start)."""
+        return self._conn is not None or self._master >= 0
+
     def _drop_client(self) -> None:
         if self._conn is not None:
             self._conn.close()
