@@ -89,6 +89,7 @@ class Window(EventTarget):
         self.stats: list[dict] = []
         self.stopped = False
         self.state: Any = None               # what the app's start(window) returned
+        self.rotation = 0                    # as set by setRotation (restored after a device reboot)
 
     # -- time ----------------------------------------------------------------------------------
     def now(self) -> float:
@@ -136,6 +137,7 @@ class Window(EventTarget):
 
         old = (self.display.width, self.display.height)
         self.display.set_rotation(rotation)
+        self.rotation = rotation
         w, h = self.display.width, self.display.height
         self.translator.resize(w, h)
         self.canvas.width, self.canvas.height = w, h
@@ -227,9 +229,20 @@ class Window(EventTarget):
             canvas.text(2, 2, "%.1f fps" % self.fps, colors.WHITE, font="small", bg=colors.BLACK)
         return out
 
+    def _show(self, fb: np.ndarray) -> dict:
+        """display.show, restoring the window's rotation once if the device rebooted into another one."""
+        connections = getattr(self.display, "connections", 1)
+        try:
+            return self.display.show(fb)
+        except ValueError:
+            if getattr(self.display, "connections", 1) == connections or not self.rotation:
+                raise
+            self.display.set_rotation(self.rotation)
+            return self.display.show(fb)
+
     def present(self) -> None:
         fb = self.composed()
-        self.stats.append(self.display.show(fb))
+        self.stats.append(self._show(fb))
         self.frames += 1
         now = self.now()
         self._shown_at.append(now)
