@@ -1,6 +1,7 @@
 """square (book 3.7): a coloured square at every tap, the colours cycling through the book's seven.
 
-The click listener converts the tap to clip coordinates (event.clipX/clipY: the book's
+The mousedown listener (the book notes it may be click or mousedown alike; mousedown does not
+depend on how quickly the finger lifts) converts the touch to clip coordinates (event.clipX/clipY: the book's
 ``-1 + 2 * event.clientX / canvas.width``, with the height in the y term) and puts the square's
 two triangles and their colour on the GPU with bufferSubData; render() draws all of them.
 """
@@ -64,7 +65,7 @@ def start(window):
         x, y = event.clipX, event.clipY
         a, b, c, d = (x - HALF, y - HALF), (x + HALF, y - HALF), (x + HALF, y + HALF), (x - HALF, y + HALF)
         buffers.put([a, b, c, a, c, d], COLORS[(buffers.index // 6) % 7])
-    window.addEventListener("click", click)
+    window.addEventListener("mousedown", click)
 
     def render(_timestamp):
         gl.clear(gl.COLOR_BUFFER_BIT)

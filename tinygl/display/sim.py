@@ -55,14 +55,14 @@ class SimDisplay(LinkDisplay):
     def _pump_window(self) -> None:
         """Keep the window alive: Tk events, a redraw at ~30 Hz, simulated time caught up with the wall."""
         v = self.viewer
+        target = self._sim0 + int((time.monotonic() - self._wall0) * 1e6)
+        if target > self.board.clock.now_us:           # first catch up, so input lands at the present time
+            super().wait((target - self.board.clock.now_us) / 1e6)
         now = time.monotonic()
         if now - self._drawn_at >= WINDOW_REFRESH_S:
             self._drawn_at = now
             v.refresh()
         v.root.update()
-        target = self._sim0 + int((time.monotonic() - self._wall0) * 1e6)
-        if target > self.board.clock.now_us:
-            super().wait((target - self.board.clock.now_us) / 1e6)
 
     def wait(self, seconds: float) -> None:
         if self.viewer is None:
