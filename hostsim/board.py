@@ -199,14 +199,14 @@ class SimBoard:
         for src in (FIRMWARE_DIR / "boards").glob("*.py"):
             shutil.copy(src, self.fs_dir / "boards" / src.name)
         (self.fs_dir / "config.py").write_text(f'BOARD = "{self.module}"\n')
-        if self._touch_override:
-            # The board file's own advice for other touch modules: change its touch driver.
-            with open(self.fs_dir / "boards" / f"{self.module}.py", "a") as f:
-                f.write(f'\nBOARD["touch"]["driver"] = "{self._touch_override}"\n')
         if self.sim_touch:
             # As a user would who adds a touch module to the board: one more entry in its file.
             with open(self.fs_dir / "boards" / f"{self.module}.py", "a") as f:
                 f.write(f"\nBOARD[\"touch\"] = {self.sim_touch!r}\n")
+        if self._touch_override:
+            # The board file's own advice for other touch modules: change its touch driver.
+            with open(self.fs_dir / "boards" / f"{self.module}.py", "a") as f:
+                f.write(f'\nBOARD["touch"]["driver"] = "{self._touch_override}"\n')
         if calibration is not None:
             self.set_calibration(calibration)
 

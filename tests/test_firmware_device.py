@@ -345,12 +345,13 @@ def test_touch_events_through_the_xpt2046(tmp_path):
     fake.clock.ms += 10
     r.dev.tick()
     ev = [w.unpack_event(p) for t, s, p in r.replies() if t == w.EVENT]
-    # uncalibrated default: raw 200..3900 spread over the rotation-0 glass (320 x 240)
-    x0 = round((raw["x"] - 370 - 200) * 319 / 3700)
-    x1 = round((raw["x"] - 200) * 319 / 3700)
-    assert [(k, f) for k, _, f in ev] == [(w.EV_TOUCH_DOWN, (x0, 0, 800 + 4095 - 2000)),
-                                          (w.EV_TOUCH_MOVE, (x1, 0, 2895)),
-                                          (w.EV_TOUCH_UP, (x1, 0, 0))]
+    # uncalibrated default: raw 200..3900 spread over the rotation-0 glass (320 x 240), both axes
+    # reversed as the board's film flags say (invert_x, invert_y)
+    x0 = round(319 - (raw["x"] - 370 - 200) * 319 / 3700)
+    x1 = round(319 - (raw["x"] - 200) * 319 / 3700)
+    assert [(k, f) for k, _, f in ev] == [(w.EV_TOUCH_DOWN, (x0, 239, 800 + 4095 - 2000)),
+                                          (w.EV_TOUCH_MOVE, (x1, 239, 2895)),
+                                          (w.EV_TOUCH_UP, (x1, 239, 0))]
 
 
 def viper_module(fw):

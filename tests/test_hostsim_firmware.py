@@ -136,7 +136,7 @@ def test_board_errors_are_clear():
     with pytest.raises(ValueError, match="unknown board"):
         SimBoard("pico-nothing")
     with pytest.raises(ValueError, match="no I2C touch"):
-        SimBoard("pico-st7789", touch_driver="cst816s")
+        SimBoard("pico-st7789", touch_driver="cst816s", sim_touch=False)
 
 
 def test_cst816s_sleep_is_survived():
