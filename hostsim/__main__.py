@@ -15,6 +15,7 @@ import threading
 
 from tinygl.hostsim.board import SimBoard, board_names
 from tinygl.hostsim.capture import FrameCapture, GifRecorder
+from tinygl.hostsim.control import start_inputs
 from tinygl.hostsim.link import StreamServer
 
 
@@ -36,32 +37,6 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     return p.parse_args(argv)
 
 
-def start_inputs(board: SimBoard, server: StreamServer, args: argparse.Namespace) -> list:
-    """--input (a gesture file played once a client is connected) and --control (a socket);
-    returns the functions that stop them."""
-    from tinygl.hostsim.control import ControlServer
-    from tinygl.hostsim.script import parse, schedule
-
-    stops = []
-    if args.input:
-        with open(args.input) as f:
-            actions = parse(f)
-
-        def play() -> None:
-            while not done.wait(0.01):
-                if server.connected:
-                    schedule(board, actions)
-                    return
-        done = threading.Event()
-        threading.Thread(target=play, name="hostsim-input", daemon=True).start()
-        stops.append(done.set)
-    if args.control:
-        control = ControlServer(board, args.control).start()
-        print(f"hostsim: control on {control.url}", flush=True)
-        stops.append(control.stop)
-    return stops
-
-
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     try:
@@ -76,9 +51,11 @@ def main(argv: list[str] | None = None) -> int:
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: done.set())
     try:
-        inputs = start_inputs(board, server, args)
+        inputs = start_inputs(board, server, args.input, args.control)
     except (ValueError, OSError) as e:
         print(f"hostsim: {e}", file=sys.stderr)
+        server.stop()
+        board.close()
         return 2
     print(f"hostsim: {args.board} listening on {server.url}", flush=True)
     server.start()

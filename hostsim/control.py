@@ -68,3 +68,26 @@ class ControlServer:
                 if line.strip():
                     f.write(json.dumps(self.answer(line)) + "\n")
                     f.flush()
+
+
+def start_inputs(board: SimBoard, server, input_file: str | None, control_url: str | None) -> list:
+    """``--input`` (a gesture file played once a client is connected to ``server``) and ``--control``
+    (a ControlServer); returns the functions that stop them."""
+    stops = []
+    if input_file:
+        with open(input_file) as f:
+            actions = script.parse(f)
+        done = threading.Event()
+
+        def play() -> None:
+            while not done.wait(0.01):
+                if server.connected:
+                    script.schedule(board, actions)
+                    return
+        threading.Thread(target=play, name="hostsim-input", daemon=True).start()
+        stops.append(done.set)
+    if control_url:
+        control = ControlServer(board, control_url).start()
+        print(f"hostsim: control on {control.url}", flush=True)
+        stops.append(control.stop)
+    return stops
