@@ -32,6 +32,12 @@ def framebuffer(gl: "WebGLRenderingContext") -> np.ndarray:
     return gl.default_framebuffer.color565
 
 
+def run(app: Any, display: Any = "sim", **options: Any) -> Any:
+    """Run an interactive app (``start(window)``) or an init/render example on a display: tinygl.loop.run."""
+    from tinygl.loop import run as run_loop
+    return run_loop(app, display, **options)
+
+
 def __getattr__(name: str) -> Any:
     """The API's names and ``tinygl.mv``, imported on first use, so ``import tinygl`` stays light."""
     if name not in _LAZY:
@@ -40,5 +46,5 @@ def __getattr__(name: str) -> Any:
     return module if _LAZY[name] is None else getattr(module, name)
 
 
-__all__ = ["__version__", "create_context", "create_program", "framebuffer", "frame_crc32", "vertex_shader",
+__all__ = ["__version__", "create_context", "create_program", "framebuffer", "frame_crc32", "run", "vertex_shader",
            "fragment_shader", "ShaderError", "LinkError", "mv", "WebGLRenderingContext"]
