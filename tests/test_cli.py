@@ -2,6 +2,7 @@
 whole descriptions in `tinygl list`, and the first-run compile notice."""
 import io
 import socket
+from pathlib import Path
 
 import numba
 import pytest
@@ -59,7 +60,8 @@ def test_list_prints_whole_first_paragraphs(capsys):
     # ortho_viewer's first paragraph is three source lines: all of it, up to its last sentence
     assert "the book's far = 1 clips the back half of the cube away)." in text
     entries = [e for e in out.split("\n") if e and not e.startswith(" ")]
-    assert len(entries) == 11 and all(not e.startswith("_") for e in entries)
+    examples = [p for p in (Path(__file__).parents[1] / "examples").glob("*.py") if not p.name.startswith("_")]
+    assert len(entries) == len(examples) and all(not e.startswith("_") for e in entries)
     assert summary("a b\n  c.\n\nsecond") == "a b c."
 
 
