@@ -203,3 +203,34 @@ def test_depth_renderbuffer_in_an_object_tests_depth_bottom_up():
     assert (px[:2] == [255, 0, 0, 255]).all() and (px[2:] == 0).all()
     assert (depth.depth[:2] == 32768).all() and (depth.depth[2:] == 0xFFFF).all()
     assert gl.getParameter(gl.DEPTH_BITS) == 16 and gl.getParameter(gl.ALPHA_BITS) == 1
+
+
+def test_query_and_attach_errors():
+    gl = tinygl.create_context(4, 4)
+    fb, rb = gl.createFramebuffer(), gl.createRenderbuffer()
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fb)
+    gl.bindRenderbuffer(gl.RENDERBUFFER, rb)
+    gl.renderbufferStorage(gl.RENDERBUFFER, gl.DEPTH_STENCIL, 4, 4)
+    assert gl.getRenderbufferParameter(gl.RENDERBUFFER, gl.RENDERBUFFER_STENCIL_SIZE) == 8
+    assert gl.getRenderbufferParameter(gl.RENDERBUFFER, gl.RENDERBUFFER_DEPTH_SIZE) == 16
+    assert gl.getRenderbufferParameter(gl.RENDERBUFFER, gl.VIEWPORT) is None and gl.getError() == gl.INVALID_ENUM
+    assert gl.getRenderbufferParameter(gl.FRAMEBUFFER, gl.RENDERBUFFER_WIDTH) is None
+    assert gl.getError() == gl.INVALID_ENUM
+    gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_STENCIL_ATTACHMENT, gl.TEXTURE_2D, rb)
+    assert gl.getError() == gl.INVALID_ENUM  # renderbuffertarget must be RENDERBUFFER
+    gl.framebufferRenderbuffer(gl.FRAMEBUFFER, gl.DEPTH_STENCIL_ATTACHMENT, gl.RENDERBUFFER, rb)
+    assert gl.getFramebufferAttachmentParameter(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0,
+                                                gl.FRAMEBUFFER_ATTACHMENT_OBJECT_TYPE) == gl.NONE
+    assert gl.getFramebufferAttachmentParameter(gl.FRAMEBUFFER, gl.DEPTH_STENCIL_ATTACHMENT,
+                                                gl.FRAMEBUFFER_ATTACHMENT_TEXTURE_LEVEL) is None
+    assert gl.getError() == gl.INVALID_ENUM  # a texture-only pname on a renderbuffer attachment
+    gl.framebufferTexture2D(gl.FRAMEBUFFER, gl.COLOR_ATTACHMENT0, gl.RENDERBUFFER, None, 0)
+    assert gl.getError() == gl.INVALID_ENUM  # textarget
+    assert gl.checkFramebufferStatus(gl.FRAMEBUFFER) == gl.FRAMEBUFFER_COMPLETE  # depth-stencil only is complete
+    with pytest.raises(TypeError):
+        gl.bindFramebuffer(gl.FRAMEBUFFER, rb)
+    other = tinygl.create_context(2, 2)
+    gl.bindRenderbuffer(gl.RENDERBUFFER, other.createRenderbuffer())
+    assert gl.getError() == gl.INVALID_OPERATION  # another context's object
+    gl.clear(gl.STENCIL_BUFFER_BIT | gl.DEPTH_BUFFER_BIT)
+    assert gl.getError() == gl.NO_ERROR and (rb.depth == 0xFFFF).all()
