@@ -172,7 +172,6 @@ def triangles(draw):
 
 @st.composite
 def states(draw):
-    extra = {raster.NO_DISCARD_HINT: draw(st.booleans())}
     return RenderState(
         viewport=draw(st.sampled_from([(0, 0, W, H), (3, 2, 20, 30), (-5, -5, 100, 100)])),
         scissor_test=draw(st.booleans()), scissor_box=(draw(st.integers(-2, W)), draw(st.integers(-2, H)),
@@ -181,7 +180,7 @@ def states(draw):
         depth_mask=draw(st.booleans()), cull_face=draw(st.booleans()),
         cull_face_mode=draw(st.sampled_from([E.BACK, E.FRONT, E.FRONT_AND_BACK])),
         front_face=draw(st.sampled_from([E.CCW, E.CW])), polygon_offset_fill=draw(st.booleans()),
-        polygon_offset_factor=draw(st.floats(-4, 4)), polygon_offset_units=draw(st.floats(-4, 4)), extra=extra)
+        polygon_offset_factor=draw(st.floats(-4, 4)), polygon_offset_units=draw(st.floats(-4, 4)), fragment_never_discards=draw(st.booleans()))
 
 
 @settings(max_examples=300, deadline=None)
