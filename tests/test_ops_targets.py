@@ -1,4 +1,4 @@
-"""store_fragment beyond the panel: stencil test and ops (front/back), RGBA images of every colour format
+"""store_fragments beyond the panel: stencil test and ops (front/back), RGBA images of every colour format
 (destination alpha, per-channel mask, quantisation by bit depth), SRC_ALPHA_SATURATE, clears -- hand math."""
 from __future__ import annotations
 

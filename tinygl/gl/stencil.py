@@ -1,7 +1,7 @@
 """The context's stencil calls: stencilFunc(Separate), stencilOp(Separate), stencilMask(Separate), clearStencil.
 
 Each call validates as WebGL 1.0 does and replaces the face's StencilFace in the live RenderState
-(tinygl.core.state); the test and ops themselves run in tinygl.pipeline.ops.store_fragment.
+(tinygl.core.state); the test and ops themselves run in tinygl.pipeline.ops.store_fragments.
 """
 from __future__ import annotations
 
