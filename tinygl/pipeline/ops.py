@@ -271,55 +271,63 @@ def store_fragments(target, ops, xs, ys, ds, front, rgba, keep, use_keep: bool, 
             color8[row, x, 3] = quantize8(sa, a_bits, thr)
 
 
-def scissor_rect(state: RenderState, width: int, height: int) -> np.ndarray:
+def _scissor_bounds(state: RenderState, width: int, height: int) -> list[int]:
     """Half-open [x0, x1) x [y0, y1) window rectangle the scissor test lets through (the whole target if off)."""
     x0, y0, x1, y1 = 0, 0, int(width), int(height)
     if state.scissor_test:
         sx, sy, sw, sh = (int(v) for v in state.scissor_box)
         x0, y0, x1, y1 = max(x0, sx), max(y0, sy), min(x1, sx + max(sw, 0)), min(y1, sy + max(sh, 0))
-    return np.array([x0, y0, max(x1, x0), max(y1, y0)], np.int64)
+    return [x0, y0, max(x1, x0), max(y1, y0)]
+
+
+def scissor_rect(state: RenderState, width: int, height: int) -> np.ndarray:
+    """_scissor_bounds as the int64 array the clear kernels take."""
+    return np.array(_scissor_bounds(state, width, height), np.int64)
+
+
+def _to8_exact(c: float) -> int:
+    """A float RGBA component (blend constant, clear colour) clamped and rounded to 8 bits."""
+    c = min(max(float(c), 0.0), 1.0) if c == c else 0.0
+    return int(c * 255.0 + 0.5)
 
 
 def _const8(rgba) -> np.ndarray:
-    """A float RGBA colour (blend constant, clear colour) clamped and rounded to 8 bits per channel."""
-    return np.array([int(np.floor(min(max(float(c), 0.0), 1.0) * 255.0 + 0.5)) for c in rgba], np.int64)
+    """A float RGBA colour clamped and rounded to 8 bits per channel, as an int64 array."""
+    return np.array([_to8_exact(c) for c in rgba], np.int64)
 
 
 def _stencil_codes(face: StencilFace) -> list[int]:
     """One face's 7 stencil codes; ref clamped to [0, 2**8 - 1] and masks cut to 8 bits (ES 2.0 4.1.4)."""
-    if face.func not in DEPTH_FUNC_CODES or not {face.fail, face.zfail, face.zpass} <= _STENCIL_OPS.keys():
-        raise ValueError("unsupported stencil func or op")
-    return [DEPTH_FUNC_CODES[face.func], min(max(int(face.ref), 0), STENCIL_MAX), int(face.value_mask) & STENCIL_MAX,
-            int(face.write_mask) & STENCIL_MAX, _STENCIL_OPS[face.fail], _STENCIL_OPS[face.zfail],
-            _STENCIL_OPS[face.zpass]]
+    try:
+        func, ops = DEPTH_FUNC_CODES[face.func], [_STENCIL_OPS[face.fail], _STENCIL_OPS[face.zfail],
+                                                  _STENCIL_OPS[face.zpass]]
+    except KeyError:
+        raise ValueError("unsupported stencil func or op") from None
+    return [func, min(max(int(face.ref), 0), STENCIL_MAX), int(face.value_mask) & STENCIL_MAX,
+            int(face.write_mask) & STENCIL_MAX, *ops]
 
 
 def ops_codes(state: RenderState, target: RenderTarget) -> np.ndarray:
     """The int64 codes store_fragments reads (layout OP_*), from the state and what the target has: without a
     depth (stencil) plane the depth (stencil) test is off, as GL specifies for a missing buffer."""
-    factors = (state.blend_src_rgb, state.blend_dst_rgb, state.blend_src_alpha, state.blend_dst_alpha)
-    equations = (state.blend_equation_rgb, state.blend_equation_alpha)
-    if state.blend and (any(f not in _FACTORS for f in factors) or any(e not in _EQUATIONS for e in equations)):
-        raise ValueError("unsupported blend factor or equation")
+    try:
+        factors = [_FACTORS[state.blend_src_rgb], _FACTORS[state.blend_dst_rgb], _FACTORS[state.blend_src_alpha],
+                   _FACTORS[state.blend_dst_alpha]]
+        equations = [_EQUATIONS[state.blend_equation_rgb], _EQUATIONS[state.blend_equation_alpha]]
+    except KeyError:
+        if state.blend:
+            raise ValueError("unsupported blend factor or equation") from None
+        factors, equations = [1, 0, 1, 0], [0, 0]
     depth_test = bool(state.depth_test) and target.has_depth
     if depth_test and state.depth_func not in DEPTH_FUNC_CODES:
         raise ValueError("unsupported depth func")
-    codes = np.zeros(OPS_SIZE, np.int64)
-    codes[OP_SCISSOR:OP_SCISSOR + 4] = scissor_rect(state, target.width, target.height)
-    codes[OP_DEPTH_TEST] = depth_test
-    codes[OP_DEPTH_FUNC] = DEPTH_FUNC_CODES.get(state.depth_func, 0)
-    codes[OP_DEPTH_MASK] = bool(state.depth_mask)
-    codes[OP_STENCIL_TEST] = bool(state.stencil_test) and target.has_stencil
-    codes[OP_STENCIL_FRONT:OP_STENCIL_FRONT + 7] = _stencil_codes(state.stencil_front)
-    codes[OP_STENCIL_BACK:OP_STENCIL_BACK + 7] = _stencil_codes(state.stencil_back)
-    codes[OP_BLEND] = bool(state.blend)
-    codes[OP_BLEND_FACTORS:OP_BLEND_FACTORS + 4] = [_FACTORS.get(f, 0) for f in factors]
-    codes[OP_BLEND_EQ_RGB] = _EQUATIONS.get(equations[0], 0)
-    codes[OP_BLEND_EQ_ALPHA] = _EQUATIONS.get(equations[1], 0)
-    codes[OP_BLEND_CONST:OP_BLEND_CONST + 4] = _const8(state.blend_color)
-    codes[OP_DITHER] = bool(state.dither)
-    codes[OP_MASK:OP_MASK + 4] = [bool(m) for m in state.color_mask]
-    return codes
+    codes = (_scissor_bounds(state, target.width, target.height)
+             + [depth_test, DEPTH_FUNC_CODES.get(state.depth_func, 0), bool(state.depth_mask),
+                bool(state.stencil_test) and target.has_stencil]
+             + _stencil_codes(state.stencil_front) + _stencil_codes(state.stencil_back)
+             + [bool(state.blend)] + factors + equations + [_to8_exact(c) for c in state.blend_color]
+             + [bool(state.dither)] + [bool(m) for m in state.color_mask])
+    return np.array(codes, np.int64)
 
 
 def write_fragments(target: RenderTarget, frags: Fragments, colors: np.ndarray, keep: np.ndarray | None,
