@@ -73,3 +73,49 @@ def test_bad_array_declarations_are_shader_errors():
     for decl in ("mat4[2]", "vec4[0]", "sampler2D[2]", "vec5[2]"):
         with pytest.raises(ShaderError):
             vertex_shader(uniforms={"x": decl})(lambda a, u: a)
+
+
+@vertex_shader(attributes={"vPosition": "vec4"},
+               uniforms={"light": {"position": "vec4", "intensity": "float"},
+                         "spots": ({"color": "vec4", "cutoff": "float"}, 2)})
+def struct_vs(a, u):
+    seen["light"], seen["spots"] = u["light"], u["spots"]
+    return a["vPosition"]
+
+
+@fragment_shader
+def white_fs(v, u, b):
+    return np.ones((len(b.FrontFacing), 4))
+
+
+def test_struct_uniforms_have_leaf_locations_and_reach_the_shader_as_fields():
+    gl = tinygl.create_context(4, 4)
+    prog = tinygl.create_program(gl, struct_vs, white_fs)
+    gl.useProgram(prog)
+    names = sorted(gl.getActiveUniform(prog, i).name for i in range(gl.getProgramParameter(prog, gl.ACTIVE_UNIFORMS)))
+    assert names == ["light.intensity", "light.position", "spots[0].color", "spots[0].cutoff", "spots[1].color",
+                     "spots[1].cutoff"]
+    gl.uniform4f(gl.getUniformLocation(prog, "light.position"), 1, 2, 3, 1)
+    gl.uniform1f(gl.getUniformLocation(prog, "light.intensity"), 0.5)
+    gl.uniform4fv(gl.getUniformLocation(prog, "spots[1].color"), [0, 1, 0, 1])
+    gl.uniform1f(gl.getUniformLocation(prog, "spots[0].cutoff"), 0.25)
+    assert gl.getUniformLocation(prog, "light") is None and gl.getUniformLocation(prog, "spots[2].color") is None
+    buf = gl.createBuffer()
+    gl.bindBuffer(gl.ARRAY_BUFFER, buf)
+    gl.bufferData(gl.ARRAY_BUFFER, np.array([[-1, -1, 0, 1], [1, -1, 0, 1], [-1, 1, 0, 1]], np.float32), gl.STATIC_DRAW)
+    gl.vertexAttribPointer(0, 4, gl.FLOAT, False, 0, 0)
+    gl.enableVertexAttribArray(0)
+    gl.drawArrays(gl.TRIANGLES, 0, 3)
+    assert gl.getError() == gl.NO_ERROR
+    np.testing.assert_array_equal(seen["light"]["position"], [1, 2, 3, 1])
+    assert seen["light"]["intensity"] == 0.5
+    np.testing.assert_array_equal(seen["spots"]["color"], [[0, 0, 0, 0], [0, 1, 0, 1]])  # (2, 4): stacked
+    np.testing.assert_array_equal(seen["spots"]["cutoff"], [0.25, 0.0])
+
+
+def test_bad_struct_declarations_and_dotted_attributes_are_shader_errors():
+    for decl in (({"a": "vec4"}, 0), {}, {"1x": "vec4"}, {"a": "vec9"}):
+        with pytest.raises(ShaderError):
+            vertex_shader(uniforms={"s": decl})(lambda a, u: a)
+    with pytest.raises(ShaderError):
+        vertex_shader(attributes={"a.b": "vec4"})(lambda a, u: a)

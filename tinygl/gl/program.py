@@ -107,6 +107,8 @@ def glsl_type(name: str) -> GLSLType:
 
 
 _ARRAY_TYPE = re.compile(r"^(\w+)\[(\d+)\]$")
+# A uniform's name: an identifier, or a struct leaf "light.position" / "lights[2].position".
+_LEAF = re.compile(r"^[A-Za-z_]\w*((\[\d+\])?\.[A-Za-z_]\w*)?$")
 # Array uniforms tinygl supports: of scalars and vectors (matrix and sampler arrays are not supported).
 _ARRAY_ELEMENTS = tuple(name for name, t in _TYPES.items() if t.kind in ("float", "int", "bool"))
 
@@ -143,7 +145,8 @@ def _check_declarations(role: str, fn_name: str, kind: str, decl: Mapping[str, s
         raise ShaderError(f"{role} shader '{fn_name}': {kind} must be a dict name -> type, got {type(decl).__name__}")
     out: dict[str, str] = {}
     for name, type_name in decl.items():
-        if not isinstance(name, str) or not name.isidentifier() or keyword.iskeyword(name):
+        named = isinstance(name, str) and (name.isidentifier() or (kind == "uniforms" and _LEAF.match(name)))
+        if not named or keyword.iskeyword(name.split(".")[0]):
             raise ShaderError(f"{role} shader '{fn_name}': {kind[:-1]} name {name!r} is not an identifier")
         if name.startswith("gl_"):
             raise ShaderError(f"{role} shader '{fn_name}': {kind[:-1]} name {name!r} uses the reserved prefix 'gl_'")
@@ -152,6 +155,35 @@ def _check_declarations(role: str, fn_name: str, kind: str, decl: Mapping[str, s
                               f"allowed: {', '.join(allowed)}")
         out[name] = type_name
     return out
+
+
+def _flatten_structs(role: str, fn_name: str,
+                     uniforms: Mapping[str, Any] | None) -> tuple[dict[str, tuple[dict, int]], dict[str, Any] | None]:
+    """Struct uniforms as GLSL lays them out: ``{"light": {"position": "vec4", ...}}`` (a struct) or
+    ``{"lights": ({"position": "vec4", ...}, 3)}`` (an array of structs) become the leaf uniforms
+    "light.position" / "lights[0].position", ... (each its own location and active uniform, as in GL).
+    Returns (struct name -> (fields, length; 0 for a single struct), the declarations with leaves)."""
+    if not isinstance(uniforms, Mapping):
+        return {}, uniforms  # type: ignore[return-value]
+    structs: dict[str, tuple[dict, int]] = {}
+    leaves: dict[str, Any] = {}
+    for name, decl in uniforms.items():
+        if isinstance(decl, tuple) and len(decl) == 2 and isinstance(decl[0], Mapping):
+            fields, length = dict(decl[0]), decl[1]
+            if not isinstance(length, int) or length < 1:
+                raise ShaderError(f"{role} shader '{fn_name}': struct array {name!r} needs a length >= 1")
+            prefixes = [f"{name}[{i}]" for i in range(length)]
+        elif isinstance(decl, Mapping):
+            fields, length, prefixes = dict(decl), 0, [str(name)]
+        else:
+            leaves[name] = decl
+            continue
+        if not fields or not all(isinstance(f, str) and f.isidentifier() for f in fields):
+            raise ShaderError(f"{role} shader '{fn_name}': struct uniform {name!r} needs named fields")
+        structs[name] = (fields, length)
+        for prefix in prefixes:
+            leaves.update({f"{prefix}.{field}": t for field, t in fields.items()})
+    return structs, leaves
 
 
 class _Shader:
@@ -166,7 +198,8 @@ class _Shader:
         self.fn = fn
         self.name = getattr(fn, "__name__", repr(fn))
         self.attributes = _check_declarations(self.role, self.name, "attributes", attributes, PER_VERTEX_WIDTHS)
-        self.uniforms = _check_declarations(self.role, self.name, "uniforms", uniforms, UNIFORM_TYPES)
+        self.structs, leaves = _flatten_structs(self.role, self.name, uniforms)
+        self.uniforms = _check_declarations(self.role, self.name, "uniforms", leaves, UNIFORM_TYPES)
         self.varyings = _check_declarations(self.role, self.name, "varyings", varyings, PER_VERTEX_WIDTHS)
         if len(self.attributes) > MAX_VERTEX_ATTRIBS:
             raise ShaderError(f"{self.role} shader '{self.name}' declares {len(self.attributes)} attributes; "
@@ -470,6 +503,11 @@ class Program:
         for name, t in shader.uniforms.items():
             gtype = glsl_type(t)
             out[name] = gtype.coerce(uniforms[name]) if name in uniforms else gtype.default()
+        for name, (fields, length) in shader.structs.items():  # u["light"]["position"]; arrays stacked (n, k)
+            if length:
+                out[name] = {f: np.stack([out[f"{name}[{i}].{f}"] for i in range(length)]) for f in fields}
+            else:
+                out[name] = {f: out[f"{name}.{f}"] for f in fields}
         return out
 
     # -- queries --------------------------------------------------------------------------------
