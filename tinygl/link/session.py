@@ -107,6 +107,7 @@ class Session:
         self._queue: deque[_Out] = deque()  # unacknowledged packets in seq order
         self._sent = 0                      # how many of _queue (from the front) are on the wire
         self._sent_bytes = 0
+        self._high = 0                      # seq after the highest ever transmitted
         self._credits = w.DEFAULT_WINDOW
         self._up_next: int | None = None  # adopt the first EVENT seq after a handshake
         self._frame_done.clear()
@@ -201,24 +202,27 @@ class Session:
         return info
 
     def _release(self, n: int) -> bool:
-        """ACK(n): everything before n is delivered. False for an ACK outside the unacknowledged range."""
+        """ACK(n): everything before n is delivered. False for an ACK outside the range from the
+        oldest unacknowledged packet to the highest seq ever transmitted: after a timeout only a
+        few packets are on the wire again, but the device may have drawn many more before it."""
         if not self._queue:
             return True
         d = w.seq_diff(n, self._queue[0].seq)
-        if d > self._sent or d < 0:
+        if d < 0 or d > min(len(self._queue), w.seq_diff(self._high, self._queue[0].seq)):
             self.counters["bogus_acks"] += 1
             return False
         if not d:
             return True
         now = self.transport.clock()
-        for _ in range(d):
+        for i in range(d):
             out = self._queue.popleft()
-            self._sent_bytes -= len(out.pkt)
+            if i < self._sent:
+                self._sent_bytes -= len(out.pkt)
             self._good_run = 0 if out.resent else self._good_run + 1
             if not out.resent:
                 self._cwnd += 1.0
-        self._sent -= d
-        if not out.resent:  # Karn: a re-sent packet's ACK may answer either copy
+        self._sent = max(0, self._sent - d)
+        if not out.resent and out.sent_at is not None:  # Karn: a re-sent packet's ACK may answer either copy
             self._sample(now - out.sent_at, out.queued, len(out.pkt))
         if self._good_run >= GROW_AFTER:
             self._grow()
@@ -319,6 +323,8 @@ class Session:
                 self._timer_at = self.transport.clock()
             self._sent += 1
             self._sent_bytes += len(out.pkt)
+            if w.seq_diff(out.seq + 1, self._high) > 0:
+                self._high = (out.seq + 1) & 0xFFFF
             if out.sent_at is None:
                 out.sent_at = self.transport.clock()
                 out.queued = self._sent_bytes
