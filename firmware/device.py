@@ -285,7 +285,7 @@ class Device:
         self.send_info(0)
 
     def _frame_end(self, frame_no, crc):
-        if self.shadow is not None:
+        if self.shadow is not None and not self.panel.asleep:  # "match" means the glass shows it
             dev = binascii.crc32(self.shadow) & 0xFFFFFFFF
             status = w.DONE_MATCH if dev == crc else w.DONE_MISMATCH
         else:

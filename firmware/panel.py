@@ -10,6 +10,17 @@ try:
 except ImportError:  # imported as part of the host's firmware package
     from . import panels
 
+try:
+    from time import ticks_diff, ticks_ms
+except ImportError:  # CPython (SpiDisplay)
+    from time import monotonic
+
+    def ticks_ms():
+        return int(monotonic() * 1000)
+
+    def ticks_diff(a, b):
+        return a - b
+
 FILL_CHUNK = 512  # bytes of preallocated solid-colour pattern streamed by fill()
 
 
@@ -28,6 +39,7 @@ class Panel:
         self.x_offset = 0
         self.y_offset = 0
         self.asleep = False
+        self._toggled = None  # ticks_ms of the last SLPIN/SLPOUT whose 120 ms rule may still apply
         self._start_rotation = rotation
         bgr = panels.BGR if self.variant["bgr"] else 0
         self._madctl = [bytes((row[0] | bgr,)) for row in self.variant["rotations"]]
@@ -49,6 +61,7 @@ class Panel:
         self.fill(0, 0, self.width, self.height, 0)
         bus.command(panels.DISPON)
         self.asleep = False
+        self._toggled = None  # the table waited its 120 ms after SLPOUT
 
     def set_rotation(self, rotation):
         """MADCTL for rotation 0..3 and the logical size and offsets that go with it."""
@@ -99,19 +112,34 @@ class Panel:
         if left:
             self.bus.write_data(mv[:left])
 
+    def _wait_toggle(self):
+        """Wait out the rest of the 120 ms that must separate SLPIN and SLPOUT (ST7789VW 9.1.11,
+        9.1.12): the chip ignores a sleep command sent sooner, and the panel would stay dark."""
+        if self._toggled is not None:
+            left = panels.SLEEP_TOGGLE_MS - ticks_diff(ticks_ms(), self._toggled)
+            if left > 0:
+                self.bus.sleep_ms(left)
+
     def sleep(self):
         """DISPOFF, SLPIN and the 5 ms the datasheet wants before the next command; backlight off."""
         self.bus.set_backlight(0)
+        if self.asleep:
+            return
         self.bus.command(panels.DISPOFF)
+        self._wait_toggle()
         self.bus.command(panels.SLPIN)
+        self._toggled = ticks_ms()
         self.bus.sleep_ms(panels.SLPIN_WAIT_MS)
         self.asleep = True
 
     def wake(self, backlight=255):
-        """SLPOUT, the 120 ms wait, DISPON, backlight back to the given level."""
-        self.bus.command(panels.SLPOUT)
-        self.bus.sleep_ms(panels.SLPOUT_WAIT_MS)
-        self.bus.command(panels.DISPON)
+        """SLPOUT (once 120 ms have passed since SLPIN), the 120 ms wait, DISPON, backlight back."""
+        if self.asleep:
+            self._wait_toggle()
+            self.bus.command(panels.SLPOUT)
+            self.bus.sleep_ms(panels.SLPOUT_WAIT_MS)
+            self._toggled = None  # SLPOUT_WAIT_MS already is the 120 ms before SLPIN may follow
+            self.bus.command(panels.DISPON)
         self.bus.set_backlight(backlight)
         self.asleep = False
 

@@ -45,6 +45,7 @@ RESET_PULSE_MS = 1  # RESX low >= 10 us (ST7789VW 7.4 "TRW"; ILI9341 15.4): 1 ms
 RESET_WAIT_MS = 120  # after reset, 5 ms before commands and 120 ms before SLPOUT (ST7789VW 9.1.2)
 SLPOUT_WAIT_MS = 120  # 5 ms before the next command, 120 ms before SLPIN may follow (9.1.12)
 SLPIN_WAIT_MS = 5  # 5 ms before the next command after SLPIN (ST7789VW 9.1.11)
+SLEEP_TOGGLE_MS = 120  # SLPIN -> SLPOUT and SLPOUT -> SLPIN at least 120 ms apart (9.1.11, 9.1.12)
 
 # ---- init sequences: (command, data bytes, delay_ms after it) -------------------------------
 # Reset (pin or SWRESET) is done by the bus before these; MADCTL and INVON/INVOFF follow from the
