@@ -17,6 +17,7 @@ from typing import Any, Callable
 import numpy as np
 
 from tinygl.firmware import tglwire
+from tinygl.firmware.boards import NAMES as KNOWN_BOARDS
 from tinygl.hostsim.clock import SimClock
 from tinygl.hostsim.gestures import Gestures
 from tinygl.hostsim.hardware import DeviceReset, Hardware, SimulationStopped
@@ -38,20 +39,23 @@ FIRMWARE_DIR = Path(tglwire.__file__).resolve().parent  # the firmware package, 
 DEFAULT_XPT_MAPPING = RawMapping(x_range=(240, 3860), y_range=(190, 3880), swap_xy=True, invert_x=True)
 
 
-def board_module_name(name: str) -> str:
-    """"pico-st7789" -> "pico_st7789" (the file name in firmware/boards/)."""
-    return name.replace("-", "_")
-
-
 def board_names() -> list[str]:
-    return sorted(p.stem.replace("_", "-") for p in (FIRMWARE_DIR / "boards").glob("*.py") if p.stem != "__init__")
+    """The boards firmware/boards/__init__.py lists, as the host spells them ("pico-st7789")."""
+    return sorted(n.replace("_", "-") for n in KNOWN_BOARDS)
+
+
+def board_module_name(name: str) -> str:
+    """"pico-st7789" -> "pico_st7789" (the file name in firmware/boards/); ValueError for any
+    name that is not one of the known boards, so no string reaches a path, exec or import."""
+    module = name.replace("-", "_") if isinstance(name, str) else None
+    if module not in KNOWN_BOARDS:
+        raise ValueError(f"unknown board {name!r}; known: {', '.join(board_names())}")
+    return module
 
 
 def load_board_config(name: str) -> dict:
-    """The BOARD dict of firmware/boards/<name>.py, read on the host."""
+    """The BOARD dict of firmware/boards/<name>.py, read on the host (known boards only)."""
     path = FIRMWARE_DIR / "boards" / f"{board_module_name(name)}.py"
-    if not path.is_file():
-        raise ValueError(f"unknown board {name!r}; known: {', '.join(board_names())}")
     ns: dict[str, Any] = {}
     exec(compile(path.read_text(), str(path), "exec"), ns)
     return ns["BOARD"]

@@ -35,3 +35,23 @@ def test_asleep_panel_never_reports_match():
         d.sleep(True)
         st = d.show(noise(d, 3))
         assert st["status"] == "unchecked"  # in GRAM but dark: not what "match" promises
+
+
+@pytest.mark.parametrize("name", ["/ABS/evil", "../../EVIL", "pico_st7789/../../EVIL", 'x"\nimport os'])
+def test_board_names_never_reach_exec_or_import(tmp_path, monkeypatch, name):
+    """A board name from a display string or the command line is checked against the known
+    boards before anything is read: the file it points at never runs."""
+    from tinygl.display import open_display
+    from tinygl.hostsim.__main__ import main
+
+    marker = tmp_path / "ran"
+    evil = tmp_path / "evil.py"
+    evil.write_text("open(%r, 'w').write('x')\nBOARD = {}\n" % str(marker))
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "EVIL.py").write_text(evil.read_text())
+    name = name.replace("/ABS/evil", str(tmp_path / "evil"))
+    with pytest.raises(ValueError, match="unknown board"):
+        open_display("sim:" + name)
+    with pytest.raises(SystemExit):
+        main(["--board", name, "--listen", "socket://127.0.0.1:0", "--headless"])
+    assert not marker.exists()
