@@ -19,7 +19,7 @@ from tinygl.hostsim.link import StreamServer
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p = argparse.ArgumentParser(prog="python -m tinygl.hostsim", description=__doc__.splitlines()[0])
-    p.add_argument("--board", default="pico-st7789", choices=board_names(), help="the simulated board")
+    p.add_argument("--board", default="pico-st7789", help=f"one of: {', '.join(board_names())}")
     where = p.add_mutually_exclusive_group(required=True)
     where.add_argument("--listen", metavar="URL", help="socket://HOST:PORT (port 0 picks a free one)")
     where.add_argument("--pty", action="store_true", help="create a pty pair and print the path to open")

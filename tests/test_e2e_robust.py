@@ -52,6 +52,5 @@ def test_board_names_never_reach_exec_or_import(tmp_path, monkeypatch, name):
     name = name.replace("/ABS/evil", str(tmp_path / "evil"))
     with pytest.raises(ValueError, match="unknown board"):
         open_display("sim:" + name)
-    with pytest.raises(SystemExit):
-        main(["--board", name, "--listen", "socket://127.0.0.1:0", "--headless"])
+    assert main(["--board", name, "--listen", "socket://127.0.0.1:0", "--headless"]) == 2
     assert not marker.exists()
