@@ -102,6 +102,16 @@ DEFAULT_MAX_PAYLOAD = const(2048)
 DEFAULT_WINDOW = const(4)
 DEFAULT_RX_BUFFER = const(8192)
 UPSTREAM_MAX_PAYLOAD = const(512)  # device -> host payloads never exceed this
+# What a host accepts in INFO (docs/protocol.md "Bounds"): the largest glass of the supported
+# controllers is 240x320 (ST7789 and ILI9341 frame memory), a RECT payload must hold its header
+# and one pixel, the length field is 16 bits, the window and credits are u8.
+MAX_SIDE = const(320)
+MAX_PIXELS = const(76800)
+MIN_MAX_PAYLOAD = const(11)
+MAX_MAX_PAYLOAD = const(65535)
+MAX_RX_BUFFER = const(1048576)
+MAX_BUTTONS = const(32)  # button indices 0..31
+JOYSTICK_MAX = const(32767)  # joystick axes in -32767..32767
 EVENT_QUEUE_LEN = const(16)  # unacknowledged events the device keeps
 EVENT_RESEND_MS = const(250)  # device re-sends unacknowledged events this often
 

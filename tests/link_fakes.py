@@ -77,9 +77,9 @@ class FakeDevice:
 
     def handle(self, ptype, seq, payload):
         if ptype == w.HELLO:
-            _, _, session = w.unpack_hello(payload)
+            _, _, self.session = w.unpack_hello(payload)
             self.handshaken, self.expected, self.nak_for = True, 0, None
-            self.info(0, session)
+            self.info(0, self.session)
             return
         if ptype == w.UP_ACK:
             n = w.unpack_up_ack(payload)
@@ -132,7 +132,7 @@ class FakeDevice:
                 self.width, self.height = self.height, self.width
                 self.panel = np.zeros((self.height, self.width), np.uint16)
             self.rotation = r
-            self.info(0, 0)
+            self.info(0, self.session)
 
 
 class FakeLink:

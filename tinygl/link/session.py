@@ -25,7 +25,7 @@ from typing import Callable, Protocol
 
 from tinygl.firmware import tglwire as w
 from tinygl.input.events import Event
-from tinygl.link.errors import DeviceReset, LinkTimeout, ProtocolVersionError
+from tinygl.link.errors import DeviceReset, LinkError, LinkTimeout, ProtocolVersionError
 
 MAX_EVENTS = 1024   # events kept for events() before the oldest are dropped
 MAX_DEVICE_ERRORS = 64
@@ -64,6 +64,25 @@ class Transport(Protocol):
 _session_ids = itertools.count(1)
 
 
+def info_problem(info: dict) -> str | None:
+    """What is out of bounds in an INFO dict (tglwire's MAX_* limits), or None."""
+    wd, ht = info["width"], info["height"]
+    if not (1 <= wd <= w.MAX_SIDE and 1 <= ht <= w.MAX_SIDE and wd * ht <= w.MAX_PIXELS):
+        return "size %dx%d (sides 1..%d, at most %d pixels)" % (wd, ht, w.MAX_SIDE, w.MAX_PIXELS)
+    if info["rotation"] > 3:
+        return "rotation %d" % info["rotation"]
+    if info["pixel_format"] != w.PIXFMT_RGB565_BE:
+        return "pixel format %d (only 1, RGB565 big-endian)" % info["pixel_format"]
+    if not w.MIN_MAX_PAYLOAD <= info["max_payload"] <= w.MAX_MAX_PAYLOAD:
+        return "max_payload %d (%d..%d)" % (info["max_payload"], w.MIN_MAX_PAYLOAD, w.MAX_MAX_PAYLOAD)
+    if not info["max_payload"] + w.OVERHEAD <= info["rx_buffer_bytes"] <= w.MAX_RX_BUFFER:
+        return "rx_buffer_bytes %d (one packet of max_payload .. %d)" % (info["rx_buffer_bytes"],
+                                                                          w.MAX_RX_BUFFER)
+    if info["window"] < 1:
+        return "window 0"
+    return None
+
+
 
 class Session:
     """One handshaken conversation with a tinygl device.
@@ -84,7 +103,7 @@ class Session:
         self.info: dict | None = None
         self.rtt: float | None = None  # seconds from HELLO to its INFO at the last handshake
         self.counters = dict(bytes_sent=0, retransmits=0, naks=0, timeouts=0, bad_payloads=0,
-                             unexpected=0, bogus_acks=0, dup_events=0, event_gaps=0,
+                             unexpected=0, bogus_acks=0, dup_events=0, event_gaps=0, bad_events=0,
                              device_errors=0, resets=0, shrinks=0, grows=0, splits=0)
         self.device_errors: deque = deque(maxlen=MAX_DEVICE_ERRORS)
         self.events: deque[Event] = deque(maxlen=MAX_EVENTS)
@@ -96,8 +115,11 @@ class Session:
         self._sample_bytes = 0.0                   # smoothed size of the sampled packets
         self._good_run = 0
         self._cwnd = float(w.DEFAULT_WINDOW)       # packets in flight allowed now (<= window)
-        self._frame_done: dict[int, tuple[int, int]] = {}
-        self._pongs: dict[int, int] = {}
+        self._frame_done: dict[int, tuple[int, int]] = {}  # at most the awaited frame's answer
+        self._want_frame: int | None = None                 # frame_no of the last FRAME_END sent
+        self._pongs: dict[int, int] = {}                    # tokens of _ping_tokens only
+        self._ping_tokens: dict[int, float] = {}
+        self._sid = 0                                       # session id of the last HELLO
         self._info_seen = 0
         self._clear_link_state()
 
@@ -172,20 +194,25 @@ class Session:
                     self._lost()
             elif ptype == w.FRAME_DONE:
                 frame_no, crc, status = w.unpack_frame_done(payload)
-                self._frame_done[frame_no] = (crc, status)
+                if frame_no == self._want_frame:  # answers to earlier frames are not kept
+                    self._frame_done[frame_no] = (crc, status)
             elif ptype == w.PONG:
                 token, ticks = w.unpack_pong(payload)
-                self._pongs[token] = ticks
+                if token in self._ping_tokens:  # only PINGs of the running ping() call
+                    self._pongs[token] = ticks
             elif ptype == w.ERROR:
                 self.device_errors.append(w.unpack_error(payload))
                 self.counters["device_errors"] += 1
             elif ptype == w.EVENT:
                 self._event(seq, payload)
             elif ptype == w.INFO:
-                info = self._check_info(w.unpack_info(payload))
+                info = w.unpack_info(payload)
                 if info["flags"] & w.INFO_BOOT:
                     self._reset_detected("unsolicited INFO (BOOT)")
-                self.info = info
+                if info["session"] != self._sid:
+                    self.counters["unexpected"] += 1  # not an answer in this session
+                    return
+                self.info = self._check_info(info)
                 self._info_seen += 1
             else:
                 self.counters["unexpected"] += 1
@@ -196,9 +223,14 @@ class Session:
         raise DeviceReset("%s reset or lost its session (%s)" % (self.name, why))
 
     def _check_info(self, info: dict) -> dict:
+        """The INFO if every field is within what the protocol and the panels allow (the host
+        sizes buffers and windows from it); ProtocolVersionError or LinkError otherwise."""
         if info["version"] != w.PROTOCOL_VERSION:
             raise ProtocolVersionError("%s speaks protocol v%d; this host speaks v%d only"
                                        % (self.name, info["version"], w.PROTOCOL_VERSION))
+        problem = info_problem(info)
+        if problem:
+            raise LinkError("%s announced an impossible INFO: %s" % (self.name, problem))
         return info
 
     def _release(self, n: int) -> bool:
@@ -249,13 +281,25 @@ class Session:
             self._up_next = seq
         d = w.seq_diff(seq, self._up_next)
         if d == 0:
-            self.events.append(Event.from_wire(kind, ts, fields))
+            if self._event_in_range(kind, fields):
+                self.events.append(Event.from_wire(kind, ts, fields))
+            else:
+                self.counters["bad_events"] += 1  # acknowledged (or it comes back), not delivered
             self._up_next = (seq + 1) & 0xFFFF
         elif d < 0:
             self.counters["dup_events"] += 1
         else:
             self.counters["event_gaps"] += 1  # the device re-sends in order; wait for the missing one
         self._write(w.build_packet(w.UP_ACK, 0, w.pack_up_ack(self._up_next)))
+
+    def _event_in_range(self, kind: int, fields: tuple) -> bool:
+        """Touch inside the panel as announced, joystick in -32767..32767, a plausible button."""
+        if kind in (w.EV_TOUCH_DOWN, w.EV_TOUCH_MOVE, w.EV_TOUCH_UP):
+            return (self.info is not None and 0 <= fields[0] < self.info["width"]
+                    and 0 <= fields[1] < self.info["height"])
+        if kind == w.EV_JOYSTICK:
+            return all(-w.JOYSTICK_MAX <= v <= w.JOYSTICK_MAX for v in fields)
+        return fields[0] < w.MAX_BUTTONS
 
     # ---- loss adaptation ------------------------------------------------------------------------
     def _device_max_payload(self) -> int:
@@ -367,6 +411,9 @@ class Session:
         if not self._queue:
             self._progress_at = self.transport.clock()
             self._backoff = 0
+        if ptype == w.FRAME_END:
+            self._want_frame = w.unpack_frame_end(payload)[0]
+            self._frame_done.clear()
         pieces = None
         if ptype == w.RECT and len(payload) > self.payload_cap and self.splitter is not None:
             pieces = self.splitter(payload, self.payload_cap)
@@ -418,7 +465,7 @@ class Session:
         """
         hello_timeout = self.ack_timeout if hello_timeout is None else hello_timeout
         self._clear_link_state()
-        sid = next(_session_ids)
+        sid = self._sid = next(_session_ids) & 0xFFFFFFFF
         hello = w.build_packet(w.HELLO, 0, w.pack_hello(w.PROTOCOL_VERSION, w.PROTOCOL_VERSION, sid))
         padding = bytes(self._device_max_payload() + w.OVERHEAD)
         received = 0
@@ -438,8 +485,8 @@ class Session:
                     except ValueError:
                         self.counters["bad_payloads"] += 1
                         continue
-                    self._check_info(info)
                     if info["session"] == sid:
+                        self._check_info(info)
                         self.rtt = self.transport.clock() - start
                         self.info = info
                         self._info_seen += 1
@@ -470,6 +517,7 @@ class Session:
         """
         self._pongs.clear()  # late answers to earlier calls
         sent: dict[int, float] = {}  # token -> clock when that PING was queued
+        self._ping_tokens = sent
 
         def new_ping() -> None:
             tok = (token + (len(sent) << 16)) & 0xFFFFFFFF
@@ -502,6 +550,7 @@ class Session:
         rtt = self.transport.clock() - sent[tok]
         ticks = self._pongs[tok]
         self._pongs.clear()
+        self._ping_tokens = {}
         return rtt, ticks
 
     def control(self, ptype: int, value: int) -> None:
