@@ -71,6 +71,7 @@ class Device:
         self.inputs = Inputs(board, self.panel)
         self.handshaken = False
         self.session = 0
+        self.version = w.MAX_VERSION  # announced at boot; a HELLO negotiates it
         self.expected = 0
         self._nak_for = -1  # expected value the last rate-limited NAK was sent for
         self._errors_seen = 0
@@ -97,14 +98,15 @@ class Device:
         o[12] = b
         self._send(ptype, 3)
 
-    def send_info(self, flags=0):
+    def send_info(self, flags=0, session=None):
         flags |= w.INFO_CHECKS_CRC if self.shadow is not None else 0
         p = self.panel
         payload = w.pack_info(flags, p.width, p.height, p.rotation, len(self.parser.buf),
                               self.max_payload, self.window,
                               ENCODINGS, self.inputs.mask,
-                              self.session, FIRMWARE_VERSION, self.board.get("name", ""),
-                              p.controller)
+                              self.session if session is None else session, FIRMWARE_VERSION,
+                              self.board.get("name", ""), p.controller, self.version,
+                              versions=(w.MIN_VERSION, w.MAX_VERSION))
         self._out[10:10 + len(payload)] = payload
         self._send(w.INFO, len(payload))
 
@@ -228,7 +230,13 @@ class Device:
     def _hello(self, p):
         if len(p) < 8:
             return
-        self.session = p[4] | (p[5] << 8) | (p[6] << 16) | (p[7] << 24)
+        session = p[4] | (p[5] << 8) | (p[6] << 16) | (p[7] << 24)
+        version = w.negotiate(p[0] | (p[1] << 8), p[2] | (p[3] << 8))
+        if not version:  # refuse: our range in the answer, the running session (if any) untouched
+            self.send_info(w.INFO_REFUSED, session)
+            return
+        self.version = version
+        self.session = session
         self.handshaken = True
         self.expected = 0
         self._nak_for = -1

@@ -18,7 +18,9 @@ try:
 except ImportError:  # MicroPython
     from binascii import crc32
 
-PROTOCOL_VERSION = const(1)
+MIN_VERSION = const(1)  # the protocol versions this module speaks (both ends use it)
+MAX_VERSION = const(1)
+PROTOCOL_VERSION = MAX_VERSION
 
 # --- framing ---------------------------------------------------------------------------
 MAGIC0 = const(0x54)  # "T"
@@ -64,6 +66,7 @@ RECT_HEADER_SIZE = const(9)  # <HHHHB x, y, w, h, encoding
 # --- INFO -------------------------------------------------------------------------------------
 INFO_BOOT = const(1)  # sent unsolicited after boot/reset
 INFO_CHECKS_CRC = const(2)  # device keeps a shadow frame and checks FRAME_END CRCs
+INFO_REFUSED = const(4)  # answer to a HELLO whose version range the device cannot speak
 PIXFMT_RGB565_BE = const(1)
 INPUT_TOUCH = const(1)
 INPUT_JOYSTICK = const(2)
@@ -613,11 +616,20 @@ def _pack_str(s):
 
 def pack_info(flags, width, height, rotation, rx_buffer_bytes, max_payload, window,
               encodings, inputs, session, firmware, board, panel,
-              version=PROTOCOL_VERSION, pixel_format=PIXFMT_RGB565_BE):
+              version=PROTOCOL_VERSION, pixel_format=PIXFMT_RGB565_BE, versions=None):
+    """INFO payload; ``versions`` (min, max) the device speaks, appended after the strings
+    (a device without them speaks ``version`` only)."""
+    lo, hi = versions if versions is not None else (version, version)
     return (struct.pack("<BBHHBBIHBBBI", version, flags, width, height, rotation, pixel_format,
                         rx_buffer_bytes, max_payload, window, encodings, inputs,
                         session & 0xFFFFFFFF)
-            + _pack_str(firmware) + _pack_str(board) + _pack_str(panel))
+            + _pack_str(firmware) + _pack_str(board) + _pack_str(panel) + bytes((lo, hi)))
+
+
+def negotiate(host_min, host_max, dev_min=MIN_VERSION, dev_max=MAX_VERSION):
+    """The highest version both ranges contain, or 0 if they do not overlap."""
+    v = host_max if host_max < dev_max else dev_max
+    return v if v >= host_min and v >= dev_min else 0
 
 
 def _decode_text(b):
@@ -644,6 +656,12 @@ def unpack_info(p):
             raise ValueError("INFO payload truncated in string %r" % key)
         info[key] = _decode_text(p[off:off + n])
         off += n
+    if off + 2 <= len(p):
+        info["min_version"], info["max_version"] = p[off], p[off + 1]
+    elif off < len(p):
+        raise ValueError("INFO payload truncated in its version range")
+    else:  # a device from before version negotiation: it speaks what it announced
+        info["min_version"] = info["max_version"] = info["version"]
     return info
 
 

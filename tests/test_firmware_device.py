@@ -556,3 +556,28 @@ def test_uart_link_opens_the_board_pins_and_never_blocks():
     assert made["sent"] == [b"xy"]
     with pytest.raises(ValueError, match="unknown link kind 'spi'"):
         fw.module("linkio").open_link({"kind": "spi"})
+
+
+@pytest.mark.parametrize("lo, hi", [(2, 2), (2, 65535), (0, 0), (5, 3)])
+def test_hello_outside_the_devices_versions_is_refused_with_its_range(lo, hi):
+    """docs/protocol.md: the device answers a HELLO it cannot speak with INFO flagged REFUSED,
+    carrying its own version range, and does not start (or change) a session."""
+    r = Rig()
+    r.hello(7)
+    r.dev.feed(w.build_packet(w.HELLO, 0, w.pack_hello(lo, hi, 99)))
+    infos = [w.unpack_info(p) for t, s, p in r.replies() if t == w.INFO]
+    assert len(infos) == 1 and infos[0]["flags"] & w.INFO_REFUSED and infos[0]["session"] == 99
+    assert (infos[0]["min_version"], infos[0]["max_version"]) == (w.MIN_VERSION, w.MAX_VERSION)
+    assert r.dev.session == 7 and r.dev.handshaken  # the running session goes on
+    fresh = Rig()
+    fresh.dev.feed(w.build_packet(w.HELLO, 0, w.pack_hello(lo, hi, 99)))
+    assert not fresh.dev.handshaken
+
+
+def test_hello_negotiates_the_highest_common_version():
+    r = Rig()
+    infos = [w.unpack_info(p) for t, s, p in r.hello() if t == w.INFO]
+    assert infos[0]["version"] == 1 and not infos[0]["flags"] & w.INFO_REFUSED
+    r.dev.feed(w.build_packet(w.HELLO, 0, w.pack_hello(1, 200, 5)))
+    infos = [w.unpack_info(p) for t, s, p in r.replies() if t == w.INFO]
+    assert infos[0]["version"] == w.MAX_VERSION and r.dev.session == 5

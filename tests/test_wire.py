@@ -109,8 +109,10 @@ def test_rle_decode_rejects_bad_streams():
 def test_payload_round_trips():
     info = w.pack_info(w.INFO_BOOT | w.INFO_CHECKS_CRC, 240, 240, 1, 8192, 2048, 4, 7, 5, 0xDEADBEEF,
                        "fw 1.0", "pico-st7789", "st7789")
-    assert len(info) == w.INFO_FIXED_SIZE + 3 + 6 + 11 + 6
+    assert len(info) == w.INFO_FIXED_SIZE + 3 + 6 + 11 + 6 + 2  # + the (min, max) version range
     d = w.unpack_info(info)
+    assert (d["min_version"], d["max_version"]) == (1, 1)
+    assert w.unpack_info(info[:-2])["max_version"] == 1  # a device from before the range: its version
     assert (d["version"], d["flags"], d["width"], d["rotation"], d["session"]) == (1, 3, 240, 1, 0xDEADBEEF)
     assert (d["firmware"], d["board"], d["panel"]) == ("fw 1.0", "pico-st7789", "st7789")
     with pytest.raises(ValueError):

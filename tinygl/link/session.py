@@ -225,9 +225,10 @@ class Session:
     def _check_info(self, info: dict) -> dict:
         """The INFO if every field is within what the protocol and the panels allow (the host
         sizes buffers and windows from it); ProtocolVersionError or LinkError otherwise."""
-        if info["version"] != w.PROTOCOL_VERSION:
-            raise ProtocolVersionError("%s speaks protocol v%d; this host speaks v%d only"
-                                       % (self.name, info["version"], w.PROTOCOL_VERSION))
+        if info["flags"] & w.INFO_REFUSED or not w.MIN_VERSION <= info["version"] <= w.MAX_VERSION:
+            raise ProtocolVersionError("%s speaks protocol v%d..v%d; this host speaks v%d..v%d"
+                                       % (self.name, info["min_version"], info["max_version"],
+                                          w.MIN_VERSION, w.MAX_VERSION))
         problem = info_problem(info)
         if problem:
             raise LinkError("%s announced an impossible INFO: %s" % (self.name, problem))
@@ -466,7 +467,7 @@ class Session:
         hello_timeout = self.ack_timeout if hello_timeout is None else hello_timeout
         self._clear_link_state()
         sid = self._sid = next(_session_ids) & 0xFFFFFFFF
-        hello = w.build_packet(w.HELLO, 0, w.pack_hello(w.PROTOCOL_VERSION, w.PROTOCOL_VERSION, sid))
+        hello = w.build_packet(w.HELLO, 0, w.pack_hello(w.MIN_VERSION, w.MAX_VERSION, sid))
         padding = bytes(self._device_max_payload() + w.OVERHEAD)
         received = 0
         for attempt in range(self.max_retries + 1):
