@@ -15,6 +15,7 @@ import math
 import os
 import select
 import socket
+import sys
 import threading
 import time
 import tty
@@ -199,7 +200,8 @@ class StreamServer:
     ``serve_forever`` runs until ``stop()``; use ``start()`` for a background thread.
     """
 
-    def __init__(self, board: SimBoard, *, listen: str | None = None, pty: bool = False, poll_s: float = 0.002) -> None:
+    def __init__(self, board: SimBoard, *, listen: str | None = None, pty: bool = False, poll_s: float = 0.002,
+                 log: Callable[[str], None] = lambda msg: print(msg, file=sys.stderr, flush=True)) -> None:
         if (listen is None) == (not pty):
             raise ValueError("give exactly one of listen='socket://host:port' or pty=True")
         self.board = board
@@ -207,6 +209,7 @@ class StreamServer:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._conn: socket.socket | None = None
+        self._peer: tuple = ("", 0)
         self._lsock: socket.socket | None = None
         self._master = self._slave = -1
         if pty:
@@ -216,11 +219,18 @@ class StreamServer:
             self.url = os.ttyname(self._slave)
         else:
             host, port = _parse_socket_url(listen)
-            self._lsock = socket.socket(socket.AF_INET, socket.SOCK_STREAM)
+            if host in ("0.0.0.0", "::"):
+                log(f"hostsim: warning: {listen} accepts connections from every network interface; "
+                    "anyone who can reach this machine can drive the board")
+            family = socket.AF_INET6 if ":" in host else socket.AF_INET
+            self._lsock = socket.socket(family, socket.SOCK_STREAM)
             self._lsock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
             self._lsock.bind((host, port))
             self._lsock.listen(1)
-            self.url = f"socket://{host}:{self._lsock.getsockname()[1]}"
+            shown = f"[{host}]" if family == socket.AF_INET6 else host
+            self.url = f"socket://{shown}:{self._lsock.getsockname()[1]}"
+        self.log = log
+        self.refused = 0  # connections turned away while another client owned the board
         board.on_upstream = self._send
 
     def _send(self, data: bytes) -> None:
@@ -268,18 +278,42 @@ class StreamServer:
                 ready, _, _ = select.select(watch, [], [], self.poll_s)
             except (OSError, ValueError):
                 break
-            for src in ready:
-                if src is self._lsock:
-                    conn, _ = self._lsock.accept()
-                    conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
-                    self._drop_client()
-                    self._conn = conn
-                    continue
-                data = self._recv(src)
+            if self._conn is not None and self._conn in ready:  # the owner's bytes (or close) first
+                data = self._recv(self._conn)
                 if data:
                     board.feed(data)
+            if self._master >= 0 and ready:
+                data = self._recv(self._master)
+                if data:
+                    board.feed(data)
+            if self._lsock is not None and self._lsock in ready:
+                self._accept()
             with board.lock:
                 board.clock.run_until(max(board.clock.now_us, sim0 + int((time.monotonic() - t0) * 1e6)))
+
+    def _accept(self) -> None:
+        """A serial port has one owner: a new client gets the board only if the last one is gone;
+        otherwise it is closed at once and the refusal is logged."""
+        conn, peer = self._lsock.accept()
+        if self._conn is not None and self._owner_alive():
+            self.refused += 1
+            self.log(f"hostsim: refused a connection from {peer[0]}:{peer[1]}: the board is in use "
+                     f"by {self._peer[0]}:{self._peer[1]} (one client at a time, as on a serial port)")
+            conn.close()
+            return
+        conn.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+        self._conn, self._peer = conn, peer
+
+    def _owner_alive(self) -> bool:
+        """Feed whatever the connected client still sent; False once it has closed."""
+        while self._conn is not None:
+            ready, _, _ = select.select([self._conn], [], [], 0)
+            if not ready:
+                return True
+            data = self._recv(self._conn)
+            if data:
+                self.board.feed(data)
+        return False
 
     def _recv(self, src: object) -> bytes:
         try:
@@ -297,9 +331,14 @@ class StreamServer:
 
 
 def _parse_socket_url(url: str) -> tuple[str, int]:
+    """socket://HOST:PORT -> (host, port); an IPv6 literal is written in brackets, [::1]."""
     if not url.startswith("socket://"):
         raise ValueError(f"--listen wants socket://host:port, got {url!r}")
     host, _, port = url[len("socket://"):].rpartition(":")
-    if not host or not port.isdigit():
-        raise ValueError(f"--listen wants socket://host:port, got {url!r}")
+    if host.startswith("[") and host.endswith("]"):
+        host = host[1:-1]
+    elif ":" in host:
+        host = ""  # an IPv6 literal without brackets is ambiguous
+    if not host or not port.isdigit() or int(port) > 65535:
+        raise ValueError(f"--listen wants socket://host:port (IPv6 as socket://[::1]:port), got {url!r}")
     return host, int(port)
