@@ -80,3 +80,30 @@ def test_unplug_mid_frame_resumes_with_full_refresh(server):
 def test_bad_spec_is_a_clear_error():
     with pytest.raises(ValueError, match="unknown display"):
         open_display("hdmi:0")
+
+
+@pytest.mark.parametrize("url", ["spy://{tmp}/port?file={tmp}/made", "hwgrep://.*", "alt://{tmp}/x?class=Serial",
+                                 "cp2110://0001:0002:00"])
+def test_unlisted_url_schemes_are_refused_before_pyserial_sees_them(tmp_path, url):
+    """pyserial's spy:// writes any file it is told to; only a device path, socket://,
+    rfc2217:// and loop:// are opened unless any_url=True."""
+    url = url.format(tmp=tmp_path)
+    with pytest.raises(ValueError, match="not allowed"):
+        open_display("serial:" + url)
+    with pytest.raises(ValueError, match="not allowed"):
+        SerialDisplay(url, ack_timeout=0.05, max_retries=0)
+    assert not (tmp_path / "made").exists()
+
+
+def test_any_url_opens_other_handlers_on_request(tmp_path):
+    import os
+
+    master, slave = os.openpty()
+    try:
+        with pytest.raises(LinkTimeout):  # a silent pty, but pyserial's spy:// opened it
+            SerialDisplay("spy://%s?file=%s" % (os.ttyname(slave), tmp_path / "log"), ack_timeout=0.05,
+                          max_retries=0, any_url=True)
+    finally:
+        os.close(master)
+        os.close(slave)
+    assert (tmp_path / "log").exists()

@@ -1,8 +1,11 @@
-"""SerialDisplay: a tinygl device on any pyserial URL (/dev/ttyACM0, COM3, socket://, rfc2217://, loop://).
+"""SerialDisplay: a tinygl device on a serial port or pyserial URL (/dev/ttyACM0, COM3, socket://,
+rfc2217://, loop://).
 
 ``SerialTransport`` wraps a pyserial port into the link's Transport interface. If the port
 vanishes (unplugged) it is reopened for up to ``reconnect_s``; a reopened port counts as a device
-reset, so the session re-handshakes and the next frame is sent in full.
+reset, so the session re-handshakes and the next frame is sent in full. Only a device path and
+the URL schemes of SAFE_SCHEMES are opened: pyserial's other handlers read or write local files
+(``spy://...?file=``) or scan ports (``hwgrep://``), so they need ``any_url=True``.
 """
 from __future__ import annotations
 
@@ -16,13 +19,27 @@ from tinygl.link.errors import DeviceReset, LinkError
 from tinygl.link.session import Session
 
 DEFAULT_BAUD = 921600  # ignored by USB CDC ports and sockets; used by real UARTs
+SAFE_SCHEMES = ("socket", "rfc2217", "loop")  # pyserial URL handlers that touch no local file
+
+
+def check_url(url: str, any_url: bool = False) -> str:
+    """``url`` if it is a device path or a SAFE_SCHEMES URL (or ``any_url``); ValueError otherwise."""
+    if not isinstance(url, str) or not url:
+        raise ValueError("serial port must be a device path or URL, got %r" % (url,))
+    scheme, sep, _ = url.partition("://")
+    if sep and not any_url and scheme.lower() not in SAFE_SCHEMES:
+        raise ValueError("serial URL scheme %r is not allowed (allowed: a device path, %s); pass "
+                         "any_url=True to use other pyserial handlers"
+                         % (scheme, ", ".join(s + "://" for s in SAFE_SCHEMES)))
+    return url
 
 
 class SerialTransport:
     """Transport over pyserial's serial_for_url (wall-clock time)."""
 
-    def __init__(self, url: str, baudrate: int = DEFAULT_BAUD, reconnect_s: float = 5.0) -> None:
-        self.url = url
+    def __init__(self, url: str, baudrate: int = DEFAULT_BAUD, reconnect_s: float = 5.0,
+                 any_url: bool = False) -> None:
+        self.url = check_url(url, any_url)
         self.baudrate = baudrate
         self.reconnect_s = reconnect_s
         self.port = serial.serial_for_url(url, baudrate=baudrate, timeout=0.0, write_timeout=5.0)
@@ -106,7 +123,8 @@ class SerialDisplay(LinkDisplay):
 
     def __init__(self, url: str | None = None, *, baudrate: int = DEFAULT_BAUD, ack_timeout: float = 0.5,
                  max_retries: int = 6, budget_bytes: int | None = None, reconnect_s: float = 5.0,
-                 tile: tuple[int, int] = (16, 8), target_fps: float | None = None) -> None:
+                 tile: tuple[int, int] = (16, 8), target_fps: float | None = None,
+                 any_url: bool = False) -> None:
         self.url = url or detect(baudrate=baudrate)
-        super().__init__(SerialTransport(self.url, baudrate, reconnect_s), self.url, ack_timeout, max_retries,
-                         budget_bytes, tile, target_fps)
+        super().__init__(SerialTransport(self.url, baudrate, reconnect_s, any_url), self.url, ack_timeout,
+                         max_retries, budget_bytes, tile, target_fps)
