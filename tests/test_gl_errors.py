@@ -289,3 +289,14 @@ def test_random_call_sequences_never_crash(calls):
             n = next(iter(call["attributes"].values())).shape[0]
             assert call["indices"].min() >= 0 and call["indices"].max() < n
             assert all(a.shape == (n, 4) and a.dtype == np.float64 for a in call["attributes"].values())
+
+
+def test_viewport_and_scissor_take_nan_and_infinity_as_zero():
+    """WebIDL converts a non-finite number to a GLint as 0 (no TypeError, no error code)."""
+    import tinygl
+
+    gl = tinygl.create_context(8, 8)
+    gl.viewport(float("nan"), 1, 8, float("inf"))
+    assert list(gl.getParameter(gl.VIEWPORT)) == [0, 1, 8, 0] and gl.getError() == gl.NO_ERROR
+    gl.scissor(2, float("-inf"), float("nan"), 3)
+    assert list(gl.getParameter(gl.SCISSOR_BOX)) == [2, 0, 0, 3] and gl.getError() == gl.NO_ERROR

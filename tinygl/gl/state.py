@@ -6,6 +6,7 @@ and clears hand the pipeline a copy of it (snapshot), so later calls never chang
 from __future__ import annotations
 
 import copy
+import math
 from typing import Any
 
 from tinygl.gl import enums as E
@@ -83,7 +84,8 @@ class FixedFunctionState(ErrorState):
 
     def _rect(self, x: int, y: int, width: int, height: int) -> tuple[int, int, int, int] | None:
         """A window rectangle argument, clamped to GLint range; a negative size is INVALID_VALUE (None)."""
-        x, y, width, height = (min(max(as_glint(v), INT32_MIN), INT32_MAX) for v in (x, y, width, height))
+        x, y, width, height = (min(max(as_glint(0 if isinstance(v, float) and not math.isfinite(v) else v),
+                                       INT32_MIN), INT32_MAX) for v in (x, y, width, height))  # WebIDL: NaN, inf -> 0
         if width < 0 or height < 0:
             self._record(E.INVALID_VALUE)
             return None
