@@ -203,6 +203,10 @@ def check_header(buf, off):
     return n
 
 
+CRC_CREDIT_PER_BYTE = const(2)  # CRC-32 bytes the parser may compute per byte received
+CRC_CREDIT_PACKETS = const(4)  # credit saved up to this many largest packets
+
+
 class Parser:
     """Streaming packet parser over one preallocated buffer.
 
@@ -212,6 +216,11 @@ class Parser:
     ``packets(data)`` does both for data of any length. Bad packets are counted
     (header_errors, crc_errors, oversize_errors, skipped_bytes) and the scan resumes one byte
     after the bad packet's magic, so one corruption never loses the following packet.
+
+    The CRC work is bounded: every received byte earns CRC_CREDIT_PER_BYTE bytes of CRC (saved
+    up to CRC_CREDIT_PACKETS largest packets) and each CRC check spends its length. Forged
+    headers with a valid hcheck in every few bytes would otherwise cost about 200 CRC bytes per
+    byte received; without credit such a candidate is skipped (``crc_skipped``).
     """
 
     def __init__(self, max_payload=DEFAULT_MAX_PAYLOAD, size=0):
@@ -228,10 +237,17 @@ class Parser:
         self.crc_errors = 0
         self.oversize_errors = 0
         self.skipped_bytes = 0
+        self.crc_skipped = 0
+        self._credit_max = CRC_CREDIT_PACKETS * self._need
+        self._credit = self._credit_max
 
     def errors(self):
-        """Total count of rejected packets (bad header, bad CRC, oversized)."""
-        return self.header_errors + self.crc_errors + self.oversize_errors
+        """Total count of rejected packets (bad header, bad CRC, oversized, no CRC credit)."""
+        return self.header_errors + self.crc_errors + self.oversize_errors + self.crc_skipped
+
+    def _earn(self, n):
+        c = self._credit + CRC_CREDIT_PER_BYTE * n
+        self._credit = c if c < self._credit_max else self._credit_max
 
     def reset(self):
         """Drop any buffered bytes (e.g. on re-handshake)."""
@@ -261,6 +277,7 @@ class Parser:
     def commit(self, n):
         """Account for n bytes written into space()."""
         self._end += n
+        self._earn(n)
 
     def feed(self, data):
         """Copy as much of data as fits; return the number of bytes taken."""
@@ -271,6 +288,7 @@ class Parser:
             n = free
         self.buf[self._end:self._end + n] = data[:n] if n < len(data) else data
         self._end += n
+        self._earn(n)
         return n
 
     def next_packet(self):
@@ -304,6 +322,12 @@ class Parser:
                 self._start = s
                 return None
             body = HEADER_SIZE + n
+            if self._credit < body:
+                self.crc_skipped += 1
+                s += 1
+                self.skipped_bytes += 1
+                continue
+            self._credit -= body
             want = struct.unpack_from("<I", buf, s + body)[0]
             if crc32(self._mv[s:s + body]) & 0xFFFFFFFF != want:
                 self.crc_errors += 1

@@ -143,11 +143,12 @@ def test_garbage_frames_are_counted_not_crashing():
     flipped = bytearray(good)
     flipped[12] ^= 0xFF
     short_info = w.build_packet(w.INFO, 0, b"\x01\x00")
-    no_strings = w.pack_info(0, 1, 1, 0, 1, 1, 1, 1, 0, 0, "", "", "")[:-3]
+    no_strings = w.pack_info(0, 1, 1, 0, 1, 1, 1, 1, 0, 0, "", "", "")[:-5]  # 3 strings, version range
     bad_utf8 = w.build_packet(w.INFO, 0, no_strings + b"\x01\xff\x00\x00")  # firmware name 0xFF
     unknown = w.build_packet(0x99, 0, b"")
     pipe = Pipe([bytes(flipped) + short_info + bad_utf8 + unknown + good])
     s = Session(pipe, "x")
+    s._ping_tokens = {1: 0.0}  # as while ping() waits for token 1
     s.poll(0.01)
     assert s.parser.crc_errors == 1 and s.counters["bad_payloads"] == 2 and s.counters["unexpected"] == 1
     assert s._pongs == {1: 2}

@@ -127,3 +127,29 @@ def test_payload_round_trips():
         w.unpack_event(b"\x63\x00\x00\x00\x00")
     with pytest.raises(ValueError):
         w.unpack_ack(b"\x01")
+
+
+def forged_headers(count, n=w.DEFAULT_MAX_PAYLOAD):
+    """Headers with a valid hcheck, each announcing n payload bytes, one after the other."""
+    out = bytearray()
+    for k in range(count):
+        h = bytearray(struct.pack("<BBBBHHH", w.MAGIC0, w.MAGIC1, w.RECT, 0, k, n, 0))
+        struct.pack_into("<H", h, 8, zlib.crc32(h[:8]) & 0xFFFF)
+        out += h
+    return bytes(out)
+
+
+def test_forged_headers_cost_bounded_crc_work(monkeypatch):
+    """A stream of valid-looking headers over garbage once cost ~200 CRC bytes per byte received;
+    the parser's CRC credit bounds it to CRC_CREDIT_PER_BYTE (plus its saved-up credit), and a
+    real packet after the attack still parses."""
+    spent = []
+    monkeypatch.setattr(w, "crc32", lambda b, *a: (spent.append(len(b)), zlib.crc32(b, *a))[1])
+    p = w.Parser()
+    attack = forged_headers(3000)
+    good = w.build_packet(w.PING, 5, w.pack_ping(9))
+    got = [(t, s) for t, f, s, _ in p.packets(attack + bytes(w.DEFAULT_MAX_PAYLOAD + 14) + good)]
+    total_in = len(attack) + w.DEFAULT_MAX_PAYLOAD + 14 + len(good)
+    crc_bytes = sum(n for n in spent if n > 8)  # header checks are 8 bytes each
+    assert crc_bytes <= w.CRC_CREDIT_PER_BYTE * total_in + w.CRC_CREDIT_PACKETS * (w.DEFAULT_MAX_PAYLOAD + 14)
+    assert got == [(w.PING, 5)]
