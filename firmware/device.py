@@ -40,7 +40,7 @@ def make_panel(panel_cfg, bus):
 
 
 class Device:
-    """Protocol v1 device end. ``write(data)`` sends bytes upstream (data is a fresh bytes object)."""
+    """Protocol v1/v2 device end. ``write(data)`` sends bytes upstream (data is a fresh bytes object)."""
 
     def __init__(self, board, write, bus=None):
         self.board = board
@@ -71,7 +71,7 @@ class Device:
         self.inputs = Inputs(board, self.panel)
         self.handshaken = False
         self.session = 0
-        self.version = w.MAX_VERSION  # announced at boot; a HELLO negotiates it
+        self.version = w.MIN_VERSION  # until a HELLO negotiates more: v1 hosts must understand BOOT
         self.expected = 0
         self._nak_for = -1  # expected value the last rate-limited NAK was sent for
         self._errors_seen = 0
@@ -249,6 +249,8 @@ class Device:
         n = len(p)
         if ptype == w.RECT:
             self._rect(seq, p, n)
+        elif ptype == w.RECTS and self.version >= 2:
+            self._rects(seq, p, n)
         elif ptype == w.FRAME_END:
             if n < 8:
                 self._error(w.ERR_BAD_PAYLOAD, seq, "FRAME_END payload too short")
@@ -312,21 +314,29 @@ class Device:
         if n < w.RECT_HEADER_SIZE:
             self._error(w.ERR_BAD_PAYLOAD, seq, "RECT payload too short")
             return
-        x = p[0] | (p[1] << 8)
-        y = p[2] | (p[3] << 8)
-        rw = p[4] | (p[5] << 8)
-        rh = p[6] | (p[7] << 8)
-        enc = p[8]
+        self._draw(seq, p[0] | (p[1] << 8), p[2] | (p[3] << 8), p[4] | (p[5] << 8), p[6] | (p[7] << 8),
+                   p[8], p, w.RECT_HEADER_SIZE, n)
+
+    def _rects(self, seq, p, n):
+        """v2 RECTS: each rectangle in order; the first bad one is reported and ends the packet."""
+        try:
+            for x, y, rw, rh, enc, d0, end in w.rects_entries(p):
+                if not self._draw(seq, x, y, rw, rh, enc, p, d0, end):
+                    return
+        except ValueError as e:
+            self._error(w.ERR_BAD_PAYLOAD, seq, str(e))
+
+    def _draw(self, seq, x, y, rw, rh, enc, p, d0, n):
+        """One rectangle whose pixel data is p[d0:n]; False (after an ERROR) if it is bad."""
         panel = self.panel
         if rw == 0 or rh == 0 or x + rw > panel.width or y + rh > panel.height:
             self._error(w.ERR_RECT_BOUNDS, seq, "rect %d,%d %dx%d outside %dx%d"
                         % (x, y, rw, rh, panel.width, panel.height))
-            return
-        d0 = w.RECT_HEADER_SIZE
+            return False
         if enc == w.ENC_RAW:
             if n - d0 != rw * rh * 2:
                 self._error(w.ERR_BAD_PAYLOAD, seq, "RAW data %d bytes, want %d" % (n - d0, rw * rh * 2))
-                return
+                return False
             data = p[d0:n]
             panel.blit(x, y, rw, rh, data)
             if self._sh is not None:
@@ -335,25 +345,27 @@ class Device:
         elif enc == w.ENC_RLE:
             if rle.count(p, d0, n) != rw * rh:
                 self._error(w.ERR_RLE, seq, "RLE does not decode to %dx%d pixels" % (rw, rh))
-                return
+                return False
             rle.start(self._rle, d0, n)
             self._stream(x, y, rw, rh, p, rle.expand, self._rle)
         elif enc == w.ENC_DELTA:
             if delta.count(p, d0, n) != rw * rh:
                 self._error(w.ERR_RLE, seq, "DELTA does not decode to %dx%d pixels" % (rw, rh))
-                return
+                return False
             delta.start(self._delta, d0, n)
             self._stream(x, y, rw, rh, p, delta.expand, self._delta)
         elif enc == w.ENC_SOLID:
             if n - d0 < 2:
                 self._error(w.ERR_BAD_PAYLOAD, seq, "SOLID needs a 2-byte colour")
-                return
+                return False
             colour = (p[d0] << 8) | p[d0 + 1]
             panel.fill(x, y, rw, rh, colour)
             if self._sh is not None:
                 self._shadow_fill(x, y, rw, rh, colour)
         else:
             self._error(w.ERR_ENCODING, seq, "unknown encoding %d" % enc)
+            return False
+        return True
 
     def _stream(self, x, y, rw, rh, p, expand, st):
         """Decode a validated RLE/DELTA stream chunk by chunk into the panel window (and shadow)."""

@@ -116,7 +116,8 @@ class Panel:
         """Wait out the rest of the 120 ms that must separate SLPIN and SLPOUT (ST7789VW 9.1.11,
         9.1.12): the chip ignores a sleep command sent sooner, and the panel would stay dark."""
         if self._toggled is not None:
-            left = panels.SLEEP_TOGGLE_MS - ticks_diff(ticks_ms(), self._toggled)
+            # + 1: ticks_ms counts whole milliseconds, so the elapsed time may be 1 ms less
+            left = panels.SLEEP_TOGGLE_MS + 1 - ticks_diff(ticks_ms(), self._toggled)
             if left > 0:
                 self.bus.sleep_ms(left)
 

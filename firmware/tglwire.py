@@ -1,4 +1,4 @@
-"""tinygl wire protocol v1: packet framing, constants, reference RLE and DELTA codecs and payload helpers.
+"""tinygl wire protocol v1 and v2: packet framing, constants, reference RLE and DELTA codecs and payload helpers.
 
 One module for both ends of the link: it runs unchanged on CPython (host, imported as
 ``from tinygl.firmware import tglwire``) and MicroPython (device, imported as ``import tglwire``), so
@@ -19,7 +19,7 @@ except ImportError:  # MicroPython
     from binascii import crc32
 
 MIN_VERSION = const(1)  # the protocol versions this module speaks (both ends use it)
-MAX_VERSION = const(1)
+MAX_VERSION = const(2)  # v2 adds RECTS (several rectangles in one packet)
 PROTOCOL_VERSION = MAX_VERSION
 
 # --- framing ---------------------------------------------------------------------------
@@ -35,6 +35,7 @@ HELLO = const(0x01)
 UP_ACK = const(0x02)
 RECT = const(0x10)
 FRAME_END = const(0x11)
+RECTS = const(0x12)  # v2 only
 BACKLIGHT = const(0x20)
 ROTATION = const(0x21)
 SLEEP = const(0x22)
@@ -50,7 +51,7 @@ ERROR = const(0x86)
 EVENT = const(0x90)
 
 # Host->device types that are sequenced (go-back-N); HELLO and UP_ACK are not.
-SEQUENCED_TYPES = (RECT, FRAME_END, BACKLIGHT, ROTATION, SLEEP, PING)
+SEQUENCED_TYPES = (RECT, FRAME_END, RECTS, BACKLIGHT, ROTATION, SLEEP, PING)
 
 # --- RECT encodings and their bits in INFO.encodings ------------------------------------
 ENC_RAW = const(0)
@@ -62,6 +63,7 @@ ENCMASK_RLE = const(2)
 ENCMASK_SOLID = const(4)
 ENCMASK_DELTA = const(8)
 RECT_HEADER_SIZE = const(9)  # <HHHHB x, y, w, h, encoding
+RECTS_ENTRY_SIZE = const(11)  # <HHHHBH x, y, w, h, encoding, data length: one rectangle of a RECTS
 
 # --- INFO -------------------------------------------------------------------------------------
 INFO_BOOT = const(1)  # sent unsolicited after boot/reset
@@ -603,6 +605,27 @@ def unpack_rect_header(p):
     """RECT payload -> (x, y, w, h, encoding); the pixel data starts at RECT_HEADER_SIZE."""
     _need(p, RECT_HEADER_SIZE, "RECT")
     return struct.unpack_from("<HHHHB", p, 0)
+
+
+def pack_rects_entry(x, y, w, h, encoding, n):
+    """The 11-byte header of one rectangle inside a RECTS payload; its n data bytes follow it."""
+    return struct.pack("<HHHHBH", x, y, w, h, encoding, n)
+
+
+def rects_entries(p):
+    """Generator over a RECTS payload: (x, y, w, h, encoding, data_offset, data_end) per rectangle,
+    in order. Raises ValueError where an entry header or its data runs past the payload."""
+    off = 0
+    end = len(p)
+    while off < end:
+        if off + RECTS_ENTRY_SIZE > end:
+            raise ValueError("RECTS entry header truncated at byte %d" % off)
+        x, y, w, h, enc, n = struct.unpack_from("<HHHHBH", p, off)
+        off += RECTS_ENTRY_SIZE
+        if off + n > end:
+            raise ValueError("RECTS entry data (%d bytes) overruns the payload" % n)
+        yield x, y, w, h, enc, off, off + n
+        off += n
 
 
 def pack_frame_end(frame_no, frame_crc):

@@ -177,7 +177,7 @@ def test_recut_pieces_draw_the_same_pixels():
         x, y, bw, bh, _ = w.unpack_rect_header(payload)
         for cap in (64, 100, 333):
             drawn = np.full((60, 48), 0xDEAD, np.uint16)
-            for piece in enc.split(frame, payload, cap):
+            for piece in enc.split(frame, w.RECT, payload, cap):
                 assert len(piece) <= cap
                 px, py, pw, ph, penc = w.unpack_rect_header(piece)
                 drawn[py:py + ph, px:px + pw] = codec.decode(penc, piece[w.RECT_HEADER_SIZE:], pw, ph)

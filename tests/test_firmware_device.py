@@ -558,7 +558,7 @@ def test_uart_link_opens_the_board_pins_and_never_blocks():
         fw.module("linkio").open_link({"kind": "spi"})
 
 
-@pytest.mark.parametrize("lo, hi", [(2, 2), (2, 65535), (0, 0), (5, 3)])
+@pytest.mark.parametrize("lo, hi", [(3, 3), (3, 65535), (0, 0), (5, 3)])
 def test_hello_outside_the_devices_versions_is_refused_with_its_range(lo, hi):
     """docs/protocol.md: the device answers a HELLO it cannot speak with INFO flagged REFUSED,
     carrying its own version range, and does not start (or change) a session."""
@@ -577,7 +577,8 @@ def test_hello_outside_the_devices_versions_is_refused_with_its_range(lo, hi):
 def test_hello_negotiates_the_highest_common_version():
     r = Rig()
     infos = [w.unpack_info(p) for t, s, p in r.hello() if t == w.INFO]
-    assert infos[0]["version"] == 1 and not infos[0]["flags"] & w.INFO_REFUSED
+    assert infos[0]["flags"] & w.INFO_BOOT and infos[0]["version"] == 1  # what a v1 host understands
+    assert infos[-1]["version"] == 1 and not infos[-1]["flags"] & w.INFO_REFUSED  # HELLO(1, 1)
     r.dev.feed(w.build_packet(w.HELLO, 0, w.pack_hello(1, 200, 5)))
     infos = [w.unpack_info(p) for t, s, p in r.replies() if t == w.INFO]
     assert infos[0]["version"] == w.MAX_VERSION and r.dev.session == 5

@@ -160,6 +160,56 @@ def test_micropython_decodes_delta_rects(node, tmp_path):
     assert len(errors) == 1 and errors[0][:2] == (w.ERR_RLE, seq) and "DELTA" in errors[0][2]
 
 
+def test_micropython_decodes_v2_rects_packets(node, tmp_path):
+    """Protocol v2 under MicroPython: a HELLO offering v1..v2 gets v2, RECTS packets (the host
+    encoder's, several rectangles each, every encoding) draw exactly the windows the host meant,
+    and a RECTS whose second entry overruns the payload draws its first and reports an ERROR."""
+    from tinygl.link.encoder import Encoder
+
+    W = H = 240
+    rng = np.random.default_rng(3)
+    y, x = np.mgrid[0:H, 0:W]
+    img1 = (((x * 31 // W) << 11) | ((y * 63 // H) << 5) | ((x + y) & 1)).astype(np.uint16)  # DELTA
+    img1[:40, :] = 0x001F                                                   # SOLID
+    img1[50:70, :] = (np.arange(W, dtype=np.uint16) // 8) << 11             # RLE
+    img1[100:110, 20:200] = rng.integers(0, 0x10000, (10, 180), dtype=np.uint16)  # RAW
+    img2 = img1.copy()
+    for k in range(12):  # scattered small changes: many rectangles per RECTS packet
+        img2[8 + 19 * k:12 + 19 * k, 11 * k:11 * k + 7] = 0xF81F + k
+    enc = Encoder(W, H, 2048, version=2)
+    stream = bytearray(w.build_packet(w.HELLO, 0, w.pack_hello(1, 2, 77)))
+    seq, expect_windows, crcs, encodings, per_packet = 0, [], [], set(), []
+    for n, img in enumerate((img1, img2), start=1):
+        ef = enc.encode(img)
+        for ptype, payload in ef.packets:
+            assert ptype == w.RECTS
+            stream += w.build_packet(ptype, seq, payload)
+            seq += 1
+            per_packet.append(len(list(w.rects_entries(payload))))
+        for b in ef.bands:
+            encodings.add(b.encoding)
+            px = be_bytes(img[b.y:b.y + b.h, b.x:b.x + b.w])
+            expect_windows.append([b.x, b.x + b.w - 1, b.y, b.y + b.h - 1, len(px), zlib.crc32(px)])
+        crcs.append(ef.crc)
+        stream += w.build_packet(w.FRAME_END, seq, w.pack_frame_end(n, ef.crc))
+        seq += 1
+    assert {w.ENC_SOLID, w.ENC_DELTA} <= encodings and max(per_packet) >= 12
+    first = w.pack_rects_entry(0, 0, 2, 1, w.ENC_SOLID, 2) + b"\x12\x34"
+    stream += w.build_packet(w.RECTS, seq, first + w.pack_rects_entry(0, 1, 2, 1, w.ENC_RAW, 4) + b"\x00\x01")
+    expect_windows.append([0, 1, 0, 0, 4, zlib.crc32(b"\x12\x34\x12\x34")])
+    res = run_job(node, tmp_path, "job_protocol.py",
+                  {"stream.bin": bytes(stream),
+                   "config.json": json.dumps({"board": "pico_st7789", "chunk": 333}).encode()})
+    assert res["windows"] == expect_windows
+    up = [(t, bytes.fromhex(p)) for t, _, s, p in res["up"]]
+    info = [w.unpack_info(p) for t, p in up if t == w.INFO]
+    assert info[-1]["version"] == 2 and (info[-1]["min_version"], info[-1]["max_version"]) == (1, 2)
+    done = [w.unpack_frame_done(p) for t, p in up if t == w.FRAME_DONE]
+    assert done == [(1, crcs[0], w.DONE_MATCH), (2, crcs[1], w.DONE_MATCH)]
+    errors = [w.unpack_error(p) for t, p in up if t == w.ERROR]
+    assert len(errors) == 1 and errors[0][:2] == (w.ERR_BAD_PAYLOAD, seq) and "overruns" in errors[0][2]
+
+
 def test_micropython_recovers_from_corruption_and_reorder(node, tmp_path):
     solid = w.pack_rect_header(10, 20, 30, 4, w.ENC_SOLID) + b"\x12\x34"
     good = w.build_packet(w.RECT, 0, solid)

@@ -33,12 +33,12 @@ def test_handshake_reports_device():
     assert (disp.width, disp.height) == (48, 32)
     assert disp.info["board"] == "fake-board" and disp.info["max_payload"] == 256
     hello = link.written[0]
-    assert hello[2] == w.HELLO and w.unpack_hello(hello[10:18])[:2] == (1, 1)
+    assert hello[2] == w.HELLO and w.unpack_hello(hello[10:18])[:2] == (w.MIN_VERSION, w.MAX_VERSION) == (1, 2)
 
 
 def test_version_mismatch_is_refused_with_both_versions():
-    with pytest.raises(ProtocolVersionError, match="v2.*v1"):
-        make(FakeDevice(version=2))
+    with pytest.raises(ProtocolVersionError, match="v3..v3.*v1..v2"):
+        make(FakeDevice(version=3))
 
 
 def test_silent_device_times_out_in_bounded_time():

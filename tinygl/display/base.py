@@ -83,10 +83,13 @@ class LinkDisplay(Display):
         return self.session.info
 
     def _connect(self, resync: bool = False) -> None:
-        info = self.session.handshake(resync=resync)
+        self._new_encoder(self.session.handshake(resync=resync))
+
+    def _new_encoder(self, info: dict) -> None:
+        """An encoder for the panel (and protocol version) INFO describes; the next frame is full."""
         self.width, self.height = info["width"], info["height"]
         self.encoder = Encoder(self.width, self.height, info["max_payload"], info["encodings"] | w.ENCMASK_RAW,
-                               self.tile)
+                               self.tile, info["version"])
 
     def _recover(self) -> None:
         """After a device reset: re-handshake and forget the panel copy (next frame is full)."""
@@ -112,7 +115,7 @@ class LinkDisplay(Display):
         if sent >= MIN_RATE_SAMPLE and seconds > 0:
             rate = sent / seconds
             self.throughput = rate if self.throughput is None else 0.5 * (self.throughput + rate)
-        if self.throughput is not None and self.session.rtt:
+        if self.throughput is not None and self.session.rtt and self.session.version < 2:
             wait = self.throughput * self.session.rtt / (2 * max(1, self.info["window"]))
             self.encoder.packet_cost = PACKET_COST + min(int(wait), MAX_PACKET_COST)
 
@@ -127,7 +130,7 @@ class LinkDisplay(Display):
         self._check_open()
         counters = dict(self.session.counters)
         t0 = self.transport.clock()
-        stats = dict(rects=0, encode_ms=0.0, deferred=0, full=False, status="unchecked")
+        stats = dict(rects=0, packets=0, encode_ms=0.0, deferred=0, full=False, status="unchecked")
         frame = as_frame(fb, self.width, self.height)
         try:
             for _ in range(MAX_RESET_RECOVERIES + 1):
@@ -161,9 +164,10 @@ class LinkDisplay(Display):
             stats["encode_ms"] += enc.encode_ms
             stats["full"] = stats["full"] or enc.full
             stats["deferred"] = enc.deferred
-            for band in enc.bands:
-                self.session.send(w.RECT, band.payload())
-            stats["rects"] += len(enc.bands)
+            for ptype, payload in enc.packets:
+                self.session.send(ptype, payload)
+            stats["rects"] += len(enc.table)
+            stats["packets"] += len(enc.packets)
             self.frame_no = (self.frame_no + 1) & 0xFFFFFFFF
             fe = self.session.send(w.FRAME_END, w.pack_frame_end(self.frame_no, enc.crc))
             crc, status = self.session.frame_done(self.frame_no, fe)
@@ -213,10 +217,7 @@ class LinkDisplay(Display):
         """Rotate the panel (0..3 quarter turns); the size may swap and the next frame is full."""
         if rotation not in (0, 1, 2, 3):
             raise ValueError("rotation %r not in 0..3" % (rotation,))
-        info = self._reliably(lambda: self.session.rotate(rotation))
-        self.width, self.height = info["width"], info["height"]
-        self.encoder = Encoder(self.width, self.height, info["max_payload"], info["encodings"] | w.ENCMASK_RAW,
-                               self.tile)
+        self._new_encoder(self._reliably(lambda: self.session.rotate(rotation)))
 
     def close(self) -> None:
         if not self._closed:

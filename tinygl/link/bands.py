@@ -157,3 +157,33 @@ def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=Fal
             nb, o = _strip_bands(frame, cx, y, min(sw, x + w - cx), h, room, use_rle, use_delta, out, o,
                                  tab, nb, sizes, scratch)
     return nb, o
+
+
+@njit(cache=True)
+def pack_entries(tab, data, max_payload, entry_size, out, ends):
+    """v2 RECTS payloads: each band as an entry (<HHHHBH header, then its data) in ``out``, a new
+    payload started where the next entry would pass ``max_payload``. ``ends[i]`` is where
+    payload i ends in ``out``; returns the number of payloads."""
+    o = 0
+    start = 0
+    n = 0
+    for b in range(tab.shape[0]):
+        size = entry_size + tab[b, 6]
+        if o > start and o - start + size > max_payload:
+            ends[n] = o
+            n += 1
+            start = o
+        for i in range(4):
+            out[o + 2 * i] = tab[b, i] & 0xFF
+            out[o + 2 * i + 1] = tab[b, i] >> 8
+        out[o + 8] = tab[b, 4]
+        out[o + 9] = tab[b, 6] & 0xFF
+        out[o + 10] = tab[b, 6] >> 8
+        off = tab[b, 5]
+        for k in range(tab[b, 6]):
+            out[o + entry_size + k] = data[off + k]
+        o += size
+    if o > start:
+        ends[n] = o
+        n += 1
+    return n

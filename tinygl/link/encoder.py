@@ -42,6 +42,7 @@ class EncodedFrame:
 
     The bands live in one byte buffer plus a table (x, y, w, h, encoding, offset, length per
     band); ``bands`` builds the Band objects when asked, so encoding stays in compiled code.
+    ``version`` 2 sends them packed into RECTS packets of at most ``max_payload`` bytes.
     """
     table: np.ndarray             # (B, 7) int64
     data: bytes
@@ -49,6 +50,8 @@ class EncodedFrame:
     full: bool = False            # the copy was invalid: a full refresh
     deferred: int = 0             # bands held back by the byte budget
     encode_ms: float = 0.0
+    version: int = 1
+    max_payload: int = tglwire.DEFAULT_MAX_PAYLOAD
 
     @cached_property
     def bands(self) -> list[Band]:
@@ -59,11 +62,33 @@ class EncodedFrame:
         """The RECT payload of every band, in order."""
         return [b.payload() for b in self.bands]
 
+    @cached_property
+    def packets(self) -> list[tuple[int, bytes]]:
+        """(packet type, payload) to send, in order: a RECT per band (v1) or RECTS packets (v2)."""
+        if self.version < 2:
+            return [(tglwire.RECT, p) for p in self.payloads()]
+        return [(tglwire.RECTS, p) for p in rects_payloads(self.table, self.data, self.max_payload)]
+
     @property
     def wire_bytes(self) -> int:
-        """Bytes on the wire of all RECT packets (framing included)."""
+        """Bytes on the wire of all rectangle packets (framing included)."""
+        if self.version >= 2:
+            return sum(len(p) + tglwire.OVERHEAD for _, p in self.packets)
         n = len(self.table)
         return int(self.table[:, 6].sum()) + n * (tglwire.OVERHEAD + tglwire.RECT_HEADER_SIZE)
+
+
+def rects_payloads(table: np.ndarray, data: bytes, max_payload: int) -> list[bytes]:
+    """Bands (a table as EncodedFrame's) packed in order into RECTS payloads of <= max_payload bytes."""
+    if not len(table):
+        return []
+    out = np.empty(int(table[:, 6].sum()) + len(table) * tglwire.RECTS_ENTRY_SIZE, np.uint8)
+    ends = np.empty(len(table), np.int64)
+    n = bands.pack_entries(table, np.frombuffer(data, np.uint8), max_payload, tglwire.RECTS_ENTRY_SIZE,
+                           out, ends)
+    buf = out.tobytes()
+    starts = [0] + ends[:n - 1].tolist()
+    return [buf[a:b] for a, b in zip(starts, ends[:n].tolist())]
 
 
 def frame_crc_be(frame: np.ndarray) -> int:
@@ -94,14 +119,18 @@ class Encoder:
     """
 
     def __init__(self, width: int, height: int, max_payload: int = tglwire.DEFAULT_MAX_PAYLOAD,
-                 encodings: int = ALL_ENCODINGS, tile: tuple[int, int] = (16, 8)) -> None:
+                 encodings: int = ALL_ENCODINGS, tile: tuple[int, int] = (16, 8), version: int = 1) -> None:
         self.width, self.height = int(width), int(height)
+        self.version = version
+        # bytes a band costs besides its data: its own packet (v1) or its entry in a RECTS (v2)
+        self.header = tglwire.RECTS_ENTRY_SIZE if version >= 2 else tglwire.RECT_HEADER_SIZE
+        self.band_cost = self.header + (1 if version >= 2 else tglwire.OVERHEAD)
         self.set_max_payload(max_payload)
         self.use_rle = bool(encodings & tglwire.ENCMASK_RLE)
         self.use_solid = bool(encodings & tglwire.ENCMASK_SOLID)
         self.use_delta = bool(encodings & tglwire.ENCMASK_DELTA)
         self.tile_w, self.tile_h = tile
-        self.packet_cost = tiles.PACKET_COST
+        self.packet_cost = self.band_cost
         self.shadow = np.zeros((self.height, self.width), np.uint16)
         self.stale = np.ones((self.height, self.width), bool)  # panel content unknown here
         self.age = np.zeros((-(-self.height // self.tile_h), -(-self.width // self.tile_w)), np.int64)
@@ -110,23 +139,32 @@ class Encoder:
 
     def set_max_payload(self, max_payload: int) -> None:
         """Bands of later encode() / split() calls fit ``max_payload`` bytes (loss adaptation)."""
-        if max_payload < tglwire.RECT_HEADER_SIZE + 2:
+        if max_payload < self.header + 2:
             raise ValueError("max_payload %d too small for one pixel" % max_payload)
-        self.room = max_payload - tglwire.RECT_HEADER_SIZE   # pixel data bytes per packet
+        self.max_payload = max_payload
+        self.room = max_payload - self.header   # pixel data bytes per band
 
-    def split(self, frame: np.ndarray, payload: bytes, max_payload: int) -> list[bytes]:
-        """A RECT payload of ``frame`` cut into RECT payloads of at most ``max_payload`` bytes.
+    def split(self, frame: np.ndarray, ptype: int, payload: bytes, max_payload: int) -> list[bytes]:
+        """A RECT or RECTS payload of ``frame`` cut into payloads of the same type of at most
+        ``max_payload`` bytes.
 
         Every band encode() makes holds frame[y:y+h, x:x+w], so the pieces are re-encoded from
         the frame (any encoding) rather than decoded.
         """
-        if max_payload < tglwire.RECT_HEADER_SIZE + 2:
+        header = tglwire.RECTS_ENTRY_SIZE if ptype == tglwire.RECTS else tglwire.RECT_HEADER_SIZE
+        if max_payload < header + 2:
             raise ValueError("max_payload %d too small for one pixel" % max_payload)
-        x, y, w, h, _ = tglwire.unpack_rect_header(payload)
-        rect = np.array([[x, y, x + w - 1, y + h - 1]], np.int32)
-        nb, used = bands.encode_rects(np.ascontiguousarray(frame), rect, max_payload - tglwire.RECT_HEADER_SIZE,
+        if ptype == tglwire.RECTS:
+            boxes = [e[:4] for e in tglwire.rects_entries(payload)]
+        else:
+            boxes = [tglwire.unpack_rect_header(payload)[:4]]
+        rects = np.array([[x, y, x + w - 1, y + h - 1] for x, y, w, h in boxes], np.int32).reshape(-1, 4)
+        nb, used = bands.encode_rects(np.ascontiguousarray(frame), rects, max_payload - header,
                                       self.use_rle, self.use_solid, self._out, self._tab, self.use_delta)
-        return EncodedFrame(self._tab[:nb].copy(), self._out[:used].tobytes()).payloads()
+        table, data = self._tab[:nb].copy(), self._out[:used].tobytes()
+        if ptype == tglwire.RECTS:
+            return rects_payloads(table, data, max_payload)
+        return EncodedFrame(table, data).payloads()
 
     def invalidate(self) -> None:
         """Forget what the panel shows (reset, reconnect, CRC mismatch): next frame is a full refresh."""
@@ -169,7 +207,7 @@ class Encoder:
             self.age[:] = 0
         crc = frame_crc_be(self.shadow)
         return EncodedFrame(table, self._out[:used].tobytes(), crc, full, deferred,
-                            (time.perf_counter() - t0) * 1e3)
+                            (time.perf_counter() - t0) * 1e3, self.version, self.max_payload)
 
     def _within_budget(self, tab: list, budget: int) -> list[int]:
         """Indices of the bands to send now: oldest pending change first, then screen order."""
@@ -178,7 +216,7 @@ class Encoder:
                 for x, y, w, h, _, _, _ in tab]
         keep, used = [], 0
         for i in sorted(range(len(tab)), key=lambda i: -prio[i]):
-            cost = tglwire.OVERHEAD + tglwire.RECT_HEADER_SIZE + tab[i][6]
+            cost = self.band_cost + tab[i][6]
             if keep and used + cost > budget:
                 continue
             keep.append(i)

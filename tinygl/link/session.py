@@ -1,4 +1,4 @@
-"""The host end of protocol v1: handshake, go-back-N sending with credits, upstream events.
+"""The host end of protocols v1 and v2: handshake, go-back-N sending with credits, upstream events.
 
 A Session owns a Transport (PROTOCOL.md section 3). Every wait is bounded by the transport's
 clock: no progress for the retransmission timeout (RFC 6298 from the measured send -> ACK
@@ -37,7 +37,8 @@ FAST_RETRIES = 4   # timeouts in a row at the measured RTO before it starts doub
 MIN_CWND = 4.0     # packets: the loss-halved window never goes below this
 HANDSHAKE_BYTES = 100  # about the wire bytes of HELLO plus INFO
 
-Splitter = Callable[[bytes, int], "list[bytes] | None"]  # RECT payload, max payload -> pieces
+Splitter = Callable[[int, bytes, int], "list[bytes] | None"]  # type, payload, max payload -> pieces
+SPLITTABLE = (w.RECT, w.RECTS)
 
 
 class _Out:
@@ -87,9 +88,10 @@ def info_problem(info: dict) -> str | None:
 class Session:
     """One handshaken conversation with a tinygl device.
 
-    ``splitter(payload, max_payload)`` (set by the display for the frame being sent) cuts a RECT
-    payload into pieces of at most ``max_payload`` bytes that draw the same pixels, or returns
-    None if it cannot.
+    ``splitter(ptype, payload, max_payload)`` (set by the display for the frame being sent) cuts
+    a RECT or RECTS payload into pieces of that type of at most ``max_payload`` bytes that draw
+    the same pixels, or returns None if it cannot. ``version`` is the protocol version the
+    handshake agreed on.
     """
 
     def __init__(self, transport: Transport, name: str = "device", ack_timeout: float = 0.5,
@@ -137,6 +139,11 @@ class Session:
         self._backoff = 0
         self._progress_at = self._timer_at = self.transport.clock()
         self._heard_at = -1.0  # clock of the last valid packet from the device
+
+    @property
+    def version(self) -> int:
+        """The protocol version of the handshake (1 before one)."""
+        return self.info["version"] if self.info else 1
 
     @property
     def parser_errors(self) -> int:
@@ -329,15 +336,15 @@ class Session:
 
     def _resplit(self) -> None:
         """Cut queued RECT packets larger than the cap; renumber the queue from its first seq."""
-        if self.splitter is None or not any(o.ptype == w.RECT and len(o.payload) > self.payload_cap
+        if self.splitter is None or not any(o.ptype in SPLITTABLE and len(o.payload) > self.payload_cap
                                             for o in self._queue):
             return
         old, self._queue = self._queue, deque()
         seq = old[0].seq
         for out in old:
             pieces = None
-            if out.ptype == w.RECT and len(out.payload) > self.payload_cap:
-                pieces = self.splitter(out.payload, self.payload_cap)
+            if out.ptype in SPLITTABLE and len(out.payload) > self.payload_cap:
+                pieces = self.splitter(out.ptype, out.payload, self.payload_cap)
             if pieces and len(pieces) > 1:
                 self.counters["splits"] += 1
             for payload in pieces or (out.payload,):
@@ -416,8 +423,8 @@ class Session:
             self._want_frame = w.unpack_frame_end(payload)[0]
             self._frame_done.clear()
         pieces = None
-        if ptype == w.RECT and len(payload) > self.payload_cap and self.splitter is not None:
-            pieces = self.splitter(payload, self.payload_cap)
+        if ptype in SPLITTABLE and len(payload) > self.payload_cap and self.splitter is not None:
+            pieces = self.splitter(ptype, payload, self.payload_cap)
             self.counters["splits"] += bool(pieces and len(pieces) > 1)
         for p in pieces or (payload,):
             last = _Out(self._next_seq, ptype, p)
