@@ -30,6 +30,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from time import perf_counter
 
 import numpy as np
 
@@ -201,28 +202,35 @@ def grid_bytes(prev: np.ndarray, cur: np.ndarray) -> int:
     return int(total)
 
 
-def measure(frames: list[np.ndarray]) -> dict:
-    """Encode the animation as a display would; means over frames 1.. (frame 0 is a full refresh)."""
-    warm = Encoder(SIZE, SIZE, encodings=DEVICE_ENCODINGS)  # numba kernels compiled outside the timed run
+def measure(frames: list[np.ndarray], version: int) -> dict:
+    """Encode the animation as a display would; means over frames 1.. (frame 0 is a full refresh).
+    encode_ms includes packing the bands into packets (RECTS for v2)."""
+    warm = Encoder(SIZE, SIZE, encodings=DEVICE_ENCODINGS, version=version)  # numba compiled outside the timing
     for fb in frames[:2]:
-        warm.encode(fb)
-    enc = Encoder(SIZE, SIZE, encodings=DEVICE_ENCODINGS)
+        _ = warm.encode(fb).packets
+    enc = Encoder(SIZE, SIZE, encodings=DEVICE_ENCODINGS, version=version)
     enc.encode(frames[0])
-    ours, grid, ms, used = [], [], [], set()
+    ours, grid, ms, used, rects, packets = [], [], [], set(), [], []
     for prev, fb in zip(frames, frames[1:]):
+        t0 = perf_counter()
         f = enc.encode(fb)
+        n_packets = len(f.packets)
+        ms.append((perf_counter() - t0) * 1e3)
         used.update(f.table[:, 4].tolist())
         ours.append(f.wire_bytes + FRAME_END_BYTES)
         grid.append(grid_bytes(prev, fb))
-        ms.append(f.encode_ms)
+        rects.append(len(f.table))
+        packets.append(n_packets)
     return {"bytes_per_frame": float(np.mean(ours)), "max_bytes": int(max(ours)),
             "full_bytes": SIZE * SIZE * 2, "grid_bytes": float(np.mean(grid)), "encode_ms": float(np.mean(ms)),
-            "encode_ms_median": float(np.median(ms)), "encodings": sorted(ENC_NAMES[e] for e in used)}
+            "encode_ms_median": float(np.median(ms)), "encode_ms_max": float(max(ms)),
+            "encodings": sorted(ENC_NAMES[e] for e in used),
+            "rects": float(np.mean(rects)), "packets": float(np.mean(packets))}
 
 
-def lag_frames(frames: list[np.ndarray], link_bps: int) -> int:
+def lag_frames(frames: list[np.ndarray], link_bps: int, version: int) -> int:
     """Longest wait (in frames) of any change when each frame may use only link_bps / BUDGET_FPS bytes."""
-    enc = Encoder(SIZE, SIZE, encodings=DEVICE_ENCODINGS)
+    enc = Encoder(SIZE, SIZE, encodings=DEVICE_ENCODINGS, version=version)
     budget = link_bps // BUDGET_FPS - FRAME_END_BYTES
     worst = 0
     for fb in frames:
@@ -231,11 +239,18 @@ def lag_frames(frames: list[np.ndarray], link_bps: int) -> int:
     return worst
 
 
-def sim_fps(frames: list[np.ndarray], link_bps: int) -> float:
-    """Frames per second through hostsim's simulated board and link (simulated time)."""
+def sim_fps(frames: list[np.ndarray], link_bps: int, version: int) -> float:
+    """Frames per second through hostsim's simulated board and link (simulated time), the host
+    offering protocol versions up to ``version`` (the firmware speaks 1 and 2)."""
     from tinygl.display.sim import SimDisplay
 
-    with SimDisplay("pico-st7789", bytes_per_s=link_bps, latency_s=0.001) as d:
+    saved, tglwire.MAX_VERSION = tglwire.MAX_VERSION, version
+    try:
+        d = SimDisplay("pico-st7789", bytes_per_s=link_bps, latency_s=0.001)
+    finally:
+        tglwire.MAX_VERSION = saved
+    with d:
+        assert d.session.version == version
         d.show(frames[0])
         t0 = d.link.clock()
         for fb in frames[1:]:
@@ -248,24 +263,35 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--frames", type=int, default=30)
     parser.add_argument("--case", action="append", choices=sorted(CASES))
     parser.add_argument("--no-sim", action="store_true", help="skip the (slower) hostsim runs (sim_fps)")
+    parser.add_argument("--protocol", type=int, action="append", choices=[1, 2],
+                        help="protocol version(s) to measure (default: 1 and 2)")
+    parser.add_argument("--link", type=int, action="append", help="link rate(s) in bytes/s")
     args = parser.parse_args(argv)
     for case in args.case or list(CASES):
         frames = CASES[case](args.frames)
-        m = measure(frames)
-        for bps in LINKS:
-            fps = 1.0 / (m["bytes_per_frame"] / bps + TURNAROUND_S)
-            print(json.dumps({"case": case, "link_bps": bps, "bytes_per_frame": round(m["bytes_per_frame"], 1),
-                              "full_bytes": m["full_bytes"], "grid_bytes": round(m["grid_bytes"], 1),
-                              "fps": round(fps, 2), "encode_ms": round(m["encode_ms"], 3),
-                              "encode_ms_median": round(m["encode_ms_median"], 3),
-                              "lag_frames": lag_frames(frames, bps),
-                              "sim_fps": None if args.no_sim else round(sim_fps(frames, bps), 2),
-                              "max_bytes": m["max_bytes"], "encodings": m["encodings"],
-                              "vs_full": round(m["full_bytes"] / m["bytes_per_frame"], 2),
-                              "vs_grid": round(m["grid_bytes"] / m["bytes_per_frame"], 2),
-                              "renderer": "numpy (bench)" if case == "ui_slider" else "tinygl"}))
-        sys.stdout.flush()
+        for version in args.protocol or (1, 2):
+            report(case, frames, version, args.link or LINKS, not args.no_sim)
     return 0
+
+
+def report(case: str, frames: list[np.ndarray], version: int, links, with_sim: bool) -> None:
+    m = measure(frames, version)
+    for bps in links:
+        fps = 1.0 / (m["bytes_per_frame"] / bps + TURNAROUND_S)
+        print(json.dumps({"case": case, "protocol": version, "link_bps": bps,
+                          "bytes_per_frame": round(m["bytes_per_frame"], 1),
+                          "full_bytes": m["full_bytes"], "grid_bytes": round(m["grid_bytes"], 1),
+                          "fps": round(fps, 2), "encode_ms": round(m["encode_ms"], 3),
+                          "encode_ms_median": round(m["encode_ms_median"], 3),
+                          "encode_ms_max": round(m["encode_ms_max"], 3),
+                          "rects": round(m["rects"], 1), "packets": round(m["packets"], 1),
+                          "lag_frames": lag_frames(frames, bps, version),
+                          "sim_fps": round(sim_fps(frames, bps, version), 2) if with_sim else None,
+                          "max_bytes": m["max_bytes"], "encodings": m["encodings"],
+                          "vs_full": round(m["full_bytes"] / m["bytes_per_frame"], 2),
+                          "vs_grid": round(m["grid_bytes"] / m["bytes_per_frame"], 2),
+                          "renderer": "numpy (bench)" if case == "ui_slider" else "tinygl"}))
+        sys.stdout.flush()
 
 
 if __name__ == "__main__":

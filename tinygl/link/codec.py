@@ -91,7 +91,7 @@ def delta_code(a, b):
 
 
 @njit(cache=True)
-def _nibble(a, b):
+def nibble_code(a, b):
     c = delta_code(a, b)
     return _NIB_OF_CODE[c] if c >= 0 else -1
 
@@ -115,7 +115,7 @@ def _delta(px, out, write):
             continue
         run = 0
         q = p
-        while i + run < n and run < 2 * MAX_PAIRS and _nibble(q, px[i + run]) >= 0:
+        while i + run < n and run < 2 * MAX_PAIRS and nibble_code(q, px[i + run]) >= 0:
             if run and px[i + run] == q:
                 k = 1
                 while k < REPEAT_BREAK and i + run + k < n and px[i + run + k] == q:
@@ -130,7 +130,7 @@ def _delta(px, out, write):
                 out[o] = 0xE0 | (pairs - 1)
                 for k in range(pairs):
                     a = px[i + 2 * k]
-                    out[o + 1 + k] = (_nibble(p, a) << 4) | _nibble(a, px[i + 2 * k + 1])
+                    out[o + 1 + k] = (nibble_code(p, a) << 4) | nibble_code(a, px[i + 2 * k + 1])
                     p = px[i + 2 * k + 1]
             o += 1 + pairs
             i += 2 * pairs

@@ -189,7 +189,7 @@ class Encoder:
             rects = np.array([[0, 0, self.width - 1, self.height - 1]], np.int32)
         else:
             rects = tiles.find_rects(tiles.changed_mask(self.shadow, frame, self.stale), frame, self.room,
-                                     tiles.GAP, int(self.packet_cost))
+                                     tiles.GAP, int(self.packet_cost), self.use_delta)
         nb, used = bands.encode_rects(frame, rects, self.room, self.use_rle, self.use_solid,
                                       self._out, self._tab, self.use_delta)
         table = self._tab[:nb].copy()

@@ -13,6 +13,7 @@ import numpy as np
 from numba import njit
 
 from tinygl.firmware import tglwire
+from tinygl.link.codec import delta_code, nibble_code
 
 BLOCK = 16
 SPLITS = (1, 2, 4, 8)          # bands per block tried
@@ -46,26 +47,61 @@ def run_breaks(frame):
     return brk
 
 
+# DELTA cost estimate per pixel from its left neighbour, in quarter bytes: equal (inside a
+# repeat), a nibble step (half a byte in a nibble run), a 0rrgggbb step, anything else (literal)
+DQ_SAME, DQ_NIBBLE, DQ_STEP, DQ_LITERAL = 0, 2, 4, 9
+
+
 @njit(cache=True)
-def rect_cost(brk, frame, x0, y0, x1, y1, room, packet_cost):
-    """Estimated wire bytes of one rectangle (inclusive corners): SOLID, or the cheaper of RAW and
-    RLE (about 2.5 bytes per run of equal pixels), plus the packet overhead of its bands."""
+def delta_quarters(frame):
+    """(H, W + 1) int32 prefix sums of the estimated DELTA cost (quarter bytes) of each pixel
+    after the first of its row: dq[y, x + 1] - dq[y, s + 1] prices pixels s+1..x."""
+    h, w = frame.shape
+    dq = np.zeros((h, w + 1), np.int32)
+    for y in range(h):
+        acc = 0
+        for x in range(w):
+            if x > 0:
+                a = frame[y, x - 1]
+                b = frame[y, x]
+                if a == b:
+                    acc += DQ_SAME
+                elif nibble_code(a, b) >= 0:
+                    acc += DQ_NIBBLE
+                elif delta_code(a, b) >= 0:
+                    acc += DQ_STEP
+                else:
+                    acc += DQ_LITERAL
+            dq[y, x + 1] = acc
+    return dq
+
+
+@njit(cache=True)
+def rect_cost(brk, dq, frame, x0, y0, x1, y1, room, packet_cost):
+    """Estimated wire bytes of one rectangle (inclusive corners): SOLID, or the cheapest of RAW,
+    RLE (about 2.5 bytes per run of equal pixels) and DELTA (``dq``; pass an empty array when the
+    device has no DELTA), plus the overhead of its bands."""
     c = frame[y0, x0]
     solid = True
     runs = 0
+    quarters = 0
     for y in range(y0, y1 + 1):
         r = 1 + brk[y, x1 + 1] - brk[y, x0 + 1]
         runs += r
+        if dq.shape[0]:
+            quarters += DQ_LITERAL + dq[y, x1 + 1] - dq[y, x0 + 1]
         if r != 1 or frame[y, x0] != c:
             solid = False
     if solid:
         return packet_cost + 2
     data = min((5 * runs) // 2, 2 * (x1 - x0 + 1) * (y1 - y0 + 1))
+    if dq.shape[0]:
+        data = min(data, quarters // 4 + 1)
     return data + packet_cost * (data // room + 1)
 
 
 @njit(cache=True)
-def _band(d, brk, frame, y0, y1, room, out, k, cols, gap, packet_cost):
+def _band(d, brk, dq, frame, y0, y1, room, out, k, cols, gap, packet_cost):
     """Rectangles of the changes in rows y0..y1-1 appended to out from row k; returns (k, cost)."""
     w = d.shape[1]
     # bridge a gap when carrying it along (about 2 bytes a pixel) is cheaper than a new packet
@@ -102,18 +138,20 @@ def _band(d, brk, frame, y0, y1, room, out, k, cols, gap, packet_cost):
         out[k, 2] = e
         out[k, 3] = r1
         k += 1
-        cost += rect_cost(brk, frame, s, r0, e, r1, room, packet_cost)
+        cost += rect_cost(brk, dq, frame, s, r0, e, r1, room, packet_cost)
     return k, cost
 
 
 @njit(cache=True)
-def find_rects(d, frame, room, gap=GAP, packet_cost=PACKET_COST):
-    """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners."""
+def find_rects(d, frame, room, gap=GAP, packet_cost=PACKET_COST, use_delta=False):
+    """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
+    ``use_delta``: price rectangles with DELTA too (the device announced it)."""
     h, w = d.shape
     out = np.empty((h * w // 2 + h, 4), np.int32)
     trial = np.empty((BLOCK * (w // 2 + 1), 4), np.int32)
     cols = np.empty(w, np.bool_)
     brk = run_breaks(frame)
+    dq = delta_quarters(frame) if use_delta else np.zeros((0, w + 1), np.int32)
     rows = np.zeros(h, np.bool_)
     for y in range(h):
         for x in range(w):
@@ -132,12 +170,12 @@ def find_rects(d, frame, room, gap=GAP, packet_cost=PACKET_COST):
             n = 0
             cost = 0
             for y in range(b0, b1, bh):
-                n, c = _band(d, brk, frame, y, min(y + bh, b1), room, trial, n, cols, gap, packet_cost)
+                n, c = _band(d, brk, dq, frame, y, min(y + bh, b1), room, trial, n, cols, gap, packet_cost)
                 cost += c
             if best_cost < 0 or cost < best_cost:
                 best_cost = cost
                 best_split = split
         bh = (b1 - b0 + best_split - 1) // best_split
         for y in range(b0, b1, bh):
-            k, _ = _band(d, brk, frame, y, min(y + bh, b1), room, out, k, cols, gap, packet_cost)
+            k, _ = _band(d, brk, dq, frame, y, min(y + bh, b1), room, out, k, cols, gap, packet_cost)
     return out[:k]
