@@ -95,14 +95,21 @@ class Inputs:
         self.down = False
         self.x = 0
         self.y = 0
+        self._u = 0  # the last touch on the glass (rotation 0)
+        self._v = 0
 
-    def screen_point(self, rx, ry):
-        """Raw touch reading -> logical pixel in the panel's current rotation, clamped."""
+    def glass_point(self, rx, ry):
+        """Raw touch reading -> pixel of the glass in rotation 0, clamped."""
         u, v = calibrate.apply(self.matrix, rx, ry)
         u = int(u + 0.5)
         v = int(v + 0.5)
         u = 0 if u < 0 else (self.w0 - 1 if u >= self.w0 else u)
         v = 0 if v < 0 else (self.h0 - 1 if v >= self.h0 else v)
+        return u, v
+
+    def screen_point(self, rx, ry):
+        """Raw touch reading -> logical pixel in the panel's current rotation, clamped."""
+        u, v = self.glass_point(rx, ry)
         return rotate_point(u, v, self.panel.rotation, self.w0, self.h0)
 
     def poll(self, now, emit):
@@ -123,11 +130,13 @@ class Inputs:
     def _poll_touch(self, now, emit):
         r = self.touch.read()
         if r is None:
-            if self.down:
+            if self.down:  # where the touch left, in the rotation of now (it may have changed)
                 self.down = False
-                emit(w.EV_TOUCH_UP, now, self.x, self.y, 0)
+                x, y = rotate_point(self._u, self._v, self.panel.rotation, self.w0, self.h0)
+                emit(w.EV_TOUCH_UP, now, x, y, 0)
             return
-        x, y = self.screen_point(r[0], r[1])
+        self._u, self._v = self.glass_point(r[0], r[1])
+        x, y = rotate_point(self._u, self._v, self.panel.rotation, self.w0, self.h0)
         z = r[2] if r[2] < 0xFFFF else 0xFFFF
         if not self.down:
             self.down = True
