@@ -14,7 +14,7 @@ import threading
 
 from tinygl.hostsim.board import SimBoard, board_names
 from tinygl.hostsim.capture import FrameCapture, GifRecorder
-from tinygl.hostsim.link import StreamServer
+from tinygl.hostsim.link import StreamServer, parse_faults
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -29,6 +29,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--zoom", type=int, default=2, help="viewer zoom factor")
     p.add_argument("--seed", type=int, default=0, help="seed for power-on GRAM, touch noise, bounce")
     p.add_argument("--touch", choices=["ft6x36", "cst816s"], help="capacitive controller for boards with I2C touch")
+    p.add_argument("--faults", metavar="SPEC", default="",
+                   help="inject faults, e.g. flip=1e-5,drop=1e-5,stall=1e-3,stall_s=0.02,reset=0.01,unplug=0.005 "
+                        "(per byte both ways; stall per chunk; reset and unplug per second; docs/hostsim.md)")
     return p.parse_args(argv)
 
 
@@ -36,7 +39,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     try:
         board = SimBoard(args.board, seed=args.seed, touch_driver=args.touch, tick_us=2_000)
-        server = StreamServer(board, listen=args.listen, pty=args.pty)
+        down, up = parse_faults(args.faults)
+        server = StreamServer(board, listen=args.listen, pty=args.pty, down=down, up=up, seed=args.seed)
     except (ValueError, OSError) as e:
         print(f"hostsim: {e}", file=sys.stderr)
         return 2
@@ -67,6 +71,8 @@ def main(argv: list[str] | None = None) -> int:
             gif.save(args.gif)
         if capture is not None:
             print(f"hostsim: captured {capture.count} frames in {args.capture}", flush=True)
+        if args.faults:
+            print(f"hostsim: faults injected: {server.stats}", flush=True)
         board.close()
     return 0
 

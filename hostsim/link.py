@@ -39,13 +39,59 @@ class Faults:
     stall_s: float = 0.05
     reset_after: tuple[int, ...] = ()   # reset the device once this many bytes were delivered (host->device)
     reset_at_s: tuple[float, ...] = ()  # reset the device at these simulated times (host->device)
+    reset_rate: float = 0.0         # device resets per second, at random times (host->device side)
+    unplug_rate: float = 0.0        # unplugs per second: no bytes either way for unplug_s, then a
+    unplug_s: float = 0.2           # replug, which powers the device up afresh (host->device side)
 
     def check(self) -> None:
         for name in ("flip_rate", "drop_rate", "dup_rate", "stall_prob"):
             if not 0.0 <= getattr(self, name) <= 1.0:
                 raise ValueError(f"Faults.{name} must be a probability in 0..1, got {getattr(self, name)!r}")
-        if self.stall_s < 0:
-            raise ValueError("Faults.stall_s must be >= 0")
+        for name in ("stall_s", "reset_rate", "unplug_rate", "unplug_s"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"Faults.{name} must be >= 0, got {getattr(self, name)!r}")
+
+
+FAULT_KEYS = {"flip": "flip_rate", "drop": "drop_rate", "dup": "dup_rate", "stall": "stall_prob",
+              "stall_s": "stall_s", "reset": "reset_rate", "unplug": "unplug_rate", "unplug_s": "unplug_s"}
+
+
+def parse_faults(spec: str) -> tuple[Faults, Faults]:
+    """"flip=1e-5,drop=1e-5,stall=1e-3,reset=0.01,unplug=0.005" -> (down, up) Faults: byte faults
+    and stalls both ways, resets and unplugs on the device side. ValueError names a bad key."""
+    values: dict[str, float] = {}
+    for item in filter(None, (part.strip() for part in spec.split(","))):
+        key, sep, value = item.partition("=")
+        if not sep or key.strip() not in FAULT_KEYS:
+            raise ValueError(f"fault {item!r}: use KEY=VALUE with KEY one of {', '.join(FAULT_KEYS)}")
+        try:
+            values[FAULT_KEYS[key.strip()]] = float(value)
+        except ValueError:
+            raise ValueError(f"fault {item!r}: {value!r} is not a number") from None
+    both = {k: v for k, v in values.items() if k in ("flip_rate", "drop_rate", "dup_rate", "stall_prob", "stall_s")}
+    down, up = Faults(**values), Faults(**both)
+    down.check()
+    up.check()
+    return down, up
+
+
+def corrupt(faults: Faults, rng: np.random.Generator, stats: "LinkStats", part: bytes) -> bytes:
+    """``part`` with the byte faults of ``faults`` applied (flips, drops, duplicates), counted in ``stats``."""
+    f = faults
+    if not (f.flip_rate or f.drop_rate or f.dup_rate):
+        return part
+    n = len(part)
+    a = np.frombuffer(part, dtype=np.uint8).copy()
+    flips = rng.random(n) < f.flip_rate
+    bits = rng.integers(0, 8, n).astype(np.uint8)
+    a[flips] ^= (np.uint8(1) << bits[flips])
+    drop = rng.random(n) < f.drop_rate
+    dup = rng.random(n) < f.dup_rate
+    stats.flipped += int(flips.sum())
+    stats.dropped += int(drop.sum())
+    stats.duplicated += int((dup & ~drop).sum())
+    reps = np.where(drop, 0, np.where(dup, 2, 1))
+    return np.repeat(a, reps).tobytes()
 
 
 @dataclass
@@ -57,6 +103,8 @@ class LinkStats:
     duplicated: int = 0
     stalls: int = 0
     resets: int = 0
+    unplugs: int = 0
+    lost_unplugged: int = 0   # bytes sent while unplugged
 
 
 @dataclass
@@ -95,7 +143,7 @@ class SimLink:
         self.chunk = chunk
         self._rx = bytearray()
         self._closed = False
-        seeds = np.random.SeedSequence(seed).spawn(2)
+        seeds = np.random.SeedSequence(seed).spawn(3)
         lat = int(round(latency_s * 1e6))
         self.down = _Direction(bytes_per_s, lat, down or Faults(), np.random.default_rng(seeds[0]), board.feed)
         self.up = _Direction(up_bytes_per_s or bytes_per_s, lat, up or Faults(), np.random.default_rng(seeds[1]),
@@ -103,6 +151,30 @@ class SimLink:
         board.on_upstream = self._from_device
         for t in self.down.faults.reset_at_s:
             self.sim_clock.call_at(int(t * 1e6), self._reset_now, isr=False)
+        self._events_rng = np.random.default_rng(seeds[2])
+        self._unplugged_until = -1
+        self._schedule("reset_rate", self._reset_now)
+        self._schedule("unplug_rate", self._unplug)
+
+    def _schedule(self, rate_name: str, action: Callable[[], None]) -> None:
+        """Run ``action`` at random times, ``down.faults.<rate_name>`` per simulated second on
+        average (read again each time: setting the rate to 0 stops it)."""
+        rate = getattr(self.down.faults, rate_name)
+        if rate <= 0:
+            return
+
+        def fire() -> None:
+            if not self._closed and getattr(self.down.faults, rate_name) > 0:
+                action()
+                self._schedule(rate_name, action)
+        delay = int(self._events_rng.exponential(1.0 / rate) * 1e6) + 1
+        self.sim_clock.call_at(self.sim_clock.now_us + delay, fire, isr=False)
+
+    def _unplug(self) -> None:
+        """The cable is out for unplug_s: bytes either way are lost; the replug powers the device up."""
+        self.down.stats.unplugs += 1
+        self._unplugged_until = self.sim_clock.now_us + int(self.down.faults.unplug_s * 1e6)
+        self.sim_clock.call_at(self._unplugged_until, self._reset_now, isr=False)
 
     def _reset_now(self) -> None:
         if not self._closed:
@@ -154,26 +226,12 @@ class SimLink:
                 d.stats.stalls += 1
             d.free_at_us = start + len(part) * 1e6 / d.bytes_per_s
             d.stats.sent += len(part)
-            faulty = self._corrupt(d, part)
+            if self.sim_clock.now_us < self._unplugged_until:
+                d.stats.lost_unplugged += len(part)
+                continue
+            faulty = corrupt(d.faults, d.rng, d.stats, part)
             arrival = int(math.ceil(d.free_at_us - 1e-6)) + d.latency_us
             self.sim_clock.call_at(arrival, lambda b=faulty, d=d: self._arrive(d, b), isr=isr)
-
-    def _corrupt(self, d: _Direction, part: bytes) -> bytes:
-        f = d.faults
-        if not (f.flip_rate or f.drop_rate or f.dup_rate):
-            return part
-        n = len(part)
-        a = np.frombuffer(part, dtype=np.uint8).copy()
-        flips = d.rng.random(n) < f.flip_rate
-        bits = d.rng.integers(0, 8, n).astype(np.uint8)
-        a[flips] ^= (np.uint8(1) << bits[flips])
-        drop = d.rng.random(n) < f.drop_rate
-        dup = d.rng.random(n) < f.dup_rate
-        d.stats.flipped += int(flips.sum())
-        d.stats.dropped += int(drop.sum())
-        d.stats.duplicated += int((dup & ~drop).sum())
-        reps = np.where(drop, 0, np.where(dup, 2, 1))
-        return np.repeat(a, reps).tobytes()
 
     def _arrive(self, d: _Direction, data: bytes) -> None:
         if d is self.down and d.faults.reset_after:
@@ -201,7 +259,8 @@ class StreamServer:
     """
 
     def __init__(self, board: SimBoard, *, listen: str | None = None, pty: bool = False, poll_s: float = 0.002,
-                 log: Callable[[str], None] = lambda msg: print(msg, file=sys.stderr, flush=True)) -> None:
+                 log: Callable[[str], None] = lambda msg: print(msg, file=sys.stderr, flush=True),
+                 down: Faults | None = None, up: Faults | None = None, seed: int = 0) -> None:
         if (listen is None) == (not pty):
             raise ValueError("give exactly one of listen='socket://host:port' or pty=True")
         self.board = board
@@ -210,6 +269,7 @@ class StreamServer:
         self._thread: threading.Thread | None = None
         self._conn: socket.socket | None = None
         self._peer: tuple = ("", 0)
+        self._unplugged_until = 0.0
         self._lsock: socket.socket | None = None
         self._master = self._slave = -1
         if pty:
@@ -231,9 +291,48 @@ class StreamServer:
             self.url = f"socket://{shown}:{self._lsock.getsockname()[1]}"
         self.log = log
         self.refused = 0  # connections turned away while another client owned the board
+        # fault injection as SimLink's, in wall-clock time (resets and unplugs: per second)
+        self.faults = {"down": down or Faults(), "up": up or Faults()}
+        for f in self.faults.values():
+            f.check()
+        self.stats = {"down": LinkStats(), "up": LinkStats()}
+        self._rng = np.random.default_rng(seed)
+        now = time.monotonic()
+        self._next_reset = now + self._gap(self.faults["down"].reset_rate)
+        self._next_unplug = now + self._gap(self.faults["down"].unplug_rate)
         board.on_upstream = self._send
 
+    def _gap(self, rate: float) -> float:
+        return float(self._rng.exponential(1.0 / rate)) if rate > 0 else math.inf
+
+    def _faulty(self, direction: str, data: bytes) -> bytes:
+        """Bytes of one direction after its stalls (the server sleeps) and byte faults."""
+        f, st = self.faults[direction], self.stats[direction]
+        st.sent += len(data)
+        if f.stall_prob and self._rng.random() < f.stall_prob:
+            st.stalls += 1
+            time.sleep(f.stall_s)
+        data = corrupt(f, self._rng, st, data)
+        st.delivered += len(data)
+        return data
+
+    def _timed_faults(self) -> None:
+        """Device resets and unplugs (the client is cut off and the board powers up) when due."""
+        now = time.monotonic()
+        f = self.faults["down"]
+        if now >= self._next_reset:
+            self._next_reset = now + self._gap(f.reset_rate)
+            self.stats["down"].resets += 1
+            self.board.reset()
+        if now >= self._next_unplug:
+            self._next_unplug = now + f.unplug_s + self._gap(f.unplug_rate)
+            self.stats["down"].unplugs += 1
+            self._drop_client()
+            self._unplugged_until = now + f.unplug_s
+            self.board.reset()
+
     def _send(self, data: bytes) -> None:
+        data = self._faulty("up", data)
         if self._master >= 0:
             try:
                 os.write(self._master, data)
@@ -281,13 +380,14 @@ class StreamServer:
             if self._conn is not None and self._conn in ready:  # the owner's bytes (or close) first
                 data = self._recv(self._conn)
                 if data:
-                    board.feed(data)
+                    board.feed(self._faulty("down", data))
             if self._master >= 0 and ready:
                 data = self._recv(self._master)
                 if data:
-                    board.feed(data)
+                    board.feed(self._faulty("down", data))
             if self._lsock is not None and self._lsock in ready:
                 self._accept()
+            self._timed_faults()
             with board.lock:
                 board.clock.run_until(max(board.clock.now_us, sim0 + int((time.monotonic() - t0) * 1e6)))
 
@@ -295,6 +395,9 @@ class StreamServer:
         """A serial port has one owner: a new client gets the board only if the last one is gone;
         otherwise it is closed at once and the refusal is logged."""
         conn, peer = self._lsock.accept()
+        if time.monotonic() < self._unplugged_until:  # the cable is still out
+            conn.close()
+            return
         if self._conn is not None and self._owner_alive():
             self.refused += 1
             self.log(f"hostsim: refused a connection from {peer[0]}:{peer[1]}: the board is in use "

@@ -54,3 +54,39 @@ def test_board_names_never_reach_exec_or_import(tmp_path, monkeypatch, name):
         open_display("sim:" + name)
     assert main(["--board", name, "--listen", "socket://127.0.0.1:0", "--headless"]) == 2
     assert not marker.exists()
+
+
+def test_random_resets_and_unplugs_are_survived_and_never_reported_good_when_wrong():
+    """SimLink reset_rate / unplug_rate: the device powers up afresh at random times (after an
+    unplug, bytes in flight are lost too); every "match" is true on the glass, and once the
+    faults stop the glass holds the last frame."""
+    from tinygl.hostsim.link import Faults
+    from tinygl.link.errors import LinkError
+
+    faults = Faults(reset_rate=4.0, unplug_rate=2.0, unplug_s=0.05)
+    with SimDisplay("pico-st7789", seed=2, bytes_per_s=1_000_000, down=faults) as d:
+        glass_at_done = {}  # the glass when the device sent FRAME_DONE (a reset may follow at once)
+        d.board.frame_listeners.append(lambda n, status: glass_at_done.__setitem__(n, d.board.crc32()))
+        rng = np.random.default_rng(5)
+        fb = noise(d, 0)
+        errors = matches = 0
+        while d.link.clock() < 3.0:
+            fb[rng.integers(0, 220):, rng.integers(0, 200):][:20, :40] = rng.integers(0, 65536, dtype=np.uint16)
+            try:
+                st = d.show(fb)
+                if st["status"] == "match":
+                    matches += 1
+                    assert glass_at_done[st["frame"]] == frame_crc32(fb)
+            except LinkError:
+                errors += 1
+        assert matches > 50
+        stats = d.link.stats["down"]
+        assert stats.resets >= 5 and stats.unplugs >= 2
+        d.link.down.faults = Faults()  # the faults stop
+        d.board.run_for(100)
+        for _ in range(3):
+            try:
+                d.show(fb)
+            except LinkError:
+                continue
+        assert d.board.crc32() == frame_crc32(fb)

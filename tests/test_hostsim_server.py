@@ -98,3 +98,45 @@ def test_bad_listen_urls_are_value_errors(url):
             StreamServer(board, listen=url)
     finally:
         board.close()
+
+
+def test_fault_spec_parses_both_directions_and_names_bad_keys():
+    from tinygl.hostsim.link import parse_faults
+
+    down, up = parse_faults("flip=1e-5, drop=2e-5,stall=0.001,stall_s=0.02,reset=0.5,unplug=0.25,unplug_s=0.1")
+    assert (down.flip_rate, down.drop_rate, down.stall_prob, down.reset_rate, down.unplug_rate) == \
+        (1e-5, 2e-5, 0.001, 0.5, 0.25)
+    assert (up.flip_rate, up.drop_rate, up.stall_s, up.reset_rate, up.unplug_rate) == (1e-5, 2e-5, 0.02, 0, 0)
+    for bad in ("flips=1", "flip", "flip=x", "flip=2"):
+        with pytest.raises(ValueError):
+            parse_faults(bad)
+
+
+def test_served_board_with_faults_still_lands_frames():
+    """hostsim --faults: bit flips and drops both ways on a real socket; the host recovers and
+    the glass ends up holding the last frame."""
+    import numpy as np
+
+    from tinygl.display.serial import SerialDisplay
+    from tinygl.gl.framebuffer import frame_crc32
+    from tinygl.hostsim.link import parse_faults
+
+    board = SimBoard("pico-st7789")
+    down, up = parse_faults("flip=2e-4,drop=2e-4")
+    server = StreamServer(board, listen="socket://127.0.0.1:0", down=down, up=up, seed=3, log=lambda m: None).start()
+    try:
+        rng = np.random.default_rng(1)
+        with SerialDisplay(server.url, ack_timeout=0.5) as d:
+            fb = rng.integers(0, 65536, (240, 240), dtype=np.uint16)
+            for _ in range(3):
+                d.show(fb)
+                fb[rng.integers(0, 200):, :40] = rng.integers(0, 65536, dtype=np.uint16)
+            d.show(fb)
+            d.show(fb)
+            with board.lock:
+                assert board.crc32() == frame_crc32(fb)
+        assert server.stats["down"].flipped + server.stats["down"].dropped > 0
+        assert server.stats["up"].sent > 0
+    finally:
+        server.stop()
+        board.close()
