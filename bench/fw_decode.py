@@ -31,7 +31,8 @@ sys.path[:0] = [str(_REPO), str(_REPO / "tests"), str(_REPO / "bench")]
 
 from tinygl.firmware import tglwire as w  # noqa: E402
 from firmware_fakes import Board, Firmware  # noqa: E402
-from link import cube_frames  # noqa: E402
+from link import CASES, cube_frames  # noqa: E402
+from tinygl.link.encoder import Encoder  # noqa: E402
 from tinygl.link import bands  # noqa: E402
 
 SIZE = 240
@@ -73,11 +74,33 @@ def stream(img: np.ndarray, frames: int, use_delta: bool) -> tuple[bytes, int]:
     return bytes(out), rects
 
 
-def run_cpython(data: bytes) -> float:
+def animation_stream(case: str, frames: int, version: int) -> tuple[bytes, int]:
+    """HELLO offering ``version``, then the delta frames of a bench/link.py animation as the host
+    encoder sends them (RECT packets for v1, RECTS for v2); returns the stream and the length of
+    its part up to the first (full) frame's FRAME_END, which is fed untimed."""
+    out = bytearray(w.build_packet(w.HELLO, 0, w.pack_hello(1, version, 1)))
+    enc = Encoder(SIZE, SIZE, encodings=w.ENCMASK_RAW | w.ENCMASK_RLE | w.ENCMASK_SOLID | w.ENCMASK_DELTA,
+                  version=version)
+    seq = 0
+    first = 0
+    for n, img in enumerate(CASES[case](frames + 1)):
+        ef = enc.encode(img)
+        for ptype, payload in ef.packets:
+            out += w.build_packet(ptype, seq, payload)
+            seq += 1
+        out += w.build_packet(w.FRAME_END, seq, w.pack_frame_end(n, ef.crc))
+        seq += 1
+        if n == 0:
+            first = len(out)
+    return bytes(out), first
+
+
+def run_cpython(data: bytes, untimed: int = 0) -> float:
     fw = Firmware(Board(panel_cs=-1, panel_dc=-1))  # CS never low: bus writes are dropped
     dev = fw.module("device").Device(fw.module("boards").load("pico_st7789"), lambda b: None)
+    dev.feed(data[:untimed])
     t0 = perf_counter()
-    for i in range(0, len(data), 4096):
+    for i in range(untimed, len(data), 4096):
         dev.feed(data[i:i + 4096])
     return (perf_counter() - t0) * 1e3
 
@@ -87,14 +110,16 @@ import boards, device, time
 board = boards.load("pico_st7789")
 dev = device.Device(board, lambda b: None)
 data = open("/job/stream.bin", "rb").read()
+untimed = int(open("/job/untimed.txt").read())
+dev.feed(data[:untimed])
 t0 = time.ticks_us()
-for i in range(0, len(data), 4096):
+for i in range(untimed, len(data), 4096):
     dev.feed(data[i:i + 4096])
 print(time.ticks_diff(time.ticks_us(), t0) / 1000)
 """
 
 
-def run_wasm(data: bytes) -> float | None:
+def run_wasm(data: bytes, untimed: int = 0) -> float | None:
     node = shutil.which("node")
     if node is None or not (HARNESS / "node_modules").exists():
         return None
@@ -103,6 +128,7 @@ def run_wasm(data: bytes) -> float | None:
         shutil.copy(HARNESS / "fake_machine.py", job / "machine.py")
         (job / "job.py").write_text(WASM_JOB)
         (job / "stream.bin").write_bytes(data)
+        (job / "untimed.txt").write_text(str(untimed))
         r = subprocess.run([node, str(HARNESS / "run.mjs"), str(_REPO / "firmware"), str(job)],
                            capture_output=True, text=True, timeout=600, check=True)
         return float(r.stdout.split()[-1])
@@ -112,7 +138,23 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--frames", type=int, default=5)
     ap.add_argument("--no-wasm", action="store_true")
+    ap.add_argument("--animation", action="append", choices=sorted(CASES),
+                    help="instead of full frames: the delta frames of a bench/link.py animation, v1 and v2")
     args = ap.parse_args()
+    if args.animation:
+        for case in args.animation:
+            for version in (1, 2):
+                data, first = animation_stream(case, args.frames, version)
+                runs = [("cpython", run_cpython(data, first))]
+                if not args.no_wasm:
+                    runs.append(("micropython-wasm", run_wasm(data, first)))
+                for runtime, ms in runs:
+                    if ms is not None:
+                        print(json.dumps({"case": case, "protocol": version, "runtime": runtime,
+                                          "frames": args.frames,
+                                          "wire_bytes_per_frame": (len(data) - first) // args.frames,
+                                          "ms_per_frame": round(ms / args.frames, 2)}), flush=True)
+        return
     for name, (img, use_delta) in images().items():
         data, rects = stream(img, args.frames, use_delta)
         runs = [("cpython", run_cpython(data))]
