@@ -17,6 +17,11 @@ rate. Byte counts are deterministic; encode_ms is wall-clock time on this machin
 - sim_fps: frames per second actually reached through hostsim (SimDisplay: the pico-st7789
   firmware behind a SimLink of that rate with 1 ms latency), in simulated time; below ``fps``
   when many small packets make the 4-packet window and the round trip the limit.
+- encode_ms (wall clock) and encode_cpu_ms (this thread's CPU time, which a loaded machine
+  inflates less) per frame: Encoder.encode plus packing the bands into packets; with
+  loadavg_1min, since other work on the machine shows in both.
+- protocol: 1 (a RECT packet per band) or 2 (RECTS packets holding many bands); rects and
+  packets are the means per frame.
 - encodings: the RECT encodings the encoder used (DELTA only when the encoder is given a device
   mask with tglwire.ENCMASK_DELTA, as the firmware announces).
 - ``*_nodither`` cases: the same animation with gl.disable(gl.DITHER) (the book's programs run
@@ -29,8 +34,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
-from time import perf_counter
+from time import perf_counter, thread_time
 
 import numpy as np
 
@@ -210,12 +216,13 @@ def measure(frames: list[np.ndarray], version: int) -> dict:
         _ = warm.encode(fb).packets
     enc = Encoder(SIZE, SIZE, encodings=DEVICE_ENCODINGS, version=version)
     enc.encode(frames[0])
-    ours, grid, ms, used, rects, packets = [], [], [], set(), [], []
+    ours, grid, ms, cpu, used, rects, packets = [], [], [], [], set(), [], []
     for prev, fb in zip(frames, frames[1:]):
-        t0 = perf_counter()
+        t0, c0 = perf_counter(), thread_time()
         f = enc.encode(fb)
         n_packets = len(f.packets)
         ms.append((perf_counter() - t0) * 1e3)
+        cpu.append((thread_time() - c0) * 1e3)
         used.update(f.table[:, 4].tolist())
         ours.append(f.wire_bytes + FRAME_END_BYTES)
         grid.append(grid_bytes(prev, fb))
@@ -224,6 +231,7 @@ def measure(frames: list[np.ndarray], version: int) -> dict:
     return {"bytes_per_frame": float(np.mean(ours)), "max_bytes": int(max(ours)),
             "full_bytes": SIZE * SIZE * 2, "grid_bytes": float(np.mean(grid)), "encode_ms": float(np.mean(ms)),
             "encode_ms_median": float(np.median(ms)), "encode_ms_max": float(max(ms)),
+            "encode_cpu_ms_median": float(np.median(cpu)), "encode_cpu_ms_max": float(max(cpu)),
             "encodings": sorted(ENC_NAMES[e] for e in used),
             "rects": float(np.mean(rects)), "packets": float(np.mean(packets))}
 
@@ -284,6 +292,9 @@ def report(case: str, frames: list[np.ndarray], version: int, links, with_sim: b
                           "fps": round(fps, 2), "encode_ms": round(m["encode_ms"], 3),
                           "encode_ms_median": round(m["encode_ms_median"], 3),
                           "encode_ms_max": round(m["encode_ms_max"], 3),
+                          "encode_cpu_ms_median": round(m["encode_cpu_ms_median"], 3),
+                          "encode_cpu_ms_max": round(m["encode_cpu_ms_max"], 3),
+                          "loadavg_1min": round(os.getloadavg()[0], 2),
                           "rects": round(m["rects"], 1), "packets": round(m["packets"], 1),
                           "lag_frames": lag_frames(frames, bps, version),
                           "sim_fps": round(sim_fps(frames, bps, version), 2) if with_sim else None,
