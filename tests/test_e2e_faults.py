@@ -140,9 +140,11 @@ def test_reset_mid_frame_under_drops():
         settle(d, frames[3])
 
 
-def test_frame_cut_off_by_a_dead_link_is_resent_in_full():
+def test_frame_cut_off_by_a_dead_link_is_resent_in_full(monkeypatch):
     """The link dies mid-frame (LinkTimeout); once it is back, the next show() re-handshakes and
-    the glass holds the frame, although the host's copy had already taken it."""
+    the glass holds the frame, although the host's copy had already taken it. (Protocol v1, whose
+    small RECT packets let 900 bytes draw part of the frame; a v2 RECTS packet is larger.)"""
+    monkeypatch.setattr(w, "MAX_VERSION", 1)
     with SimDisplay("esp32s3-st7789", seed=3, ack_timeout=0.05, max_retries=3, **LINK) as d:
         frames = list(animation(d.height, d.width, 3, seed=7))
         show_checked(d, frames[0])
