@@ -100,7 +100,7 @@ def candidate_ports() -> list[str]:
 
 
 def detect(candidates: list[str] | None = None, baudrate: int = DEFAULT_BAUD, timeout: float = 0.3) -> str:
-    """The first port answering HELLO with a v1 INFO; LinkError listing what was tried otherwise."""
+    """The first port answering HELLO with an INFO; LinkError listing what was tried otherwise."""
     tried = []
     for url in candidate_ports() if candidates is None else candidates:
         try:
