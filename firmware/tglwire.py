@@ -20,7 +20,6 @@ except ImportError:  # MicroPython
 
 MIN_VERSION = const(1)  # the protocol versions this module speaks (both ends use it)
 MAX_VERSION = const(2)  # v2 adds RECTS (several rectangles in one packet)
-PROTOCOL_VERSION = MAX_VERSION
 
 # --- framing ---------------------------------------------------------------------------
 MAGIC0 = const(0x54)  # "T"
@@ -663,7 +662,7 @@ def _pack_str(s):
 
 def pack_info(flags, width, height, rotation, rx_buffer_bytes, max_payload, window,
               encodings, inputs, session, firmware, board, panel,
-              version=PROTOCOL_VERSION, pixel_format=PIXFMT_RGB565_BE, versions=None):
+              version=MIN_VERSION, pixel_format=PIXFMT_RGB565_BE, versions=None):
     """INFO payload; ``versions`` (min, max) the device speaks, appended after the strings
     (a device without them speaks ``version`` only)."""
     lo, hi = versions if versions is not None else (version, version)
