@@ -1,4 +1,4 @@
-"""tinygl wire protocol v1: packet framing, constants, reference RLE and DELTA codecs and payload helpers.
+"""tinygl wire protocol v1 and v2: packet framing, constants, reference RLE and DELTA codecs and payload helpers.
 
 One module for both ends of the link: it runs unchanged on CPython (host, imported as
 ``from tinygl.firmware import tglwire``) and MicroPython (device, imported as ``import tglwire``), so
@@ -18,7 +18,8 @@ try:
 except ImportError:  # MicroPython
     from binascii import crc32
 
-PROTOCOL_VERSION = const(1)
+MIN_VERSION = const(1)  # the protocol versions this module speaks (both ends use it)
+MAX_VERSION = const(2)  # v2 adds RECTS (several rectangles in one packet)
 
 # --- framing ---------------------------------------------------------------------------
 MAGIC0 = const(0x54)  # "T"
@@ -33,6 +34,7 @@ HELLO = const(0x01)
 UP_ACK = const(0x02)
 RECT = const(0x10)
 FRAME_END = const(0x11)
+RECTS = const(0x12)  # v2 only
 BACKLIGHT = const(0x20)
 ROTATION = const(0x21)
 SLEEP = const(0x22)
@@ -48,7 +50,7 @@ ERROR = const(0x86)
 EVENT = const(0x90)
 
 # Host->device types that are sequenced (go-back-N); HELLO and UP_ACK are not.
-SEQUENCED_TYPES = (RECT, FRAME_END, BACKLIGHT, ROTATION, SLEEP, PING)
+SEQUENCED_TYPES = (RECT, FRAME_END, RECTS, BACKLIGHT, ROTATION, SLEEP, PING)
 
 # --- RECT encodings and their bits in INFO.encodings ------------------------------------
 ENC_RAW = const(0)
@@ -60,10 +62,12 @@ ENCMASK_RLE = const(2)
 ENCMASK_SOLID = const(4)
 ENCMASK_DELTA = const(8)
 RECT_HEADER_SIZE = const(9)  # <HHHHB x, y, w, h, encoding
+RECTS_ENTRY_SIZE = const(11)  # <HHHHBH x, y, w, h, encoding, data length: one rectangle of a RECTS
 
 # --- INFO -------------------------------------------------------------------------------------
 INFO_BOOT = const(1)  # sent unsolicited after boot/reset
 INFO_CHECKS_CRC = const(2)  # device keeps a shadow frame and checks FRAME_END CRCs
+INFO_REFUSED = const(4)  # answer to a HELLO whose version range the device cannot speak
 PIXFMT_RGB565_BE = const(1)
 INPUT_TOUCH = const(1)
 INPUT_JOYSTICK = const(2)
@@ -102,6 +106,16 @@ DEFAULT_MAX_PAYLOAD = const(2048)
 DEFAULT_WINDOW = const(4)
 DEFAULT_RX_BUFFER = const(8192)
 UPSTREAM_MAX_PAYLOAD = const(512)  # device -> host payloads never exceed this
+# What a host accepts in INFO (docs/protocol.md "Bounds"): the largest glass of the supported
+# controllers is 240x320 (ST7789 and ILI9341 frame memory), a RECT payload must hold its header
+# and one pixel, the length field is 16 bits, the window and credits are u8.
+MAX_SIDE = const(320)
+MAX_PIXELS = const(76800)
+MIN_MAX_PAYLOAD = const(11)
+MAX_MAX_PAYLOAD = const(65535)
+MAX_RX_BUFFER = const(1048576)
+MAX_BUTTONS = const(32)  # button indices 0..31
+JOYSTICK_MAX = const(32767)  # joystick axes in -32767..32767
 EVENT_QUEUE_LEN = const(16)  # unacknowledged events the device keeps
 EVENT_RESEND_MS = const(250)  # device re-sends unacknowledged events this often
 
@@ -190,6 +204,10 @@ def check_header(buf, off):
     return n
 
 
+CRC_CREDIT_PER_BYTE = const(2)  # CRC-32 bytes the parser may compute per byte received
+CRC_CREDIT_PACKETS = const(4)  # credit saved up to this many largest packets
+
+
 class Parser:
     """Streaming packet parser over one preallocated buffer.
 
@@ -199,6 +217,11 @@ class Parser:
     ``packets(data)`` does both for data of any length. Bad packets are counted
     (header_errors, crc_errors, oversize_errors, skipped_bytes) and the scan resumes one byte
     after the bad packet's magic, so one corruption never loses the following packet.
+
+    The CRC work is bounded: every received byte earns CRC_CREDIT_PER_BYTE bytes of CRC (saved
+    up to CRC_CREDIT_PACKETS largest packets) and each CRC check spends its length. Forged
+    headers with a valid hcheck in every few bytes would otherwise cost about 200 CRC bytes per
+    byte received; without credit such a candidate is skipped (``crc_skipped``).
     """
 
     def __init__(self, max_payload=DEFAULT_MAX_PAYLOAD, size=0):
@@ -215,10 +238,17 @@ class Parser:
         self.crc_errors = 0
         self.oversize_errors = 0
         self.skipped_bytes = 0
+        self.crc_skipped = 0
+        self._credit_max = CRC_CREDIT_PACKETS * self._need
+        self._credit = self._credit_max
 
     def errors(self):
-        """Total count of rejected packets (bad header, bad CRC, oversized)."""
-        return self.header_errors + self.crc_errors + self.oversize_errors
+        """Total count of rejected packets (bad header, bad CRC, oversized, no CRC credit)."""
+        return self.header_errors + self.crc_errors + self.oversize_errors + self.crc_skipped
+
+    def _earn(self, n):
+        c = self._credit + CRC_CREDIT_PER_BYTE * n
+        self._credit = c if c < self._credit_max else self._credit_max
 
     def reset(self):
         """Drop any buffered bytes (e.g. on re-handshake)."""
@@ -248,6 +278,7 @@ class Parser:
     def commit(self, n):
         """Account for n bytes written into space()."""
         self._end += n
+        self._earn(n)
 
     def feed(self, data):
         """Copy as much of data as fits; return the number of bytes taken."""
@@ -258,6 +289,7 @@ class Parser:
             n = free
         self.buf[self._end:self._end + n] = data[:n] if n < len(data) else data
         self._end += n
+        self._earn(n)
         return n
 
     def next_packet(self):
@@ -291,6 +323,12 @@ class Parser:
                 self._start = s
                 return None
             body = HEADER_SIZE + n
+            if self._credit < body:
+                self.crc_skipped += 1
+                s += 1
+                self.skipped_bytes += 1
+                continue
+            self._credit -= body
             want = struct.unpack_from("<I", buf, s + body)[0]
             if crc32(self._mv[s:s + body]) & 0xFFFFFFFF != want:
                 self.crc_errors += 1
@@ -568,6 +606,27 @@ def unpack_rect_header(p):
     return struct.unpack_from("<HHHHB", p, 0)
 
 
+def pack_rects_entry(x, y, w, h, encoding, n):
+    """The 11-byte header of one rectangle inside a RECTS payload; its n data bytes follow it."""
+    return struct.pack("<HHHHBH", x, y, w, h, encoding, n)
+
+
+def rects_entries(p):
+    """Generator over a RECTS payload: (x, y, w, h, encoding, data_offset, data_end) per rectangle,
+    in order. Raises ValueError where an entry header or its data runs past the payload."""
+    off = 0
+    end = len(p)
+    while off < end:
+        if off + RECTS_ENTRY_SIZE > end:
+            raise ValueError("RECTS entry header truncated at byte %d" % off)
+        x, y, w, h, enc, n = struct.unpack_from("<HHHHBH", p, off)
+        off += RECTS_ENTRY_SIZE
+        if off + n > end:
+            raise ValueError("RECTS entry data (%d bytes) overruns the payload" % n)
+        yield x, y, w, h, enc, off, off + n
+        off += n
+
+
 def pack_frame_end(frame_no, frame_crc):
     return struct.pack("<II", frame_no & 0xFFFFFFFF, frame_crc & 0xFFFFFFFF)
 
@@ -603,11 +662,20 @@ def _pack_str(s):
 
 def pack_info(flags, width, height, rotation, rx_buffer_bytes, max_payload, window,
               encodings, inputs, session, firmware, board, panel,
-              version=PROTOCOL_VERSION, pixel_format=PIXFMT_RGB565_BE):
+              version=MIN_VERSION, pixel_format=PIXFMT_RGB565_BE, versions=None):
+    """INFO payload; ``versions`` (min, max) the device speaks, appended after the strings
+    (a device without them speaks ``version`` only)."""
+    lo, hi = versions if versions is not None else (version, version)
     return (struct.pack("<BBHHBBIHBBBI", version, flags, width, height, rotation, pixel_format,
                         rx_buffer_bytes, max_payload, window, encodings, inputs,
                         session & 0xFFFFFFFF)
-            + _pack_str(firmware) + _pack_str(board) + _pack_str(panel))
+            + _pack_str(firmware) + _pack_str(board) + _pack_str(panel) + bytes((lo, hi)))
+
+
+def negotiate(host_min, host_max, dev_min=MIN_VERSION, dev_max=MAX_VERSION):
+    """The highest version both ranges contain, or 0 if they do not overlap."""
+    v = host_max if host_max < dev_max else dev_max
+    return v if v >= host_min and v >= dev_min else 0
 
 
 def _decode_text(b):
@@ -634,6 +702,12 @@ def unpack_info(p):
             raise ValueError("INFO payload truncated in string %r" % key)
         info[key] = _decode_text(p[off:off + n])
         off += n
+    if off + 2 <= len(p):
+        info["min_version"], info["max_version"] = p[off], p[off + 1]
+    elif off < len(p):
+        raise ValueError("INFO payload truncated in its version range")
+    else:  # a device from before version negotiation: it speaks what it announced
+        info["min_version"] = info["max_version"] = info["version"]
     return info
 
 

@@ -16,7 +16,7 @@ import threading
 from tinygl.hostsim.board import SimBoard, board_names
 from tinygl.hostsim.capture import FrameCapture, GifRecorder
 from tinygl.hostsim.control import start_inputs
-from tinygl.hostsim.link import StreamServer
+from tinygl.hostsim.link import StreamServer, parse_faults
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
@@ -34,6 +34,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--input", metavar="FILE", help="timed gestures, one JSON line each (hostsim/script.py), "
                                                    "counted from when the first client connects")
     p.add_argument("--control", metavar="URL", help="socket://HOST:PORT accepting gesture lines while serving")
+    p.add_argument("--faults", metavar="SPEC", default="",
+                   help="inject faults, e.g. flip=1e-5,drop=1e-5,stall=1e-3,stall_s=0.02,reset=0.01,unplug=0.005 "
+                        "(per byte both ways; stall per chunk; reset and unplug per second; docs/hostsim.md)")
     return p.parse_args(argv)
 
 
@@ -41,7 +44,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     try:
         board = SimBoard(args.board, seed=args.seed, touch_driver=args.touch, tick_us=2_000)
-        server = StreamServer(board, listen=args.listen, pty=args.pty)
+        down, up = parse_faults(args.faults)
+        server = StreamServer(board, listen=args.listen, pty=args.pty, down=down, up=up, seed=args.seed)
     except (ValueError, OSError) as e:
         print(f"hostsim: {e}", file=sys.stderr)
         return 2
@@ -81,6 +85,8 @@ def main(argv: list[str] | None = None) -> int:
             gif.save(args.gif)
         if capture is not None:
             print(f"hostsim: captured {capture.count} frames in {args.capture}", flush=True)
+        if args.faults:
+            print(f"hostsim: faults injected: {server.stats}", flush=True)
         board.close()
     return 0
 
