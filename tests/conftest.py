@@ -1,5 +1,9 @@
 """Shared test configuration: make tests/ importable (golden.py, reference/) and keep hypothesis quick."""
+import os
+import shutil
+import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -25,3 +29,31 @@ def pytest_report_header(config) -> str:
     from reference import llvmpipe
 
     return f"reference: {llvmpipe.version()} (TINYGL_REQUIRE_REFERENCE={llvmpipe.os.environ.get(llvmpipe.REQUIRE_ENV, '0')})"
+
+
+@pytest.fixture(scope="session")
+def xdisplay():
+    """One Xvfb per test process: Tk keeps its X connection after a window is destroyed, and a
+    second server started after the first one died made the next Tk window exit the process."""
+    if shutil.which("Xvfb") is None:
+        pytest.skip("Xvfb is not installed (CI installs the xvfb package; apt-get install xvfb)")
+    base = 90 + os.getpid() % 100            # parallel test workers pick different displays
+    n = next(d for d in range(base, base + 100)
+             if not Path(f"/tmp/.X11-unix/X{d}").exists() and not Path(f"/tmp/.X{d}-lock").exists())
+    proc = subprocess.Popen(["Xvfb", f":{n}", "-screen", "0", "800x600x24", "-nolisten", "tcp"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 10
+    while not Path(f"/tmp/.X11-unix/X{n}").exists():
+        if proc.poll() is not None or time.monotonic() > deadline:
+            proc.kill()
+            pytest.skip(f"Xvfb :{n} did not start")
+        time.sleep(0.05)
+    old = os.environ.get("DISPLAY")
+    os.environ["DISPLAY"] = f":{n}"
+    yield f":{n}"
+    if old is None:
+        os.environ.pop("DISPLAY", None)
+    else:
+        os.environ["DISPLAY"] = old
+    proc.terminate()
+    proc.wait(5)

@@ -1,40 +1,9 @@
 """The viewer window under Xvfb: shows the glass at zoom, mouse = touch, keys = joystick and buttons."""
-import os
-import shutil
-import subprocess
-import time
-from pathlib import Path
 
 import pytest
 
 from tinygl.firmware import tglwire as w
 from tinygl.hostsim.board import SimBoard
-
-
-@pytest.fixture(scope="module")
-def xdisplay():
-    if shutil.which("Xvfb") is None:
-        pytest.skip("Xvfb is not installed (CI installs the xvfb package; apt-get install xvfb)")
-    base = 90 + os.getpid() % 100            # parallel test workers pick different displays
-    n = next(d for d in range(base, base + 100)
-             if not Path(f"/tmp/.X11-unix/X{d}").exists() and not Path(f"/tmp/.X{d}-lock").exists())
-    proc = subprocess.Popen(["Xvfb", f":{n}", "-screen", "0", "800x600x24", "-nolisten", "tcp"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 10
-    while not Path(f"/tmp/.X11-unix/X{n}").exists():
-        if proc.poll() is not None or time.monotonic() > deadline:
-            proc.kill()
-            pytest.skip(f"Xvfb :{n} did not start")
-        time.sleep(0.05)
-    old = os.environ.get("DISPLAY")
-    os.environ["DISPLAY"] = f":{n}"
-    yield f":{n}"
-    if old is None:
-        os.environ.pop("DISPLAY", None)
-    else:
-        os.environ["DISPLAY"] = old
-    proc.terminate()
-    proc.wait(5)
 
 
 def draw_frame(board):

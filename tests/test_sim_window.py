@@ -1,13 +1,11 @@
 """--display "sim:BOARD?window=1": a live Tk window of the simulated glass in the same process, the
 mouse as the finger and the keys as buttons, reaching an example through the firmware (Xvfb)."""
-from test_hostsim_viewer import xdisplay  # noqa: F401  (the Xvfb fixture)
-
 import tinygl
 from tinygl.app import load_example
 from tinygl.display import open_display
 
 
-def test_window_mouse_taps_reach_the_example(xdisplay):  # noqa: F811
+def test_window_mouse_taps_reach_the_example(xdisplay):
     with open_display("sim:pico-st7789?window=1&zoom=2") as d:
         v = d.viewer
         assert v is not None and not d.window_closed
