@@ -12,9 +12,11 @@ Everything here is elementwise arithmetic summed in a fixed order: no BLAS, no `
 from __future__ import annotations
 
 import math
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
+
+from tinygl.shaders import libm
 
 __all__ = [
     "mul", "matmul", "vecmul", "dot", "cross", "length", "distance", "normalize", "reflect",
@@ -186,22 +188,6 @@ def min(x: ArrayLike, y: ArrayLike) -> np.ndarray:  # noqa: A001 - GLSL's name
     return np.minimum(_f(x), _f(y))
 
 
-def _libm_elementwise(fn: Callable[..., float], nargs: int, at_zero: float = -math.inf) -> np.ufunc:
-    """A numpy ufunc calling C's libm through ``math`` per element, with IEEE results instead of
-    Python's exceptions: overflow gives inf with the result's sign (that of fn at a unit first
-    argument of the same sign), a domain error at a zero first argument ``at_zero`` (log(0) = -inf,
-    pow(0, -1) = inf), any other domain error NaN."""
-    def safe(*xs: float) -> float:
-        try:
-            return fn(*xs)
-        except OverflowError:
-            return math.copysign(math.inf, fn(math.copysign(1.0, xs[0]), *xs[1:]))
-        except ValueError:
-            return at_zero if xs[0] == 0 else math.nan
-    return np.frompyfunc(safe, nargs, 1)
-
-
-_POW = _libm_elementwise(math.pow, 2, at_zero=math.inf)
 _MAX_SQUARING_EXPONENT = 1 << 16
 
 
@@ -209,7 +195,7 @@ def pow(x: ArrayLike, y: ArrayLike) -> np.ndarray:  # noqa: A001 - GLSL's name
     """GLSL pow, x ** y elementwise; as in GLSL, x < 0 is undefined (NaN here), so clamp first.
 
     An integer scalar exponent (a shininess of 20, say) is done by repeated squaring and a
-    fractional one by C's pow per element: numpy's SIMD power can differ by an ulp between CPUs.
+    fractional one by C's pow per element (compiled): numpy's SIMD power can differ by an ulp between CPUs.
     """
     base, e = _f(x), _f(y)
     with np.errstate(all="ignore"):  # overflow to inf, 0 ** -n = inf: IEEE results, not errors
@@ -227,7 +213,7 @@ def pow(x: ArrayLike, y: ArrayLike) -> np.ndarray:  # noqa: A001 - GLSL's name
             if result is base:
                 result = base.copy()
             return 1.0 / result if float(e) < 0 else result
-        return np.asarray(_POW(base, e), dtype=np.float64)
+        return np.asarray(libm.UPOW(base, e), dtype=np.float64)
 
 
 def fract(x: ArrayLike) -> np.ndarray:
@@ -242,20 +228,14 @@ def mod(x: ArrayLike, y: ArrayLike) -> np.ndarray:
     return a - b * np.floor(a / b)
 
 
-_SIN, _COS, _TAN = (_libm_elementwise(f, 1) for f in (math.sin, math.cos, math.tan))
-_ASIN, _ACOS, _ATAN, _ATAN2 = (_libm_elementwise(math.asin, 1), _libm_elementwise(math.acos, 1),
-                               _libm_elementwise(math.atan, 1), _libm_elementwise(math.atan2, 2))
-_EXP, _LOG, _EXP2, _LOG2 = (_libm_elementwise(f, 1) for f in (math.exp, math.log, math.exp2, math.log2))
-
-
-def _call_libm(ufunc: np.ufunc, *args: ArrayLike) -> np.ndarray:
+def _call_libm(ufunc: Any, *args: ArrayLike) -> np.ndarray:
+    """ufunc over float64 arrays with IEEE results (inf, NaN) and no warnings."""
     with np.errstate(all="ignore"):
         return np.asarray(ufunc(*(_f(a) for a in args)), dtype=np.float64)
 
 
-# Angle and exponential functions (GLSL ES 8.1, 8.2). They call C's libm per element rather than
-# numpy's SIMD kernels, whose last bit depends on the CPU; this is slower, so keep them off
-# per-fragment paths where you can.
+# Angle and exponential functions (GLSL ES 8.1, 8.2): compiled loops calling C's libm per element
+# (tinygl.shaders.libm) rather than numpy's SIMD kernels, whose last bit depends on the CPU.
 
 def radians(deg: ArrayLike) -> np.ndarray:
     """pi / 180 * degrees."""
@@ -269,52 +249,52 @@ def degrees(rad: ArrayLike) -> np.ndarray:
 
 def sin(x: ArrayLike) -> np.ndarray:
     """Sine of radians, elementwise (libm)."""
-    return _call_libm(_SIN, x)
+    return _call_libm(libm.USIN, x)
 
 
 def cos(x: ArrayLike) -> np.ndarray:
     """Cosine of radians, elementwise (libm)."""
-    return _call_libm(_COS, x)
+    return _call_libm(libm.UCOS, x)
 
 
 def tan(x: ArrayLike) -> np.ndarray:
     """Tangent of radians, elementwise (libm)."""
-    return _call_libm(_TAN, x)
+    return _call_libm(libm.UTAN, x)
 
 
 def asin(x: ArrayLike) -> np.ndarray:
     """Arc sine in [-pi/2, pi/2]; NaN for |x| > 1 (undefined in GLSL)."""
-    return _call_libm(_ASIN, x)
+    return _call_libm(libm.UASIN, x)
 
 
 def acos(x: ArrayLike) -> np.ndarray:
     """Arc cosine in [0, pi]; NaN for |x| > 1 (undefined in GLSL)."""
-    return _call_libm(_ACOS, x)
+    return _call_libm(libm.UACOS, x)
 
 
 def atan(y: ArrayLike, x: ArrayLike | None = None) -> np.ndarray:
     """GLSL atan(y_over_x), or atan(y, x) in [-pi, pi] using both signs for the quadrant."""
-    return _call_libm(_ATAN, y) if x is None else _call_libm(_ATAN2, y, x)
+    return _call_libm(libm.UATAN, y) if x is None else _call_libm(libm.UATAN2, y, x)
 
 
 def exp(x: ArrayLike) -> np.ndarray:
     """e ** x, elementwise (libm); inf on overflow."""
-    return _call_libm(_EXP, x)
+    return _call_libm(libm.UEXP, x)
 
 
 def log(x: ArrayLike) -> np.ndarray:
     """Natural logarithm (libm); -inf at 0, NaN below (undefined in GLSL)."""
-    return _call_libm(_LOG, x)
+    return _call_libm(libm.ULOG, x)
 
 
 def exp2(x: ArrayLike) -> np.ndarray:
     """2 ** x, elementwise (libm); inf on overflow."""
-    return _call_libm(_EXP2, x)
+    return _call_libm(libm.UEXP2, x)
 
 
 def log2(x: ArrayLike) -> np.ndarray:
     """Base-2 logarithm (libm); -inf at 0, NaN below (undefined in GLSL)."""
-    return _call_libm(_LOG2, x)
+    return _call_libm(libm.ULOG2, x)
 
 
 def sqrt(x: ArrayLike) -> np.ndarray:
