@@ -18,7 +18,7 @@ class PipelineRecorder:
         self.draws: list[dict] = []
         self.clears: list[dict] = []
 
-    def draw(self, program, attributes, uniforms, mode, indices, state, fb) -> None:
+    def draw(self, program, attributes, uniforms, mode, indices, state, fb, context=None) -> None:
         self.draws.append(dict(program=program, attributes=attributes, uniforms=uniforms, mode=mode,
                                indices=np.array(indices), state=state, fb=fb))
 
@@ -30,7 +30,8 @@ class PipelineRecorder:
 def recorder(monkeypatch: pytest.MonkeyPatch) -> PipelineRecorder:
     """The context's calls into the pipeline go to a PipelineRecorder for the test's duration."""
     rec = PipelineRecorder()
-    monkeypatch.setitem(sys.modules, "tinygl.pipeline.draw", types.SimpleNamespace(draw=rec.draw))
+    monkeypatch.setitem(sys.modules, "tinygl.pipeline.draw", types.SimpleNamespace(draw=rec.draw,
+                                                                                      DrawContext=object))
     monkeypatch.setitem(sys.modules, "tinygl.pipeline.ops", types.SimpleNamespace(clear=rec.clear))
     return rec
 

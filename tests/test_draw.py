@@ -47,11 +47,11 @@ def lit(fb):
     return sorted(zip(cols.tolist(), (fb.height - 1 - rows).tolist()))
 
 
-def run(program, pos, mode=E.TRIANGLES, indices=None, fb_state=None, **uniforms):
+def run(program, pos, mode=E.TRIANGLES, indices=None, fb_state=None, context=None, **uniforms):
     fb, state = fb_state or setup()
     pos = np.asarray(pos, dtype=float)
     idx = np.arange(len(pos)) if indices is None else np.asarray(indices)
-    D.draw(program, {"vPosition": pos}, uniforms, mode, idx, state, fb)
+    D.draw(program, {"vPosition": pos}, uniforms, mode, idx, state, fb, context=context)
     return fb
 
 
@@ -251,12 +251,9 @@ def test_redrawing_changed_vertices_in_place_is_not_stale(monkeypatch):
 
 
 def test_stage_times_are_collected_when_asked():
-    D.stage_times = {}
-    try:
-        run(Program(clip_vs, recording_fs([])), ndc(CORNER))
-        times = dict(D.stage_times)
-    finally:
-        D.stage_times = None
+    context = D.DrawContext(stage_times={})
+    run(Program(clip_vs, recording_fs([])), ndc(CORNER), context=context)
+    times = context.stage_times
     assert {"vertex", "clip", "raster", "fragment", "ops"} <= set(times)
     assert all(t >= 0 for t in times.values())
 

@@ -31,6 +31,8 @@ class DrawCalls(ErrorState):
     _bindings: dict[int, B.Buffer | None]  # buffer_objects.BufferObjects: the ELEMENT_ARRAY_BUFFER
     _attribs: list[VertexAttrib]  # vertex_arrays.VertexArrays
     _program: Program | None  # program_objects.ProgramObjects
+    # This context's tinygl.pipeline.draw.DrawContext (vertex reuse cache, stage timing), made on the first draw.
+    pipeline = None
 
     def drawArrays(self, mode: int, first: int, count: int) -> None:
         """Draw vertices first..first+count-1 as primitives of mode."""
@@ -103,9 +105,12 @@ class DrawCalls(ErrorState):
                       for name, location in program.attrib_locations.items()}
         uniforms = {name: np.copy(v) if isinstance(v, np.ndarray) else v
                     for name, v in program.uniform_values.items()}
-        from tinygl.pipeline.draw import draw  # looked up per call: tests swap in a recorder
+        from tinygl.pipeline import draw as pipeline  # looked up per call: tests swap in a recorder
 
-        draw(program, attributes, uniforms, mode, indices, snapshot(self._state), self.default_framebuffer)
+        if self.pipeline is None:
+            self.pipeline = pipeline.DrawContext()
+        pipeline.draw(program, attributes, uniforms, mode, indices, snapshot(self._state), self.default_framebuffer,
+                      context=self.pipeline)
 
 
 def _attribute_rows(attrib: VertexAttrib, width: int, first: int, count: int) -> np.ndarray:

@@ -1,31 +1,44 @@
 """One draw call through the whole pipeline: vertex -> assembly -> clip -> window -> raster -> fragment -> ops.
 
-``draw`` is what gl.drawArrays/drawElements call after validating their arguments. Set
-``stage_times`` to a dict to have each draw add its seconds per stage to it (for bench/ scripts);
-left at None, timing costs nothing.
+``draw`` is what gl.drawArrays/drawElements call after validating their arguments, with the context's
+:class:`DrawContext` (what the pipeline keeps between one context's draws). Set its ``stage_times`` to a
+dict to have each draw add its seconds per stage to it (for bench/ scripts); left at None, timing costs
+nothing. A program whose fragment shader is compiled (tinygl.shaders.compiled) draws triangles through
+the fused loop (tinygl.pipeline.fused); everything else takes the batch path.
 """
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, field, replace
 from time import perf_counter
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from tinygl.pipeline import assemble as A
+from tinygl.pipeline import fused
 from tinygl.pipeline.clip import Geometry, Viewport, clip_and_project
 from tinygl.pipeline.fragment import shade_and_write
 from tinygl.pipeline.raster import (Fragments, early_depth_plane, rasterize_lines, rasterize_points,
                                    rasterize_triangles)
 from tinygl.core.state import RenderState
-from tinygl.pipeline.vertex import run_vertex_stage
+from tinygl.pipeline.vertex import VertexCache, run_vertex_stage
 
 if TYPE_CHECKING:
     from tinygl.core.targets import RenderTarget
     from tinygl.gl.program import Program
 
-# Accumulated seconds per stage ("vertex", "assemble", "clip", "raster", "fragment", "ops") when a dict.
-stage_times: dict[str, float] | None = None
+
+
+@dataclass
+class DrawContext:
+    """Per-context pipeline state: the vertex stage's reuse cache and optional stage timing.
+
+    ``stage_times``: accumulated seconds per stage ("assemble", "vertex", "clip", "raster", "fragment", "ops";
+    the fused path's whole triangle loop is "fused") when a dict.
+    """
+
+    vertex_cache: VertexCache = field(default_factory=VertexCache)
+    stage_times: dict[str, float] | None = None
 
 
 def _vertex_count(attributes: dict[str, np.ndarray], indices: np.ndarray) -> int:
@@ -36,9 +49,13 @@ def _vertex_count(attributes: dict[str, np.ndarray], indices: np.ndarray) -> int
 
 
 def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mode: int, indices: np.ndarray,
-         state: RenderState, fb: RenderTarget) -> None:
-    """Render ``indices`` (vertex ids into ``attributes``, in draw order) as primitives of ``mode`` into ``fb``."""
-    times = stage_times
+         state: RenderState, fb: RenderTarget, context: DrawContext | None = None) -> None:
+    """Render ``indices`` (vertex ids into ``attributes``, in draw order) as primitives of ``mode`` into ``fb``.
+
+    ``context`` is the calling GL context's DrawContext (a fresh one, remembering nothing, when None).
+    """
+    context = DrawContext() if context is None else context
+    times = context.stage_times
     clock = perf_counter() if times is not None else 0.0
 
     def lap(stage: str) -> None:
@@ -59,8 +76,14 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     n = _vertex_count(attributes, indices)
     if indices.min() < 0 or indices.max() >= n:
         raise ValueError(f"draw: vertex ids must lie in 0..{n - 1}, got {indices.min()}..{indices.max()}")
+    compiled_vs, compiled_fs = fused.is_compiled(program.vertex), fused.is_compiled(program.fragment)
+    module = uarr = None
+    if compiled_vs or compiled_fs:
+        module = fused.program_module(program)
+        uarr = fused.pack_uniforms(fused.uniform_layout(program.uniform_types), uniforms)
     lap("assemble")
-    verts = run_vertex_stage(program, attributes, uniforms, n)
+    verts = run_vertex_stage(program, attributes, uniforms, n, context.vertex_cache,
+                             (module, uarr) if compiled_vs else None)
     if verts.row is not None:
         prims = verts.row[prims]
     prims = A.drop_invalid(prims, verts.valid)
@@ -69,6 +92,13 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
     lap("clip")
     if geo.prims.shape[0] == 0:
+        return
+    if compiled_fs and kind == A.TRIANGLES:
+        nan_colors = fused.draw_triangles(module, np.take(geo.win, geo.prims, axis=0), np.take(geo.inv_w, geo.prims),
+                                          geo.prims, geo.varyings, uarr, state, fb)
+        lap("fused")
+        if nan_colors:
+            raise program.fragment.nan_error(nan_colors)
         return
     frags = _rasterize(kind, geo, verts.point_size, _with_discard_hint(state, program), fb)
     lap("raster")

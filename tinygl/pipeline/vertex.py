@@ -16,6 +16,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numba import njit
 
+from tinygl.pipeline import fused
+
 if TYPE_CHECKING:
     from tinygl.gl.program import Program
 
@@ -102,7 +104,21 @@ def _first_occurrences(words):
     return first[:count], inverse
 
 
-def distinct_vertices(attributes: dict[str, np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
+class VertexCache:
+    """What one context's vertex stage remembers between draws (never shared between contexts).
+
+    ``distinct``: the previous call's frozen attribute arrays (kept alive, so identity cannot be reused; [] if
+    any was not frozen), copies of its attribute bits, and its result: redrawing the same vertices skips the
+    hashing, and redrawing the same frozen arrays skips the comparison too. ``gathered``: the previous gather's
+    frozen source arrays ([] if any was not), the ``first`` it used, and its rows.
+    """
+
+    def __init__(self) -> None:
+        self.distinct: tuple = ([], [], None)
+        self.gathered: tuple = ([], None, [])
+
+
+def distinct_vertices(attributes: dict[str, np.ndarray], cache: VertexCache) -> tuple[np.ndarray, np.ndarray] | None:
     """(first, inverse) when enough vertices repeat bit for bit to be worth shading once, else None.
 
     ``first`` are the vertex ids of the distinct vertices, ``inverse`` maps every vertex id to its
@@ -114,7 +130,7 @@ def distinct_vertices(attributes: dict[str, np.ndarray]) -> tuple[np.ndarray, np
     n = arrays[0].shape[0]
     if any(a.shape[0] != n for a in arrays):
         return None                     # inconsistent inputs: program.run_vertex reports them
-    last_arrays, last_bits, last_result = _last_distinct[0]   # one read: a consistent triple even across threads
+    last_arrays, last_bits, last_result = cache.distinct   # one read: a consistent triple even across threads
     if _same_frozen_arrays(last_arrays, arrays):
         return last_result              # the context's cached arrays of an unchanged redraw
     bits = [np.ascontiguousarray(a).reshape(n, -1).view(np.uint64) for a in arrays]
@@ -126,7 +142,7 @@ def distinct_vertices(attributes: dict[str, np.ndarray]) -> tuple[np.ndarray, np
             first, inverse = _first_occurrences(np.concatenate(bits, axis=1))
         result = (first, inverse) if first.shape[0] <= DEDUP_MAX_FRACTION * n else None
         last_bits = [b.copy() for b in bits]
-    _last_distinct[0] = (arrays if all(_is_frozen(a) for a in arrays) else [], last_bits, result)
+    cache.distinct = (arrays if all(_is_frozen(a) for a in arrays) else [], last_bits, result)
     return result
 
 
@@ -148,16 +164,10 @@ def _same_frozen_arrays(last: list[np.ndarray], arrays: list[np.ndarray]) -> boo
                     for x, y in zip(last, arrays)))
 
 
-# The previous call's frozen attribute arrays (kept alive, so identity cannot be reused; [] if any was not
-# frozen), copies of its attribute bits, and its result: redrawing the same vertices skips the hashing,
-# and redrawing the same frozen arrays skips the comparison too.
-_last_distinct: list = [([], [], None)]
-
-
-def _gather(attributes: dict[str, np.ndarray], first: np.ndarray) -> dict[str, np.ndarray]:
+def _gather(attributes: dict[str, np.ndarray], first: np.ndarray, cache: VertexCache) -> dict[str, np.ndarray]:
     """The rows ``first`` of every attribute; reused, read-only, while the attributes are the same frozen arrays."""
     arrays = [np.asarray(a) for a in attributes.values()]
-    last_arrays, last_first, last_rows = _last_gathered[0]
+    last_arrays, last_first, last_rows = cache.gathered
     if last_first is first and _same_frozen_arrays(last_arrays, arrays):
         rows = last_rows
     else:
@@ -165,33 +175,37 @@ def _gather(attributes: dict[str, np.ndarray], first: np.ndarray) -> dict[str, n
         for r in rows:
             r.flags.writeable = False
         frozen = all(_is_frozen(a) for a in arrays)
-        _last_gathered[0] = (arrays if frozen else [], first, rows)
+        cache.gathered = (arrays if frozen else [], first, rows)
     return dict(zip(attributes, rows))
 
 
-# The previous gather: its frozen source arrays ([] if any was not), the ``first`` it used, and its rows.
-_last_gathered: list = [([], None, [])]
-
-
-def run_vertex_stage(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, n: int) -> Vertices:
+def run_vertex_stage(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, n: int,
+                     cache: VertexCache, compiled: tuple | None = None) -> Vertices:
     """Call ``program.run_vertex`` over every vertex and flag vertices with unusable positions.
 
     A position with a NaN, an infinity or a magnitude beyond MAX_CLIP_COORD marks its vertex
     invalid; primitive assembly then drops every primitive that uses it. ``n`` is the vertex count
     (needed when the shader declares no attributes). When repeated vertices were shaded once, the
-    tables hold the distinct vertices and ``row`` maps vertex ids onto them.
+    tables hold the distinct vertices and ``row`` maps vertex ids onto them. ``compiled`` = (module, packed
+    uniforms) runs a compiled vertex shader (tinygl.pipeline.fused) instead, over the same distinct vertices.
     """
-    distinct = distinct_vertices(attributes)
+    distinct = distinct_vertices(attributes, cache)
     row = None
     if distinct is not None:
         first, row = distinct
-        attributes = _gather(attributes, first)
+        attributes = _gather(attributes, first, cache)
         n = first.shape[0]
-    position, varyings, point_size = program.run_vertex(attributes, uniforms, n)
-    position = np.asarray(position, dtype=np.float64)
+    point_size = None
+    if compiled is not None:
+        module, uarr = compiled
+        width = sum(w for _, w in program.varying_layout)
+        position, table = fused.run_vertices(module, program.vertex, attributes, uarr, n, width)
+    else:
+        position, varyings, point_size = program.run_vertex(attributes, uniforms, n)
+        position = np.asarray(position, dtype=np.float64)
+        table = pack_varyings(program.varying_layout, varyings, n)
     with np.errstate(invalid="ignore"):
         valid = (np.abs(position) <= MAX_CLIP_COORD).all(axis=1)   # False for NaN and inf too
-    table = pack_varyings(program.varying_layout, varyings, n)
     if point_size is not None:
         point_size = np.asarray(point_size, dtype=np.float64).reshape(n)
     return Vertices(position, table, point_size, valid, row)

@@ -1,0 +1,145 @@
+"""Source text of one program's compiled kernels; tinygl.pipeline.fused copies it below a generated header.
+
+Never imported as it is: the header fused.py writes above it binds the program's shader functions
+(``vertex_main``, ``fragment_main``) and the unpacking helpers generated from its declarations
+(``vs_uniforms``, ``vs_attributes``, ``store_varyings``, ``fs_uniforms``, ``fs_varyings_row``,
+``fs_varyings_tri``, ``fs_result``, ``Builtins``), plus ``CACHE``. One file per program lets numba cache
+its machine code on disk (numba keys its cache by source file).
+
+The triangle loop follows tinygl.pipeline.raster._tri_kernel step for step (same setup, fill rule, row runs,
+depth and weight formulas), so its fragments, their order and their interpolated values are the batch
+path's bit for bit; it then shades each fragment and hands it to ops.store_fragment without storing it.
+"""
+# ruff: noqa: F821 - the names above come from the generated header
+import numpy as np  # noqa: F401 - used by the header's helpers too
+from numba import njit
+
+from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT
+from tinygl.pipeline.fixed import DEPTH_RESOLUTION, FIXED_ONE, SUBPIXEL_BITS
+from tinygl.pipeline.ops import OP_DEPTH_FUNC, OP_DEPTH_TEST, OP_STENCIL_TEST, store_fragment
+from tinygl.pipeline.raster import _bbox, _covers_on_edge, _quantize_depth, _weight_planes, depth_passes
+
+
+@njit(cache=CACHE)
+def run_vertices(table, uarr, position, varyings):
+    """The vertex shader over rows of table (N, A) (attributes in declaration order): clip positions (N, 4)
+    and the packed varyings (N, K) of the program's layout."""
+    u = vs_uniforms(uarr)
+    for i in range(position.shape[0]):
+        p, out = vertex_main(vs_attributes(table, i), u)
+        position[i, 0] = p[0]
+        position[i, 1] = p[1]
+        position[i, 2] = p[2]
+        position[i, 3] = p[3]
+        store_varyings(varyings, i, out)
+
+
+@njit(cache=CACHE)
+def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
+    """The fragment shader over rows of packed varyings (M, K) and built-ins: colours (M, 4) and discard (M,)."""
+    u = fs_uniforms(uarr)
+    for m in range(values.shape[0]):
+        b = Builtins((coord[m, 0], coord[m, 1], coord[m, 2], coord[m, 3]), front[m],
+                     (point_coord[m, 0], point_coord[m, 1]))
+        r, g, bl, a, kill = fs_result(fragment_main(fs_varyings_row(values, m), u, b))
+        colors[m, 0] = r
+        colors[m, 1] = g
+        colors[m, 2] = bl
+        colors[m, 3] = a
+        discard[m] = kill
+
+
+@njit(cache=CACHE)
+def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, offset_on, factor, units, target, ops,
+                   uarr):
+    """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),
+    IW (T, 3); prims (T, 3) rows of the vertex varying table); returns how many kept fragments had a NaN colour.
+
+    Early depth: with the depth test on and the stencil test off, a fragment failing the depth test against
+    the real depth buffer is not shaded. That is exact with or without discard: nothing between this test and
+    its store changes the buffer, and a failing fragment changes nothing else.
+    """
+    u = fs_uniforms(uarr)
+    depth = target[2]
+    info = target[4]
+    height = info[INFO_HEIGHT]
+    flip = info[INFO_FLIP_Y] != 0
+    early = ops[OP_DEPTH_TEST] != 0 and ops[OP_STENCIL_TEST] == 0
+    func = ops[OP_DEPTH_FUNC]
+    nan_colors = 0
+    for t in range(X.shape[0]):
+        if not live[t]:
+            continue
+        x0, x1, x2 = X[t, 0], X[t, 1], X[t, 2]
+        y0, y1, y2 = Y[t, 0], Y[t, 1], Y[t, 2]
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        front = (area > 0) == front_ccw
+        ix0, ix1, iy0, iy1 = _bbox(min(x0, x1, x2), max(x0, x1, x2), min(y0, y1, y2), max(y0, y1, y2), clip)
+        s = 1 if area > 0 else -1
+        dx0, dy0 = (x2 - x1) * s, (y2 - y1) * s
+        dx1, dy1 = (x0 - x2) * s, (y0 - y2) * s
+        dx2, dy2 = (x1 - x0) * s, (y1 - y0) * s
+        c0 = _covers_on_edge(dx0, dy0, lower)
+        c1 = _covers_on_edge(dx1, dy1, lower)
+        c2 = _covers_on_edge(dx2, dy2, lower)
+        px = ix0 << SUBPIXEL_BITS
+        g = _weight_planes(win, t, x0, x1, x2, y0, y1, y2)
+        z0, z1, z2 = win[t, 0, 2], win[t, 1, 2], win[t, 2, 2]
+        w0, w1, w2 = IW[t, 0], IW[t, 1], IW[t, 2]
+        v0, v1, v2 = prims[t, 0], prims[t, 1], prims[t, 2]
+        offset = 0.0
+        if offset_on:
+            dzdx = g[0] * z0 + g[3] * z1 + g[6] * z2
+            dzdy = g[1] * z0 + g[4] * z1 + g[7] * z2
+            offset = factor * max(abs(dzdx), abs(dzdy)) + units * DEPTH_RESOLUTION
+        sx0, sx1, sx2 = dy0 * FIXED_ONE, dy1 * FIXED_ONE, dy2 * FIXED_ONE
+        nx = ix1 - ix0
+        for iy in range(iy0, iy1):
+            py = iy << SUBPIXEL_BITS
+            a0 = dx0 * (py - y1) - dy0 * (px - x1) + c0
+            a1 = dx1 * (py - y2) - dy1 * (px - x2) + c1
+            a2 = dx2 * (py - y0) - dy2 * (px - x0) + c2
+            j0, j1 = nx, 0
+            for j in range(nx):
+                hit = ((a0 - 1) | (a1 - 1) | (a2 - 1)) >= 0
+                j0 = min(j0, j if hit else nx)
+                j1 = j + 1 if hit else j1
+                a0 -= sx0
+                a1 -= sx1
+                a2 -= sx2
+            if j0 >= j1:
+                continue
+            r0 = g[1] * iy + g[2]
+            r1 = g[4] * iy + g[5]
+            r2 = g[7] * iy + g[8]
+            row = height - 1 - iy if flip else iy
+            for ix in range(ix0 + j0, ix0 + j1):
+                b0 = g[0] * ix + r0
+                b1 = g[3] * ix + r1
+                b2 = g[6] * ix + r2
+                z = b0 * z0 + b1 * z1 + b2 * z2 + offset
+                if z < 0.0:
+                    z = 0.0
+                elif z > 1.0:
+                    z = 1.0
+                d = _quantize_depth(z)
+                if early and not depth_passes(func, d, depth[row, ix]):
+                    continue
+                p0 = b0 * w0
+                p1 = b1 * w1
+                p2 = b2 * w2
+                sw = p0 + p1 + p2
+                if sw > 0.0 and sw < np.inf:
+                    rw = 1.0 / sw
+                    q0, q1, q2 = p0 * rw, p1 * rw, p2 * rw
+                else:
+                    q0, q1, q2 = b0, b1, b2
+                v = fs_varyings_tri(table, v0, v1, v2, q0, q1, q2)
+                b = Builtins((ix + 0.5, iy + 0.5, z, sw), front, (0.0, 0.0))
+                r, gr, bl, al, kill = fs_result(fragment_main(v, u, b))
+                if kill:
+                    continue
+                if r != r or gr != gr or bl != bl or al != al:
+                    nan_colors += 1
+                store_fragment(target, ops, ix, iy, d, front, r, gr, bl, al)
+    return nan_colors
