@@ -1,0 +1,28 @@
+"""The named tuples compiled shaders receive (attributes, uniforms, varyings, built-ins), one class per field list.
+
+numba's disk cache refers to a class by module and name, so each class must be found again by name in a
+new process, before any program has asked for it: the name encodes the fields ("FsVaryings__N__L__E"),
+and this module's ``__getattr__`` creates the class from it on first use. Programs with the same fields
+share the class, and so share compiled shader code.
+"""
+from __future__ import annotations
+
+from collections import namedtuple
+
+_SEPARATOR = "__"
+
+
+def record(kind: str, fields: list[str]) -> type:
+    """The named tuple class ``kind`` with these fields, in this order."""
+    return __getattr__(_SEPARATOR.join([kind, *fields]))
+
+
+def __getattr__(name: str) -> type:
+    if name.startswith("_"):
+        raise AttributeError(name)
+    kind, *fields = name.split(_SEPARATOR)
+    cls = namedtuple(kind, fields)
+    cls.__qualname__ = name
+    cls.__module__ = __name__
+    globals()[name] = cls
+    return cls
