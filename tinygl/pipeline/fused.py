@@ -114,7 +114,7 @@ def _header(vs: Any, fs: Any, varyings: list[tuple[str, int]], layout: dict[str,
             w = _WIDTHS[vs.attributes[name]]
             items.append(_vector(w, lambda k, c=acol: f"t[i, {c + k}]"))
             acol += w
-        src.append(f"@njit(cache=CACHE)\ndef vs_attributes(t, i):\n    return VsAttributes({', '.join(items)})\n\n")
+        src.append(f"@njit(cache=CACHE, _nrt=False)\ndef vs_attributes(t, i):\n    return VsAttributes({', '.join(items)})\n\n")
         body = []
         order = list(vs.varyings)
         for name, (c, w) in columns.items():
@@ -123,17 +123,17 @@ def _header(vs: Any, fs: Any, varyings: list[tuple[str, int]], layout: dict[str,
                 body.append(f"    out[i, {c}] = vo[{k}]\n")
             else:
                 body += [f"    out[i, {c + j}] = vo[{k}][{j}]\n" for j in range(w)]
-        src.append("@njit(cache=CACHE)\ndef store_varyings(out, i, vo):\n" + ("".join(body) or "    pass\n") + "\n")
+        src.append("@njit(cache=CACHE, _nrt=False)\ndef store_varyings(out, i, vo):\n" + ("".join(body) or "    pass\n") + "\n")
     if fs is not None:
         names = list(fs.varyings)
         src.append(_tuple_class("FsVaryings", names))
         src.append(_tuple_class("FsUniforms", list(fs.uniforms)))
         src.append(_uniform_unpacker("fs_uniforms", "FsUniforms", list(fs.uniforms), layout))
         rows = [_vector(columns[n][1], lambda k, c=columns[n][0]: f"vals[m, {c + k}]") for n in names]
-        src.append(f"@njit(cache=CACHE)\ndef fs_varyings_row(vals, m):\n    return FsVaryings({', '.join(rows)})\n\n")
+        src.append(f"@njit(cache=CACHE, _nrt=False)\ndef fs_varyings_row(vals, m):\n    return FsVaryings({', '.join(rows)})\n\n")
         tri = [_vector(columns[n][1], lambda k, c=columns[n][0]:
                        f"(q0 * t[i0, {c + k}] + q1 * t[i1, {c + k}]) + q2 * t[i2, {c + k}]") for n in names]
-        src.append("@njit(cache=CACHE)\ndef fs_varyings_tri(t, i0, i1, i2, q0, q1, q2):\n"
+        src.append("@njit(cache=CACHE, _nrt=False)\ndef fs_varyings_tri(t, i0, i1, i2, q0, q1, q2):\n"
                    f"    return FsVaryings({', '.join(tri)})\n\n")
         if fs.discard:
             src.append("@njit(cache=CACHE)\ndef fs_result(res):\n    c, kill = res\n"

@@ -174,7 +174,7 @@ def _stencil_op(op: int, s: int, ref: int) -> int:
     return (s - 1) & STENCIL_MAX
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)  # no reference counting of the planes per call (see store_fragment)
 def _stencil_update(stencil, row: int, x: int, ops, face: int, which: int) -> None:
     """Apply face's op number ``which`` (4 fail, 5 zfail, 6 zpass) through its write mask."""
     s = np.int64(stencil[row, x])
@@ -183,7 +183,9 @@ def _stencil_update(stencil, row: int, x: int, ops, face: int, which: int) -> No
     stencil[row, x] = (s & ~mask) | (new & mask)
 
 
-@njit(cache=True)
+# _nrt=False: called once per fragment from loops, it must not count references to the target's planes at each
+# call (numba's NRT_incref/decref per array per call cost ~40x the routine's own work); it allocates nothing.
+@njit(cache=True, _nrt=False)
 def store_fragment(target, ops, x: int, y: int, depth16: int, front_facing: bool, r: float, g: float, b: float,
                    a: float) -> None:
     """All per-fragment operations for one fragment at window (x, y) with DEPTH_COMPONENT16 depth16 and
