@@ -23,6 +23,7 @@ from hypothesis import assume, given, seed, settings
 from hypothesis import strategies as st
 from reference import llvmpipe
 from reference import scenes as S
+from reference.compiled_scenes import compiled_scenes
 from reference.diamond_exit import diamond_exit, relaxed_rule_violations
 
 from tinygl.color import to_image
@@ -129,6 +130,16 @@ def test_scene_matches_llvmpipe(name: str, ref: llvmpipe.Llvmpipe, tiny: S.Tinyg
     assert (expected != _clear565(scene)).any() or name.startswith(("cull_front_and_back", "depth_NEVER")), \
         f"{name}: llvmpipe drew nothing — the scene is broken"
     assert_conforms(scene, tiny.render(scene), expected)
+
+
+COMPILED_SCENES = {s.name: s for s in compiled_scenes()}
+
+
+@pytest.mark.parametrize("name", list(COMPILED_SCENES))
+def test_compiled_form_scene_matches_llvmpipe(name: str, ref: llvmpipe.Llvmpipe, tiny: S.TinyglRenderer) -> None:
+    """The same scenes with their shaders in the compiled form (the fused path for triangles)."""
+    scene = COMPILED_SCENES[name]
+    assert_conforms(scene, tiny.render(scene), ref.render(scene))
 
 
 def _grid_coordinate(lo: float, hi: float) -> st.SearchStrategy[float]:

@@ -352,7 +352,7 @@ def sphere(levels: int) -> np.ndarray:
     """Unit sphere from a tetrahedron subdivided ``levels`` times (4 * 4**levels triangles), CCW outward, (T*3, 3)."""
     va, vb = np.array([0.0, 0.0, -1.0]), np.array([0.0, 0.942809, 0.333333])
     vc, vd = np.array([-0.816497, -0.471405, 0.333333]), np.array([0.816497, -0.471405, 0.333333])
-    tris = [(va, vb, vc), (vd, vc, vb), (va, vd, vb), (va, vc, vd)]
+    tris = [(va, vc, vb), (vd, vb, vc), (va, vb, vd), (va, vd, vc)]  # each counter-clockwise seen from outside
     for _ in range(levels):
         nxt = []
         for a, b, c in tris:
@@ -376,15 +376,18 @@ def lit_uniforms(model_view: np.ndarray, projection: np.ndarray) -> dict:
             "specularProduct": light_specular * mat_specular, "shininess": 20.0}
 
 
-def sphere_scene(name: str, width: int, height: int, levels: int, angle: float, shaders: ShaderPair = LIT) -> Scene:
-    """A lit sphere (Gouraud Blinn-Phong, or ``shaders=PHONG``) with depth test, rotated by ``angle`` degrees."""
+def sphere_scene(name: str, width: int, height: int, levels: int, angle: float, shaders: ShaderPair = LIT,
+                 cull: bool = False) -> Scene:
+    """A lit sphere (Gouraud Blinn-Phong, or ``shaders=PHONG``) with depth test (and back faces culled when
+    ``cull``), rotated by ``angle`` degrees."""
     pts = sphere(levels)
     mv = translation(0, 0, -3.0) @ rotation((0.3, 1.0, 0.2), angle)
     proj = perspective(45.0, width / height, 1.0, 10.0)
     attrs = {"vPosition": pts, "vNormal": pts}
     return Scene(name, width, height, [
         Clear((0.0, 0.0, 0.0, 1.0), 1.0),
-        Draw(shaders, attrs, E.TRIANGLES, lit_uniforms(mv, proj), State(enable=(E.DEPTH_TEST,))),
+        Draw(shaders, attrs, E.TRIANGLES, lit_uniforms(mv, proj),
+             State(enable=(E.DEPTH_TEST, E.CULL_FACE) if cull else (E.DEPTH_TEST,))),
     ])
 
 

@@ -1,0 +1,115 @@
+"""The compiled shader form and the fused loop: frames bit-identical to the batch path, with numba or without."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from reference import compiled_scenes as C
+from reference import scenes as S
+
+from tinygl.core import enums as E
+from tinygl.core.state import RenderState
+from tinygl.gl.framebuffer import Framebuffer
+from tinygl.gl.program import Program, ShaderError, glsl_type
+from tinygl.pipeline import draw as D
+from tinygl.pipeline import fused
+from tinygl.shaders.compiled import compiled_fragment_shader, compiled_vertex_shader
+
+BATCH = {s.name: s for s in S.conformance_scenes()}
+TWINS = {s.name: s for s in C.compiled_scenes()}
+
+
+@pytest.fixture(scope="module")
+def tiny() -> S.TinyglRenderer:
+    return S.TinyglRenderer()
+
+
+@pytest.mark.parametrize("name", list(TWINS))
+def test_compiled_twin_draws_the_batch_frame_bit_for_bit(name: str, tiny: S.TinyglRenderer) -> None:
+    twin = TWINS[name]
+    batch = tiny.render(BATCH[name[:-len("_compiled")]])
+    assert np.array_equal(tiny.render(twin), batch), f"{name}: the fused path differs from the batch path"
+
+
+def test_twins_cover_the_shader_kinds() -> None:
+    """Triangles with every built-in the fused loop passes, discard, lines (batch fallback) and both lit spheres."""
+    names = set(TWINS)
+    for wanted in ("discard_compiled", "sphere_lit_compiled", "sphere_phong_compiled", "facing_no_cull_compiled"):
+        assert wanted in names
+    assert any(n.startswith("line") for n in names) and len(names) >= 40
+
+
+def test_sphere_is_counter_clockwise_seen_from_outside() -> None:
+    p = S.sphere(2).reshape(-1, 3, 3).astype(np.float64)
+    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    assert (np.sum(normal * p.mean(axis=1), axis=1) > 0).all()
+
+
+def test_culled_sphere_draws_what_the_unculled_one_shows(tiny: S.TinyglRenderer) -> None:
+    """Back faces are hidden by the depth test anyway: culling them (correct winding) changes no pixel."""
+    for shaders in (S.LIT, C.LIT_COMPILED):
+        plain = tiny.render(S.sphere_scene("s", 96, 96, 3, 40.0, shaders))
+        culled = tiny.render(S.sphere_scene("s", 96, 96, 3, 40.0, shaders, cull=True))
+        assert np.array_equal(plain, culled) and (plain != 0).sum() > 2000
+
+
+def test_uniforms_pack_at_their_offsets_matrices_row_major() -> None:
+    types = {"m": glsl_type("mat3"), "s": glsl_type("float"), "v": glsl_type("vec2"), "flag": glsl_type("bool")}
+    layout = fused.uniform_layout(types)
+    assert {n: off for n, (off, _) in layout.items()} == {"m": 0, "s": 9, "v": 10, "flag": 12}
+    m = np.arange(9.0).reshape(3, 3)
+    packed = fused.pack_uniforms(layout, {"m": m, "s": 2.5, "flag": True})
+    assert packed.tolist() == [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 2.5, 0.0, 0.0, 1.0]   # v unset: zero
+
+
+@compiled_vertex_shader(attributes={"vPosition": "vec4"})
+def _position_vs(a, u):
+    return a.vPosition, ()
+
+
+@compiled_fragment_shader()
+def _nan_fs(v, u, b):
+    return (b.FragCoord[0] * 0.0 + np.nan, 0.0, 0.0, 1.0)
+
+
+def test_nan_colours_are_a_shader_error() -> None:
+    fb = Framebuffer(8, 8)
+    pos = np.array([[-1, -1, 0, 1], [1, -1, 0, 1], [-1, 1, 0, 1]], np.float64)
+    with pytest.raises(ShaderError, match="NaN"):
+        D.draw(Program(_position_vs, _nan_fs), {"vPosition": pos}, {}, E.TRIANGLES, np.arange(3),
+               RenderState(viewport=(0, 0, 8, 8)), fb)
+
+
+def test_batch_contract_calls_run_the_compiled_functions() -> None:
+    """Program.run_vertex / run_fragment (what points and lines use) give the compiled functions' values."""
+    program = Program(C.LIT_COMPILED.vertex, C.LIT_COMPILED.fragment)
+    uniforms = S.lit_uniforms(np.eye(4), np.eye(4))
+    pos = np.array([[0.0, 0.0, -2.0, 1.0], [0.5, 0.5, -2.0, 1.0]])
+    position, varyings, _ = program.run_vertex({"vPosition": pos, "vNormal": np.array([[0, 0, 1, 0.0]] * 2)},
+                                               uniforms, 2)
+    assert position.tolist() == pos.tolist()                  # identity matrices
+    assert varyings["fColor"][:, 3].tolist() == [1.0, 1.0] and (varyings["fColor"][:, :3] > 0.2).all()
+
+
+_SUBPROCESS = """
+import sys, zlib
+sys.path[:0] = ["tests"]
+from reference import scenes as S, compiled_scenes as C
+r = S.TinyglRenderer()
+crcs = [zlib.crc32(r.render(s).tobytes()) for s in (
+    S.sphere_scene("a", 32, 32, 1, 30.0, C.LIT_COMPILED, cull=True), S.sphere_scene("b", 32, 32, 1, 60.0, C.PHONG_COMPILED),
+    C.compiled_twin(S.discard_scene()))]
+print(crcs)
+"""
+
+
+def test_same_frames_with_numba_disabled() -> None:
+    def run(disable: str) -> str:
+        env = {**os.environ, "NUMBA_DISABLE_JIT": disable}
+        return subprocess.run([sys.executable, "-c", _SUBPROCESS], env=env, cwd=Path(__file__).resolve().parent.parent,
+                              capture_output=True, text=True, check=True).stdout
+    assert run("1") == run("0")
