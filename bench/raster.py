@@ -1,14 +1,19 @@
-"""Rasterizer benchmark: ms per frame through tinygl vs the same scene through Mesa's llvmpipe, one JSON line per case.
+"""Rasterizer benchmark: ms per frame through tinygl (compiled and batch shaders) vs Mesa's llvmpipe, one JSON line per case.
 
-    python bench/raster.py [--frames 30] [--case sphere4096_lit]
+    python bench/raster.py [--frames 30] [--case sphere4096_lit] [--model]
 
-Both sides draw the scenes of tests/reference/scenes.py at 240x240, rotating a little every frame:
-tinygl through its WebGL-style API into its RGB565 framebuffer; llvmpipe (moderngl, headless EGL)
-into an RGBA8 + DEPTH16 framebuffer, including glReadPixels and the numpy RGB565 conversion, so
-both end with the same panel-ready frame. Each side is warmed up first (numba compiles, llvmpipe
-JIT-compiles its shaders), then the median of the timed frames is reported. ``stages`` is the
-median ms per pipeline stage from tinygl.pipeline.draw.stage_times; "api" is the rest of the
-frame (state, buffer upload, clear, uniforms).
+Every case draws a scene of tests/reference/scenes.py, rotating a little every frame, three ways in turn:
+tinygl with the shaders in the compiled form (tests/reference/compiled_scenes.py: the fused loop), tinygl
+with the same shaders in the batch form, and llvmpipe (moderngl, headless EGL) into an RGBA8 + DEPTH16
+framebuffer including glReadPixels and the numpy RGB565 conversion, so all end with the same panel-ready
+frame. Each is warmed up first (numba compiles or loads its cache, llvmpipe JIT-compiles its shaders),
+then the median of the timed frames is reported: wall clock (``*_ms``), and for tinygl also CPU time of
+the process (``tinygl_cpu_ms``, steadier on a shared machine). ``ratio`` is compiled tinygl / llvmpipe,
+``ratio_batch`` batch tinygl / llvmpipe. ``stages`` are the compiled run's median ms per pipeline stage
+(DrawContext.stage_times); "api" is the rest of the frame (state, buffer upload, clear, uniforms).
+
+``--model`` instead sweeps the culled lit sphere (subdivision 3-7 at 240x240 and 480x320) and fits
+ms = fixed + per_triangle * triangles + per_fragment * fragments for tinygl (compiled) and llvmpipe.
 """
 from __future__ import annotations
 
@@ -19,26 +24,33 @@ import statistics
 import sys
 from collections.abc import Callable
 from pathlib import Path
-from time import perf_counter
+from time import perf_counter, process_time
+
+import numpy as np
 
 _REPO = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(_REPO), str(_REPO / "tests")]  # run from a checkout: the repo's tinygl and tests/reference
 
-from reference import llvmpipe
-from reference import scenes as S
+from reference import compiled_scenes as C  # noqa: E402
+from reference import llvmpipe  # noqa: E402
+from reference import scenes as S  # noqa: E402
 
-from tinygl.pipeline import draw as pipeline_draw
+from tinygl.pipeline.draw import DrawContext  # noqa: E402
 
 SIZE = 240
 WARMUP = 3
 
-# case -> (scene for a rotation angle in degrees, triangles per frame)
+# case -> (scene in the batch form for a rotation angle in degrees, triangles per frame)
 CASES: dict[str, tuple[Callable[[float], S.Scene], int]] = {
-    # tetrahedron subdivided 5 times: 4 * 4**5 = 4096 triangles, per-vertex Blinn-Phong (book.py's Gouraud)
-    "sphere4096_lit": (lambda a: S.sphere_scene("sphere4096_lit", SIZE, SIZE, 5, a), 4096),
+    # tetrahedron subdivided 5 times: 4 * 4**5 = 4096 triangles, back faces culled, per-vertex Blinn-Phong
+    "sphere4096_lit": (lambda a: S.sphere_scene("sphere4096_lit", SIZE, SIZE, 5, a, cull=True), 4096),
+    # the same sphere with per-fragment Blinn-Phong (Phong shading)
+    "phong_sphere4096": (lambda a: S.sphere_scene("phong_sphere4096", SIZE, SIZE, 5, a, S.PHONG, cull=True), 4096),
     # 4**4 tetrahedra x 4 faces = 1024 triangles in the book's four colours
     "gasket4_l5": (lambda a: S.gasket_scene("gasket4_l5", SIZE, SIZE, 4, a), 1024),
     "cube_fullscreen": (lambda a: S.cube_scene("cube_fullscreen", SIZE, SIZE, a), 12),
+    # 12 triangles on a 16x16 panel: what a frame costs besides its pixels
+    "tiny_cube": (lambda a: S.cube_scene("tiny_cube", 16, 16, a), 12),
 }
 
 
@@ -46,45 +58,89 @@ def _median_ms(samples: list[float]) -> float:
     return round(statistics.median(samples) * 1000.0, 3)
 
 
+def _timed(render: Callable[[], object]) -> tuple[float, float]:
+    """(wall seconds, CPU seconds of this process) of one call."""
+    wall, cpu = perf_counter(), process_time()
+    render()
+    return perf_counter() - wall, process_time() - cpu
+
+
 def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
-    """Time ``frames`` frames of one case on both renderers; the JSON-ready result."""
+    """Time ``frames`` frames of one case on the three renderers; the JSON-ready result."""
     make, triangles = CASES[name]
-    scenes = [make(3.0 * i) for i in range(frames + WARMUP)]
-    tiny = S.TinyglRenderer()
-    tiny_times, ref_times, stage_samples = [], [], []
-    for i, scene in enumerate(scenes):  # frames alternate between the renderers, so load changes hit both
-        pipeline_draw.stage_times = {}
-        start = perf_counter()
-        tiny.render(scene)
-        elapsed = perf_counter() - start
-        stages = pipeline_draw.stage_times
-        pipeline_draw.stage_times = None
-        if ref is not None:
-            ref_start = perf_counter()
-            ref.render(scene)
-            ref_elapsed = perf_counter() - ref_start
+    batch_scenes = [make(3.0 * i) for i in range(frames + WARMUP)]
+    compiled_scenes = [C.compiled_twin(s) for s in batch_scenes]
+    compiled, batch = S.TinyglRenderer(), S.TinyglRenderer()
+    first = batch_scenes[0]
+    gl = compiled.context(first.width, first.height)
+    times: dict[str, list[float]] = {k: [] for k in ("compiled", "compiled_cpu", "batch", "batch_cpu", "llvmpipe")}
+    stage_samples = []
+    for i in range(frames + WARMUP):  # frames alternate between the renderers, so load changes hit all three
+        gl.pipeline = DrawContext(stage_times={})
+        wall, cpu = _timed(lambda: compiled.render(compiled_scenes[i]))
+        stages = gl.pipeline.stage_times
+        b_wall, b_cpu = _timed(lambda: batch.render(batch_scenes[i]))
+        r_wall = _timed(lambda: ref.render(batch_scenes[i]))[0] if ref is not None else None
         if i >= WARMUP:
-            tiny_times.append(elapsed)
-            stage_samples.append({**stages, "api": elapsed - sum(stages.values())})
-            if ref is not None:
-                ref_times.append(ref_elapsed)
+            times["compiled"].append(wall)
+            times["compiled_cpu"].append(cpu)
+            times["batch"].append(b_wall)
+            times["batch_cpu"].append(b_cpu)
+            stage_samples.append({**stages, "api": wall - sum(stages.values())})
+            if r_wall is not None:
+                times["llvmpipe"].append(r_wall)
     stages = {k: _median_ms([s.get(k, 0.0) for s in stage_samples]) for k in stage_samples[0]}
-    tiny_ms = _median_ms(tiny_times)
-    ref_ms = _median_ms(ref_times) if ref_times else None
-    return {"case": name, "tinygl_ms": tiny_ms, "llvmpipe_ms": ref_ms,
+    tiny_ms, batch_ms = _median_ms(times["compiled"]), _median_ms(times["batch"])
+    ref_ms = _median_ms(times["llvmpipe"]) if times["llvmpipe"] else None
+    return {"case": name, "tinygl_ms": tiny_ms, "tinygl_batch_ms": batch_ms, "llvmpipe_ms": ref_ms,
             "ratio": round(tiny_ms / ref_ms, 3) if ref_ms else None,
+            "ratio_batch": round(batch_ms / ref_ms, 3) if ref_ms else None,
+            "tinygl_cpu_ms": _median_ms(times["compiled_cpu"]), "tinygl_batch_cpu_ms": _median_ms(times["batch_cpu"]),
             # fastest frames: what each renderer does undisturbed when the machine is busy
-            "tinygl_min_ms": round(min(tiny_times) * 1000.0, 3),
-            "llvmpipe_min_ms": round(min(ref_times) * 1000.0, 3) if ref_times else None,
-            "stages": stages, "frames": frames, "triangles": triangles, "size": [SIZE, SIZE],
+            "tinygl_min_ms": round(min(times["compiled"]) * 1000.0, 3),
+            "tinygl_batch_min_ms": round(min(times["batch"]) * 1000.0, 3),
+            "llvmpipe_min_ms": round(min(times["llvmpipe"]) * 1000.0, 3) if times["llvmpipe"] else None,
+            "stages": stages, "frames": frames, "triangles": triangles, "size": [first.width, first.height],
+            "tinygl_threads": 1,
             "llvmpipe_threads": os.environ.get("LP_NUM_THREADS", f"default ({os.cpu_count()} cores)"),
             "loadavg_1min": round(os.getloadavg()[0], 2)}
+
+
+def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
+    """Sweep the culled lit sphere (levels 3-7, two panel sizes) and fit ms per frame, triangle and fragment."""
+    rows = []
+    tiny = S.TinyglRenderer()
+    for width, height in ((240, 240), (480, 320)):
+        for level in range(3, 8):
+            scenes = [C.compiled_twin(S.sphere_scene("model", width, height, level, 3.0 * i, cull=True))
+                      for i in range(frames + WARMUP)]
+            t_ms, r_ms = [], []
+            for i, scene in enumerate(scenes):
+                t = _timed(lambda: tiny.render(scene))[0]
+                r = _timed(lambda: ref.render(scene))[0] if ref is not None else None
+                if i >= WARMUP:
+                    t_ms.append(t * 1000.0)
+                    if r is not None:
+                        r_ms.append(r * 1000.0)
+            covered = int((tiny.render(scenes[-1]) != 0).sum())   # culled convex sphere: one fragment per pixel
+            rows.append((4 * 4 ** level, covered, statistics.median(t_ms), statistics.median(r_ms) if r_ms else None))
+    design = np.array([[1.0, t, f] for t, f, _, _ in rows])
+    out = []
+    for renderer, column in (("tinygl", 2), ("llvmpipe", 3)):
+        if rows[0][column] is None:
+            continue
+        coef, *_ = np.linalg.lstsq(design, np.array([r[column] for r in rows]), rcond=None)
+        out.append({"model": renderer, "fixed_ms": round(coef[0], 4), "per_triangle_us": round(coef[1] * 1000.0, 4),
+                    "per_fragment_us": round(coef[2] * 1000.0, 5),
+                    "sweep": [{"triangles": r[0], "fragments": r[1], "ms": round(r[column], 3)} for r in rows]})
+    return out
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=30, help="timed frames per case (after warm-up)")
     parser.add_argument("--case", action="append", choices=list(CASES), help="run only this case (repeatable)")
+    parser.add_argument("--model", action="store_true", help="fit ms per frame / triangle / fragment from a sweep")
     parser.add_argument("--llvmpipe-threads", type=int, default=None,
                         help="LP_NUM_THREADS for llvmpipe (default: Mesa's, one per core); 0 = rasterize in the caller")
     args = parser.parse_args(argv)
@@ -94,6 +150,10 @@ def main(argv: list[str] | None = None) -> None:
     if reason is not None:
         print(f"# no llvmpipe reference ({reason}); reporting tinygl only", file=sys.stderr)
     ref = None if reason is not None else llvmpipe.reference()
+    if args.model:
+        for line in fit_model(max(args.frames, 1), ref):
+            print(json.dumps(line), flush=True)
+        return
     for name in args.case or list(CASES):
         print(json.dumps(run_case(name, max(args.frames, 1), ref)), flush=True)
 

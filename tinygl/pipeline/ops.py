@@ -183,9 +183,10 @@ def _stencil_update(stencil, row: int, x: int, ops, face: int, which: int) -> No
     stencil[row, x] = (s & ~mask) | (new & mask)
 
 
-# _nrt=False: called once per fragment from loops, it must not count references to the target's planes at each
-# call (numba's NRT_incref/decref per array per call cost ~40x the routine's own work); it allocates nothing.
-@njit(cache=True, _nrt=False)
+# _nrt=False, inline: called once per fragment from loops (which must be _nrt=False too), it must neither count
+# references to the target's planes nor pass them per call (numba's NRT_incref/decref and the by-value tuple cost
+# ~40x the routine's own work); it allocates nothing.
+@njit(cache=True, _nrt=False, inline="always")
 def store_fragment(target, ops, x: int, y: int, depth16: int, front_facing: bool, r: float, g: float, b: float,
                    a: float) -> None:
     """All per-fragment operations for one fragment at window (x, y) with DEPTH_COMPONENT16 depth16 and
@@ -255,7 +256,7 @@ def store_fragment(target, ops, x: int, y: int, depth16: int, front_facing: bool
         color8[row, x, 3] = quantize8(sa, info[INFO_BITS + 3], thr)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def _write_kernel(target, ops, xs, ys, ds, front, rgba, keep, use_keep):
     """store_fragment for fragments i = 0.. in order (keep False = discarded)."""
     for i in range(xs.shape[0]):
