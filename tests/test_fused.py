@@ -113,3 +113,26 @@ def test_same_frames_with_numba_disabled() -> None:
         return subprocess.run([sys.executable, "-c", _SUBPROCESS], env=env, cwd=Path(__file__).resolve().parent.parent,
                               capture_output=True, text=True, check=True).stdout
     assert run("1") == run("0")
+
+
+@compiled_vertex_shader(attributes={"vPosition": "vec4"})
+def _gasket_vs(a, u):
+    return a.vPosition, ()                        # docs/shaders.md's compiled gasket
+
+
+@compiled_fragment_shader
+def _gasket_fs(v, u, b):
+    return (1.0, 0.0, 0.0, 1.0)
+
+
+def test_the_docs_compiled_gasket_draws_the_batch_gasket() -> None:
+    from tinygl.shaders import book
+
+    def frame(vs, fs):
+        pos = np.array([[-0.9, -0.8, 0, 1], [0.85, -0.7, 0, 1], [0.1, 0.9, 0, 1], [-0.5, 0.5, 0, 1]], np.float64)
+        fb = Framebuffer(24, 20)
+        D.draw(Program(vs, fs), {"vPosition": pos}, {"fColor": np.array([1.0, 0.0, 0.0, 1.0])}, E.TRIANGLE_STRIP,
+               np.arange(4), RenderState(viewport=(0, 0, 24, 20)), fb)
+        return fb.color
+    batch = frame(book.uniform_color.vertex, book.uniform_color.fragment)
+    assert (batch == 0xF800).sum() > 100 and np.array_equal(frame(_gasket_vs, _gasket_fs), batch)

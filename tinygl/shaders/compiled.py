@@ -98,13 +98,19 @@ class CompiledFragmentShader(FragmentShader):
         return ShaderError(f"fragment shader '{self.name}' returned NaN colour components for {count} fragments")
 
 
-def compiled_vertex_shader(attributes: Mapping[str, str] | None = None, uniforms: Mapping[str, str] | None = None,
-                           varyings: Mapping[str, str] | None = None) -> Callable[[Callable], CompiledVertexShader]:
-    """Declare a per-vertex function ``fn(a, u) -> (gl_Position, varyings tuple)`` as a compiled vertex shader."""
-    return lambda fn: CompiledVertexShader(fn, attributes, uniforms, varyings)
+def compiled_vertex_shader(attributes: Mapping[str, str] | Callable | None = None,
+                           uniforms: Mapping[str, str] | None = None, varyings: Mapping[str, str] | None = None) -> Any:
+    """Declare a per-vertex function ``fn(a, u) -> (gl_Position, varyings tuple)`` as a compiled vertex shader
+    (bare ``@compiled_vertex_shader`` for one without declarations)."""
+    if callable(attributes) and uniforms is None and varyings is None:
+        return CompiledVertexShader(attributes, None, None, None)
+    return lambda fn: CompiledVertexShader(fn, attributes, uniforms, varyings)  # type: ignore[arg-type]
 
 
-def compiled_fragment_shader(varyings: Mapping[str, str] | None = None, uniforms: Mapping[str, str] | None = None,
-                             discard: bool = False) -> Callable[[Callable], CompiledFragmentShader]:
-    """Declare a per-fragment function ``fn(v, u, b) -> colour`` (``(colour, discard)`` with ``discard=True``)."""
-    return lambda fn: CompiledFragmentShader(fn, uniforms, varyings, discard)
+def compiled_fragment_shader(varyings: Mapping[str, str] | Callable | None = None,
+                             uniforms: Mapping[str, str] | None = None, discard: bool = False) -> Any:
+    """Declare a per-fragment function ``fn(v, u, b) -> colour`` (``(colour, discard)`` with ``discard=True``;
+    bare ``@compiled_fragment_shader`` for one without declarations)."""
+    if callable(varyings) and uniforms is None:
+        return CompiledFragmentShader(varyings, None, None, discard)
+    return lambda fn: CompiledFragmentShader(fn, uniforms, varyings, discard)  # type: ignore[arg-type]
