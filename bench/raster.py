@@ -13,7 +13,8 @@ the process (``tinygl_cpu_ms``, steadier on a shared machine). ``ratio`` is comp
 (DrawContext.stage_times); "api" is the rest of the frame (state, buffer upload, clear, uniforms).
 
 ``--model`` instead sweeps the culled lit sphere (subdivision 3-7 at 240x240 and 480x320) and fits
-ms = fixed + per_triangle * triangles + per_fragment * fragments for tinygl (compiled) and llvmpipe.
+ms = fixed + per_triangle * triangles + per_fragment * fragments (least squares over the fastest frame
+of each point) for tinygl (compiled Gouraud) and llvmpipe.
 """
 from __future__ import annotations
 
@@ -123,7 +124,8 @@ def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
                     if r is not None:
                         r_ms.append(r * 1000.0)
             covered = int((tiny.render(scenes[-1]) != 0).sum())   # culled convex sphere: one fragment per pixel
-            rows.append((4 * 4 ** level, covered, statistics.median(t_ms), statistics.median(r_ms) if r_ms else None))
+            # fastest frames: on a shared machine the medians mostly measure the other jobs
+            rows.append((4 * 4 ** level, covered, min(t_ms), min(r_ms) if r_ms else None))
     design = np.array([[1.0, t, f] for t, f, _, _ in rows])
     out = []
     for renderer, column in (("tinygl", 2), ("llvmpipe", 3)):

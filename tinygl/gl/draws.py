@@ -105,12 +105,12 @@ class DrawCalls(ErrorState):
                       for name, location in program.attrib_locations.items()}
         uniforms = {name: np.copy(v) if isinstance(v, np.ndarray) else v
                     for name, v in program.uniform_values.items()}
-        from tinygl.pipeline import draw as pipeline  # looked up per call: tests swap in a recorder
+        from tinygl.pipeline.draw import DrawContext, draw  # looked up per call: tests swap in a recorder
 
         if self.pipeline is None:
-            self.pipeline = pipeline.DrawContext()
-        pipeline.draw(program, attributes, uniforms, mode, indices, snapshot(self._state), self.default_framebuffer,
-                      context=self.pipeline)
+            self.pipeline = DrawContext()
+        draw(program, attributes, uniforms, mode, indices, snapshot(self._state), self.default_framebuffer,
+             context=self.pipeline)
 
 
 def _attribute_rows(attrib: VertexAttrib, width: int, first: int, count: int) -> np.ndarray:

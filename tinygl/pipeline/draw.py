@@ -18,6 +18,7 @@ from tinygl.pipeline import assemble as A
 from tinygl.pipeline import fused
 from tinygl.pipeline.clip import Geometry, Viewport, clip_and_project
 from tinygl.pipeline.fragment import shade_and_write
+from tinygl.pipeline.ops import ops_codes
 from tinygl.pipeline.raster import (Fragments, early_depth_plane, rasterize_lines, rasterize_points,
                                    rasterize_triangles)
 from tinygl.core.state import RenderState
@@ -39,6 +40,19 @@ class DrawContext:
 
     vertex_cache: VertexCache = field(default_factory=VertexCache)
     stage_times: dict[str, float] | None = None
+    # The fused path's last (state, target, its shape) and the ops codes built for them: reused while an equal
+    # state draws into the same target (comparing two states costs a twentieth of building the codes).
+    last_ops: tuple | None = None
+
+    def ops_codes(self, state: RenderState, target: RenderTarget) -> np.ndarray:
+        """ops.ops_codes(state, target), reused from the previous draw when nothing it reads changed."""
+        shape = (target.width, target.height, target.has_depth, target.has_stencil, target.bits)
+        last = self.last_ops
+        if last is not None and last[1] is target and last[2] == shape and last[0] == state:
+            return last[3]
+        codes = ops_codes(state, target)
+        self.last_ops = (state, target, shape, codes)
+        return codes
 
 
 def _vertex_count(attributes: dict[str, np.ndarray], indices: np.ndarray) -> int:
@@ -95,7 +109,7 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
         return
     if compiled_fs and kind == A.TRIANGLES:
         nan_colors = fused.draw_triangles(module, np.take(geo.win, geo.prims, axis=0), np.take(geo.inv_w, geo.prims),
-                                          geo.prims, geo.varyings, uarr, state, fb)
+                                          geo.prims, geo.varyings, uarr, state, fb, context.ops_codes(state, fb))
         lap("fused")
         if nan_colors:
             raise program.fragment.nan_error(nan_colors)

@@ -27,7 +27,6 @@ import numpy as np
 from tinygl.core import enums as E
 from tinygl.core.targets import kernel_args
 from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
-from tinygl.pipeline.ops import ops_codes
 from tinygl.pipeline.raster import _clip_rect, _tri_setup
 
 # Bump when the generated header's form changes.
@@ -227,9 +226,9 @@ def shade_rows(module: Any, values: np.ndarray, coord: np.ndarray, front: np.nda
 
 
 def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.ndarray, varyings: np.ndarray,
-                   uarr: np.ndarray, state: Any, target: Any) -> int:
+                   uarr: np.ndarray, state: Any, target: Any, codes: np.ndarray) -> int:
     """Rasterize, shade and store triangles in one pass (win (T, 3, 3), inv_w (T, 3), prims (T, 3) rows of the
-    varying table); returns the number of kept fragments whose colour had a NaN."""
+    varying table; codes = ops.ops_codes(state, target)); returns how many kept fragments had a NaN colour."""
     win = np.ascontiguousarray(win, np.float64)
     inv_w = np.ascontiguousarray(inv_w, np.float64)
     clip = _clip_rect(state, target.width, target.height)
@@ -242,4 +241,4 @@ def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.nd
                                      np.ascontiguousarray(varyings, np.float64), clip, front_ccw,
                                      INCLUDE_LOWER_HORIZONTAL_EDGES, bool(state.polygon_offset_fill),
                                      float(state.polygon_offset_factor), float(state.polygon_offset_units),
-                                     kernel_args(target), ops_codes(state, target), uarr))
+                                     kernel_args(target), codes, uarr))
