@@ -237,8 +237,11 @@ def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.nd
     cull_back = cull and state.cull_face_mode in (E.BACK, E.FRONT_AND_BACK)
     front_ccw = state.front_face == E.CCW
     X, Y, live, _ = _tri_setup(win, inv_w, clip, cull_front, cull_back, front_ccw)
+    w = max(int(target.width), 1)
+    span = (np.empty(w, np.int32), np.empty(w, np.int32), np.empty(w, np.uint16), np.empty(w, np.bool_),
+            np.empty((w, 4), np.float64), np.ones(1, np.bool_))
     return int(module.draw_triangles(X, Y, live, win, inv_w, np.ascontiguousarray(prims, np.int64),
                                      np.ascontiguousarray(varyings, np.float64), clip, front_ccw,
                                      INCLUDE_LOWER_HORIZONTAL_EDGES, bool(state.polygon_offset_fill),
                                      float(state.polygon_offset_factor), float(state.polygon_offset_units),
-                                     kernel_args(target), codes, uarr))
+                                     kernel_args(target), codes, uarr, *span))

@@ -16,7 +16,7 @@ from numba import njit
 
 from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT
 from tinygl.pipeline.fixed import DEPTH_RESOLUTION, FIXED_ONE, SUBPIXEL_BITS
-from tinygl.pipeline.ops import OP_DEPTH_FUNC, OP_DEPTH_TEST, OP_STENCIL_TEST, store_fragment
+from tinygl.pipeline.ops import OP_DEPTH_FUNC, OP_DEPTH_TEST, OP_STENCIL_TEST, store_fragments
 from tinygl.pipeline.raster import _bbox, _covers_on_edge, _quantize_depth, _weight_planes, depth_passes
 
 
@@ -49,11 +49,15 @@ def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
         discard[m] = kill
 
 
-@njit(cache=CACHE, _nrt=False)
+@njit(cache=CACHE)
 def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, offset_on, factor, units, target, ops,
-                   uarr):
+                   uarr, sx, sy, sd, sf, srgba, skeep):
     """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),
     IW (T, 3); prims (T, 3) rows of the vertex varying table); returns how many kept fragments had a NaN colour.
+
+    The shaded fragments of one row's covered run go to ops.store_fragments together, through the span
+    buffers sx, sy, sd, sf, srgba, skeep (one row of the target long): the pixels of a run are distinct, so
+    none of them can see another's store, and the order of the stores is the fragments' order.
 
     Early depth: with the depth test on and the stencil test off, a fragment failing the depth test against
     the real depth buffer is not shaded. That is exact with or without discard: nothing between this test and
@@ -113,6 +117,7 @@ def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, of
             r1 = g[4] * iy + g[5]
             r2 = g[7] * iy + g[8]
             row = height - 1 - iy if flip else iy
+            n = 0
             for ix in range(ix0 + j0, ix0 + j1):
                 b0 = g[0] * ix + r0
                 b1 = g[3] * ix + r1
@@ -141,5 +146,15 @@ def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, of
                     continue
                 if r != r or gr != gr or bl != bl or al != al:
                     nan_colors += 1
-                store_fragment(target, ops, ix, iy, d, front, r, gr, bl, al)
+                sx[n] = ix
+                sy[n] = iy
+                sd[n] = d
+                sf[n] = front
+                srgba[n, 0] = r
+                srgba[n, 1] = gr
+                srgba[n, 2] = bl
+                srgba[n, 3] = al
+                n += 1
+            if n:
+                store_fragments(target, ops, sx, sy, sd, sf, srgba, skeep, False, 0, n)
     return nan_colors
