@@ -136,3 +136,24 @@ def test_the_docs_compiled_gasket_draws_the_batch_gasket() -> None:
         return fb.color
     batch = frame(book.uniform_color.vertex, book.uniform_color.fragment)
     assert (batch == 0xF800).sum() > 100 and np.array_equal(frame(_gasket_vs, _gasket_fs), batch)
+
+
+@compiled_vertex_shader(attributes={"vPosition": "vec4"}, varyings={"p": "vec2"})
+def _ndc_vs(a, u):
+    return a.vPosition, ((a.vPosition[0], a.vPosition[1]),)
+
+
+@compiled_fragment_shader(varyings={"p": "vec2"}, derivatives=True)
+def _slope_fs(v, u, b):
+    return (b.dFdx.p[0] * 6.4, b.dFdy.p[1] * 3.2, abs(b.dFdx.p[1]) + abs(b.dFdy.p[0]), 1.0)
+
+
+def test_derivatives_are_the_quad_differences_of_the_varyings() -> None:
+    """NDC x across a 32-pixel viewport changes by 2/32 per pixel, y by 2/16 over 16 rows: r = g = 0.4."""
+    fb = Framebuffer(32, 16)
+    pos = np.array([[-1, -1, 0, 1], [3, -1, 0, 1], [-1, 3, 0, 1]], np.float64)   # covers the whole panel
+    D.draw(Program(_ndc_vs, _slope_fs), {"vPosition": pos}, {}, E.TRIANGLES, np.arange(3),
+           RenderState(viewport=(0, 0, 32, 16), dither=False), fb)
+    r8 = g8 = 102                                                  # round(0.4 * 255)
+    expected = (((r8 * 31 + 127) // 255) << 11) | (((g8 * 63 + 127) // 255) << 5)
+    assert (fb.color == expected).all()

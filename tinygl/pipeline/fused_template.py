@@ -3,7 +3,7 @@
 Never imported as it is: the header fused.py writes above it binds the program's shader functions
 (``vertex_main``, ``fragment_main``) and the unpacking helpers generated from its declarations
 (``vs_uniforms``, ``vs_attributes``, ``store_varyings``, ``fs_uniforms``, ``fs_varyings_row``,
-``fs_varyings_tri``, ``fs_result``, ``Builtins``), plus ``CACHE``. One file per program lets numba cache
+``fs_varyings_tri``, ``fs_result``, ``fs_builtins_tri``, ``fs_builtins_row``), plus ``CACHE``. One file per program lets numba cache
 its machine code on disk (numba keys its cache by source file).
 
 The triangle loop follows tinygl.pipeline.raster._tri_kernel step for step (same setup, fill rule, row runs,
@@ -18,6 +18,21 @@ from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT
 from tinygl.pipeline.fixed import DEPTH_RESOLUTION, FIXED_ONE, SUBPIXEL_BITS
 from tinygl.pipeline.ops import OP_DEPTH_FUNC, OP_DEPTH_TEST, OP_STENCIL_TEST, store_fragments
 from tinygl.pipeline.raster import _bbox, _covers_on_edge, _quantize_depth, _weight_planes, depth_passes
+
+
+@njit(cache=CACHE)
+def quad_weights(g, w0, w1, w2, x, y):
+    """The perspective-correct weights at pixel (x, y) of the triangle with weight planes g and vertex 1/w w0..w2,
+    exactly as the rasterizer computes them for a covered pixel (for the quad's helper pixels too)."""
+    b0 = g[0] * x + (g[1] * y + g[2])
+    b1 = g[3] * x + (g[4] * y + g[5])
+    b2 = g[6] * x + (g[7] * y + g[8])
+    p0, p1, p2 = b0 * w0, b1 * w1, b2 * w2
+    sw = p0 + p1 + p2
+    if sw > 0.0 and sw < np.inf:
+        r = 1.0 / sw
+        return p0 * r, p1 * r, p2 * r
+    return b0, b1, b2
 
 
 @njit(cache=CACHE)
@@ -39,8 +54,8 @@ def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
     """The fragment shader over rows of packed varyings (M, K) and built-ins: colours (M, 4) and discard (M,)."""
     u = fs_uniforms(uarr)
     for m in range(values.shape[0]):
-        b = Builtins((coord[m, 0], coord[m, 1], coord[m, 2], coord[m, 3]), front[m],
-                     (point_coord[m, 0], point_coord[m, 1]))
+        b = fs_builtins_row((coord[m, 0], coord[m, 1], coord[m, 2], coord[m, 3]), front[m],
+                            (point_coord[m, 0], point_coord[m, 1]))
         r, g, bl, a, kill = fs_result(fragment_main(fs_varyings_row(values, m), u, b))
         colors[m, 0] = r
         colors[m, 1] = g
@@ -140,7 +155,7 @@ def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, of
                 else:
                     q0, q1, q2 = b0, b1, b2
                 v = fs_varyings_tri(table, v0, v1, v2, q0, q1, q2)
-                b = Builtins((ix + 0.5, iy + 0.5, z, sw), front, (0.0, 0.0))
+                b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
                 r, gr, bl, al, kill = fs_result(fragment_main(v, u, b))
                 if kill:
                     continue

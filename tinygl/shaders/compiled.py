@@ -75,9 +75,12 @@ class CompiledFragmentShader(FragmentShader):
     """A fragment shader of the compiled form: ``kernel(v, u, b) -> colour`` (or ``(colour, discard)``) per fragment."""
 
     def __init__(self, fn: Callable, uniforms: Mapping[str, str] | None, varyings: Mapping[str, str] | None,
-                 discard: bool = False) -> None:
+                 discard: bool = False, derivatives: bool = False) -> None:
         self.name = getattr(fn, "__name__", "?")   # read by repr() while the base class validates
         super().__init__(self._over_arrays, None, uniforms, varyings, discard)
+        if not isinstance(derivatives, bool):
+            raise ShaderError(f"fragment shader '{self.name}': derivatives must be True or False, got {derivatives!r}")
+        self.derivatives = derivatives
         _compile(self, fn)
 
     def _over_arrays(self, v: dict, u: dict, b: Any) -> Any:
@@ -108,9 +111,11 @@ def compiled_vertex_shader(attributes: Mapping[str, str] | Callable | None = Non
 
 
 def compiled_fragment_shader(varyings: Mapping[str, str] | Callable | None = None,
-                             uniforms: Mapping[str, str] | None = None, discard: bool = False) -> Any:
+                             uniforms: Mapping[str, str] | None = None, discard: bool = False,
+                             derivatives: bool = False) -> Any:
     """Declare a per-fragment function ``fn(v, u, b) -> colour`` (``(colour, discard)`` with ``discard=True``;
-    bare ``@compiled_fragment_shader`` for one without declarations)."""
+    bare ``@compiled_fragment_shader`` for one without declarations). ``derivatives=True`` adds ``b.dFdx`` and
+    ``b.dFdy``: the varyings' differences over the fragment's 2x2 quad (on triangles; zero on points and lines)."""
     if callable(varyings) and uniforms is None:
-        return CompiledFragmentShader(varyings, None, None, discard)
-    return lambda fn: CompiledFragmentShader(fn, uniforms, varyings, discard)  # type: ignore[arg-type]
+        return CompiledFragmentShader(varyings, None, None, discard, derivatives)
+    return lambda fn: CompiledFragmentShader(fn, uniforms, varyings, discard, derivatives)  # type: ignore[arg-type]
