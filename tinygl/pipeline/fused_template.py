@@ -64,7 +64,7 @@ def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
         discard[m] = kill
 
 
-@njit(cache=CACHE, _nrt=False)  # no reference counting of the arrays it passes per pixel; it allocates nothing
+@njit(cache=CACHE)  # not _nrt=False: it passes arrays to store_fragments, which counts references
 def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, offset_on, factor, units, target, ops,
                    uarr, sx, sy, sd, sf, srgba, skeep):
     """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),
