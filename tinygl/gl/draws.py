@@ -29,6 +29,8 @@ class DrawCalls(ErrorState):
     _bindings: dict[int, B.Buffer | None]  # buffer_objects.BufferObjects: the ELEMENT_ARRAY_BUFFER
     _attribs: list[VertexAttrib]  # vertex_arrays.VertexArrays
     _program: Program | None  # program_objects.ProgramObjects
+    # This context's tinygl.pipeline.draw.DrawContext (vertex reuse cache, stage timing), made on the first draw.
+    pipeline = None
 
     def drawArrays(self, mode: int, first: int, count: int) -> None:
         """Draw vertices first..first+count-1 as primitives of mode."""
@@ -128,8 +130,10 @@ class DrawCalls(ErrorState):
                     for name, v in program.uniform_values.items()}
         if not self._sampler_uniforms(program, uniforms):  # textures.TextureCalls: units -> bound textures
             return None
-        from tinygl.pipeline.draw import draw  # looked up per call: tests swap in a recorder
+        from tinygl.pipeline.draw import DrawContext, draw  # looked up per call: tests swap in a recorder
 
+        if self.pipeline is None:
+            self.pipeline = DrawContext()
         for instance in range(instances or 1):
             attributes = dict(per_vertex)
             for name, location in program.attrib_locations.items():
@@ -139,7 +143,8 @@ class DrawCalls(ErrorState):
                                               instance // attrib.divisor, 1)
                     attributes[name] = np.repeat(element, count, axis=0)
             try:
-                draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target)
+                draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target,
+                     context=self.pipeline)
             except MemoryError:  # GL lets any command fail so; what was drawn before the failure stays drawn
                 self._record(E.OUT_OF_MEMORY)
                 return None
