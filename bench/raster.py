@@ -76,7 +76,10 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
     """Time ``frames`` frames of one case on the three renderers; the JSON-ready result."""
     make, triangles = CASES[name]
     batch_scenes = [make(3.0 * i) for i in range(frames + WARMUP)]
-    compiled_scenes = [C.compiled_twin(s) for s in batch_scenes]
+    # no compiled twin (e.g. textured shaders: the compiled form has no samplers yet): both columns are the batch form
+    twins = [C.compiled_twin(s) for s in batch_scenes]
+    compiled_form = all(t is not None for t in twins)
+    compiled_scenes = twins if compiled_form else batch_scenes
     compiled, batch = S.TinyglRenderer(), S.TinyglRenderer()
     first = batch_scenes[0]
     gl = compiled.context(first.width, first.height)
@@ -99,7 +102,8 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
     stages = {k: _median_ms([s.get(k, 0.0) for s in stage_samples]) for k in stage_samples[0]}
     tiny_ms, batch_ms = _median_ms(times["compiled"]), _median_ms(times["batch"])
     ref_ms = _median_ms(times["llvmpipe"]) if times["llvmpipe"] else None
-    return {"case": name, "tinygl_ms": tiny_ms, "tinygl_batch_ms": batch_ms, "llvmpipe_ms": ref_ms,
+    return {"case": name, "compiled_form": compiled_form, "tinygl_ms": tiny_ms, "tinygl_batch_ms": batch_ms,
+            "llvmpipe_ms": ref_ms,
             "ratio": round(tiny_ms / ref_ms, 3) if ref_ms else None,
             "ratio_batch": round(batch_ms / ref_ms, 3) if ref_ms else None,
             "tinygl_cpu_ms": _median_ms(times["compiled_cpu"]), "tinygl_batch_cpu_ms": _median_ms(times["batch_cpu"]),
