@@ -90,9 +90,9 @@ def test_instanced_elements_draw_counts_instances():
     from tinygl.pipeline import draw as D
     real = D.draw
 
-    def spy(program, attributes, *rest):
+    def spy(program, attributes, *rest, **options):
         seen.append(np.array(attributes["vColor"]))
-        return real(program, attributes, *rest)
+        return real(program, attributes, *rest, **options)
 
     D.draw = spy
     try:
