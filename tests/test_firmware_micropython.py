@@ -1,5 +1,7 @@
-"""The firmware under a real MicroPython: the WebAssembly port (npm
-@micropython/micropython-webassembly-pyscript, pinned in tests/mpwasm/package.json) run by Node.
+"""The firmware under two real MicroPythons (tests/micropython_runtimes.py): the WebAssembly port
+(npm @micropython/micropython-webassembly-pyscript, pinned in tests/mpwasm/package.json; no native
+emitter, so the portable decode loops run) and the unix port with the viper emitter (the binary
+named by TINYGL_MICROPYTHON; there the viper fast paths are selected and executed).
 
 Jobs in tests/mpwasm/ feed the unmodified firmware (device.py, rle.py, delta.py, tglwire.py, the
 input modules) packets made by the host encoder (tinygl.link.encoder) and print what the fake panel bus
@@ -7,56 +9,34 @@ saw as JSON; expected values come from the host's images, zlib and hand arithmet
 """
 from __future__ import annotations
 
-import fcntl
 import json
-import shutil
 import subprocess
-import tempfile
 import zlib
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from micropython_runtimes import FIRMWARE, runtime
 from tinygl.firmware import tglwire as w
 
-HARNESS = Path(__file__).resolve().parent / "mpwasm"
-FIRMWARE = Path(__file__).resolve().parent.parent / "firmware"
-PACKAGE = HARNESS / "node_modules" / "@micropython" / "micropython-webassembly-pyscript"
+
+@pytest.fixture(scope="module", params=["wasm", "unix"])
+def mp(request):
+    """Each test runs once per MicroPython."""
+    return runtime(request.param)
 
 
-@pytest.fixture(scope="module")
-def node() -> str:
-    node_bin, npm_bin = shutil.which("node"), shutil.which("npm")
-    if node_bin is None or npm_bin is None:
-        pytest.skip("node/npm not installed: the MicroPython WebAssembly port cannot run here")
-    with open(Path(tempfile.gettempdir()) / "tinygl-mpwasm-install.lock", "w") as lock:  # pytest-xdist workers install once
-        fcntl.flock(lock, fcntl.LOCK_EX)
-        if not (PACKAGE / "micropython.mjs").exists():
-            r = subprocess.run([npm_bin, "ci", "--no-audit", "--no-fund"], cwd=HARNESS,
-                               capture_output=True, text=True, timeout=300)
-            assert r.returncode == 0, "npm ci in tests/mpwasm failed:\n" + r.stdout + r.stderr
-    return node_bin
-
-
-def run_job(node: str, tmp_path: Path, job: str, files: dict[str, bytes]) -> dict:
-    jobdir = tmp_path / "job"
-    jobdir.mkdir()
-    shutil.copy(HARNESS / "fake_machine.py", jobdir / "machine.py")
-    shutil.copy(HARNESS / job, jobdir / "job.py")
-    for name, data in files.items():
-        (jobdir / name).write_bytes(data)
-    r = subprocess.run([node, str(HARNESS / "run.mjs"), str(FIRMWARE), str(jobdir)],
-                       capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0, "MicroPython job failed:\n" + r.stderr + r.stdout
-    return json.loads(r.stdout.strip().splitlines()[-1])
+def emitter(mp) -> str:
+    """The decode loops the firmware's self-test must pick on this MicroPython."""
+    return "viper" if mp.viper else "portable"
 
 
 def be_bytes(a: np.ndarray) -> bytes:
     return np.ascontiguousarray(a, dtype=">u2").tobytes()
 
 
-def test_micropython_protocol_decoder_and_frame_crc(node, tmp_path):
+def test_micropython_protocol_decoder_and_frame_crc(mp, tmp_path):
     from tinygl.link.encoder import Encoder
 
     W = H = 240
@@ -95,10 +75,10 @@ def test_micropython_protocol_decoder_and_frame_crc(node, tmp_path):
     stream += w.build_packet(w.PING, seq, w.pack_ping(0xC0FFEE))
     seq += 1
 
-    res = run_job(node, tmp_path, "job_protocol.py",
+    res = mp.run_job(tmp_path, "job_protocol.py",
                   {"stream.bin": bytes(stream),
                    "config.json": json.dumps({"board": "pico_st7789", "chunk": 97}).encode()})
-    assert res["emitter"] == "portable"  # no viper in the WebAssembly port: the fallback ran
+    assert res["emitter"] == emitter(mp)  # the WebAssembly port: the fallback; the unix port: viper
     assert res["windows"] == expect_windows
     assert res["crc_errors"] == 0 and res["header_errors"] == 0
     up = [(t, s, bytes.fromhex(p)) for t, _, s, p in res["up"]]
@@ -114,7 +94,7 @@ def test_micropython_protocol_decoder_and_frame_crc(node, tmp_path):
     assert len(pong) == 1 and pong[0][0] == 0xC0FFEE
 
 
-def test_micropython_decodes_delta_rects(node, tmp_path):
+def test_micropython_decodes_delta_rects(mp, tmp_path):
     """DELTA bands (the band encoder with use_delta, as for a device announcing ENCMASK_DELTA)
     of a dithered shaded image and a moving patch decode exactly; a short stream is an ERROR."""
     from tinygl.link import bands
@@ -147,10 +127,10 @@ def test_micropython_decodes_delta_rects(node, tmp_path):
     assert encodings == {w.ENC_DELTA}
     short = bytes(w.delta_encode(be_bytes(img2[:1, :3])))   # 3 pixels for a 2x2 rect
     stream += w.build_packet(w.RECT, seq, w.pack_rect_header(0, 0, 2, 2, w.ENC_DELTA) + short)
-    res = run_job(node, tmp_path, "job_protocol.py",
+    res = mp.run_job(tmp_path, "job_protocol.py",
                   {"stream.bin": bytes(stream),
                    "config.json": json.dumps({"board": "pico_st7789", "chunk": 1500}).encode()})
-    assert res["delta_emitter"] == "portable"
+    assert res["delta_emitter"] == emitter(mp)
     assert res["windows"] == expect_windows
     up = [(t, bytes.fromhex(p)) for t, _, s, p in res["up"]]
     assert w.unpack_info(up[0][1])["encodings"] & w.ENCMASK_DELTA
@@ -160,7 +140,37 @@ def test_micropython_decodes_delta_rects(node, tmp_path):
     assert len(errors) == 1 and errors[0][:2] == (w.ERR_RLE, seq) and "DELTA" in errors[0][2]
 
 
-def test_micropython_recovers_from_corruption_and_reorder(node, tmp_path):
+def random_pixels(rng: np.random.Generator) -> np.ndarray:
+    """Pixels with runs, small steps (DELTA's short forms) and noise, in random proportions."""
+    n = int(rng.integers(1, 700))
+    kind = rng.integers(0, 3, n)
+    steps = np.where(kind == 0, 0, np.where(kind == 1, rng.integers(-3, 4, n) * 0x0821,
+                                            rng.integers(0, 0x10000, n)))
+    return (np.cumsum(steps) + int(rng.integers(0, 0x10000))).astype(np.uint16)
+
+
+def test_micropython_fast_and_portable_decoders_agree(mp, tmp_path):
+    """Random RLE and DELTA streams (tglwire's reference encoders) decode to the original pixels
+    (CRC from zlib) with the loops the self-test picked, and identically with the portable
+    loops, across output chunk sizes; on the unix port the picked loops are the viper ones."""
+    rng = np.random.default_rng(13)
+    streams, want_crcs, want_counts = bytearray(), [], []
+    for i in range(400):
+        px = be_bytes(random_pixels(rng))
+        kind = 1 + (i & 1)                                       # 1 RLE, 2 DELTA
+        enc = bytes(w.rle_encode(px) if kind == 1 else w.delta_encode(px))
+        streams += bytes([kind]) + len(enc).to_bytes(4, "little") + enc
+        want_crcs.append(zlib.crc32(px))
+        want_counts.append(len(px) // 2)
+    res = mp.run_job(tmp_path, "job_codecs.py", {"streams.bin": bytes(streams),
+                                                "config.json": json.dumps({"chunks": [4, 62, 1500]}).encode()})
+    assert res["rle_emitter"] == res["delta_emitter"] == emitter(mp)
+    assert res["counts"] == want_counts
+    assert res["crcs"] == want_crcs
+    assert res["mismatches"] == 0
+
+
+def test_micropython_recovers_from_corruption_and_reorder(mp, tmp_path):
     solid = w.pack_rect_header(10, 20, 30, 4, w.ENC_SOLID) + b"\x12\x34"
     good = w.build_packet(w.RECT, 0, solid)
     bad = bytearray(good)
@@ -173,7 +183,7 @@ def test_micropython_recovers_from_corruption_and_reorder(node, tmp_path):
               + bytes(bad) + later                                  # corrupt, then out of order
               + good + good                                         # the retransmission, a duplicate
               + short_rle)                                          # RLE underfills 2x2: ERROR
-    res = run_job(node, tmp_path, "job_protocol.py",
+    res = mp.run_job(tmp_path, "job_protocol.py",
                   {"stream.bin": stream,
                    "config.json": json.dumps({"board": "pico_st7789", "chunk": 5}).encode()})
     assert res["windows"] == [[10, 39, 20, 23, 240, zlib.crc32(b"\x12\x34" * 120)]]
@@ -192,9 +202,10 @@ def test_micropython_recovers_from_corruption_and_reorder(node, tmp_path):
     assert len(replies) == 6
 
 
-def test_micropython_input_modules(node, tmp_path):
-    res = run_job(node, tmp_path, "job_inputs.py", {})
-    assert res["rle_fast"] == "SyntaxError" and res["delta_fast"] == "SyntaxError"
+def test_micropython_input_modules(mp, tmp_path):
+    res = mp.run_job(tmp_path, "job_inputs.py", {})
+    fast = "imported" if mp.viper else "SyntaxError"  # no viper in the WebAssembly port
+    assert res["rle_fast"] == fast and res["delta_fast"] == fast
     # [poll time, what (1 down, 2 up, 3 long), index, event time]: the 20 ms bounce at t=0 and
     # the 30 ms tap on B are filtered; A pressed at 100 is reported at 150 stamped 100, long at
     # 100 + 1000, released at 1300 (reported 1350)
@@ -232,8 +243,8 @@ def test_micropython_input_modules(node, tmp_path):
 
 @pytest.mark.parametrize("march", ["armv6m", "xtensawin"])  # RP2040 (Cortex-M0+), ESP32-S3
 def test_viper_decoder_and_all_modules_compile_for_the_boards(tmp_path, march):
-    """The viper loops never run here (no emitter in the WebAssembly port), so at least the real
-    MicroPython compiler must accept them, viper type checks included, for both boards' CPUs."""
+    """The real MicroPython cross-compiler accepts every module, the viper loops' type checks
+    included, for both boards' CPUs (the unix-port tests execute them only on x86-64)."""
     mpy_cross = pytest.importorskip("mpy_cross", reason="pip install mpy-cross (MicroPython's compiler)")
     exe = Path(mpy_cross.__file__).parent / "mpy-cross"
     sources = sorted(FIRMWARE.glob("*.py")) + sorted((FIRMWARE / "boards").glob("*.py"))
@@ -251,13 +262,13 @@ def test_viper_decoder_and_all_modules_compile_for_the_boards(tmp_path, march):
     ("pico_ili9341", (320, 240), w.INPUT_TOUCH),
     ("esp32s3_st7789", (240, 320), w.INPUT_TOUCH | w.INPUT_JOYSTICK | w.INPUT_BUTTONS),
 ])
-def test_micropython_every_board_boots_and_checks_a_frame(node, tmp_path, board, size, inputs):
+def test_micropython_every_board_boots_and_checks_a_frame(mp, tmp_path, board, size, inputs):
     W, H = size
     colour = b"\x84\x10"
     stream = (w.build_packet(w.HELLO, 0, w.pack_hello(1, 1, 9))
               + w.build_packet(w.RECT, 0, w.pack_rect_header(0, 0, W, H, w.ENC_SOLID) + colour)
               + w.build_packet(w.FRAME_END, 1, w.pack_frame_end(1, zlib.crc32(colour * (W * H)))))
-    res = run_job(node, tmp_path, "job_protocol.py",
+    res = mp.run_job(tmp_path, "job_protocol.py",
                   {"stream.bin": stream, "config.json": json.dumps({"board": board, "chunk": 512}).encode()})
     assert res["windows"] == [[0, W - 1, 0, H - 1, W * H * 2, zlib.crc32(colour * (W * H))]]
     up = [(t, bytes.fromhex(p)) for t, _, s, p in res["up"]]

@@ -109,9 +109,9 @@ BUS.panel_dc = 8
 panel = st7789.ST7789(bus.PanelBus(machine.SPI(1), 9, 8, 12, 13), 240, 240)
 panel.init()
 BUS.take()
-m = calibrate.run(panel, Touch(), path="/job/cal.txt", poll_ms=1)
+m = calibrate.run(panel, Touch(), path="cal.txt", poll_ms=1)
 res["cal"] = list(m)
-res["cal_file"] = list(calibrate.load("/job/cal.txt"))
+res["cal_file"] = list(calibrate.load("cal.txt"))
 windows, _ = BUS.take()
 res["cal_windows"] = len(windows)
 

@@ -1,4 +1,4 @@
-# MicroPython job: run firmware/device.py on the packet stream the host test wrote to /job.
+# MicroPython job: run firmware/device.py on the packet stream the host test wrote to the job directory (the cwd).
 import json
 
 import boards
@@ -8,7 +8,7 @@ import machine
 import rle
 import tglwire as w
 
-cfg = json.loads(open("/job/config.json").read())
+cfg = json.loads(open("config.json").read())
 board = boards.load(cfg["board"])
 for k, v in cfg.get("override", {}).items():
     board[k] = v
@@ -18,7 +18,7 @@ out = []
 dev = device.Device(board, out.append)
 boot_windows, boot_cmds = machine.BUS.take()
 
-data = open("/job/stream.bin", "rb").read()
+data = open("stream.bin", "rb").read()
 step = cfg["chunk"]
 for i in range(0, len(data), step):
     dev.feed(data[i:i + step])

@@ -4,7 +4,8 @@
 //
 // Every .py file of <firmware_dir> (and its boards/ package) is copied to /fw in the in-memory
 // filesystem, every file of <job_dir> to /job; /job and /fw go on sys.path (so /job can hold
-// stand-ins such as a fake machine.py), then /job/<script> (default job.py) runs. MicroPython's
+// stand-ins such as a fake machine.py), then /job/<script> (default job.py) runs with /job as the
+// current directory. MicroPython's
 // stdout goes to stdout; a Python exception prints its traceback to stderr and exits 1.
 import fs from "node:fs";
 import path from "node:path";
@@ -38,7 +39,7 @@ copyTree(path.resolve(fwDir), "/fw");
 copyTree(path.resolve(jobDir), "/job");
 
 try {
-  mp.runPython(`import sys\nsys.path.insert(0, "/fw")\nsys.path.insert(0, "/job")\n`);
+  mp.runPython(`import os, sys\nsys.path.insert(0, "/fw")\nsys.path.insert(0, "/job")\nos.chdir("/job")\n`);
   mp.runPython(fs.readFileSync(path.join(jobDir, script), "utf8"));
 } catch (err) {
   if (err && err.name === "PythonError") {
