@@ -20,6 +20,7 @@ from panel import pattern_fill
 
 FIRMWARE_VERSION = "tinygl-fw 0.1.0"
 CHUNK = 1024  # bytes of decoded pixels per SPI write for RLE and DELTA rectangles
+SHADOW_RESERVE = 16 * 1024  # contiguous heap the main loop keeps beside a shadow frame
 ENCODINGS = w.ENCMASK_RAW | w.ENCMASK_RLE | w.ENCMASK_SOLID | w.ENCMASK_DELTA
 OUT_SIZE = w.OVERHEAD + w.UPSTREAM_MAX_PAYLOAD  # upstream packets are built here
 
@@ -46,13 +47,6 @@ class Device:
         self.board = board
         self._write = write
         pcfg = board["panel"]
-        self.shadow = None
-        if board.get("shadow_framebuffer"):
-            gc.collect()  # the largest block first, before anything fragments the heap
-            try:
-                self.shadow = bytearray(pcfg["width"] * pcfg["height"] * 2)  # any rotation: same size
-            except MemoryError:  # e.g. 320x240 on a busy RP2040 heap: frames go "unchecked"
-                self.shadow = None
         self.bus = bus if bus is not None else PanelBus.from_config(pcfg)
         self.panel = make_panel(pcfg, self.bus)
         self.max_payload = board.get("max_payload", w.DEFAULT_MAX_PAYLOAD)
@@ -67,8 +61,9 @@ class Device:
         self.panel.init()
         self.backlight = 255
         self.bus.set_backlight(self.backlight)
-        self._sh = memoryview(self.shadow) if self.shadow is not None else None
         self.inputs = Inputs(board, self.panel)
+        self.shadow = self._alloc_shadow(pcfg) if board.get("shadow_framebuffer") else None
+        self._sh = memoryview(self.shadow) if self.shadow is not None else None
         self.handshaken = False
         self.session = 0
         self.expected = 0
@@ -81,6 +76,22 @@ class Device:
         self.loop_errors = 0  # exceptions main.py's loop survived
         self.frames = 0
         self.send_info(w.INFO_BOOT)
+
+    @staticmethod
+    def _alloc_shadow(pcfg):
+        """The shadow frame, allocated after every other buffer, if the heap can then still
+        give the main loop SHADOW_RESERVE contiguous bytes; else None (frames go "unchecked").
+        Measured on the emulated Pico: the 320x240 shadow allocated first left 37 KB free but
+        no 8 KB block, and the receive buffer then failed."""
+        gc.collect()
+        try:
+            shadow = bytearray(pcfg["width"] * pcfg["height"] * 2)  # any rotation: same size
+            spare = bytearray(SHADOW_RESERVE)
+            del spare
+        except MemoryError:
+            shadow = None
+        gc.collect()
+        return shadow
 
     # ---- upstream ------------------------------------------------------------------------
     def _send(self, ptype, n, seq=0):

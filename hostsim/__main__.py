@@ -12,14 +12,17 @@ import signal
 import sys
 import threading
 
-from tinygl.hostsim.board import SimBoard, board_names
+from tinygl.hostsim.board import board_names
 from tinygl.hostsim.capture import FrameCapture, GifRecorder
+from tinygl.hostsim.emupico import EmulatorError, emulated_board_names, open_board
 from tinygl.hostsim.link import StreamServer
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p = argparse.ArgumentParser(prog="python -m tinygl.hostsim", description=__doc__.splitlines()[0])
-    p.add_argument("--board", default="pico-st7789", help=f"one of: {', '.join(board_names())}")
+    p.add_argument("--board", default="pico-st7789",
+                   help=f"one of: {', '.join(board_names() + emulated_board_names())} (-emu: an emulated RP2040"
+                        " running MicroPython, docs/hostsim.md)")
     where = p.add_mutually_exclusive_group(required=True)
     where.add_argument("--listen", metavar="URL", help="socket://HOST:PORT (port 0 picks a free one)")
     where.add_argument("--pty", action="store_true", help="create a pty pair and print the path to open")
@@ -35,9 +38,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     try:
-        board = SimBoard(args.board, seed=args.seed, touch_driver=args.touch, tick_us=2_000)
+        board = open_board(args.board, seed=args.seed, touch_driver=args.touch, tick_us=2_000)
         server = StreamServer(board, listen=args.listen, pty=args.pty)
-    except (ValueError, OSError) as e:
+    except (ValueError, OSError, EmulatorError) as e:
         print(f"hostsim: {e}", file=sys.stderr)
         return 2
     capture = FrameCapture(board, args.capture) if args.capture else None

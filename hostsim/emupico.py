@@ -26,7 +26,7 @@ from pathlib import Path
 from typing import Callable
 
 from tinygl.firmware import tglwire
-from tinygl.hostsim.board import FIRMWARE_DIR, SimBoard, board_module_name, load_board_config
+from tinygl.hostsim.board import FIRMWARE_DIR, SimBoard, board_module_name, board_names, load_board_config
 from tinygl.hostsim.clock import SimClock
 from tinygl.hostsim.hardware import Hardware
 from tinygl.hostsim.touch import RawMapping
@@ -38,6 +38,9 @@ BOOTROM = "bootrom-b1.bin"
 SLICE_US = 250                 # longest emulator run between two looks at the hostsim clock
 RAW_REPL_BANNER = b"raw REPL; CTRL-B to exit\r\n>"
 WRITE_CHUNK = 2048             # file bytes per raw-REPL exec while installing
+
+
+EMU_SUFFIX = "-emu"             # "pico-st7789-emu": the pico-st7789 board on the emulated RP2040
 
 
 class EmulatorError(RuntimeError):
@@ -234,6 +237,9 @@ class EmuPicoBoard(SimBoard):
         self.device = None
         self.files = firmware_files(self.module, calibration, precompile=precompile, boot_grace_ms=boot_grace_ms)
         self.boot_output = bytearray()          # what the device printed before its first packet
+        self._boots_seen = 0                    # INFO(BOOT) packets received
+        self.install_facts: dict = {}           # measured in the raw REPL right after installing
+        self.spi_hz: dict[int, int] = {}        # SPI id -> SCK of its last transfer (the dividers' rate)
         self.cache_dir = Path(cache_dir or Path(tempfile.gettempdir()) / "tinygl-emupico")
         self._wire_panel()
         self._wire_touch(touch_mapping)
@@ -285,6 +291,7 @@ class EmuPicoBoard(SimBoard):
                 if kind == "B":
                     spi, hz, t = struct.unpack_from("<BId", p)
                     clock.set_now(int(t // 1000))
+                    self.spi_hz[spi] = hz
                     self.hw.spi_bus(spi).transfer(p[13:], hz)
                 elif kind == "G":
                     pin, state, t = struct.unpack_from("<BBd", p)
@@ -296,6 +303,7 @@ class EmuPicoBoard(SimBoard):
                 elif kind == "Q":
                     spi, hz, t, mosi = struct.unpack_from("<BIdB", p)
                     clock.set_now(int(t // 1000))
+                    self.spi_hz[spi] = hz
                     miso = self.hw.spi_bus(spi).transfer(bytes((mosi,)), hz)
                     self.emulator.send("S", miso[:1])
                 elif kind == "C":
@@ -319,11 +327,13 @@ class EmuPicoBoard(SimBoard):
             self._set_input(pin)
         self.boots += 1
 
-    def boot(self) -> None:
-        """Power on with the project's firmware installed (installed now unless cached)."""
+    def boot(self, timeout_s: float = 15) -> None:
+        """Power on with the project's firmware installed (installed now unless cached) and run
+        until main.py announces the device with INFO(BOOT), at most ``timeout_s`` emulated."""
         with self.lock:
             image = self._cached_image()
-            if not image.exists():
+            facts = image.with_suffix(".json")
+            if not (image.exists() and facts.exists()):
                 self._start(image=str(self.tools / FIRMWARE_IMAGE))
                 self.install(self.files)
                 image.parent.mkdir(parents=True, exist_ok=True)
@@ -331,9 +341,22 @@ class EmuPicoBoard(SimBoard):
                 self.emulator.command(cmd="save_flash", path=str(tmp))
                 self.clock.run_until(self.clock.now_us + 1)     # the command is done once a run is
                 os.replace(tmp, image)
+                facts.write_text(json.dumps(self.install_facts))
                 self.reset()
             else:
+                self.install_facts = json.loads(facts.read_text())
                 self._start(flash=str(image))
+            self.wait_ready(timeout_s)
+
+    def wait_ready(self, timeout_s: float = 15) -> None:
+        """Run until the firmware sends INFO(BOOT) after the last boot or reset."""
+        want = self._boots_seen + 1
+        deadline = self.clock.now_us + int(timeout_s * 1e6)
+        while self._boots_seen < want:
+            if self.clock.now_us >= deadline:
+                raise EmulatorError(f"no INFO(BOOT) within {timeout_s} s; the device printed "
+                                    f"{bytes(self.boot_output[:500])!r}")
+            self.clock.run_until(self.clock.now_us + 10_000)
 
     def _cached_image(self) -> Path:
         h = hashlib.sha256((self.tools / FIRMWARE_IMAGE).read_bytes())
@@ -351,6 +374,11 @@ class EmuPicoBoard(SimBoard):
             for pin in self._input_pins:
                 self._set_input(pin)
             self.boots += 1
+
+    def _upstream(self, data: bytes) -> None:
+        before = len(self.infos)
+        super()._upstream(data)
+        self._boots_seen += sum(1 for i in self.infos[before:] if i["flags"] & tglwire.INFO_BOOT)
 
     def feed(self, data: bytes) -> None:
         """Bytes the host sent reach the USB CDC now (the device takes them as it reads)."""
@@ -446,8 +474,28 @@ class EmuPicoBoard(SimBoard):
         for path in files:
             if path.rsplit("/", 1)[-1].encode() not in listed:
                 raise EmulatorError(f"{path} is not on the device after installing: {listed!r}")
+        out = self.exec_raw("import gc\ngc.collect()\nfree0 = gc.mem_free()\nimport rle, delta, main, device\n"
+                            "gc.collect()\nprint(rle.EMITTER, delta.EMITTER, free0, gc.mem_free())").split()
+        self.install_facts = {"rle_emitter": out[0].decode(), "delta_emitter": out[1].decode(),
+                              "heap_free_at_start": int(out[2]), "heap_free_with_firmware": int(out[3])}
         self.console = None
 
     def close(self) -> None:
         self.clock.runner = None
         self.emulator.close()
+
+
+def emulated_board_names() -> list[str]:
+    """The boards that also exist on the emulated RP2040: "<pico board>-emu"."""
+    return [n + EMU_SUFFIX for n in board_names() if n.startswith("pico")]
+
+
+def open_board(name: str, *, seed: int = 0, **kw) -> SimBoard:
+    """A SimBoard for a firmware board name, an EmuPicoBoard for "<pico board>-emu" (SimBoard's
+    touch_driver/tick_us do not apply to it and must be left unset or None/default)."""
+    if not name.endswith(EMU_SUFFIX):
+        return SimBoard(name, seed=seed, **kw)
+    if kw.pop("touch_driver", None):
+        raise ValueError("the emulated Pico boards have no I2C touch controller to swap")
+    kw.pop("tick_us", None)
+    return EmuPicoBoard(name[:-len(EMU_SUFFIX)], seed=seed, **kw)

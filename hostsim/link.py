@@ -194,16 +194,20 @@ class SimLink:
 class StreamServer:
     """Serves one board over a real byte stream in real time: TCP (``socket://host:port``) or a pty.
 
-    The board's simulated clock follows the wall clock; received bytes are fed to the device as
-    they come; everything the device sends goes to the connected client (dropped while none is).
+    The board's simulated clock follows the wall clock (an emulated board slower than real time
+    runs at most ``max_step_us`` per poll, so it keeps answering); received bytes are fed to the
+    device as they come; everything the device sends goes to the connected client (dropped while
+    none is).
     ``serve_forever`` runs until ``stop()``; use ``start()`` for a background thread.
     """
 
-    def __init__(self, board: SimBoard, *, listen: str | None = None, pty: bool = False, poll_s: float = 0.002) -> None:
+    def __init__(self, board: SimBoard, *, listen: str | None = None, pty: bool = False, poll_s: float = 0.002,
+                 max_step_us: int = 20_000) -> None:
         if (listen is None) == (not pty):
             raise ValueError("give exactly one of listen='socket://host:port' or pty=True")
         self.board = board
         self.poll_s = poll_s
+        self.max_step_us = max_step_us
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._conn: socket.socket | None = None
@@ -279,7 +283,8 @@ class StreamServer:
                 if data:
                     board.feed(data)
             with board.lock:
-                board.clock.run_until(max(board.clock.now_us, sim0 + int((time.monotonic() - t0) * 1e6)))
+                now = board.clock.now_us
+                board.clock.run_until(min(max(now, sim0 + int((time.monotonic() - t0) * 1e6)), now + self.max_step_us))
 
     def _recv(self, src: object) -> bytes:
         try:
