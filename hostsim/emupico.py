@@ -240,6 +240,7 @@ class EmuPicoBoard(SimBoard):
         self._boots_seen = 0                    # INFO(BOOT) packets received
         self.install_facts: dict = {}           # measured in the raw REPL right after installing
         self.spi_hz: dict[int, int] = {}        # SPI id -> SCK of its last transfer (the dividers' rate)
+        self.upstream_log: bytearray | None = None  # set to a bytearray to keep every CDC byte sent
         self.cache_dir = Path(cache_dir or Path(tempfile.gettempdir()) / "tinygl-emupico")
         self._wire_panel()
         self._wire_touch(touch_mapping)
@@ -313,6 +314,8 @@ class EmuPicoBoard(SimBoard):
                     else:
                         if len(self.boot_output) < 4096:
                             self.boot_output += p[8:]
+                        if self.upstream_log is not None:
+                            self.upstream_log += p[8:]
                         self._upstream(p[8:])
                 elif kind == "T":
                     self.notes.append(p.decode(errors="replace"))
@@ -331,22 +334,27 @@ class EmuPicoBoard(SimBoard):
         """Power on with the project's firmware installed (installed now unless cached) and run
         until main.py announces the device with INFO(BOOT), at most ``timeout_s`` emulated."""
         with self.lock:
-            image = self._cached_image()
-            facts = image.with_suffix(".json")
-            if not (image.exists() and facts.exists()):
-                self._start(image=str(self.tools / FIRMWARE_IMAGE))
-                self.install(self.files)
-                image.parent.mkdir(parents=True, exist_ok=True)
-                tmp = image.with_suffix(f".{os.getpid()}.tmp")
-                self.emulator.command(cmd="save_flash", path=str(tmp))
-                self.clock.run_until(self.clock.now_us + 1)     # the command is done once a run is
-                os.replace(tmp, image)
-                facts.write_text(json.dumps(self.install_facts))
-                self.reset()
-            else:
-                self.install_facts = json.loads(facts.read_text())
-                self._start(flash=str(image))
+            self.power_on()
             self.wait_ready(timeout_s)
+
+    def power_on(self) -> None:
+        """Start the chip from the cached flash image (installing the firmware first when there
+        is none); main.py starts as on a real board."""
+        image = self._cached_image()
+        facts = image.with_suffix(".json")
+        if image.exists() and facts.exists():
+            self.install_facts = json.loads(facts.read_text())
+            self._start(flash=str(image))
+            return
+        self._start(image=str(self.tools / FIRMWARE_IMAGE))
+        self.install(self.files)
+        image.parent.mkdir(parents=True, exist_ok=True)
+        tmp = image.with_suffix(f".{os.getpid()}.tmp")
+        self.emulator.command(cmd="save_flash", path=str(tmp))
+        self.clock.run_until(self.clock.now_us + 1)     # the command is done once a run is
+        os.replace(tmp, image)
+        facts.write_text(json.dumps(self.install_facts))
+        self.reset()
 
     def wait_ready(self, timeout_s: float = 15) -> None:
         """Run until the firmware sends INFO(BOOT) after the last boot or reset."""
@@ -425,6 +433,16 @@ class EmuPicoBoard(SimBoard):
     def exec_raw(self, code: str, timeout_s: float = 20) -> bytes:
         """Run ``code`` through raw-paste mode (flow-controlled, as mpremote does); its stdout.
         A Python error on the device raises EmulatorError with its traceback."""
+        self.paste_raw(code, timeout_s)
+        out = self._expect(b"\x04", timeout_s)[:-1]
+        err = self._expect(b"\x04", timeout_s)[:-1]
+        self._expect(b">", timeout_s)
+        if err:
+            raise EmulatorError(f"device error running {code[:80]!r}...: {err.decode(errors='replace')}")
+        return out
+
+    def paste_raw(self, code: str, timeout_s: float = 20) -> None:
+        """Send ``code`` in raw-paste mode and return once the device has it all (it then runs)."""
         data = code.encode()
         self.feed(b"\x05A\x01")
         if self._expect(b"R", 2) != b"R" or self._expect_n(1) != b"\x01":
@@ -444,12 +462,6 @@ class EmuPicoBoard(SimBoard):
             i += len(chunk)
         self.feed(b"\x04")
         self._expect(b"\x04", timeout_s)
-        out = self._expect(b"\x04", timeout_s)[:-1]
-        err = self._expect(b"\x04", timeout_s)[:-1]
-        self._expect(b">", timeout_s)
-        if err:
-            raise EmulatorError(f"device error running {code[:80]!r}...: {err.decode(errors='replace')}")
-        return out
 
     def _expect_n(self, n: int, timeout_s: float = 2) -> bytes:
         deadline = self.clock.now_us + int(timeout_s * 1e6)

@@ -1,0 +1,159 @@
+"""A Pico's per-frame budget, measured on the emulated RP2040 (hostsim.emupico) in emulated time.
+
+    TINYGL_RP2040=... python bench/pico.py [--frames 4] [--case cube_gouraud] [--board pico-st7789]
+                                           [--portable-cases cube_gouraud,ui_slider]
+
+For each animation of bench/link.py (240x240 frames; on the 320x240 board drawn at column 40 of a
+dark frame) the host sends the frames through tinygl's LinkDisplay over a SimLink at the USB CDC
+rate of bench/link.py to the real MicroPython rp2 firmware, which runs the project's device loop
+(as main.py does, plus timing and heap sampling) from the raw REPL. One JSON line per board,
+animation and decoder (viper: what the firmware's self-test picks; portable: the fallback loops
+forced), means over the frames after the first (a full refresh):
+
+- device_ms: emulated time inside Device.feed for the frame's packets (parse, CRC, decode,
+  SPI writes, shadow copy); spi_ms: the frame's panel bytes at the SCK the SPI dividers give
+  (the SPI writes wait for them); cpu_ms = device_ms - spi_ms;
+- link_ms: the frame's wire bytes at the link rate; fps: frames per second the whole stack
+  reached (FRAME_DONE to FRAME_DONE, emulated); pico_bound: device_ms > link_ms;
+- heap_peak_alloc / heap_min_free: gc.mem_alloc() max and gc.mem_free() min sampled after every
+  feed; heap_free_end: gc.mem_free() after gc.collect() at the end; shadow: CRC-checked frames.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+_REPO = Path(__file__).resolve().parent.parent
+sys.path[:0] = [str(_REPO / "bench")]
+
+from link import CASES, LINKS  # noqa: E402
+from tinygl.display.base import LinkDisplay  # noqa: E402
+from tinygl.hostsim.emupico import EmuPicoBoard  # noqa: E402
+from tinygl.hostsim.link import SimLink  # noqa: E402
+
+USB_CDC_BPS = LINKS[1]
+BOARDS = ("pico-st7789", "pico-ili9341")
+
+DEVICE_LOOP = """
+import gc, json, micropython, time
+import boards, config, delta, linkio, rle
+from device import Device
+if PORTABLE:
+    rle.count, rle.expand = rle._count, rle._expand
+    delta.count, delta.expand = delta._count, delta._expand
+dev = None
+gc.collect()
+board = boards.load(config.BOARD)
+link = linkio.open_link(board.get("link") or {"kind": "usb"})
+dev = Device(board, link.write)
+gc.collect()
+peak, low = gc.mem_alloc(), gc.mem_free()
+busy, frames, per = 0, 0, []
+read, feed, tick, wanted = link.read, dev.feed, dev.tick, dev.bytes_wanted
+ticks_us, ticks_diff, mem_alloc, mem_free = time.ticks_us, time.ticks_diff, gc.mem_alloc, gc.mem_free
+while dev.frames < FRAMES:
+    data = read(wanted())
+    if data:
+        t0 = ticks_us()
+        feed(data)
+        busy += ticks_diff(ticks_us(), t0)
+        a, f = mem_alloc(), mem_free()
+        if a > peak:
+            peak = a
+        if f < low:
+            low = f
+        if dev.frames != frames:
+            per.append(busy)
+            busy, frames = 0, dev.frames
+    tick()
+micropython.kbd_intr(3)
+gc.collect()
+print("\\nSTATS" + json.dumps({"emitter": rle.EMITTER, "forced": rle.expand is rle._expand, "busy_us": per, "peak": peak, "low": low, "end": gc.mem_free(),
+                               "shadow": dev.shadow is not None, "errors": dev.loop_errors}))
+"""
+
+
+def frames_for(case: str, n: int, width: int, height: int) -> list[np.ndarray]:
+    out = []
+    for f in CASES[case](n):
+        fb = np.full((height, width), 0x0008, np.uint16)
+        x = (width - 240) // 2
+        fb[:240, x:x + 240] = f
+        out.append(fb)
+    return out
+
+
+def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
+    """One animation through the whole stack; the device loop runs from the raw REPL."""
+    board.reset()
+    board.enter_raw_repl()
+    board.paste_raw("PORTABLE = %r\nFRAMES = %d\n" % (portable, n) + DEVICE_LOOP)
+    board.console = None
+    board.upstream_log = bytearray()
+    link = SimLink(board, bytes_per_s=USB_CDC_BPS, latency_s=0.001)
+    bus = board.hw.spi_bus(board.config["panel"]["spi"]["id"])
+    done_at: list[tuple[int, int]] = []
+    listener = lambda frame_no, status: done_at.append((board.clock.now_us, bus.bytes_moved))  # noqa: E731
+    board.frame_listeners.append(listener)
+    try:
+        d = LinkDisplay(link, "emu", 0.5, 6, None, (16, 8), None)
+        frames = frames_for(case, n, d.width, d.height)
+        sent, statuses = [], []
+        for fb in frames:
+            st = d.show(fb)
+            sent.append(st["bytes_sent"])
+            statuses.append(st["status"])
+        while b"STATS" not in board.upstream_log or not board.upstream_log.rstrip().endswith(b"}"):
+            board.run_for(20)
+        stats = json.loads(bytes(board.upstream_log).split(b"STATS")[-1].split(b"\r\n")[0])
+        link.close()
+    finally:
+        board.frame_listeners.remove(listener)
+        board.upstream_log = None
+    if stats["emitter"] != "viper" or stats["forced"] != portable:
+        raise RuntimeError(f"the Pico's decoders: {stats['emitter']}, portable forced {stats['forced']}")
+    hz = board.spi_hz[board.config["panel"]["spi"]["id"]]
+    spi_bytes = np.diff([b for _t, b in done_at])
+    busy = np.array(stats["busy_us"][1:]) / 1000
+    spi_ms = spi_bytes * 8 / hz * 1000
+    link_ms = np.array(sent[1:]) / USB_CDC_BPS * 1000
+    span_s = (done_at[-1][0] - done_at[0][0]) / 1e6
+    return {"board": board.name, "case": case, "decoder": "portable" if portable else "viper",
+            "frames": n, "device_ms": round(float(busy.mean()), 2), "spi_ms": round(float(spi_ms.mean()), 2),
+            "cpu_ms": round(float((busy - spi_ms).mean()), 2), "link_ms": round(float(link_ms.mean()), 2),
+            "bytes_per_frame": int(np.mean(sent[1:])), "fps": round((n - 1) / span_s, 2),
+            "pico_bound": bool(busy.mean() > link_ms.mean()), "sck_hz": hz,
+            "heap_peak_alloc": stats["peak"], "heap_min_free": stats["low"], "heap_free_end": stats["end"],
+            "shadow": stats["shadow"], "statuses": sorted(set(statuses)), "loop_errors": stats["errors"]}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--frames", type=int, default=4)
+    ap.add_argument("--case", action="append", choices=sorted(CASES))
+    ap.add_argument("--board", action="append", choices=BOARDS)
+    ap.add_argument("--portable-cases", default="cube_gouraud,ui_slider",
+                    help="comma-separated cases also run with the portable decoders ('all' for every one)")
+    args = ap.parse_args(argv)
+    cases = args.case or list(CASES)
+    portable = cases if args.portable_cases == "all" else args.portable_cases.split(",")
+    for name in args.board or BOARDS:
+        # any stored calibration skips the boot-time 3-point routine; touch is not measured here
+        cal = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0) if name == "pico-ili9341" else None
+        board = EmuPicoBoard(name, calibration=cal, boot=False)
+        try:
+            board.power_on()
+            for case in cases:
+                for port in (False, True) if case in portable else (False,):
+                    print(json.dumps(run_case(board, case, args.frames, port)), flush=True)
+        finally:
+            board.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
