@@ -15,8 +15,9 @@ forced), means over the frames after the first (a full refresh):
   (the SPI writes wait for them); cpu_ms = device_ms - spi_ms;
 - link_ms: the frame's wire bytes at the link rate; fps: frames per second the whole stack
   reached (FRAME_DONE to FRAME_DONE, emulated); pico_bound: device_ms > link_ms;
-- heap_peak_alloc / heap_min_free: gc.mem_alloc() max and gc.mem_free() min sampled after every
-  feed; heap_free_end: gc.mem_free() after gc.collect() at the end; shadow: CRC-checked frames.
+- heap_peak_alloc / heap_min_free: gc.mem_alloc() max and gc.mem_free() min sampled at each
+  FRAME_DONE (sampling after every feed stalled the emulated device's USB reads: not done);
+  heap_free_end: gc.mem_free() after gc.collect() at the end; shadow: CRC-checked frames.
 """
 from __future__ import annotations
 
@@ -61,14 +62,14 @@ while dev.frames < FRAMES:
         t0 = ticks_us()
         feed(data)
         busy += ticks_diff(ticks_us(), t0)
-        a, f = mem_alloc(), mem_free()
-        if a > peak:
-            peak = a
-        if f < low:
-            low = f
         if dev.frames != frames:
             per.append(busy)
             busy, frames = 0, dev.frames
+            a, f = mem_alloc(), mem_free()
+            if a > peak:
+                peak = a
+            if f < low:
+                low = f
     tick()
 micropython.kbd_intr(3)
 gc.collect()
