@@ -40,7 +40,7 @@ USB_CDC_BPS = LINKS[1]
 BOARDS = ("pico-st7789", "pico-ili9341")
 
 DEVICE_LOOP = """
-import gc, json, micropython, time
+import gc, io, json, micropython, sys, time
 import boards, config, delta, linkio, rle
 from device import Device
 if PORTABLE:
@@ -56,25 +56,33 @@ peak, low = gc.mem_alloc(), gc.mem_free()
 busy, frames, per = 0, 0, []
 read, feed, tick, wanted = link.read, dev.feed, dev.tick, dev.bytes_wanted
 ticks_us, ticks_diff, mem_alloc, mem_free = time.ticks_us, time.ticks_diff, gc.mem_alloc, gc.mem_free
+errors, first = 0, None
 while dev.frames < FRAMES:
-    data = read(wanted())
-    if data:
-        t0 = ticks_us()
-        feed(data)
-        busy += ticks_diff(ticks_us(), t0)
-        if dev.frames != frames:
-            per.append(busy)
-            busy, frames = 0, dev.frames
-            a, f = mem_alloc(), mem_free()
-            if a > peak:
-                peak = a
-            if f < low:
-                low = f
-    tick()
+    try:
+        data = read(wanted())
+        if data:
+            t0 = ticks_us()
+            feed(data)
+            busy += ticks_diff(ticks_us(), t0)
+            if dev.frames != frames:
+                per.append(busy)
+                busy, frames = 0, dev.frames
+                a, f = mem_alloc(), mem_free()
+                if a > peak:
+                    peak = a
+                if f < low:
+                    low = f
+        tick()
+    except Exception as e:  # as main.py: count it and keep serving; keep the first traceback
+        errors += 1
+        if first is None:
+            buf = io.StringIO()
+            sys.print_exception(e, buf)
+            first = buf.getvalue()
 micropython.kbd_intr(3)
 gc.collect()
 print("\\nSTATS" + json.dumps({"emitter": rle.EMITTER, "forced": rle.expand is rle._expand, "busy_us": per, "peak": peak, "low": low, "end": gc.mem_free(),
-                               "shadow": dev.shadow is not None, "errors": dev.loop_errors}))
+                               "shadow": dev.shadow is not None, "errors": errors, "first_error": first}))
 """
 
 
@@ -129,7 +137,8 @@ def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
             "bytes_per_frame": int(np.mean(sent[1:])), "fps": round((n - 1) / span_s, 2),
             "pico_bound": bool(busy.mean() > link_ms.mean()), "sck_hz": hz,
             "heap_peak_alloc": stats["peak"], "heap_min_free": stats["low"], "heap_free_end": stats["end"],
-            "shadow": stats["shadow"], "statuses": sorted(set(statuses)), "loop_errors": stats["errors"]}
+            "shadow": stats["shadow"], "statuses": sorted(set(statuses)), "loop_errors": stats["errors"],
+            "first_error": stats["first_error"]}
 
 
 def main(argv: list[str] | None = None) -> int:

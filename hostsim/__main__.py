@@ -32,13 +32,16 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--zoom", type=int, default=2, help="viewer zoom factor")
     p.add_argument("--seed", type=int, default=0, help="seed for power-on GRAM, touch noise, bounce")
     p.add_argument("--touch", choices=["ft6x36", "cst816s"], help="capacitive controller for boards with I2C touch")
+    p.add_argument("--blank", action="store_true",
+                   help="-emu boards: MicroPython alone on a blank flash, at its REPL (to install the firmware on)")
     return p.parse_args(argv)
 
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     try:
-        board = open_board(args.board, seed=args.seed, touch_driver=args.touch, tick_us=2_000)
+        extra = {"firmware": False} if args.blank else {}
+        board = open_board(args.board, seed=args.seed, touch_driver=args.touch, tick_us=2_000, **extra)
         server = StreamServer(board, listen=args.listen, pty=args.pty)
     except (ValueError, OSError, EmulatorError) as e:
         print(f"hostsim: {e}", file=sys.stderr)

@@ -37,7 +37,7 @@ FIRMWARE_IMAGE = "micropython-v1.28.0-RPI_PICO.bin"
 BOOTROM = "bootrom-b1.bin"
 SLICE_US = 250                 # longest emulator run between two looks at the hostsim clock
 RAW_REPL_BANNER = b"raw REPL; CTRL-B to exit\r\n>"
-WRITE_CHUNK = 2048             # file bytes per raw-REPL exec while installing
+WRITE_CHUNK = 4096             # file bytes per raw-REPL exec while installing
 
 
 EMU_SUFFIX = "-emu"             # "pico-st7789-emu": the pico-st7789 board on the emulated RP2040
@@ -212,7 +212,8 @@ class EmuPicoBoard(SimBoard):
 
     def __init__(self, name: str = "pico-st7789", *, seed: int = 0, touch_mapping: RawMapping | None = None,
                  calibration: tuple[float, ...] | None = None, boot: bool = True, precompile: bool = True,
-                 boot_grace_ms: int | None = None, cache_dir: str | Path | None = None) -> None:
+                 boot_grace_ms: int | None = None, cache_dir: str | Path | None = None,
+                 firmware: bool = True) -> None:
         if not name.startswith("pico"):
             raise ValueError(f"the emulated RP2040 runs Pico boards only, not {name!r}")
         self.name = name
@@ -236,6 +237,7 @@ class EmuPicoBoard(SimBoard):
         self.firmware = None
         self.device = None
         self.files = firmware_files(self.module, calibration, precompile=precompile, boot_grace_ms=boot_grace_ms)
+        self.with_firmware = firmware           # False: plain MicroPython on a blank flash (to flash it)
         self.boot_output = bytearray()          # what the device printed before its first packet
         self._boots_seen = 0                    # INFO(BOOT) packets received
         self.install_facts: dict = {}           # measured in the raw REPL right after installing
@@ -252,7 +254,11 @@ class EmuPicoBoard(SimBoard):
         self._watch_inputs()
         self.clock.runner = self._run_emulator
         if boot:
-            self.boot()
+            try:
+                self.boot()
+            except BaseException:
+                self.close()
+                raise
 
     # -- wiring to the emulated pins ---------------------------------------------------------
     def _watch_inputs(self) -> None:
@@ -332,8 +338,13 @@ class EmuPicoBoard(SimBoard):
 
     def boot(self, timeout_s: float = 15) -> None:
         """Power on with the project's firmware installed (installed now unless cached) and run
-        until main.py announces the device with INFO(BOOT), at most ``timeout_s`` emulated."""
+        until main.py announces the device with INFO(BOOT), at most ``timeout_s`` emulated;
+        with ``firmware=False``: MicroPython alone on a blank flash, at its REPL."""
         with self.lock:
+            if not self.with_firmware:
+                self._start(image=str(self.tools / FIRMWARE_IMAGE))
+                self.clock.run_until(self.clock.now_us + 100_000)   # littlefs formatted, USB up
+                return
             self.power_on()
             self.wait_ready(timeout_s)
 
@@ -504,8 +515,10 @@ def emulated_board_names() -> list[str]:
 
 def open_board(name: str, *, seed: int = 0, **kw) -> SimBoard:
     """A SimBoard for a firmware board name, an EmuPicoBoard for "<pico board>-emu" (SimBoard's
-    touch_driver/tick_us do not apply to it and must be left unset or None/default)."""
+    touch_driver/tick_us do not apply to it; ``firmware=False``, a blank chip, only to it)."""
     if not name.endswith(EMU_SUFFIX):
+        if kw.pop("firmware", True) is False:
+            raise ValueError(f"only the emulated boards ({', '.join(emulated_board_names())}) start blank")
         return SimBoard(name, seed=seed, **kw)
     if kw.pop("touch_driver", None):
         raise ValueError("the emulated Pico boards have no I2C touch controller to swap")

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import time
 
 import numpy as np
 import pytest
@@ -141,3 +142,32 @@ def test_open_board_routes_emu_names():
     if os.environ.get("TINYGL_RP2040"):
         with open_board("pico-st7789-emu", boot=False) as emu:
             assert isinstance(emu, EmuPicoBoard) and emu.config["name"] == "pico-st7789"
+
+
+def test_a_blank_emulated_pico_serves_its_raw_repl_on_a_pty():
+    """The bridge a flashing tool uses: plain MicroPython on the emulated chip, its USB CDC on a
+    pty that pyserial opens; Ctrl-C, Ctrl-A give the raw REPL and code runs there."""
+    require_emulator()
+    import serial
+    from tinygl.hostsim.emupico import EmuPicoBoard
+    from tinygl.hostsim.link import StreamServer
+
+    def read_until(port, token, wall_s=120):
+        got = bytearray()
+        end = time.monotonic() + wall_s
+        while token not in got and time.monotonic() < end:
+            got += port.read(256)
+        assert token in got, f"wanted {token!r}, got {bytes(got[-200:])!r}"
+        return bytes(got)
+
+    with EmuPicoBoard("pico-st7789", firmware=False) as board:
+        server = StreamServer(board, pty=True).start()
+        try:
+            with serial.Serial(server.url, timeout=0.2) as port:
+                port.write(b"\r\x03\x03\r\x01")
+                read_until(port, b"raw REPL; CTRL-B to exit\r\n>")
+                port.write(b"import sys\nprint(sys.implementation._machine, 6 * 7)\x04")
+                out = read_until(port, b"\x04>")
+                assert b"OKRaspberry Pi Pico with RP2040 42\r\n\x04\x04>" in out
+        finally:
+            server.stop()
