@@ -15,9 +15,11 @@ forced), means over the frames after the first (a full refresh):
   (the SPI writes wait for them); cpu_ms = device_ms - spi_ms;
 - link_ms: the frame's wire bytes at the link rate; fps: frames per second the whole stack
   reached (FRAME_DONE to FRAME_DONE, emulated); pico_bound: device_ms > link_ms;
-- heap_peak_alloc / heap_min_free: gc.mem_alloc() max and gc.mem_free() min sampled at each
-  FRAME_DONE (sampling after every feed stalled the emulated device's USB reads: not done);
-  heap_free_end: gc.mem_free() after gc.collect() at the end; shadow: CRC-checked frames.
+- heap_*: [gc.mem_alloc(), gc.mem_free()] once the Device and its buffers exist (after a
+  collection), after the frames before a collection (garbage included: the most the loop held)
+  and after it. Not sampled inside the loop: gc.mem_free() there stalled the emulated device's
+  USB reads (not understood yet); shadow: frames were CRC-checked on the device;
+- loop_errors / first_error: exceptions the loop survived, as main.py's does, and the first one.
 """
 from __future__ import annotations
 
@@ -52,10 +54,10 @@ board = boards.load(config.BOARD)
 link = linkio.open_link(board.get("link") or {"kind": "usb"})
 dev = Device(board, link.write)
 gc.collect()
-peak, low = gc.mem_alloc(), gc.mem_free()
+start_alloc, start_free = gc.mem_alloc(), gc.mem_free()
 busy, frames, per = 0, 0, []
 read, feed, tick, wanted = link.read, dev.feed, dev.tick, dev.bytes_wanted
-ticks_us, ticks_diff, mem_alloc, mem_free = time.ticks_us, time.ticks_diff, gc.mem_alloc, gc.mem_free
+ticks_us, ticks_diff = time.ticks_us, time.ticks_diff
 errors, first = 0, None
 while dev.frames < FRAMES:
     try:
@@ -67,11 +69,6 @@ while dev.frames < FRAMES:
             if dev.frames != frames:
                 per.append(busy)
                 busy, frames = 0, dev.frames
-                a, f = mem_alloc(), mem_free()
-                if a > peak:
-                    peak = a
-                if f < low:
-                    low = f
         tick()
     except Exception as e:  # as main.py: count it and keep serving; keep the first traceback
         errors += 1
@@ -80,8 +77,11 @@ while dev.frames < FRAMES:
             sys.print_exception(e, buf)
             first = buf.getvalue()
 micropython.kbd_intr(3)
+end_alloc, end_free = gc.mem_alloc(), gc.mem_free()
 gc.collect()
-print("\\nSTATS" + json.dumps({"emitter": rle.EMITTER, "forced": rle.expand is rle._expand, "busy_us": per, "peak": peak, "low": low, "end": gc.mem_free(),
+print("\\nSTATS" + json.dumps({"emitter": rle.EMITTER, "forced": rle.expand is rle._expand, "busy_us": per,
+                               "start": [start_alloc, start_free], "before_collect": [end_alloc, end_free],
+                               "after_collect": [gc.mem_alloc(), gc.mem_free()],
                                "shadow": dev.shadow is not None, "errors": errors, "first_error": first}))
 """
 
@@ -136,7 +136,8 @@ def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
             "cpu_ms": round(float((busy - spi_ms).mean()), 2), "link_ms": round(float(link_ms.mean()), 2),
             "bytes_per_frame": int(np.mean(sent[1:])), "fps": round((n - 1) / span_s, 2),
             "pico_bound": bool(busy.mean() > link_ms.mean()), "sck_hz": hz,
-            "heap_peak_alloc": stats["peak"], "heap_min_free": stats["low"], "heap_free_end": stats["end"],
+            "heap_with_device": stats["start"], "heap_end_before_gc": stats["before_collect"],
+            "heap_end_after_gc": stats["after_collect"],
             "shadow": stats["shadow"], "statuses": sorted(set(statuses)), "loop_errors": stats["errors"],
             "first_error": stats["first_error"]}
 

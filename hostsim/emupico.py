@@ -431,8 +431,10 @@ class EmuPicoBoard(SimBoard):
                                     f"it said {bytes(self.console[-300:])!r}")
             self.clock.run_until(min(self.clock.now_us + 1000, deadline))
 
-    def enter_raw_repl(self) -> None:
-        """Interrupt whatever runs (Ctrl-C twice) and enter the raw REPL (Ctrl-A)."""
+    def enter_raw_repl(self, soft_reset: bool = True) -> None:
+        """Interrupt whatever runs (Ctrl-C twice), enter the raw REPL (Ctrl-A) and, as mpremote
+        does, soft-reset there (Ctrl-D: a fresh interpreter, main.py not run), so no module
+        that main.py was importing when interrupted stays half-initialised."""
         self.console = bytearray()
         self.clock.run_until(self.clock.now_us + 50_000)     # USB enumeration
         self.feed(b"\r\x03\x03")
@@ -440,6 +442,10 @@ class EmuPicoBoard(SimBoard):
         self.console.clear()
         self.feed(b"\r\x01")
         self._expect(RAW_REPL_BANNER, 5)
+        if soft_reset:
+            self.feed(b"\x04")
+            self._expect(b"soft reboot\r\n", 5)
+            self._expect(RAW_REPL_BANNER, 5)
 
     def exec_raw(self, code: str, timeout_s: float = 20) -> bytes:
         """Run ``code`` through raw-paste mode (flow-controlled, as mpremote does); its stdout.

@@ -9,6 +9,7 @@
 //     J  JSON command: {"cmd":"boot", "bootrom":path, "image":path | "flash":path, "reply_cs":[pins]}
 //                      {"cmd":"reset"} (core and peripherals restart, flash kept)
 //                      {"cmd":"save_flash", "path":path}
+//                      {"cmd":"where"} (a T note: the core's PC and whether it sleeps)
 //     U  bytes the USB host sends to the CDC (queued; the device takes them as it arms its endpoint)
 //     I  pin u8, level u8: what the board drives on a pin (0, 1; 2 = nothing: the pad's pull decides)
 //     R  t f64: run until emulated time t, then answer D
@@ -343,6 +344,8 @@ for (;;) {
       usbQueue.length = 0;
       usbHead = 0;
       start(mcu.flash.slice(0, FLASH_SIZE), t);
+    } else if (msg.cmd === "where") {
+      note(`pc=0x${mcu.core.PC.toString(16)} waiting=${mcu.core.waiting} t=${mcu.clock.nanos / 1e6} ms`);
     } else if (msg.cmd === "save_flash") {
       fs.writeFileSync(msg.path, mcu.flash.subarray(0, FLASH_SIZE));
     } else {
