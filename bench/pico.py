@@ -14,7 +14,9 @@ forced), means over the frames after the first (a full refresh):
   SPI writes, shadow copy); spi_ms: the frame's panel bytes at the SCK the SPI dividers give
   (the SPI writes wait for them); cpu_ms = device_ms - spi_ms;
 - link_ms: the frame's wire bytes at the link rate; fps: frames per second the whole stack
-  reached (FRAME_DONE to FRAME_DONE, emulated); pico_bound: device_ms > link_ms;
+  reached (show() to show(), emulated, frames after the first); pico_bound: device_ms > link_ms;
+- frame_ends: FRAME_ENDs the device processed (more than ``frames`` when the host re-sent a
+  frame after a CRC mismatch; device/SPI means are per FRAME_END after the first);
 - heap_*: [gc.mem_alloc(), gc.mem_free()] once the Device and its buffers exist (after a
   collection), after the frames before a collection (garbage included: the most the loop held)
   and after it. Not sampled inside the loop: gc.mem_free() there stalled the emulated device's
@@ -59,10 +61,12 @@ busy, frames, per = 0, 0, []
 read, feed, tick, wanted = link.read, dev.feed, dev.tick, dev.bytes_wanted
 ticks_us, ticks_diff = time.ticks_us, time.ticks_diff
 errors, first = 0, None
-while dev.frames < FRAMES:
+last = time.ticks_ms()
+while not (frames and time.ticks_diff(time.ticks_ms(), last) > IDLE_END_MS):  # the host is done
     try:
         data = read(wanted())
         if data:
+            last = time.ticks_ms()
             t0 = ticks_us()
             feed(data)
             busy += ticks_diff(ticks_us(), t0)
@@ -100,7 +104,7 @@ def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
     """One animation through the whole stack; the device loop runs from the raw REPL."""
     board.reset()
     board.enter_raw_repl()
-    board.paste_raw("PORTABLE = %r\nFRAMES = %d\n" % (portable, n) + DEVICE_LOOP)
+    board.paste_raw("PORTABLE = %r\nIDLE_END_MS = 300\n" % portable + DEVICE_LOOP)
     board.console = None
     board.upstream_log = bytearray()
     link = SimLink(board, bytes_per_s=USB_CDC_BPS, latency_s=0.001)
@@ -111,11 +115,12 @@ def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
     try:
         d = LinkDisplay(link, "emu", 0.5, 6, None, (16, 8), None)
         frames = frames_for(case, n, d.width, d.height)
-        sent, statuses = [], []
+        sent, statuses, shown_at = [], [], []
         for fb in frames:
             st = d.show(fb)
             sent.append(st["bytes_sent"])
             statuses.append(st["status"])
+            shown_at.append(board.clock.now_us)
         while b"STATS" not in board.upstream_log or not board.upstream_log.rstrip().endswith(b"}"):
             board.run_for(20)
         stats = json.loads(bytes(board.upstream_log).split(b"STATS")[-1].split(b"\r\n")[0])
@@ -128,9 +133,11 @@ def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
     hz = board.spi_hz[board.config["panel"]["spi"]["id"]]
     spi_bytes = np.diff([b for _t, b in done_at])
     busy = np.array(stats["busy_us"][1:]) / 1000
+    k = min(len(spi_bytes), len(busy))       # one FRAME_DONE per FRAME_END; a lost one shortens both
+    spi_bytes, busy = spi_bytes[:k], busy[:k]
     spi_ms = spi_bytes * 8 / hz * 1000
     link_ms = np.array(sent[1:]) / USB_CDC_BPS * 1000
-    span_s = (done_at[-1][0] - done_at[0][0]) / 1e6
+    span_s = (shown_at[-1] - shown_at[0]) / 1e6
     return {"board": board.name, "case": case, "decoder": "portable" if portable else "viper",
             "frames": n, "device_ms": round(float(busy.mean()), 2), "spi_ms": round(float(spi_ms.mean()), 2),
             "cpu_ms": round(float((busy - spi_ms).mean()), 2), "link_ms": round(float(link_ms.mean()), 2),
@@ -139,7 +146,7 @@ def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
             "heap_with_device": stats["start"], "heap_end_before_gc": stats["before_collect"],
             "heap_end_after_gc": stats["after_collect"],
             "shadow": stats["shadow"], "statuses": sorted(set(statuses)), "loop_errors": stats["errors"],
-            "first_error": stats["first_error"]}
+            "first_error": stats["first_error"], "frame_ends": len(stats["busy_us"])}
 
 
 def main(argv: list[str] | None = None) -> int:
