@@ -121,8 +121,8 @@ def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
             sent.append(st["bytes_sent"])
             statuses.append(st["status"])
             shown_at.append(board.clock.now_us)
-        while b"STATS" not in board.upstream_log or not board.upstream_log.rstrip().endswith(b"}"):
-            board.run_for(20)
+        while b"}\r\n" not in board.upstream_log.split(b"STATS")[-1] or b"STATS" not in board.upstream_log:
+            board.run_for(20)             # the device prints STATS{...}\r\n once the host is idle
         stats = json.loads(bytes(board.upstream_log).split(b"STATS")[-1].split(b"\r\n")[0])
         link.close()
     finally:
