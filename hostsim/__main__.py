@@ -13,15 +13,18 @@ import signal
 import sys
 import threading
 
-from tinygl.hostsim.board import SimBoard, board_names
+from tinygl.hostsim.board import board_names
 from tinygl.hostsim.capture import FrameCapture, GifRecorder
 from tinygl.hostsim.control import start_inputs
+from tinygl.hostsim.emupico import EmulatorError, emulated_board_names, open_board
 from tinygl.hostsim.link import StreamServer, parse_faults
 
 
 def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p = argparse.ArgumentParser(prog="python -m tinygl.hostsim", description=__doc__.splitlines()[0])
-    p.add_argument("--board", default="pico-st7789", help=f"one of: {', '.join(board_names())}")
+    p.add_argument("--board", default="pico-st7789",
+                   help=f"one of: {', '.join(board_names() + emulated_board_names())} (-emu: an emulated RP2040"
+                        " running MicroPython, docs/hostsim.md)")
     where = p.add_mutually_exclusive_group(required=True)
     where.add_argument("--listen", metavar="URL", help="socket://HOST:PORT (port 0 picks a free one)")
     where.add_argument("--pty", action="store_true", help="create a pty pair and print the path to open")
@@ -37,16 +40,19 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--faults", metavar="SPEC", default="",
                    help="inject faults, e.g. flip=1e-5,drop=1e-5,stall=1e-3,stall_s=0.02,reset=0.01,unplug=0.005 "
                         "(per byte both ways; stall per chunk; reset and unplug per second; docs/hostsim.md)")
+    p.add_argument("--blank", action="store_true",
+                   help="-emu boards: MicroPython alone on a blank flash, at its REPL (to install the firmware on)")
     return p.parse_args(argv)
 
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
     try:
-        board = SimBoard(args.board, seed=args.seed, touch_driver=args.touch, tick_us=2_000)
+        extra = {"firmware": False} if args.blank else {}
+        board = open_board(args.board, seed=args.seed, touch_driver=args.touch, tick_us=2_000, **extra)
         down, up = parse_faults(args.faults)
         server = StreamServer(board, listen=args.listen, pty=args.pty, down=down, up=up, seed=args.seed)
-    except (ValueError, OSError) as e:
+    except (ValueError, OSError, EmulatorError) as e:
         print(f"hostsim: {e}", file=sys.stderr)
         return 2
     capture = FrameCapture(board, args.capture) if args.capture else None

@@ -253,18 +253,22 @@ class SimLink:
 class StreamServer:
     """Serves one board over a real byte stream in real time: TCP (``socket://host:port``) or a pty.
 
-    The board's simulated clock follows the wall clock; received bytes are fed to the device as
-    they come; everything the device sends goes to the connected client (dropped while none is).
+    The board's simulated clock follows the wall clock (an emulated board slower than real time
+    runs at most ``max_step_us`` per poll, so it keeps answering); received bytes are fed to the
+    device as they come; everything the device sends goes to the connected client (dropped while
+    none is).
     ``serve_forever`` runs until ``stop()``; use ``start()`` for a background thread.
     """
 
     def __init__(self, board: SimBoard, *, listen: str | None = None, pty: bool = False, poll_s: float = 0.002,
                  log: Callable[[str], None] = lambda msg: print(msg, file=sys.stderr, flush=True),
-                 down: Faults | None = None, up: Faults | None = None, seed: int = 0) -> None:
+                 down: Faults | None = None, up: Faults | None = None, seed: int = 0,
+                 max_step_us: int = 20_000) -> None:
         if (listen is None) == (not pty):
             raise ValueError("give exactly one of listen='socket://host:port' or pty=True")
         self.board = board
         self.poll_s = poll_s
+        self.max_step_us = max_step_us
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._conn: socket.socket | None = None
@@ -394,7 +398,8 @@ class StreamServer:
                 self._accept()
             self._timed_faults()
             with board.lock:
-                board.clock.run_until(max(board.clock.now_us, sim0 + int((time.monotonic() - t0) * 1e6)))
+                now = board.clock.now_us
+                board.clock.run_until(min(max(now, sim0 + int((time.monotonic() - t0) * 1e6)), now + self.max_step_us))
 
     def _accept(self) -> None:
         """A serial port has one owner: a new client gets the board only if the last one is gone;

@@ -12,7 +12,8 @@ WINDOW_REFRESH_S = 1 / 30
 
 
 class SimDisplay(LinkDisplay):
-    """hostsim.board.SimBoard behind a hostsim.link.SimLink, in simulated time.
+    """hostsim.board.SimBoard behind a hostsim.link.SimLink, in simulated time ("<pico board>-emu":
+    hostsim.emupico.EmuPicoBoard, the firmware on an emulated RP2040 running MicroPython).
 
     ``link`` keyword arguments go to SimLink (bytes_per_s, latency_s, seed, down/up Faults...).
     ``board`` is the SimBoard: ``board.glass()`` is what the panel shows. Every events() call
@@ -27,13 +28,14 @@ class SimDisplay(LinkDisplay):
                  max_retries: int = 6, budget_bytes: int | None = None, tile: tuple[int, int] = (16, 8),
                  target_fps: float | None = None, calibration: tuple[float, ...] | None = None,
                  sim_touch: bool = True, window: bool = False, zoom: int = 2, **link) -> None:
-        from tinygl.hostsim.board import SimBoard
+        from tinygl.hostsim.emupico import open_board
         from tinygl.hostsim.link import SimLink
 
         if calibration is not None and len(calibration) != 6:
             raise ValueError("calibration is the 6 numbers (a, b, c, d, e, f) of firmware/calibrate.py, "
                              "got %r" % (calibration,))
-        self.board = SimBoard(board, seed=seed, calibration=calibration, sim_touch=sim_touch)
+        emulated_touch = {} if board.endswith("-emu") else {"sim_touch": sim_touch}  # every emulated Pico has its XPT2046
+        self.board = open_board(board, seed=seed, calibration=calibration, **emulated_touch)
         self.link = SimLink(self.board, seed=seed, **link)
         self.viewer = None
         try:
