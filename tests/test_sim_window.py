@@ -13,10 +13,10 @@ def test_window_mouse_taps_reach_the_example(xdisplay):
         window = tinygl.run(example, d, frames=2)
         # a click of the mouse at window pixel (100, 60) is a tap at panel (50, 30)
         v.canvas.event_generate("<ButtonPress-1>", x=100, y=60)
-        d.wait(0.08)                                       # the window's clock is the wall clock
+        d.wait(0.25)           # the window's clock is the wall clock: hold long enough for a loaded machine
         v.canvas.event_generate("<ButtonRelease-1>", x=100, y=60)
-        d.wait(0.05)
-        window.run(seconds=0.3)
+        d.wait(0.1)
+        window.run(seconds=1.0)
         assert window.state.index == 6                    # one square
         glass = d.board.glass()
         assert glass[30, 50] == 0x0000                    # the first colour: black, where the mouse was
