@@ -28,7 +28,9 @@ __version__ = "0.1.0"
 
 
 def framebuffer(gl: "WebGLRenderingContext") -> np.ndarray:
-    """The context's (H, W) uint16 RGB565 colour array, row 0 at the panel's top (the same array every call)."""
+    """The context's (H, W) uint16 RGB565 colour array, row 0 at the panel's top (the same array every call;
+    with antialias, resolved from the samples first)."""
+    gl.default_framebuffer.resolve()
     return gl.default_framebuffer.color565
 
 

@@ -23,6 +23,8 @@ _GL_RGB8 = 0x8051  # no alpha channel, as tinygl's RGB565 (ALPHA_BITS 0): destin
 _GL_DEPTH_COMPONENT16 = 0x81A5
 _GL_RENDERBUFFER = 0x8D41
 _GL_FRAMEBUFFER = 0x8D40
+_GL_READ_FRAMEBUFFER = 0x8CA8
+_GL_DRAW_FRAMEBUFFER = 0x8CA9
 _GL_COLOR_ATTACHMENT0 = 0x8CE0
 _GL_DEPTH_ATTACHMENT = 0x8D00
 _GL_FRAMEBUFFER_COMPLETE = 0x8CD5
@@ -61,6 +63,8 @@ class _RawGL:
         "glRenderbufferStorage": (None, ctypes.c_uint, ctypes.c_uint, ctypes.c_int, ctypes.c_int),
         "glGetRenderbufferParameteriv": (None, ctypes.c_uint, ctypes.c_uint, ctypes.POINTER(ctypes.c_int)),
         "glGenFramebuffers": (None, ctypes.c_int, ctypes.POINTER(ctypes.c_uint)),
+        "glDeleteFramebuffers": (None, ctypes.c_int, ctypes.POINTER(ctypes.c_uint)),
+        "glDeleteRenderbuffers": (None, ctypes.c_int, ctypes.POINTER(ctypes.c_uint)),
         "glBindFramebuffer": (None, ctypes.c_uint, ctypes.c_uint),
         "glFramebufferRenderbuffer": (None, ctypes.c_uint, ctypes.c_uint, ctypes.c_uint, ctypes.c_uint),
         "glCheckFramebufferStatus": (ctypes.c_uint, ctypes.c_uint),
@@ -90,6 +94,9 @@ class _RawGL:
         "glClearStencil": (None, ctypes.c_int),
         "glReadPixels": (None, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_int, ctypes.c_uint,
                          ctypes.c_uint, ctypes.c_void_p),
+        "glBlitFramebuffer": (None, *([ctypes.c_int] * 8), ctypes.c_uint, ctypes.c_uint),
+        "glRenderbufferStorageMultisample": (None, ctypes.c_uint, ctypes.c_int, ctypes.c_uint, ctypes.c_int,
+                                             ctypes.c_int),
     }
 
     def __init__(self) -> None:
@@ -285,6 +292,42 @@ class Llvmpipe:
     def render(self, scene: Any) -> np.ndarray:
         """Draw ``scene``; its RGB565 frame as (H, W) uint16 with row 0 at the top, like tinygl.framebuffer."""
         return rgba8_to_rgb565(self.render_rgba8(scene))[::-1].copy()
+
+    def render_multisampled(self, scene: Any, samples: int = 4) -> np.ndarray:
+        """Draw ``scene`` into a multisampled RGB8 + DEPTH_COMPONENT16 framebuffer (llvmpipe's standard sample
+        positions), resolve it with glBlitFramebuffer into RGB8 and return the RGB565 frame (exact rounding of
+        the resolved bytes), row 0 at the top."""
+        w, h = scene.width, scene.height
+        gl = self.gl
+        rbs = (ctypes.c_uint * 3)()
+        gl.GenRenderbuffers(3, rbs)
+        fbos = (ctypes.c_uint * 2)()
+        gl.GenFramebuffers(2, fbos)
+        msaa, resolved = fbos[0], fbos[1]
+        for rb, fmt, count in ((rbs[0], _GL_RGB8, samples), (rbs[1], _GL_DEPTH_COMPONENT16, samples),
+                               (rbs[2], _GL_RGB8, 0)):
+            gl.BindRenderbuffer(_GL_RENDERBUFFER, rb)
+            gl.RenderbufferStorageMultisample(_GL_RENDERBUFFER, count, fmt, w, h)
+        gl.BindFramebuffer(_GL_FRAMEBUFFER, resolved)
+        gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_COLOR_ATTACHMENT0, _GL_RENDERBUFFER, rbs[2])
+        gl.BindFramebuffer(_GL_FRAMEBUFFER, msaa)
+        gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_COLOR_ATTACHMENT0, _GL_RENDERBUFFER, rbs[0])
+        gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_DEPTH_ATTACHMENT, _GL_RENDERBUFFER, rbs[1])
+        if gl.CheckFramebufferStatus(_GL_FRAMEBUFFER) != _GL_FRAMEBUFFER_COMPLETE:
+            raise RuntimeError(f"llvmpipe cannot render into a {samples}x multisampled RGB8 + DEPTH16 framebuffer")
+        for step in scene.steps:
+            (self._clear if step.is_clear else self._draw)(step, w, h)
+        gl.Disable(E.SCISSOR_TEST)  # the blit honours scissor and colour mask: the whole image, every channel
+        gl.ColorMask(1, 1, 1, 1)
+        gl.BindFramebuffer(_GL_READ_FRAMEBUFFER, msaa)
+        gl.BindFramebuffer(_GL_DRAW_FRAMEBUFFER, resolved)
+        gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, E.COLOR_BUFFER_BIT, E.NEAREST)
+        gl.BindFramebuffer(_GL_FRAMEBUFFER, resolved)
+        try:
+            return rgba8_to_rgb565(self.read_pixels(0, 0, w, h))[::-1].copy()
+        finally:
+            gl.DeleteFramebuffers(2, fbos)
+            gl.DeleteRenderbuffers(3, rbs)
 
 
 @functools.lru_cache(maxsize=1)

@@ -55,12 +55,15 @@ class RenderState:
     polygon_offset_factor: float = 0.0
     polygon_offset_units: float = 0.0
     line_width: float = 1.0
-    # Multisample state (ES 2.0 section 4.1.3): remembered and reported; with no multisample buffer
-    # (SAMPLE_BUFFERS 0) the spec says it has no effect on rendering.
+    # Multisample state (ES 2.0 section 4.1.3): with no multisample buffer (SAMPLE_BUFFERS 0) the spec says
+    # it has no effect on rendering; on an antialiased default framebuffer sample_coverage masks samples.
     sample_alpha_to_coverage: bool = False
     sample_coverage: bool = False
     sample_coverage_value: float = 1.0
     sample_coverage_invert: bool = False
+    # The window-coordinate offset from the pixel centre of the sample a draw rasterizes (an antialiased default
+    # framebuffer draws once per sample, tinygl.core.multisample); the geometry moves by minus this.
+    sample_offset: tuple[float, float] = (0.0, 0.0)
     # Set by the draw from the program, not by the user: the fragment shader cannot discard, so the
     # rasterizer may run the exact depth test before shading (raster._early_depth).
     fragment_never_discards: bool = False

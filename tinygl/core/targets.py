@@ -10,7 +10,12 @@ by bit replication, so reading one needs no format knowledge (a channel with no 
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
+
+from tinygl.core import multisample
+from tinygl.core.state import RenderState
 
 # ColorImage bit depths of WebGL 1's colour-renderable and texture formats (r, g, b, a).
 BITS_RGBA8 = (8, 8, 8, 8)
@@ -57,7 +62,10 @@ class RenderTarget:
     """The planes one draw writes: a colour (panel ``color565`` or image ``color8``, or none), depth, stencil.
 
     Absent planes are empty arrays (shape (0, 0...)), so kernels always receive the same argument types.
+    A target is single-sampled (``samples`` 0): a draw writes it in one pass and it needs no resolve.
     """
+
+    samples = 0
 
     def __init__(self, width: int, height: int, *, color565: np.ndarray | None = None,
                  color8: "ColorImage | None" = None, depth: np.ndarray | None = None,
@@ -99,6 +107,13 @@ class RenderTarget:
     def has_stencil(self) -> bool:
         return self.stencil.size > 0
 
+    def passes(self, state: RenderState, coverage: bool = True) -> list[tuple["RenderTarget", RenderState]]:
+        """The (target, state) pairs one draw (or, ``coverage`` False, one clear) runs: this target, once."""
+        return [(self, state)]
+
+    def resolve(self) -> None:
+        """Bring the colour plane up to date before it is read (nothing to do: single-sampled)."""
+
     def row_of(self, y: np.ndarray | int):
         """Array row of window row y."""
         return self.height - 1 - y if self.flip_y else y
@@ -120,9 +135,43 @@ def kernel_args(target: RenderTarget) -> tuple:
 
 class Framebuffer(RenderTarget):
     """The default framebuffer: the RGB565 panel plane (black), DEPTH_COMPONENT16 (cleared to 1.0) and, when
-    asked for, STENCIL_INDEX8 (0); rows top-down (row 0 = the panel's top = window y height-1)."""
+    asked for, STENCIL_INDEX8 (0); rows top-down (row 0 = the panel's top = window y height-1).
 
-    def __init__(self, width: int, height: int, stencil: bool = False) -> None:
+    ``antialias=True``: four samples per pixel (tinygl.core.multisample), each a Framebuffer of its own in
+    ``sample_targets``; draws and clears write the samples (``passes``) and the panel plane holds their
+    resolve, brought up to date by ``resolve()`` before anything reads it. The depth and stencil planes
+    reported as this framebuffer's are sample 0's (for queries; every write goes through ``passes``).
+    """
+
+    def __init__(self, width: int, height: int, stencil: bool = False, antialias: bool = False) -> None:
         shape = (int(height), int(width))
-        super().__init__(width, height, color565=np.zeros(shape, np.uint16), depth=np.full(shape, 0xFFFF, np.uint16),
-                         stencil=np.zeros(shape, np.uint8) if stencil else None, flip_y=True)
+        self.sample_targets = [Framebuffer(width, height, stencil) for _ in multisample.SAMPLE_OFFSETS] \
+            if antialias else []
+        if antialias:
+            depth, stencil_plane = self.sample_targets[0].depth, self.sample_targets[0].stencil if stencil else None
+        else:
+            depth = np.full(shape, 0xFFFF, np.uint16)
+            stencil_plane = np.zeros(shape, np.uint8) if stencil else None
+        super().__init__(width, height, color565=np.zeros(shape, np.uint16), depth=depth, stencil=stencil_plane,
+                         flip_y=True)
+        self.samples = len(self.sample_targets)
+        self._unresolved = False
+
+    def passes(self, state: RenderState, coverage: bool = True) -> list[tuple[RenderTarget, RenderState]]:
+        """Single-sampled: this framebuffer once. Antialiased: each sample a draw may cover (SAMPLE_COVERAGE, when
+        ``coverage``) with the state moved to that sample (``sample_offset``); a clear (``coverage`` False)
+        writes every sample."""
+        if not self.sample_targets:
+            return super().passes(state, coverage)
+        self._unresolved = True
+        mask = multisample.coverage_mask(coverage and state.sample_coverage, state.sample_coverage_value,
+                                         state.sample_coverage_invert)
+        return [(target, replace(state, sample_offset=offset))
+                for target, offset, on in zip(self.sample_targets, multisample.SAMPLE_OFFSETS, mask) if on]
+
+    def resolve(self) -> None:
+        """Antialiased: the panel plane becomes the box filter of the samples, if they changed since the last
+        resolve."""
+        if self._unresolved:
+            multisample.resolve_565([t.color565 for t in self.sample_targets], self.color565)
+            self._unresolved = False

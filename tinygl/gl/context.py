@@ -61,17 +61,17 @@ __all__ = ["WebGLRenderingContext", "create_context", "Shader", "VertexAttrib", 
 class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects, VertexArrays, ShaderObjects,
                             ProgramObjects, UniformCalls, DrawCalls, PixelCalls, StencilCalls, FramebufferObjects,
                             Extensions, VertexArrayObjects, TextureCalls):
-    """A WebGL 1 context drawing into an RGB565 + depth16 (+ stencil8) Framebuffer of width x height pixels,
-    or into a bound framebuffer object."""
+    """A WebGL 1 context drawing into an RGB565 + depth16 (+ stencil8) Framebuffer of width x height pixels
+    (antialiased: four samples per pixel, resolved to the panel plane), or into a bound framebuffer object."""
 
-    def __init__(self, width: int, height: int, stencil: bool = False) -> None:
+    def __init__(self, width: int, height: int, stencil: bool = False, antialias: bool = False) -> None:
         width, height = as_glint(width), as_glint(height)
         if not (1 <= width <= MAX_VIEWPORT and 1 <= height <= MAX_VIEWPORT):
             raise ValueError(f"context size must be 1..{MAX_VIEWPORT} x 1..{MAX_VIEWPORT}, got {width} x {height}")
         self.drawingBufferWidth = width
         self.drawingBufferHeight = height
         self.canvas = SimpleNamespace(width=width, height=height)
-        self.default_framebuffer = Framebuffer(width, height, stencil=bool(stencil))
+        self.default_framebuffer = Framebuffer(width, height, stencil=bool(stencil), antialias=bool(antialias))
         self._init_errors()
         self._init_stencil()
         self._init_framebuffers()
@@ -89,8 +89,10 @@ class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects,
         return False
 
     def getContextAttributes(self) -> dict[str, Any]:
-        """The drawing buffer as created: RGB565 without alpha, 16-bit depth, stencil8 if asked for, no antialiasing."""
-        return {"alpha": False, "depth": True, "stencil": self.default_framebuffer.has_stencil, "antialias": False,
+        """The drawing buffer as created: RGB565 without alpha, 16-bit depth, stencil8 and 4-sample antialiasing if
+        asked for."""
+        fb = self.default_framebuffer
+        return {"alpha": False, "depth": True, "stencil": fb.has_stencil, "antialias": fb.samples > 0,
                 "premultipliedAlpha": True,
                 "preserveDrawingBuffer": True, "failIfMajorPerformanceCaveat": False, "desynchronized": False,
                 "powerPreference": "default"}
@@ -120,13 +122,15 @@ def create_context(width: int, height: int, *, stencil: bool = False, antialias:
                    debug: bool = False) -> WebGLRenderingContext:
     """A WebGL 1 context over a width x height RGB565 framebuffer (WebGLUtils.setupWebGL(canvas) in the book).
 
-    ``stencil=True`` adds a STENCIL_INDEX8 plane, as WebGL's context attribute does. ``antialias`` is a
-    request WebGL lets an implementation decline: tinygl has no multisampling, so it is accepted and
-    getContextAttributes() reports antialias False (SAMPLES 0). ``debug=True``: the first GL error raises
+    ``stencil=True`` adds a STENCIL_INDEX8 plane, as WebGL's context attribute does. ``antialias=True`` gives
+    the default framebuffer four samples per pixel (SAMPLES 4, SAMPLE_BUFFERS 1; tinygl.core.multisample): every
+    draw runs once per sample, and the panel plane is their box-filtered resolve whenever it is read
+    (tinygl.framebuffer, readPixels, copyTex*Image2D). WebGL's default is antialias true; tinygl's is False,
+    because it costs about four times the drawing. ``debug=True``: the first GL error raises
     tinygl.gl.debug.GLDebugError with the call and the reason.
     """
-    del antialias  # declined, as WebGL allows; reported False
+    cls = WebGLRenderingContext
     if debug:
         from tinygl.gl.debug import DebugContext  # imports this module
-        return DebugContext(width, height, stencil=stencil)
-    return WebGLRenderingContext(width, height, stencil=stencil)
+        cls = DebugContext
+    return cls(width, height, stencil=stencil, antialias=antialias)

@@ -143,8 +143,9 @@ class DrawCalls(ErrorState):
                                               instance // attrib.divisor, 1)
                     attributes[name] = np.repeat(element, count, axis=0)
             try:
-                draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target,
-                     context=self.pipeline)
+                for pass_target, pass_state in target.passes(snapshot(self._state)):  # once per sample (antialias)
+                    draw(program, attributes, uniforms, mode, indices, pass_state, pass_target,
+                         context=self.pipeline)
             except MemoryError:  # GL lets any command fail so; what was drawn before the failure stays drawn
                 self._record(E.OUT_OF_MEMORY)
                 return None

@@ -70,6 +70,12 @@ def _plane_bits(plane: str, count: int) -> Callable[[Any], int]:
     return bits
 
 
+def _samples(gl: Any) -> int:
+    """SAMPLES of the bound framebuffer: 4 on an antialiased default framebuffer, else (objects too) 0."""
+    target = gl._peek_target()
+    return 0 if target is None else target.samples
+
+
 def _read_format(gl: Any, default_value: int, fbo_value: int) -> int:
     """IMPLEMENTATION_COLOR_READ_*: the raw RGB565 words on the panel, RGBA/UNSIGNED_BYTE on an object."""
     return default_value if gl._framebuffer is None else fbo_value
@@ -134,8 +140,8 @@ PARAMETERS: dict[int, Callable[[Any], Any]] = {
     E.BLUE_BITS: _bound_bits(2),
     E.ALPHA_BITS: _bound_bits(3),
     E.STENCIL_BITS: _plane_bits("stencil", 8),
-    E.SAMPLE_BUFFERS: lambda gl: 0,
-    E.SAMPLES: lambda gl: 0,
+    E.SAMPLE_BUFFERS: lambda gl: int(_samples(gl) > 0),
+    E.SAMPLES: lambda gl: _samples(gl),
     E.MAX_VIEWPORT_DIMS: lambda gl: _i32s((MAX_VIEWPORT, MAX_VIEWPORT)),
     E.ALIASED_POINT_SIZE_RANGE: lambda gl: _f32s((fixed.POINT_SIZE_MIN, fixed.POINT_SIZE_MAX)),
     E.ALIASED_LINE_WIDTH_RANGE: lambda gl: _f32s((fixed.LINE_WIDTH, fixed.LINE_WIDTH)),

@@ -62,7 +62,8 @@ class PixelCalls(ErrorState):
             return None
         from tinygl.pipeline.ops import clear  # looked up per call: tests swap in a recorder
 
-        clear(target, snapshot(self._state), color, depth, stencil)
+        for pass_target, pass_state in target.passes(snapshot(self._state), coverage=False):  # every sample
+            clear(pass_target, pass_state, color, depth, stencil)
         return None
 
     def pixelStorei(self, pname: int, param: Any) -> None:
@@ -126,6 +127,7 @@ class PixelCalls(ErrorState):
             out = np.zeros(shape, dtype=dtype)
         else:
             out = pixels.reshape(-1)[:width * height * channels].reshape(shape)  # a view: writes go to pixels
+        target.resolve()  # an antialiased default framebuffer: the samples' resolve
         inside, values = read_window(target, x, y, width, height)
         if raw565:
             out[inside] = values

@@ -151,6 +151,8 @@ def source_pixels(source: Any) -> np.ndarray | None:
         from tinygl.gl.framebuffer import Framebuffer  # a context: its panel plane
 
         fb = source.default_framebuffer
+        if isinstance(fb, Framebuffer):
+            fb.resolve()  # antialiased: the samples' resolve, as a canvas shows it
         source = fb.color if isinstance(fb, Framebuffer) else np.asarray(fb)
     if hasattr(source, "convert") and hasattr(source, "size") and hasattr(source, "mode"):  # a PIL.Image
         return np.asarray(source.convert("RGBA"), dtype=np.uint8).copy()

@@ -406,6 +406,7 @@ class TextureCalls(ErrorState):
         if target.color.size == 0 or (fmt in (E.ALPHA, E.LUMINANCE_ALPHA, E.RGBA) and target.bits[3] == 0):
             self._record(E.INVALID_OPERATION)
             return None
+        target.resolve()  # an antialiased default framebuffer: copies read the resolved pixels
         return target
 
     @staticmethod

@@ -102,7 +102,8 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
         prims = verts.row[prims]
     prims = A.drop_invalid(prims, verts.valid)
     lap("vertex")
-    viewport = Viewport.from_state(state.viewport, state.depth_range)
+    (dx, dy), (vx, vy) = state.sample_offset, state.viewport[:2]   # a sample's pass: the geometry moves by -offset
+    viewport = Viewport.from_state((vx - dx, vy - dy, vw, vh), state.depth_range)
     geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
     lap("clip")
     if geo.prims.shape[0] == 0:
