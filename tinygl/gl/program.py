@@ -45,10 +45,14 @@ class GLSLType:
 
     def default(self) -> Any:
         """The value of a uniform that was never set: zero, as GL initialises uniforms; an array uniform is
-        (length,) for scalars or (length, components) for vectors."""
+        (length,) for scalars and samplers (texture units), (length, components) for vectors and
+        (length, N, N) for matrices."""
         if self.length:
+            if self.kind == "mat":
+                return np.zeros((self.length, self.setter_size, self.setter_size))
             shape = (self.length,) if self.components == 1 else (self.length, self.components)
-            return np.zeros(shape, dtype={"float": np.float64, "int": np.int64, "bool": bool}[self.kind])
+            return np.zeros(shape, dtype={"float": np.float64, "int": np.int64, "bool": bool,
+                                          "sampler": np.int64}[self.kind])
         if self.kind == "mat":
             return np.zeros((self.setter_size, self.setter_size))
         if self.components == 1:
@@ -57,7 +61,7 @@ class GLSLType:
 
     def coerce(self, value: Any) -> Any:
         """A uniform value in the form shaders receive (float, int, bool, (N,) array or (N,N) matrix; an array
-        uniform as (length,) or (length, N))."""
+        uniform as (length,), (length, N) or (length, N, N))."""
         if self.length:
             return np.array(value, dtype=self.default().dtype).reshape(self.default().shape)
         if self.kind == "mat":
@@ -98,7 +102,8 @@ PER_VERTEX_WIDTHS = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4}
 
 def glsl_type(name: str) -> GLSLType:
     """The GLSLType called ``name`` (KeyError for a type the shader contract does not know), including
-    arrays of scalars and vectors as uniforms declare them ("vec4[3]": GLSL ``uniform vec4 name[3]``)."""
+    arrays of any of them as uniforms declare them ("vec4[3]": GLSL ``uniform vec4 name[3]``; "mat4[4]",
+    "sampler2D[2]")."""
     if name in _TYPES:
         return _TYPES[name]
     match = _ARRAY_TYPE.match(name)
@@ -110,8 +115,8 @@ def glsl_type(name: str) -> GLSLType:
 _ARRAY_TYPE = re.compile(r"^(\w+)\[(\d+)\]$")
 # A uniform's name: an identifier, or a struct leaf "light.position" / "lights[2].position".
 _LEAF = re.compile(r"^[A-Za-z_]\w*((\[\d+\])?\.[A-Za-z_]\w*)?$")
-# Array uniforms tinygl supports: of scalars and vectors (matrix and sampler arrays are not supported).
-_ARRAY_ELEMENTS = tuple(name for name, t in _TYPES.items() if t.kind in ("float", "int", "bool"))
+# Array uniforms: of every uniform type (GLSL ES 1.00 4.1.9: scalars, vectors, matrices and samplers).
+_ARRAY_ELEMENTS = tuple(_TYPES)
 
 
 class _UniformTypes(Mapping):
@@ -526,6 +531,8 @@ class Program:
             value = uniforms.get(name)
             if gtype.kind == "sampler" and hasattr(value, "in_stage"):  # sampler.BoundTexture, as this stage sees it
                 out[name] = value.in_stage(shader.role)
+            elif gtype.kind == "sampler" and isinstance(value, tuple):  # a sampler array: one BoundTexture each
+                out[name] = tuple(v.in_stage(shader.role) for v in value)
             else:
                 out[name] = gtype.coerce(value) if name in uniforms else gtype.default()
         for name, (fields, length) in shader.structs.items():  # u["light"]["position"]; arrays stacked (n, k)

@@ -483,7 +483,8 @@ class TextureCalls(ErrorState):
 
     # -- what a draw hands the pipeline ------------------------------------------------------------------------
     def _sampler_uniforms(self, program: Any, uniforms: dict) -> bool:
-        """Replace each sampler uniform's unit number in ``uniforms`` by that unit's BoundTexture.
+        """Replace each sampler uniform's unit number in ``uniforms`` by that unit's BoundTexture (a sampler array's
+        units by a tuple of them).
 
         False (INVALID_OPERATION recorded) when two samplers of different types name the same unit, or a sampler
         reads the texture the bound framebuffer draws into, which WebGL 1 forbids at draw time.
@@ -494,19 +495,22 @@ class TextureCalls(ErrorState):
         for name, gtype in program.uniform_types.items():
             if gtype.kind != "sampler":
                 continue
-            unit = int(uniforms[name])
-            if kinds.setdefault(unit, gtype.name) != gtype.name:
-                self._record(E.INVALID_OPERATION)
-                return False
-            texture = self._units[unit][_SAMPLER_TARGETS[gtype.name]]
-            if texture is not None and drawn is not None and drawn.texture is texture:
-                self._record(E.INVALID_OPERATION)  # WebGL 1 6.26: a feedback loop (sampling the texture drawn into)
-                return False
-            if texture is None:
-                arrays = (S.INCOMPLETE_TEXELS, S.INCOMPLETE_LEVELS, S.INCOMPLETE_PARAMS)
-            else:
-                arrays = texture.packed()
-            uniforms[name] = S.BoundTexture(unit, gtype.name == "samplerCube", *arrays)
+            element = gtype.name.split("[")[0]  # "sampler2D[2]": an array of sampler2D
+            bound = []
+            for unit in np.atleast_1d(np.asarray(uniforms[name], np.int64)).tolist():
+                if kinds.setdefault(unit, element) != element:
+                    self._record(E.INVALID_OPERATION)
+                    return False
+                texture = self._units[unit][_SAMPLER_TARGETS[element]]
+                if texture is not None and drawn is not None and drawn.texture is texture:
+                    self._record(E.INVALID_OPERATION)  # WebGL 1 6.26: a feedback loop (sampling the texture drawn into)
+                    return False
+                if texture is None:
+                    arrays = (S.INCOMPLETE_TEXELS, S.INCOMPLETE_LEVELS, S.INCOMPLETE_PARAMS)
+                else:
+                    arrays = texture.packed()
+                bound.append(S.BoundTexture(unit, element == "samplerCube", *arrays))
+            uniforms[name] = tuple(bound) if gtype.length else bound[0]
         return True
 
 

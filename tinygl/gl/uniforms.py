@@ -1,7 +1,8 @@
 """The context's uniform calls: uniform{1,2,3,4}{f,i}[v], uniformMatrix{2,3,4}fv and getUniform.
 
 Values are checked against the uniform's GLSL type as WebGL does (setter kind and size must fit;
-several elements only into an array uniform, from the location's element on), rounded to GLfloat / truncated to GLint, and stored in the program's
+several elements only into an array uniform, from the location's element on: vectors, matrices, sampler
+units), rounded to GLfloat / truncated to GLint, and stored in the program's
 uniform_values in the form shaders receive them; matrices arrive column-major, as mv.flatten gives them.
 """
 from __future__ import annotations
@@ -47,8 +48,8 @@ class UniformCalls(ErrorState):
             gtype.kind == "bool" or (gtype.kind == "float") == (kind == "f"))
         if not fits or (flat.size != n and not gtype.length):  # several elements need an array uniform
             return self._record(E.INVALID_OPERATION)
-        if gtype.kind == "sampler" and not 0 <= flat[0] < MAX_TEXTURE_UNITS:
-            return self._record(E.INVALID_VALUE)
+        if gtype.kind == "sampler" and not np.all((flat >= 0) & (flat < MAX_TEXTURE_UNITS)):
+            return self._record(E.INVALID_VALUE)  # every element of a sampler array too
         if kind == "f":
             flat = round_to_glfloat(flat)
         else:  # GLint: truncated toward zero, NaN -> 0, as WebGL's ToInt32 conversion
@@ -65,7 +66,8 @@ class UniformCalls(ErrorState):
         return None
 
     def _set_matrix(self, location: UniformLocation | None, n: int, transpose: bool, values: Any) -> None:
-        """uniformMatrix{n}fv: column-major data (what mv.flatten gives) -> the mathematical (n, n) matrix."""
+        """uniformMatrix{n}fv: column-major data (what mv.flatten gives) -> the mathematical (n, n) matrix; into a
+        matrix array (``mat4[4]``) several matrices one after the other, from the location's element on."""
         if values is None or isinstance(values, (str, bytes)):
             raise TypeError(f"uniformMatrix{n}fv expects an array of numbers, got {type(values).__name__}")
         try:
@@ -82,10 +84,18 @@ class UniformCalls(ErrorState):
             return self._record(E.INVALID_VALUE)
         if arr.size == 0 or arr.size % (n * n):
             return self._record(E.INVALID_VALUE)
-        if location.type.kind != "mat" or location.type.setter_size != n or arr.size != n * n:
+        gtype = location.type
+        if gtype.kind != "mat" or gtype.setter_size != n or (arr.size != n * n and not gtype.length):
             return self._record(E.INVALID_OPERATION)
-        columns = round_to_glfloat(arr).reshape(n, n)  # columns[j] is column j
-        location.program.uniform_values[location.name] = columns.T.copy()
+        columns = round_to_glfloat(arr).reshape(-1, n, n)  # columns[k, j] is column j of matrix k
+        matrices = columns.transpose(0, 2, 1)
+        if gtype.length:  # elements index.. of the array; matrices past its end are ignored (ES 2.0 2.10.4)
+            array = np.array(location.program.uniform_values[location.name])
+            rows = matrices[:gtype.length - location.index]
+            array[location.index:location.index + len(rows)] = rows
+            location.program.uniform_values[location.name] = array
+            return None
+        location.program.uniform_values[location.name] = matrices[0].copy()
         return None
 
     def uniform1f(self, location: UniformLocation | None, x: float) -> None:
@@ -179,7 +189,7 @@ class UniformCalls(ErrorState):
         if gtype.kind == "mat":
             return np.asarray(value, dtype=np.float32).T.reshape(-1)
         if gtype.components == 1:
-            return value
+            return value.item() if isinstance(value, np.generic) else value   # an array element: a Python number
         if gtype.kind == "bool":
             return [bool(b) for b in value]
         return np.asarray(value, dtype=np.float32 if gtype.kind == "float" else np.int32)
