@@ -46,15 +46,20 @@ def test_locations_and_element_wise_setting():
     assert gl.getUniform(prog, gl.getUniformLocation(prog, "weights[1]")) == 0.5
 
 
-def test_the_shader_receives_the_whole_array():
-    gl, prog = program_context()
-    gl.uniform4fv(gl.getUniformLocation(prog, "lights"), [0, 0, 0, 1, 1, 0, 0, 1, 0, 0, 1, 1])
+def _full_panel_triangle(gl):
+    """One triangle covering the whole panel, vPosition at location 0."""
     buf = gl.createBuffer()
     gl.bindBuffer(gl.ARRAY_BUFFER, buf)
     gl.bufferData(gl.ARRAY_BUFFER, np.array([[-1, -1, 0, 1], [3, -1, 0, 1], [-1, 3, 0, 1]], np.float32), gl.STATIC_DRAW)
     gl.vertexAttribPointer(0, 4, gl.FLOAT, False, 0, 0)
     gl.enableVertexAttribArray(0)
     gl.drawArrays(gl.TRIANGLES, 0, 3)
+
+
+def test_the_shader_receives_the_whole_array():
+    gl, prog = program_context()
+    gl.uniform4fv(gl.getUniformLocation(prog, "lights"), [0, 0, 0, 1, 1, 0, 0, 1, 0, 0, 1, 1])
+    _full_panel_triangle(gl)
     assert gl.getError() == gl.NO_ERROR
     assert seen["lights"].shape == (3, 4) and (tinygl.framebuffer(gl) == 0xF800).all()  # element 1 is red
 
@@ -120,15 +125,6 @@ def test_bad_struct_declarations_and_dotted_attributes_are_shader_errors():
             vertex_shader(uniforms={"s": decl})(lambda a, u: a)
     with pytest.raises(ShaderError):
         vertex_shader(attributes={"a.b": "vec4"})(lambda a, u: a)
-
-
-def _full_panel_triangle(gl):
-    buf = gl.createBuffer()
-    gl.bindBuffer(gl.ARRAY_BUFFER, buf)
-    gl.bufferData(gl.ARRAY_BUFFER, np.array([[-1, -1, 0, 1], [3, -1, 0, 1], [-1, 3, 0, 1]], np.float32), gl.STATIC_DRAW)
-    gl.vertexAttribPointer(0, 4, gl.FLOAT, False, 0, 0)
-    gl.enableVertexAttribArray(0)
-    gl.drawArrays(gl.TRIANGLES, 0, 3)
 
 
 @vertex_shader(attributes={"vPosition": "vec4"}, uniforms={"m": "mat4[4]"})
