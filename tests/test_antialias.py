@@ -216,3 +216,22 @@ def test_matches_llvmpipe_4x_multisampling(scene, ref, tiny):
     assert not len(bad), f"{scene.name}: {len(bad)} pixels off by more than one step, first (row, col) {bad[0]}"
     outside = _scissor_outside(scene)                                 # outside the scissor: untouched
     assert np.array_equal(got[outside], plain[outside])
+
+
+def test_the_antialiased_colour_cube_golden():
+    """The book's colour cube (examples/cube.py, frame 0) on an antialiased 240x240 context: interiors as the
+    single-sampled golden's (up to the per-sample Gouraud rounding), the silhouette's stair steps blended."""
+    from golden import check_golden
+
+    from tinygl.app import frames, load_example
+
+    fbs = []
+    for antialias in (False, True):
+        gl = tinygl.create_context(240, 240, antialias=antialias)
+        fbs.append(next(iter(frames(load_example("cube"), gl, 1))).copy())
+        assert gl.getError() == gl.NO_ERROR
+    plain, aa = fbs
+    changed = plain != aa
+    assert 0.005 < changed.mean() < 0.1                       # the edges, not the faces
+    assert np.abs(channels(plain) - channels(aa)).max(axis=-1)[changed].mean() > 1.5
+    check_golden("antialias-cube-000", aa)
