@@ -8,7 +8,7 @@ its machine code on disk (numba keys its cache by source file).
 
 The triangle loop follows tinygl.pipeline.raster._tri_kernel step for step (same setup, fill rule, row runs,
 depth and weight formulas), so its fragments, their order and their interpolated values are the batch
-path's bit for bit; it then shades each fragment and hands it to ops.store_fragment without storing it.
+path's bit for bit; it then shades each fragment and stores it (ops.store_fragments, or directly: see draw_triangles).
 """
 # ruff: noqa: F821 - the names above come from the generated header
 import numpy as np  # noqa: F401 - used by the header's helpers too
@@ -16,7 +16,8 @@ from numba import njit
 
 from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT
 from tinygl.pipeline.fixed import DEPTH_RESOLUTION, FIXED_ONE, SUBPIXEL_BITS
-from tinygl.pipeline.ops import OP_DEPTH_FUNC, OP_DEPTH_TEST, OP_STENCIL_TEST, store_fragments
+from tinygl.pipeline.ops import (OP_DEPTH_FUNC, OP_DEPTH_MASK, OP_DEPTH_TEST, OP_DITHER, OP_STENCIL_TEST,
+                                 color_mask_565, direct_565, store_fragments, unblended_565)
 from tinygl.pipeline.raster import _bbox, _covers_on_edge, _quantize_depth, _weight_planes, depth_passes
 
 
@@ -77,14 +78,24 @@ def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, of
     Early depth: with the depth test on and the stencil test off, a fragment failing the depth test against
     the real depth buffer is not shaded. That is exact with or without discard: nothing between this test and
     its store changes the buffer, and a failing fragment changes nothing else.
+
+    Direct stores (ops.direct_565: a 565 panel, no stencil, no blending): all store_fragments would do after
+    the early depth test is the depth write and the colour store, so the loop does them itself, with
+    store_fragments' own helpers, and the span buffers stay unused.
     """
     u = fs_uniforms(uarr)
+    color565 = target[0]
     depth = target[2]
     info = target[4]
     height = info[INFO_HEIGHT]
     flip = info[INFO_FLIP_Y] != 0
     early = ops[OP_DEPTH_TEST] != 0 and ops[OP_STENCIL_TEST] == 0
     func = ops[OP_DEPTH_FUNC]
+    direct = direct_565(info, ops)
+    depth_write = ops[OP_DEPTH_TEST] != 0 and ops[OP_DEPTH_MASK] != 0
+    dither = ops[OP_DITHER] != 0
+    mask565 = color_mask_565(ops)
+    keep565 = 0xFFFF & ~mask565
     nan_colors = 0
     for t in range(X.shape[0]):
         if not live[t]:
@@ -161,6 +172,15 @@ def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, of
                     continue
                 if r != r or gr != gr or bl != bl or al != al:
                     nan_colors += 1
+                if direct:
+                    if depth_write:
+                        depth[row, ix] = d
+                    if keep565 == 0:
+                        color565[row, ix] = unblended_565(r, gr, bl, ix, iy, dither)
+                    elif mask565 != 0:
+                        color565[row, ix] = ((np.int64(color565[row, ix]) & keep565)
+                                             | (unblended_565(r, gr, bl, ix, iy, dither) & mask565))
+                    continue
                 sx[n] = ix
                 sy[n] = iy
                 sd[n] = d

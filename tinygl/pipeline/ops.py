@@ -84,6 +84,33 @@ def _pack565(r8: int, g8: int, b8: int, thr: int) -> int:
 
 
 @njit(cache=True)
+def dither_threshold(x: int, y: int, dither: bool) -> int:
+    """The rounding threshold of window pixel (x, y): its 4x4 Bayer entry when dithering, else exact rounding."""
+    return DITHER_THRESHOLDS[y & 3, x & 3] if dither else ROUND_THRESHOLD
+
+
+@njit(cache=True)
+def unblended_565(r: float, g: float, b: float, x: int, y: int, dither: bool) -> int:
+    """The RGB565 value store_fragments writes for an unblended float colour at window pixel (x, y)."""
+    return _pack565(_to8(r), _to8(g), _to8(b), dither_threshold(x, y, dither))
+
+
+@njit(cache=True)
+def direct_565(info, ops) -> bool:
+    """True when a draw's fragments may skip store_fragments and go straight to the panel plane: a 565 target, no
+    stencil test, no blending. What store_fragments then does is a depth test that the caller has done already
+    (early), the depth write, unblended_565 and the colour mask; its scissor test is the caller's clip rectangle."""
+    return info[INFO_HAS_565] != 0 and ops[OP_STENCIL_TEST] == 0 and ops[OP_BLEND] == 0
+
+
+@njit(cache=True)
+def color_mask_565(ops) -> int:
+    """The RGB565 bits the colour mask lets through."""
+    return (_MASK_R if ops[OP_MASK] != 0 else 0) | (_MASK_G if ops[OP_MASK + 1] != 0 else 0) | \
+        (_MASK_B if ops[OP_MASK + 2] != 0 else 0)
+
+
+@njit(cache=True)
 def expand_bits(q: int, bits: int) -> int:
     """A bits-wide value as 8 bits by bit replication (5 bits: q << 3 | q >> 2; 1 bit: 0 or 255)."""
     v = 0
@@ -202,7 +229,7 @@ def store_fragments(target, ops, xs, ys, ds, front, rgba, keep, use_keep: bool, 
     cx0, cy0, cx1, cy1 = ops[OP_SCISSOR], ops[OP_SCISSOR + 1], ops[OP_SCISSOR + 2], ops[OP_SCISSOR + 3]
     stencil_on, depth_on = ops[OP_STENCIL_TEST] != 0, ops[OP_DEPTH_TEST] != 0
     m_r, m_g, m_b, m_a = ops[OP_MASK] != 0, ops[OP_MASK + 1] != 0, ops[OP_MASK + 2] != 0, ops[OP_MASK + 3] != 0
-    mask565 = (_MASK_R if m_r else 0) | (_MASK_G if m_g else 0) | (_MASK_B if m_b else 0)
+    mask565 = color_mask_565(ops)
     r_bits, g_bits, b_bits, a_bits = info[INFO_BITS], info[INFO_BITS + 1], info[INFO_BITS + 2], info[INFO_BITS + 3]
     writes_color = mask565 != 0 if has565 else (info[INFO_HAS_8] != 0 and (m_r or m_g or m_b or (m_a and a_bits > 0)))
     # Every code in a local: the stores below could alias ``ops`` as far as the compiler knows, so reading
@@ -256,7 +283,7 @@ def store_fragments(target, ops, xs, ys, ds, front, rgba, keep, use_keep: bool, 
                 da = np.int64(color8[row, x, 3]) if a_bits > 0 else 255
             sr, sg, sb, sa = _blend(sr, sg, sb, sa, dr, dg, db, da, f_srgb, f_drgb, f_sa, f_da, eq_rgb, eq_a,
                                     cr, cg, cb, ca)
-        thr = DITHER_THRESHOLDS[y & 3, x & 3] if dither else ROUND_THRESHOLD
+        thr = dither_threshold(x, y, dither)
         if has565:
             c = _pack565(sr, sg, sb, thr)
             color565[row, x] = (np.int64(color565[row, x]) & (0xFFFF & ~mask565)) | (c & mask565)
