@@ -265,7 +265,7 @@ def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.nd
     X, Y, live, _ = _tri_setup(win, inv_w, clip, cull_front, cull_back, front_ccw)
     w = max(int(target.width), 1)
     span = (np.empty(w, np.int32), np.empty(w, np.int32), np.empty(w, np.uint16), np.empty(w, np.bool_),
-            np.empty((w, 4), np.float64), np.ones(1, np.bool_))
+            np.empty((w, 4), np.float64), np.ones(1, np.bool_), np.empty((5, w), np.float64), np.empty(w, np.int64))
     return int(module.draw_triangles(X, Y, live, win, inv_w, np.ascontiguousarray(prims, np.int64),
                                      np.ascontiguousarray(varyings, np.float64), clip, front_ccw,
                                      INCLUDE_LOWER_HORIZONTAL_EDGES, bool(state.polygon_offset_fill),

@@ -15,10 +15,10 @@ import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
 from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT
-from tinygl.pipeline.fixed import DEPTH_RESOLUTION, FIXED_ONE, SUBPIXEL_BITS
+from tinygl.pipeline.fixed import DEPTH_MAX, DEPTH_RESOLUTION, FIXED_ONE, SUBPIXEL_BITS
 from tinygl.pipeline.ops import (OP_DEPTH_FUNC, OP_DEPTH_MASK, OP_DEPTH_TEST, OP_DITHER, OP_STENCIL_TEST,
                                  color_mask_565, direct_565, store_fragments, unblended_565)
-from tinygl.pipeline.raster import _bbox, _covers_on_edge, _quantize_depth, _weight_planes, depth_passes
+from tinygl.pipeline.raster import _bbox, _covers_on_edge, _row_run, _steps_inverse, _weight_planes, depth_passes
 
 
 @njit(cache=CACHE)
@@ -67,13 +67,15 @@ def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
 
 @njit(cache=CACHE)  # not _nrt=False: it passes arrays to store_fragments, which counts references
 def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, offset_on, factor, units, target, ops,
-                   uarr, sx, sy, sd, sf, srgba, skeep):
+                   uarr, sx, sy, sd, sf, srgba, skeep, wq, wd):
     """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),
     IW (T, 3); prims (T, 3) rows of the vertex varying table); returns how many kept fragments had a NaN colour.
 
-    The shaded fragments of one row's covered run go to ops.store_fragments together, through the span
-    buffers sx, sy, sd, sf, srgba, skeep (one row of the target long): the pixels of a run are distinct, so
-    none of them can see another's store, and the order of the stores is the fragments' order.
+    Each row's covered run is computed in two passes over scratch rows one target row long: wq (5, W) and
+    wd (W,) get its pixels' weights, z, 1/w and 16-bit depths; then each pixel is tested, shaded and stored.
+    Unless stored directly (below), the shaded fragments of a run go to ops.store_fragments together, through
+    the span buffers sx, sy, sd, sf, srgba, skeep: the pixels of a run are distinct, so none of them can see
+    another's store, and the order of the stores is the fragments' order.
 
     Early depth: with the depth test on and the stencil test off, a fragment failing the depth test against
     the real depth buffer is not shaded. That is exact with or without discard: nothing between this test and
@@ -123,48 +125,46 @@ def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, of
             dzdy = g[1] * z0 + g[4] * z1 + g[7] * z2
             offset = factor * max(abs(dzdx), abs(dzdy)) + units * DEPTH_RESOLUTION
         sx0, sx1, sx2 = dy0 * FIXED_ONE, dy1 * FIXED_ONE, dy2 * FIXED_ONE
+        rs = _steps_inverse(sx0, sx1, sx2)
         nx = ix1 - ix0
+        g0, g3, g6 = g[0], g[3], g[6]
         for iy in range(iy0, iy1):
-            py = iy << SUBPIXEL_BITS
-            a0 = dx0 * (py - y1) - dy0 * (px - x1) + c0
-            a1 = dx1 * (py - y2) - dy1 * (px - x2) + c1
-            a2 = dx2 * (py - y0) - dy2 * (px - x0) + c2
-            j0, j1 = nx, 0
-            for j in range(nx):
-                hit = ((a0 - 1) | (a1 - 1) | (a2 - 1)) >= 0
-                j0 = min(j0, j if hit else nx)
-                j1 = j + 1 if hit else j1
-                a0 -= sx0
-                a1 -= sx1
-                a2 -= sx2
-            if j0 >= j1:
+            lo, hi = _row_run(iy, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2,
+                              c0, c1, c2, sx0, sx1, sx2, rs)
+            if lo >= hi:
                 continue
             r0 = g[1] * iy + g[2]
             r1 = g[4] * iy + g[5]
             r2 = g[7] * iy + g[8]
             row = height - 1 - iy if flip else iy
             n = 0
-            for ix in range(ix0 + j0, ix0 + j1):
-                b0 = g[0] * ix + r0
-                b1 = g[3] * ix + r1
-                b2 = g[6] * ix + r2
+            # The run's weights and depths first, with raster._tri_fragment's arithmetic in a loop without
+            # branches (selects only), which the compiler vectorises; then each fragment in turn.
+            for j in range(hi - lo):
+                fx = float(lo + j)
+                b0 = g0 * fx + r0
+                b1 = g3 * fx + r1
+                b2 = g6 * fx + r2
                 z = b0 * z0 + b1 * z1 + b2 * z2 + offset
-                if z < 0.0:
-                    z = 0.0
-                elif z > 1.0:
-                    z = 1.0
-                d = _quantize_depth(z)
-                if early and not depth_passes(func, d, depth[row, ix]):
-                    continue
+                z = 0.0 if z < 0.0 else (1.0 if z > 1.0 else z)
                 p0 = b0 * w0
                 p1 = b1 * w1
                 p2 = b2 * w2
                 sw = p0 + p1 + p2
-                if sw > 0.0 and sw < np.inf:
-                    rw = 1.0 / sw
-                    q0, q1, q2 = p0 * rw, p1 * rw, p2 * rw
-                else:
-                    q0, q1, q2 = b0, b1, b2
+                ok = (sw > 0.0) & (sw < np.inf)
+                rw = 1.0 / (sw if ok else 1.0)
+                wq[0, j] = p0 * rw if ok else b0
+                wq[1, j] = p1 * rw if ok else b1
+                wq[2, j] = p2 * rw if ok else b2
+                wq[3, j] = z
+                wq[4, j] = sw
+                wd[j] = int((z if z >= 0.0 else 0.0) * DEPTH_MAX + 0.5)  # raster._quantize_depth
+            for j in range(hi - lo):
+                ix = lo + j
+                d = wd[j]
+                if early and not depth_passes(func, d, depth[row, ix]):
+                    continue
+                q0, q1, q2, z, sw = wq[0, j], wq[1, j], wq[2, j], wq[3, j], wq[4, j]
                 v = fs_varyings_tri(table, v0, v1, v2, q0, q1, q2)
                 b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
                 r, gr, bl, al, kill = fs_result(fragment_main(v, u, b))

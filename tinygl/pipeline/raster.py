@@ -365,17 +365,18 @@ def _tri_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, 
             dzdy = g[1] * z0 + g[4] * z1 + g[7] * z2
             offset = factor * max(abs(dzdx), abs(dzdy)) + units * DEPTH_RESOLUTION
         sx0, sx1, sx2 = dy0 * FIXED_ONE, dy1 * FIXED_ONE, dy2 * FIXED_ONE
+        rs = _steps_inverse(sx0, sx1, sx2)
         nx = ix1 - ix0
         n_start = n
         # Bands of q rows (q = 2: 2x2 quads at even window x, y; q = 1: single pixels). A block is emitted when
         # one of its covered pixels may pass the early depth test; its other pixels are helpers.
         for by in range(iy0 - (iy0 & (q - 1)), iy1, q):
             lo0, hi0 = _row_run(by, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2,
-                                c0, c1, c2, sx0, sx1, sx2)
+                                c0, c1, c2, sx0, sx1, sx2, rs)
             lo1, hi1 = lo0, lo0
             if q == 2:
                 lo1, hi1 = _row_run(by + 1, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1,
-                                    x2, y2, c0, c1, c2, sx0, sx1, sx2)
+                                    x2, y2, c0, c1, c2, sx0, sx1, sx2, rs)
             if hi0 <= lo0:
                 lo, hi = lo1, hi1
             elif hi1 <= lo1:
@@ -411,30 +412,57 @@ def _tri_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, 
 
 @njit(cache=True)
 def _row_run(iy, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2, c0, c1, c2, sx0, sx1,
-             sx2):
+             sx2, rs):
     """The covered pixels [lo, hi) of window row iy of a triangle (empty outside its box rows [iy0, iy1)).
 
-    Every pixel of the box row is tested without a data-dependent branch (a mispredicted exit per row cost
-    more than the tests); a row of a convex triangle is one run.
+    Pixel ix0 + j is covered where every edge function E_k + c_k - sx_k j is at least 1; each edge bounds j
+    on one side (_edge_span), so a row of a convex triangle is one run, found without visiting its pixels.
+    rs = _steps_inverse(sx0, sx1, sx2), once per triangle.
     """
     if iy < iy0 or iy >= iy1:
         return ix0, ix0
     py = iy << SUBPIXEL_BITS
-    # E_k + c_k at ix0; pixel ix0 + j is covered where every E_k + c_k - sx_k j >= 1.
+    # E_k + c_k at ix0.
     a0 = dx0 * (py - y1) - dy0 * (px - x1) + c0
     a1 = dx1 * (py - y2) - dy1 * (px - x2) + c1
     a2 = dx2 * (py - y0) - dy2 * (px - x0) + c2
-    j0, j1 = nx, 0
-    for j in range(nx):
-        hit = ((a0 - 1) | (a1 - 1) | (a2 - 1)) >= 0  # all three > 0
-        j0 = min(j0, j if hit else nx)
-        j1 = j + 1 if hit else j1
-        a0 -= sx0
-        a1 -= sx1
-        a2 -= sx2
+    j0, j1 = _edge_span(a0, sx0, rs[0], 0, nx)
+    j0, j1 = _edge_span(a1, sx1, rs[1], j0, j1)
+    j0, j1 = _edge_span(a2, sx2, rs[2], j0, j1)
     if j0 >= j1:
         return ix0, ix0
     return ix0 + j0, ix0 + j1
+
+
+@njit(cache=True)
+def _steps_inverse(sx0, sx1, sx2):
+    """1 / sx_k of a triangle's three edge steps (0.0 for a zero step): _edge_span's estimates."""
+    return (1.0 / sx0 if sx0 != 0 else 0.0, 1.0 / sx1 if sx1 != 0 else 0.0, 1.0 / sx2 if sx2 != 0 else 0.0)
+
+
+@njit(cache=True)
+def _edge_span(a, s, inv_s, j0, j1):
+    """[j0, j1) narrowed to the integers j where a - s j >= 1 (an edge function stepping by -s per pixel).
+
+    Exact integer answer: a float estimate of the crossing ((a - 1) * inv_s, inv_s ~ 1 / s; |a| < 2**53), moved
+    by integer tests until it is the last (s > 0) or first (s < 0) j that passes. An integer divide per edge
+    and row cost more than this; visiting every pixel of the box row cost more on large triangles.
+    """
+    if s > 0:
+        e = int(np.floor((a - 1) * inv_s))
+        while a - s * (e + 1) >= 1:
+            e += 1
+        while a - s * e < 1:
+            e -= 1
+        return j0, min(j1, e + 1)
+    if s < 0:
+        e = int(np.ceil((a - 1) * inv_s))
+        while a - s * (e - 1) >= 1:
+            e -= 1
+        while a - s * e < 1:
+            e += 1
+        return max(j0, e), j1
+    return (j0, j1) if a >= 1 else (j0, j0)
 
 
 @njit(cache=True)
