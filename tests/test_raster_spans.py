@@ -1,7 +1,8 @@
 """The triangle kernel's per-row spans against the per-pixel edge tests they replaced: identical fragments.
 
 raster._tri_kernel first finds each row's covered run [x_start, x_end) from the three integer edge functions
-(testing the whole row without a data-dependent branch), then visits only its pixels. The reference below is
+(where each one crosses the row: raster._edge_span, also checked alone below against testing every pixel),
+then visits only its pixels. The reference below is
 the previous kernel, which shaded each pixel as its E_k + c_k > 0 test passed and left the row at the first
 failure after the run (kept here only as the independent reference); every output array must match it bit
 for bit on random triangles: degenerate, slivers, huge ones reaching the guard band, vertices on pixel centres (fill-rule
@@ -208,3 +209,24 @@ def test_reference_can_tell_a_difference():
     moved = raster.rasterize_triangles(win + [0.5, 0.0, 0.0], np.ones((1, 3)), RenderState(viewport=(0, 0, W, H)),
                                        W, H)
     assert moved.x.tobytes() != ref.x.tobytes()
+
+
+@settings(max_examples=500, deadline=None)
+@given(st.integers(-2**47, 2**47), st.integers(-2**24, 2**24), st.integers(0, 300), st.integers(0, 300))
+def test_edge_span_is_where_the_edge_function_passes(a, s, j0, width):
+    # Every j of [j0, j0 + width) with a - s j >= 1, by testing each: the span is exactly those (an interval).
+    j1 = j0 + width
+    inv = 1.0 / s if s != 0 else 0.0
+    lo, hi = raster._edge_span(a, s, inv, j0, j1)
+    passing = [j for j in range(j0, j1) if a - s * j >= 1]
+    assert (list(range(lo, hi)) if lo < hi else []) == passing
+    if passing:
+        assert (lo, hi) == (passing[0], passing[-1] + 1)
+
+
+def test_edge_span_at_the_crossing():
+    # Crossings exactly on a pixel, and just either side of one (the float estimate's near ties).
+    for s in (256, -256, 3 * 256 + 1, -(2**20 + 7)):
+        for a in (1 + 5 * s, 5 * s, 2 + 5 * s, 1 - 5 * s, -5 * s):
+            lo, hi = raster._edge_span(a, s, 1.0 / s, -50, 50)
+            assert [j for j in range(lo, hi)] == [j for j in range(-50, 50) if a - s * j >= 1], (a, s)
