@@ -1,8 +1,8 @@
 """Fixed-point rasterization of triangles, lines and points into fragments (OpenGL ES 2.0 sections 3.3-3.5).
 
 Window x, y are snapped to 1/256 pixel relative to the pixel centre (tinygl.pipeline.fixed); coverage is
-decided by int64 edge functions evaluated incrementally over the primitive's bounding box clipped to
-viewport ∩ framebuffer ∩ scissor. Fill rule (fixed.INCLUDE_LOWER_HORIZONTAL_EDGES, as llvmpipe): a pixel centre
+decided by int64 edge functions over the primitive's bounding box clipped to viewport ∩ framebuffer ∩ scissor
+(a triangle's covered run of each row from where its three edges cross the row, exactly). Fill rule (fixed.INCLUDE_LOWER_HORIZONTAL_EDGES, as llvmpipe): a pixel centre
 exactly on an edge is covered on left edges and on lower horizontal edges in window coordinates (y up), i.e. the
 left and bottom edges on the panel, never on right or upper ones -- llvmpipe's top-left rule applied in its y-down
 memory order, whose row 0 is window y = 0 when it renders into a framebuffer object. Barycentric weights,
