@@ -157,3 +157,25 @@ def test_derivatives_are_the_quad_differences_of_the_varyings() -> None:
     r8 = g8 = 102                                                  # round(0.4 * 255)
     expected = (((r8 * 31 + 127) // 255) << 11) | (((g8 * 63 + 127) // 255) << 5)
     assert (fb.color == expected).all()
+
+
+@pytest.mark.parametrize("mask", [(True, True, True, True), (True, False, True, True)])
+def test_direct_stores_dither_and_mask_as_the_batch_path(mask: tuple) -> None:
+    """The fused loop's direct 565 stores (no stencil, no blending) with dithering and a colour mask, which the
+    conformance scenes leave off: the batch path's frame and depth plane bit for bit."""
+    from tinygl.shaders import book, book_compiled
+
+    pos = np.array([[-0.9, -0.8, 0.2, 1], [0.85, -0.7, -0.3, 1], [-0.6, 0.9, 0.5, 1], [0.7, 0.8, 0.1, 1]], np.float64)
+    col = np.array([[1.0, 0.2, 0.0, 1], [0.1, 0.9, 0.3, 1], [0.0, 0.4, 1.0, 1], [0.6, 0.6, 0.6, 1]], np.float64)
+
+    def frame(pair, dither: bool):
+        fb = Framebuffer(27, 21)
+        fb.color[...] = 0x39E7
+        state = RenderState(viewport=(0, 0, 27, 21), dither=dither, depth_test=True, color_mask=mask)
+        D.draw(Program(pair.vertex, pair.fragment), {"vPosition": pos, "vColor": col}, {}, E.TRIANGLE_STRIP,
+               np.arange(4), state, fb)
+        return fb.color.copy(), fb.depth.copy()
+    batch = frame(book.color_passthrough, True)
+    assert np.array_equal(batch[0], frame(book_compiled.color_passthrough, True)[0])
+    assert np.array_equal(batch[1], frame(book_compiled.color_passthrough, True)[1])
+    assert not np.array_equal(batch[0], frame(book_compiled.color_passthrough, False)[0])  # dithering shows
