@@ -61,6 +61,8 @@ ENCMASK_RAW = const(1)
 ENCMASK_RLE = const(2)
 ENCMASK_SOLID = const(4)
 ENCMASK_DELTA = const(8)
+ENC_TDELTA = const(4)  # v2 extension: only in v2 sessions with devices announcing ENCMASK_TDELTA
+ENCMASK_TDELTA = const(16)  # announced only by a device that keeps a shadow frame
 RECT_HEADER_SIZE = const(9)  # <HHHHB x, y, w, h, encoding
 RECTS_ENTRY_SIZE = const(11)  # <HHHHBH x, y, w, h, encoding, data length: one rectangle of a RECTS
 
@@ -160,6 +162,17 @@ def _delta_tables():
 
 
 DELTA_SINGLE, DELTA_NIBBLE, DELTA_NIB_OF_CODE = _delta_tables()
+DELTA_ZERO = const(0x52)  # the 0rrgggbb code of no change (rr = 2, ggg = 4, bb = 2)
+
+# --- TDELTA (encoding 4) --------------------------------------------------------------------
+# Each pixel predicted from s, the pixel the device's shadow frame holds at its position (the
+# previous frame). Data: a table byte t (0..15), t 0rrgggbb codes, then control bytes c:
+#   0rrgggbb  one pixel s + (rr-2, ggg-4, bb-2)
+#   10nnnnnn  n+1 pixels unchanged (s) (1..64)
+#   110nnnnn  n+1 literal big-endian pixels follow (1..32)
+#   111nnnnn  n+1 bytes follow, each two pixels (high nibble first): s + TABLE[nibble], where
+#             nibble k in 1..t is the k-th table code and 0 (or above t) means unchanged
+TDELTA_MAX_TABLE = const(15)
 
 
 def seq_diff(a, b):
@@ -569,6 +582,135 @@ def delta_decode(data, npixels):
         o += 2 * k
     if o != 2 * npixels:
         raise ValueError("DELTA decodes to %d pixels, expected %d" % (o // 2, npixels))
+    return out
+
+
+# --- TDELTA reference codec ----------------------------------------------------------------------
+def tdelta_table(v, s):
+    """The nibble table (0rrgggbb codes) TDELTA's encoder picks for pixels v over shadow pixels
+    s: the up to 15 most frequent steps other than none, by count, then by code."""
+    hist = [0] * 128
+    for a, b in zip(s, v):
+        c = delta_code(a, b)
+        if c >= 0:
+            hist[c] += 1
+    hist[DELTA_ZERO] = 0
+    order = sorted((-hist[c], c) for c in range(128) if hist[c])
+    return [c for _, c in order[:TDELTA_MAX_TABLE]]
+
+
+def tdelta_encode(px, prev):
+    """Reference TDELTA of big-endian 16-bit pixels ``px`` over the shadow's pixels ``prev``
+    at the same positions (bytes-like, same even length) -> bytearray.
+
+    Greedy and canonical, as delta_encode with the predictor s = prev's pixel: unchanged if >= 2
+    pixels equal s (up to 64); else a nibble run if >= DELTA_NIBBLE_MIN pixels step from s by a
+    table code or not at all (an even count up to 64, stopping where >= DELTA_REPEAT_BREAK
+    unchanged pixels begin); else one 0rrgggbb pixel; else a literal up to the next pixel that
+    steps from s by a 0rrgggbb delta (at most 32). The host's fast encoder must produce these bytes.
+    """
+    n = len(px) // 2
+    v = [(px[2 * i] << 8) | px[2 * i + 1] for i in range(n)]
+    s = [(prev[2 * i] << 8) | prev[2 * i + 1] for i in range(n)]
+    table = tdelta_table(v, s)
+    nib_of = [-1] * 128
+    nib_of[DELTA_ZERO] = 0
+    for k, c in enumerate(table):
+        nib_of[c] = k + 1
+    out = bytearray([len(table)] + table)
+
+    def nib(i):
+        c = delta_code(s[i], v[i])
+        return nib_of[c] if c >= 0 else -1
+
+    i = 0
+    while i < n:
+        r = 0
+        while i + r < n and r < DELTA_MAX_REPEAT and v[i + r] == s[i + r]:
+            r += 1
+        if r >= 2:
+            out.append(0x80 | (r - 1))
+            i += r
+            continue
+        run = 0
+        while i + run < n and run < 2 * DELTA_MAX_PAIRS and nib(i + run) >= 0:
+            if run and v[i + run] == s[i + run]:
+                k = 1
+                while k < DELTA_REPEAT_BREAK and i + run + k < n and v[i + run + k] == s[i + run + k]:
+                    k += 1
+                if k >= DELTA_REPEAT_BREAK:
+                    break
+            run += 1
+        if run >= DELTA_NIBBLE_MIN:
+            pairs = run // 2
+            out.append(0xE0 | (pairs - 1))
+            for _ in range(pairs):
+                out.append((nib(i) << 4) | nib(i + 1))
+                i += 2
+            continue
+        c = delta_code(s[i], v[i])
+        if c >= 0:
+            out.append(c)
+            i += 1
+            continue
+        k = i + 1
+        while k < n and k - i < DELTA_MAX_LITERAL and delta_code(s[k], v[k]) < 0:
+            k += 1
+        out.append(0xC0 | (k - i - 1))
+        out.extend(px[2 * i:2 * k])
+        i = k
+    return out
+
+
+def tdelta_decode(data, prev):
+    """Reference decoder: TDELTA bytes over the shadow's big-endian pixels ``prev`` (the
+    rectangle's, row-major) -> bytearray of as many pixels. ValueError if the table or an
+    operation is cut off or the stream does not decode to exactly that many pixels."""
+    npixels = len(prev) // 2
+    end = len(data)
+    if end < 1 or data[0] > TDELTA_MAX_TABLE or 1 + data[0] > end:
+        raise ValueError("TDELTA table missing, too long or cut off")
+    addend = [0] * 16
+    for k in range(data[0]):
+        addend[k + 1] = DELTA_SINGLE[data[1 + k] & 0x7F]
+    out = bytearray(2 * npixels)
+    o = 0
+    pos = 1 + data[0]
+    while pos < end:
+        c = data[pos]
+        pos += 1
+        if c < 0x80:
+            k = 1
+        elif c < 0xC0:
+            k = (c & 63) + 1
+        elif c < 0xE0:
+            k = (c & 31) + 1
+            if pos + 2 * k > end:
+                raise ValueError("TDELTA literal overruns payload")
+        else:
+            if pos + (c & 31) + 1 > end:
+                raise ValueError("TDELTA nibble run overruns payload")
+            k = 2 * ((c & 31) + 1)
+        if o + 2 * k > 2 * npixels:
+            raise ValueError("TDELTA decodes to more than %d pixels" % npixels)
+        if c >= 0xC0 and c < 0xE0:
+            out[o:o + 2 * k] = data[pos:pos + 2 * k]
+            pos += 2 * k
+        else:
+            for j in range(o, o + 2 * k, 2):
+                q = (prev[j] << 8) | prev[j + 1]
+                if c < 0x80:
+                    q = (q + DELTA_SINGLE[c]) & 0xFFFF
+                elif c >= 0xE0:
+                    b = data[pos + ((j - o) >> 2)]
+                    q = (q + addend[(b >> 4) if (j - o) & 2 == 0 else (b & 15)]) & 0xFFFF
+                out[j] = q >> 8
+                out[j + 1] = q & 0xFF
+            if c >= 0xE0:
+                pos += k >> 1
+        o += 2 * k
+    if o != 2 * npixels:
+        raise ValueError("TDELTA decodes to %d pixels, expected %d" % (o // 2, npixels))
     return out
 
 

@@ -1,4 +1,4 @@
-"""Rectangles -> RECT bands (numba): SOLID if uniform, else the smaller of RLE and DELTA, else RAW.
+"""Rectangles -> RECT bands (numba): SOLID if uniform, else the smallest of RLE, DELTA and TDELTA, else RAW.
 
 A band is a sub-rectangle of whole rows (and, on payloads narrower than a row, a column strip)
 whose encoded pixel data fits ``room`` bytes, so every band is one self-contained RECT packet.
@@ -9,9 +9,12 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from tinygl.link.codec import delta_encode_into, delta_len, rle_encode_into, rle_len
+from tinygl.link.codec import (delta_encode_into, delta_len, rle_encode_into, rle_len, tdelta_body_len,
+                               tdelta_encode_into)
 
-ENC_RAW, ENC_RLE, ENC_SOLID, ENC_DELTA = 0, 1, 2, 3  # tglwire.ENC_* (numba needs plain globals)
+ENC_RAW, ENC_RLE, ENC_SOLID, ENC_DELTA, ENC_TDELTA = 0, 1, 2, 3, 4  # tglwire.ENC_* (numba needs plain globals)
+CANDIDATES = (ENC_RLE, ENC_DELTA, ENC_TDELTA)  # the columns of the per-row size table
+TABLE_BYTES = 16  # a TDELTA band's table, at most (what the per-row sizes leave out)
 
 
 @njit(cache=True)
@@ -45,40 +48,54 @@ def _raw_bands(frame, x, y, w, h, room, out, o, tab, nb):
 
 
 @njit(cache=True)
-def _encode(enc, px, out):
-    """Encode px with RLE or DELTA into out; returns the length."""
+def _encode(enc, px, sp, out):
+    """Encode px with RLE, DELTA or TDELTA (over the previous pixels sp) into out; returns the length."""
     if enc == ENC_RLE:
         return rle_encode_into(px, out)
-    return delta_encode_into(px, out)
+    if enc == ENC_DELTA:
+        return delta_encode_into(px, out)
+    return tdelta_encode_into(px, sp, out)
 
 
 @njit(cache=True)
-def _strip_bands(frame, x, y, w, h, room, use_rle, use_delta, out, o, tab, nb, sizes, scratch):
-    """Bands of one strip whose rows fit a payload raw (2 * w <= room): per band the smaller of
-    RLE and DELTA (estimated from per-row sizes, checked when encoded), RAW where neither is smaller."""
-    if not use_rle and not use_delta:
+def _row_size(enc, row, prow):
+    if enc == ENC_RLE:
+        return rle_len(row)
+    if enc == ENC_DELTA:
+        return delta_len(row)
+    return tdelta_body_len(row, prow)
+
+
+@njit(cache=True)
+def _strip_bands(frame, prev, x, y, w, h, room, allowed, out, o, tab, nb, sizes, scratch):
+    """Bands of one strip whose rows fit a payload raw (2 * w <= room): per band the smallest of
+    the ``allowed`` encodings (CANDIDATES order; estimated from per-row sizes, checked when
+    encoded), RAW where none is smaller. TDELTA codes over ``prev``, the panel's pixels."""
+    if not allowed.any():
         return _raw_bands(frame, x, y, w, h, room, out, o, tab, nb)
-    big = 4 * w + 16  # an encoding not announced: never the smaller
     total = 0
     for r in range(h):
         row = frame[y + r, x:x + w]
-        sizes[r, 0] = rle_len(row) if use_rle else big
-        sizes[r, 1] = delta_len(row) if use_delta else big
-        total += min(sizes[r, 0], sizes[r, 1])
+        prow = prev[y + r, x:x + w]
+        best = 2 * w
+        for e in range(len(CANDIDATES)):
+            sizes[r, e] = _row_size(CANDIDATES[e], row, prow) if allowed[e] else 4 * w + 16
+            best = min(best, sizes[r, e])
+        sizes[r, len(CANDIDATES)] = best
+        total += best
     if total >= 2 * w * h:
         return _raw_bands(frame, x, y, w, h, room, out, o, tab, nb)
     r0 = 0
     while r0 < h:
         r1 = r0
-        acc = 0
-        while r1 < h and acc + min(sizes[r1, 0], sizes[r1, 1]) <= room:
-            acc += min(sizes[r1, 0], sizes[r1, 1])
+        acc = TABLE_BYTES if allowed[2] else 0
+        while r1 < h and acc + sizes[r1, len(CANDIDATES)] <= room:
+            acc += sizes[r1, len(CANDIDATES)]
             r1 += 1
         if r1 == r0:
             r1 = r0 + 1
         while True:
-            nb, o, length = _band(frame, x, y, w, r0, r1, room, use_rle, use_delta, out, o, tab, nb,
-                                  sizes, scratch)
+            nb, o, length = _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, scratch)
             if length <= room or r1 - r0 == 1 or length >= 2 * w * (r1 - r0):
                 break
             # the rows' sizes underestimated the band (the stream runs across rows): fewer rows
@@ -90,47 +107,54 @@ def _strip_bands(frame, x, y, w, h, room, use_rle, use_delta, out, o, tab, nb, s
 
 
 @njit(cache=True)
-def _band(frame, x, y, w, r0, r1, room, use_rle, use_delta, out, o, tab, nb, sizes, scratch):
-    """Rows r0..r1-1 of the strip as one RLE or DELTA band (the smaller by the rows' sizes first,
-    the other if that does not fit); appended if it fits ``room`` and beats RAW.
-    Returns (nb, o, length: the band's, or the smaller of the encodings that did not fit)."""
-    s_rle = 0
-    s_delta = 0
+def _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, scratch):
+    """Rows r0..r1-1 of the strip as one band of the allowed encodings, tried from the smallest
+    by the rows' sizes until one fits ``room`` and beats RAW; appended if one does.
+    Returns (nb, o, length: the band's, or the smallest of the encodings that did not fit)."""
+    k = len(CANDIDATES)
+    est = np.zeros(k, np.int64)
     for r in range(r0, r1):
-        s_rle += sizes[r, 0]
-        s_delta += sizes[r, 1]
+        for e in range(k):
+            est[e] += sizes[r, e]
     n = 0
     for yy in range(y + r0, y + r1):
         for xx in range(x, x + w):
-            scratch[n] = frame[yy, xx]
+            scratch[0, n] = frame[yy, xx]
+            scratch[1, n] = prev[yy, xx]
             n += 1
-    enc = ENC_DELTA if s_delta < s_rle else ENC_RLE
-    length = _encode(enc, scratch[:n], out[o:])
-    if not (length <= room and length < 2 * n) and use_rle and use_delta:
-        other = ENC_RLE if enc == ENC_DELTA else ENC_DELTA
-        length2 = _encode(other, scratch[:n], out[o:])
-        if length2 <= room and length2 < 2 * n:
-            enc = other
-            length = length2
-        else:
-            length = min(length, length2)  # the better of two misses decides about fewer rows
-            enc = -1
-    if enc >= 0 and length <= room and length < 2 * n:
-        nb = _put(tab, nb, x, y + r0, w, r1 - r0, enc, o, length)
-        o += length
-    return nb, o, length
+    missed = -1
+    for _ in range(k):
+        e = -1
+        for c in range(k):
+            if allowed[c] and est[c] >= 0 and (e < 0 or est[c] < est[e]):
+                e = c
+        if e < 0:
+            break
+        est[e] = -1
+        length = _encode(CANDIDATES[e], scratch[0, :n], scratch[1, :n], out[o:])
+        if length <= room and length < 2 * n:
+            nb = _put(tab, nb, x, y + r0, w, r1 - r0, CANDIDATES[e], o, length)
+            return nb, o + length, length
+        if missed < 0 or length < missed:
+            missed = length  # the best of the misses decides about fewer rows
+    return nb, o, missed
 
 
 @njit(cache=True)
-def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=False):
+def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=False, prev=None,
+                 use_tdelta=False):
     """Encode every rectangle (rows of ``rects``: x0, y0, x1, y1 inclusive) into bands.
 
     ``out`` must hold 3 * H * W + 16 bytes and ``tab`` H * W + 1 rows. DELTA bands only with
-    ``use_delta`` (the device announced ENCMASK_DELTA). Returns (bands, bytes used).
+    ``use_delta`` (the device announced ENCMASK_DELTA), TDELTA bands only with ``use_tdelta`` and
+    ``prev``, the image the panel shows (a v2 device announcing ENCMASK_TDELTA, whose shadow
+    frame holds it). Returns (bands, bytes used).
     """
     h_all, w_all = frame.shape
-    sizes = np.empty((h_all, 2), np.int64)
-    scratch = np.empty(h_all * w_all, np.uint16)
+    sizes = np.empty((h_all, len(CANDIDATES) + 1), np.int64)
+    scratch = np.empty((2, h_all * w_all), np.uint16)
+    allowed = np.array([use_rle, use_delta, use_tdelta and prev is not None])
+    base = prev if prev is not None else frame
     nb = 0
     o = 0
     for k in range(rects.shape[0]):
@@ -154,7 +178,7 @@ def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=Fal
                 continue
         sw = min(w, room // 2)
         for cx in range(x, x + w, sw):
-            nb, o = _strip_bands(frame, cx, y, min(sw, x + w - cx), h, room, use_rle, use_delta, out, o,
+            nb, o = _strip_bands(frame, base, cx, y, min(sw, x + w - cx), h, room, allowed, out, o,
                                  tab, nb, sizes, scratch)
     return nb, o
 

@@ -1,7 +1,7 @@
-"""Fast host-side pixel codecs for RECT payloads: RAW big-endian RGB565, RLE and DELTA (numba kernels).
+"""Fast host-side pixel codecs for RECT payloads: RAW big-endian RGB565, RLE, DELTA and TDELTA (numba kernels).
 
-RLE and DELTA here are byte-for-byte the reference encoders of firmware/tglwire.py (greedy,
-canonical), compiled with numba so a 240x240 frame encodes in well under a millisecond.
+RLE, DELTA and TDELTA here are byte-for-byte the reference encoders of firmware/tglwire.py
+(greedy, canonical), compiled with numba so a 240x240 frame encodes in well under a millisecond.
 """
 from __future__ import annotations
 
@@ -171,6 +171,125 @@ def delta_len(px):
     return _delta(px, np.empty(0, np.uint8), False)
 
 
+ZERO_CODE = tglwire.DELTA_ZERO
+MAX_TABLE = tglwire.TDELTA_MAX_TABLE
+
+
+@njit(cache=True)
+def tdelta_table(px, sp, nib_of):
+    """numba twin of tglwire.tdelta_table: fills ``nib_of`` (128 int64: 0rrgggbb code -> nibble,
+    -1 if none; no change -> 0) and returns the table size."""
+    hist = np.zeros(128, np.int64)
+    for i in range(px.shape[0]):
+        c = delta_code(sp[i], px[i])
+        if c >= 0:
+            hist[c] += 1
+    hist[ZERO_CODE] = 0
+    nib_of[:] = -1
+    nib_of[ZERO_CODE] = 0
+    t = 0
+    while t < MAX_TABLE:
+        best = -1
+        for c in range(128):
+            if hist[c] > 0 and (best < 0 or hist[c] > hist[best]):
+                best = c
+        if best < 0:
+            break
+        t += 1
+        nib_of[best] = t
+        hist[best] = 0
+    return t
+
+
+@njit(cache=True)
+def _tnib(nib_of, a, b):
+    c = delta_code(a, b)
+    return nib_of[c] if c >= 0 else -1
+
+
+@njit(cache=True)
+def _tdelta(px, sp, out, write):
+    """TDELTA of the 1-D uint16 pixels ``px`` over the shadow pixels ``sp`` (tglwire.tdelta_encode's
+    rules); writes ``out`` if ``write``; returns (length, table size)."""
+    n = px.shape[0]
+    nib_of = np.empty(128, np.int64)
+    t = tdelta_table(px, sp, nib_of)
+    if write:
+        out[0] = t
+        for c in range(128):
+            if nib_of[c] > 0:
+                out[nib_of[c]] = c
+    o = 1 + t
+    i = 0
+    while i < n:
+        r = 0
+        while i + r < n and r < MAX_REPEAT and px[i + r] == sp[i + r]:
+            r += 1
+        if r >= 2:
+            if write:
+                out[o] = 0x80 | (r - 1)
+            o += 1
+            i += r
+            continue
+        run = 0
+        while i + run < n and run < 2 * MAX_PAIRS and _tnib(nib_of, sp[i + run], px[i + run]) >= 0:
+            if run and px[i + run] == sp[i + run]:
+                k = 1
+                while k < REPEAT_BREAK and i + run + k < n and px[i + run + k] == sp[i + run + k]:
+                    k += 1
+                if k >= REPEAT_BREAK:
+                    break
+            run += 1
+        if run >= NIBBLE_MIN:
+            pairs = run // 2
+            if write:
+                out[o] = 0xE0 | (pairs - 1)
+                for k in range(pairs):
+                    j = i + 2 * k
+                    out[o + 1 + k] = (_tnib(nib_of, sp[j], px[j]) << 4) | _tnib(nib_of, sp[j + 1], px[j + 1])
+            o += 1 + pairs
+            i += 2 * pairs
+            continue
+        c = delta_code(sp[i], px[i])
+        if c >= 0:
+            if write:
+                out[o] = c
+            o += 1
+            i += 1
+            continue
+        k = i + 1
+        while k < n and k - i < MAX_LITERAL and delta_code(sp[k], px[k]) < 0:
+            k += 1
+        if write:
+            out[o] = 0xC0 | (k - i - 1)
+            for j in range(i, k):
+                out[o + 1 + 2 * (j - i)] = px[j] >> 8
+                out[o + 2 + 2 * (j - i)] = px[j] & 0xFF
+        o += 1 + 2 * (k - i)
+        i = k
+    return o, t
+
+
+@njit(cache=True)
+def tdelta_encode_into(px, sp, out):
+    """numba kernel: TDELTA of ``px`` over the shadow pixels ``sp`` into ``out`` (uint8, at least
+    2*len + len//32 + 17 bytes); returns the length."""
+    return _tdelta(px, sp, out, True)[0]
+
+
+@njit(cache=True)
+def tdelta_len(px, sp):
+    """numba kernel: length in bytes of the TDELTA of ``px`` over ``sp``."""
+    return _tdelta(px, sp, np.empty(0, np.uint8), False)[0]
+
+
+@njit(cache=True)
+def tdelta_body_len(px, sp):
+    """numba kernel: tdelta_len without the table (what a row adds to a band of several rows)."""
+    o, t = _tdelta(px, sp, np.empty(0, np.uint8), False)
+    return o - 1 - t
+
+
 def _flat(block: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(block, dtype=np.uint16).reshape(-1)
 
@@ -202,9 +321,23 @@ def delta_encode(block: np.ndarray) -> bytes:
     return out[:n].tobytes()
 
 
-def decode(encoding: int, data: bytes, w: int, h: int) -> np.ndarray:
-    """Decode RECT pixel data to an (h, w) uint16 array with the reference codec (tests, fakes)."""
-    if encoding == tglwire.ENC_RAW:
+def tdelta_encode(block: np.ndarray, prev: np.ndarray) -> bytes:
+    """TDELTA encoding of the pixels over the panel's previous pixels ``prev`` (same shape);
+    equals tglwire.tdelta_encode of the two raw_bytes."""
+    px, sp = _flat(block), _flat(prev)
+    out = np.empty(2 * px.size + px.size // 32 + 2 + MAX_TABLE, np.uint8)
+    n = tdelta_encode_into(px, sp, out)
+    return out[:n].tobytes()
+
+
+def decode(encoding: int, data: bytes, w: int, h: int, prev: np.ndarray | None = None) -> np.ndarray:
+    """Decode RECT pixel data to an (h, w) uint16 array with the reference codec (tests, fakes);
+    TDELTA needs ``prev``, the (h, w) pixels the panel showed there."""
+    if encoding == tglwire.ENC_TDELTA:
+        if prev is None:
+            raise ValueError("TDELTA needs the previous pixels")
+        raw = bytes(tglwire.tdelta_decode(data, raw_bytes(prev)))
+    elif encoding == tglwire.ENC_RAW:
         if len(data) != 2 * w * h:
             raise ValueError("RAW data is %d bytes, expected %d" % (len(data), 2 * w * h))
         raw = bytes(data)

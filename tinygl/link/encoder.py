@@ -19,7 +19,8 @@ import numpy as np
 from tinygl.firmware import tglwire
 from tinygl.link import bands, tiles
 
-ALL_ENCODINGS = tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA
+ALL_ENCODINGS = (tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA
+                 | tglwire.ENCMASK_TDELTA)
 
 
 @dataclass(frozen=True)
@@ -145,6 +146,8 @@ class Encoder:
         self.use_rle = bool(encodings & tglwire.ENCMASK_RLE)
         self.use_solid = bool(encodings & tglwire.ENCMASK_SOLID)
         self.use_delta = bool(encodings & tglwire.ENCMASK_DELTA)
+        # TDELTA codes over the device's shadow frame: v2 sessions with a device announcing it
+        self.use_tdelta = bool(encodings & tglwire.ENCMASK_TDELTA) and version >= 2
         self.tile_w, self.tile_h = tile
         self.packet_cost = self.band_cost
         self.shadow = np.zeros((self.height, self.width), np.uint16)
@@ -165,7 +168,8 @@ class Encoder:
         ``max_payload`` bytes.
 
         Every band encode() makes holds frame[y:y+h, x:x+w], so the pieces are re-encoded from
-        the frame (any encoding) rather than decoded.
+        the frame (any encoding) rather than decoded, never as TDELTA: the device may already
+        have drawn the original, and a piece must mean the same drawn once or twice.
         """
         header = tglwire.RECTS_ENTRY_SIZE if ptype == tglwire.RECTS else tglwire.RECT_HEADER_SIZE
         if max_payload < header + 2:
@@ -176,7 +180,8 @@ class Encoder:
             boxes = [tglwire.unpack_rect_header(payload)[:4]]
         rects = np.array([[x, y, x + w - 1, y + h - 1] for x, y, w, h in boxes], np.int32).reshape(-1, 4)
         nb, used = bands.encode_rects(np.ascontiguousarray(frame), rects, max_payload - header,
-                                      self.use_rle, self.use_solid, self._out, self._tab, self.use_delta)
+                                      self.use_rle, self.use_solid, self._out, self._tab, self.use_delta,
+                                      self.shadow, False)
         table, data = self._tab[:nb].copy(), self._out[:used].tobytes()
         if ptype == tglwire.RECTS:
             return rects_payloads(table, data, max_payload)
@@ -203,13 +208,15 @@ class Encoder:
         t0 = time.perf_counter()
         frame = np.ascontiguousarray(as_frame(fb, self.width, self.height))
         full = bool(self.stale.all())
+        # TDELTA only where the copy is known everywhere (what the device's shadow holds)
+        tdelta = self.use_tdelta and not self.stale.any()
         if full:
             rects = np.array([[0, 0, self.width - 1, self.height - 1]], np.int32)
         else:
             rects = tiles.find_rects(self._changed(frame, dirty), frame, self.room, tiles.GAP, int(self.packet_cost),
-                                     self.use_delta)
+                                     self.use_delta, self.shadow if tdelta else None)
         nb, used = bands.encode_rects(frame, rects, self.room, self.use_rle, self.use_solid,
-                                      self._out, self._tab, self.use_delta)
+                                      self._out, self._tab, self.use_delta, self.shadow, tdelta)
         table = self._tab[:nb].copy()
         if budget is not None and nb:
             table = table[self._within_budget(table.tolist(), budget)]

@@ -76,20 +76,50 @@ def delta_quarters(frame):
     return dq
 
 
+# TDELTA cost estimate per pixel from the panel's pixel at its place, in quarter bytes:
+# unchanged (in a skip or a nibble run), a 0rrgggbb step (a table nibble, mostly), anything else
+TQ_SAME, TQ_STEP, TQ_LITERAL = 1, 2, 9
+TQ_TABLE = 16  # quarters of a band's table (about 4 bytes on average)
+
+
 @njit(cache=True)
-def rect_cost(brk, dq, frame, x0, y0, x1, y1, room, packet_cost):
+def temporal_quarters(frame, prev):
+    """(H, W + 1) int32 prefix sums of the estimated TDELTA cost (quarter bytes) of each pixel
+    over ``prev``, the image the panel shows: tq[y, x + 1] - tq[y, s] prices pixels s..x."""
+    h, w = frame.shape
+    tq = np.zeros((h, w + 1), np.int32)
+    for y in range(h):
+        acc = 0
+        for x in range(w):
+            a = prev[y, x]
+            b = frame[y, x]
+            if a == b:
+                acc += TQ_SAME
+            elif delta_code(a, b) >= 0:
+                acc += TQ_STEP
+            else:
+                acc += TQ_LITERAL
+            tq[y, x + 1] = acc
+    return tq
+
+
+@njit(cache=True)
+def rect_cost(brk, dq, frame, x0, y0, x1, y1, room, packet_cost, tq=None):
     """Estimated wire bytes of one rectangle (inclusive corners): SOLID, or the cheapest of RAW,
-    RLE (about 2.5 bytes per run of equal pixels) and DELTA (``dq``; pass an empty array when the
-    device has no DELTA), plus the overhead of its bands."""
+    RLE (about 2.5 bytes per run of equal pixels), DELTA (``dq``; pass an empty array when the
+    device has no DELTA) and TDELTA (``tq``, when the device has it), plus the overhead of its bands."""
     c = frame[y0, x0]
     solid = True
     runs = 0
     quarters = 0
+    tquarters = TQ_TABLE
     for y in range(y0, y1 + 1):
         r = 1 + brk[y, x1 + 1] - brk[y, x0 + 1]
         runs += r
         if dq.shape[0]:
             quarters += DQ_LITERAL + dq[y, x1 + 1] - dq[y, x0 + 1]
+        if tq is not None:
+            tquarters += tq[y, x1 + 1] - tq[y, x0]
         if r != 1 or frame[y, x0] != c:
             solid = False
     if solid:
@@ -97,15 +127,21 @@ def rect_cost(brk, dq, frame, x0, y0, x1, y1, room, packet_cost):
     data = min((5 * runs) // 2, 2 * (x1 - x0 + 1) * (y1 - y0 + 1))
     if dq.shape[0]:
         data = min(data, quarters // 4 + 1)
+    if tq is not None:
+        data = min(data, tquarters // 4 + 1)
     return data + packet_cost * (data // room + 1)
 
 
 @njit(cache=True)
-def _band(d, brk, dq, frame, y0, y1, room, out, k, cols, gap, packet_cost):
+def _band(d, brk, dq, tq, frame, y0, y1, room, out, k, cols, gap, packet_cost):
     """Rectangles of the changes in rows y0..y1-1 appended to out from row k; returns (k, cost)."""
     w = d.shape[1]
-    # bridge a gap when carrying it along (about 2 bytes a pixel) is cheaper than a new packet
-    gap = max(gap, packet_cost // (2 * (y1 - y0)))
+    # bridge a gap when carrying it along (about 2 bytes a pixel, a quarter with TDELTA) is
+    # cheaper than a new packet
+    if tq is not None:
+        gap = max(gap, 4 * packet_cost // (y1 - y0))
+    else:
+        gap = max(gap, packet_cost // (2 * (y1 - y0)))
     cols[:] = False
     for y in range(y0, y1):          # row-major: which columns change anywhere in the band
         for x in range(w):
@@ -138,20 +174,22 @@ def _band(d, brk, dq, frame, y0, y1, room, out, k, cols, gap, packet_cost):
         out[k, 2] = e
         out[k, 3] = r1
         k += 1
-        cost += rect_cost(brk, dq, frame, s, r0, e, r1, room, packet_cost)
+        cost += rect_cost(brk, dq, frame, s, r0, e, r1, room, packet_cost, tq)
     return k, cost
 
 
 @njit(cache=True)
-def find_rects(d, frame, room, gap=GAP, packet_cost=PACKET_COST, use_delta=False):
+def find_rects(d, frame, room, gap=GAP, packet_cost=PACKET_COST, use_delta=False, prev=None):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
-    ``use_delta``: price rectangles with DELTA too (the device announced it)."""
+    ``use_delta``: price rectangles with DELTA too (the device announced it); ``prev``: the
+    image the panel shows, to price TDELTA too (given only when the device has it)."""
     h, w = d.shape
     out = np.empty((h * w // 2 + h, 4), np.int32)
     trial = np.empty((BLOCK * (w // 2 + 1), 4), np.int32)
     cols = np.empty(w, np.bool_)
     brk = run_breaks(frame)
     dq = delta_quarters(frame) if use_delta else np.zeros((0, w + 1), np.int32)
+    tq = temporal_quarters(frame, prev) if prev is not None else None
     rows = np.zeros(h, np.bool_)
     for y in range(h):
         for x in range(w):
@@ -170,12 +208,12 @@ def find_rects(d, frame, room, gap=GAP, packet_cost=PACKET_COST, use_delta=False
             n = 0
             cost = 0
             for y in range(b0, b1, bh):
-                n, c = _band(d, brk, dq, frame, y, min(y + bh, b1), room, trial, n, cols, gap, packet_cost)
+                n, c = _band(d, brk, dq, tq, frame, y, min(y + bh, b1), room, trial, n, cols, gap, packet_cost)
                 cost += c
             if best_cost < 0 or cost < best_cost:
                 best_cost = cost
                 best_split = split
         bh = (b1 - b0 + best_split - 1) // best_split
         for y in range(b0, b1, bh):
-            k, _ = _band(d, brk, dq, frame, y, min(y + bh, b1), room, out, k, cols, gap, packet_cost)
+            k, _ = _band(d, brk, dq, tq, frame, y, min(y + bh, b1), room, out, k, cols, gap, packet_cost)
     return out[:k]
