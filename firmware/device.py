@@ -13,6 +13,7 @@ import time
 
 import delta
 import rle
+import tdelta
 import tglwire as w
 from bus import PanelBus
 from inputs import Inputs
@@ -58,6 +59,8 @@ class Device:
         self._chunk_mv = memoryview(self._chunk)
         self._rle = rle.new_state()
         self._delta = delta.new_state()
+        self._tdelta = tdelta.new_state()
+        self._ttable = tdelta.new_table()
         self.panel.init()
         self.backlight = 255
         self.bus.set_backlight(self.backlight)
@@ -114,7 +117,7 @@ class Device:
         p = self.panel
         payload = w.pack_info(flags, p.width, p.height, p.rotation, len(self.parser.buf),
                               self.max_payload, self.window,
-                              ENCODINGS, self.inputs.mask,
+                              ENCODINGS | (w.ENCMASK_TDELTA if self.shadow is not None else 0), self.inputs.mask,
                               self.session if session is None else session, FIRMWARE_VERSION,
                               self.board.get("name", ""), p.controller, self.version,
                               versions=(w.MIN_VERSION, w.MAX_VERSION))
@@ -365,6 +368,13 @@ class Device:
                 return False
             delta.start(self._delta, d0, n)
             self._stream(x, y, rw, rh, p, delta.expand, self._delta)
+        elif enc == w.ENC_TDELTA and self._sh is not None and self.version >= 2:
+            if tdelta.count(p, d0, n) != rw * rh:
+                self._error(w.ERR_RLE, seq, "TDELTA does not decode to %dx%d pixels" % (rw, rh))
+                return False
+            stride = self.panel.width * 2
+            tdelta.start(self._tdelta, self._ttable, p, d0, n, y * stride + 2 * x, rw, rh, stride)
+            self._stream(x, y, rw, rh, p, tdelta.expand, self._tdelta, self._ttable, self._sh)
         elif enc == w.ENC_SOLID:
             if n - d0 < 2:
                 self._error(w.ERR_BAD_PAYLOAD, seq, "SOLID needs a 2-byte colour")
@@ -378,15 +388,16 @@ class Device:
             return False
         return True
 
-    def _stream(self, x, y, rw, rh, p, expand, st):
-        """Decode a validated RLE/DELTA stream chunk by chunk into the panel window (and shadow)."""
+    def _stream(self, x, y, rw, rh, p, expand, st, *extra):
+        """Decode a validated RLE/DELTA/TDELTA stream chunk by chunk into the panel window (and
+        shadow); ``extra``: TDELTA's table and shadow (read before each chunk is copied in)."""
         panel = self.panel
         panel.set_window(x, y, rw, rh)
         chunk = self._chunk_mv
         if self._sh is not None:
             self._shadow_start(x, y, rw)
         while True:
-            k = expand(p, chunk, st)
+            k = expand(p, chunk, st, *extra)
             if not k:
                 break
             part = chunk if k == CHUNK else chunk[:k]

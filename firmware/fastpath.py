@@ -1,4 +1,4 @@
-"""Choosing a decoder's ``@micropython.viper`` fast path at import, shared by rle.py and delta.py.
+"""Choosing a decoder's ``@micropython.viper`` fast path at import, shared by rle.py, delta.py and tdelta.py.
 
 The fast module is used only on a real MicroPython (not where hostsim emulates viper) and only
 if it decodes a known stream exactly; otherwise the portable loops stay.
@@ -17,9 +17,10 @@ def emulated_viper():
     return True
 
 
-def selftest(count_fn, expand_fn, new_state, start, src, want, pixels, chunk):
+def selftest(count_fn, expand_fn, new_state, start, src, want, pixels, chunk, extra=()):
     """True if ``count_fn``/``expand_fn`` decode ``src`` to ``want`` (``pixels`` pixels), resuming
-    across output chunks of ``chunk`` bytes, with the codec's ``new_state``/``start`` helpers."""
+    across output chunks of ``chunk`` bytes, with the codec's ``new_state``/``start`` helpers;
+    ``extra``: further arguments of expand_fn (TDELTA's table and shadow)."""
     if count_fn(src, 0, len(src)) != pixels or count_fn(src, 0, len(src) - 1) != -1:
         return False
     st = new_state()
@@ -27,20 +28,20 @@ def selftest(count_fn, expand_fn, new_state, start, src, want, pixels, chunk):
     out = bytearray(chunk)
     got = bytearray()
     while True:
-        n = expand_fn(src, memoryview(out), st)
+        n = expand_fn(src, memoryview(out), st, *extra)
         if not n:
             break
         got.extend(out[:n])
     return bytes(got) == want
 
 
-def choose(count, expand, new_state, start, fast_name, src, want, pixels, chunk):
+def choose(count, expand, new_state, start, fast_name, src, want, pixels, chunk, extra=()):
     """(count, expand, emitter name): the viper module ``fast_name``'s functions if they pass the
     self-test here, else the portable ``count``/``expand``."""
     if sys.implementation.name == "micropython" and not emulated_viper():
         try:
             fast = __import__(fast_name)
-            if selftest(fast.count, fast.expand, new_state, start, src, want, pixels, chunk):
+            if selftest(fast.count, fast.expand, new_state, start, src, want, pixels, chunk, extra):
                 return fast.count, fast.expand, "viper"
         except Exception:  # SyntaxError where viper is not compiled in, MemoryError, ...
             pass

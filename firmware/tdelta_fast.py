@@ -1,0 +1,145 @@
+"""Viper versions of tdelta.count / tdelta.expand (same contract, see tdelta.py).
+
+Importing this raises SyntaxError on ports without the viper emitter (the WebAssembly port);
+tdelta.py then keeps its portable loops. tdelta.py also self-tests these before using them.
+"""
+import array
+
+import micropython
+import tglwire
+
+_SINGLE = array.array("H", tglwire.DELTA_SINGLE)
+
+
+@micropython.viper
+def count(src, off: int, end: int) -> int:
+    s = ptr8(src)
+    if off >= end:
+        return -1
+    if s[off] > 15:
+        return -1
+    off += 1 + s[off]
+    total = 0
+    while off < end:
+        c = s[off]
+        off += 1
+        if c < 0x80:
+            total += 1
+        elif c < 0xC0:
+            total += (c & 63) + 1
+        elif c < 0xE0:
+            k = (c & 31) + 1
+            off += 2 * k
+            total += k
+        else:
+            k = (c & 31) + 1
+            off += k
+            total += 2 * k
+    if off > end:
+        return -1
+    return total
+
+
+@micropython.viper
+def expand(src, dst, st, table, shadow) -> int:
+    s = ptr8(src)
+    d = ptr8(dst)
+    t = ptr32(st)
+    tab = ptr16(table)
+    sh = ptr8(shadow)
+    single = ptr16(_SINGLE)
+    pos = t[0]
+    end = t[1]
+    rep = t[2]
+    lit = t[3]
+    pairs = t[4]
+    soff = t[5]
+    col = t[6]
+    wb = t[7]
+    skip = t[8]
+    left = t[9]
+    cap = int(len(dst))
+    n = 0
+    while n < cap and left > 0:
+        if rep > 0:
+            while rep > 0 and n < cap and left > 0:
+                d[n] = sh[soff]
+                d[n + 1] = sh[soff + 1]
+                n += 2
+                soff += 2
+                col += 2
+                rep -= 1
+                left -= 1
+                if col == wb:
+                    col = 0
+                    soff += skip
+        elif lit > 0:
+            while lit > 0 and n < cap and left > 0 and pos + 1 < end:
+                d[n] = s[pos]
+                d[n + 1] = s[pos + 1]
+                n += 2
+                pos += 2
+                soff += 2
+                col += 2
+                lit -= 1
+                left -= 1
+                if col == wb:
+                    col = 0
+                    soff += skip
+            if lit > 0 and pos + 1 >= end:
+                break  # cut off (count rejects such streams): stop
+        elif pairs > 0:
+            if n + 4 > cap or left < 2 or pos >= end:
+                break  # no room for two more pixels: the caller sends this chunk, then resumes
+            b = s[pos]
+            pos += 1
+            pairs -= 1
+            q = (((sh[soff] << 8) | sh[soff + 1]) + tab[b >> 4]) & 0xFFFF
+            d[n] = q >> 8
+            d[n + 1] = q & 0xFF
+            n += 2
+            soff += 2
+            col += 2
+            if col == wb:
+                col = 0
+                soff += skip
+            q = (((sh[soff] << 8) | sh[soff + 1]) + tab[b & 15]) & 0xFFFF
+            d[n] = q >> 8
+            d[n + 1] = q & 0xFF
+            n += 2
+            soff += 2
+            col += 2
+            left -= 2
+            if col == wb:
+                col = 0
+                soff += skip
+        elif pos < end:
+            c = s[pos]
+            pos += 1
+            if c < 0x80:
+                q = (((sh[soff] << 8) | sh[soff + 1]) + single[c]) & 0xFFFF
+                d[n] = q >> 8
+                d[n + 1] = q & 0xFF
+                n += 2
+                soff += 2
+                col += 2
+                left -= 1
+                if col == wb:
+                    col = 0
+                    soff += skip
+            elif c < 0xC0:
+                rep = (c & 63) + 1
+            elif c < 0xE0:
+                lit = (c & 31) + 1
+            else:
+                pairs = (c & 31) + 1
+        else:
+            break
+    t[0] = pos
+    t[2] = rep
+    t[3] = lit
+    t[4] = pairs
+    t[5] = soff
+    t[6] = col
+    t[9] = left
+    return n
