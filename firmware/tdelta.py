@@ -180,9 +180,9 @@ def _expand(src, dst, st, table, sh):
 
 # The self-test: a 3x3 rectangle at (1, 0) of a 4-pixel-wide shadow, its table [+1 blue, -1 red]:
 # unchanged x2, single +1 green, a nibble pair (table 1, table 2), a literal 0xffff, nibble pair
-# (0: unchanged, 1), one pixel unchanged
+# (0: unchanged, 1), a literal (its last byte cut off, the stream is short)
 SELFTEST_SHADOW = bytes(range(32))
-SELFTEST_SRC = b"\x02\x53\x32\x81\x56\xe0\x12\xc0\xff\xff\xe0\x01\x80"
+SELFTEST_SRC = b"\x02\x53\x32\x81\x56\xe0\x12\xc0\xff\xff\xe0\x01\xc0\x16\x17"
 SELFTEST_WANT = (b"\x02\x03\x04\x05\x06\x27" + b"\x0a\x0c\x04\x0d\xff\xff"
                  + b"\x12\x13\x14\x16\x16\x17")
 

@@ -220,6 +220,47 @@ def test_micropython_fast_and_portable_decoders_agree(mp, tmp_path):
     assert res["mismatches"] == 0
 
 
+def test_micropython_tdelta_decoders_match_the_host_reference(mp, tmp_path):
+    """TDELTA under MicroPython: 1,500 host-encoded streams over random shadow frames and 1,500
+    random byte strings decode, chunk by chunk into the shadow, to what tglwire's reference
+    gives (CRCs from zlib), alike on the loops the self-test picked (viper on the unix port)
+    and the portable ones, and the shadow changes only inside the rectangle."""
+    from test_tdelta import random_case
+    from tinygl.link import codec
+
+    rng = np.random.default_rng(21)
+    cases, want = bytearray(), []
+    for i in range(3000):
+        shadow, x, y, rw, rh, cur = random_case(rng)
+        prev = be_bytes(shadow[y:y + rh, x:x + rw])
+        if i % 2:
+            src = bytes(rng.integers(0, 256, int(rng.integers(0, 60)), dtype=np.uint8))
+            if len(src) and rng.random() < 0.7:
+                src = bytes([src[0] % 16]) + src[1:]       # a table that passes, mostly
+        else:
+            src = codec.tdelta_encode(cur, shadow[y:y + rh, x:x + rw])
+        try:
+            got = bytes(w.tdelta_decode(src, prev))
+            after = shadow.copy()
+            after[y:y + rh, x:x + rw] = np.frombuffer(got, ">u2").reshape(rh, rw)
+            want.append((True, rw * rh, zlib.crc32(got), zlib.crc32(be_bytes(after))))
+        except ValueError:   # rejected by the reference: the device's count must reject it too
+            want.append((False, rw * rh, 0, zlib.crc32(be_bytes(shadow))))
+        sh_, sw_ = shadow.shape
+        cases += np.array([sw_, sh_, x, y, rw, rh, len(src)], "<u2").tobytes() + be_bytes(shadow) + src
+    res = mp.run_job(tmp_path, "job_tdelta.py", {"cases.bin": bytes(cases),
+                                                "config.json": json.dumps({"chunks": [4, 62, 1024]}).encode()})
+    assert res["emitter"] == emitter(mp)
+    assert res["mismatches"] == 0
+    assert len(res["counts"]) == len(want) == 3000
+    assert sum(ok for ok, *_ in want) > 1500   # the host's streams and a few random ones decode
+    for (ok, n, crc, shadow_crc), count, got, got_shadow in zip(want, res["counts"], res["crcs"], res["shadow_crcs"]):
+        if ok:
+            assert (count, got, got_shadow) == (n, crc, shadow_crc)
+        else:   # not the rectangle's size: nothing decoded, the shadow untouched
+            assert count != n and got == 0 and got_shadow == shadow_crc
+
+
 def test_micropython_recovers_from_corruption_and_reorder(mp, tmp_path):
     solid = w.pack_rect_header(10, 20, 30, 4, w.ENC_SOLID) + b"\x12\x34"
     good = w.build_packet(w.RECT, 0, solid)
