@@ -18,7 +18,7 @@ from tinygl.rawrepl import ByteStream, RawRepl, ReplError
 CHUNK = 192          # file bytes per write() line sent to the board
 HANDSHAKE_S = 4.0    # for the first INFO once the boot grace is over
 ENCODING_NAMES = ((w.ENCMASK_RAW, "raw"), (w.ENCMASK_RLE, "rle"), (w.ENCMASK_SOLID, "solid"),
-                  (w.ENCMASK_DELTA, "delta"))
+                  (w.ENCMASK_DELTA, "delta"), (w.ENCMASK_TDELTA, "tdelta"))
 INPUT_NAMES = ((w.INPUT_TOUCH, "touch"), (w.INPUT_JOYSTICK, "joystick"), (w.INPUT_BUTTONS, "buttons"))
 
 
