@@ -9,8 +9,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from tinygl.link.codec import (delta_encode_into, delta_len, rle_encode_into, rle_len, tdelta_body_len,
-                               tdelta_encode_into)
+from tinygl.link.codec import (delta_encode_into, delta_len, rle_encode_into, rle_len, step_histogram, table_of,
+                               tdelta_encode_into, tdelta_ops)
 
 ENC_RAW, ENC_RLE, ENC_SOLID, ENC_DELTA, ENC_TDELTA = 0, 1, 2, 3, 4  # tglwire.ENC_* (numba needs plain globals)
 CANDIDATES = (ENC_RLE, ENC_DELTA, ENC_TDELTA)  # the columns of the per-row size table
@@ -58,12 +58,13 @@ def _encode(enc, px, sp, out):
 
 
 @njit(cache=True)
-def _row_size(enc, row, prow):
+def _row_size(enc, row, prow, nib_of, no_output):
+    """A row's encoded size; for TDELTA without a table, with the strip's table ``nib_of``."""
     if enc == ENC_RLE:
         return rle_len(row)
     if enc == ENC_DELTA:
         return delta_len(row)
-    return tdelta_body_len(row, prow)
+    return tdelta_ops(row, prow, nib_of, no_output, 0, False)
 
 
 @njit(cache=True)
@@ -73,13 +74,20 @@ def _strip_bands(frame, prev, x, y, w, h, room, allowed, out, o, tab, nb, sizes,
     encoded), RAW where none is smaller. TDELTA codes over ``prev``, the panel's pixels."""
     if not allowed.any():
         return _raw_bands(frame, x, y, w, h, room, out, o, tab, nb)
+    nib_of = np.empty(128, np.int64)
+    no_output = np.empty(0, np.uint8)
+    if allowed[2]:   # the strip's TDELTA table prices its rows (each band gets its own when encoded)
+        hist = np.zeros(128, np.int64)
+        for r in range(h):
+            step_histogram(frame[y + r, x:x + w], prev[y + r, x:x + w], hist)
+        table_of(hist, nib_of)
     total = 0
     for r in range(h):
         row = frame[y + r, x:x + w]
         prow = prev[y + r, x:x + w]
         best = 2 * w
         for e in range(len(CANDIDATES)):
-            sizes[r, e] = _row_size(CANDIDATES[e], row, prow) if allowed[e] else 4 * w + 16
+            sizes[r, e] = _row_size(CANDIDATES[e], row, prow, nib_of, no_output) if allowed[e] else 4 * w + 16
             best = min(best, sizes[r, e])
         sizes[r, len(CANDIDATES)] = best
         total += best

@@ -176,14 +176,19 @@ MAX_TABLE = tglwire.TDELTA_MAX_TABLE
 
 
 @njit(cache=True)
-def tdelta_table(px, sp, nib_of):
-    """numba twin of tglwire.tdelta_table: fills ``nib_of`` (128 int64: 0rrgggbb code -> nibble,
-    -1 if none; no change -> 0) and returns the table size."""
-    hist = np.zeros(128, np.int64)
+def step_histogram(px, sp, hist):
+    """Adds to ``hist`` (128 int64) the 0rrgggbb code of each step from ``sp`` to ``px``."""
     for i in range(px.shape[0]):
         c = delta_code(sp[i], px[i])
         if c >= 0:
             hist[c] += 1
+
+
+@njit(cache=True)
+def table_of(hist, nib_of):
+    """TDELTA's table from a step histogram (tglwire.tdelta_table's choice: the up to 15 most
+    frequent steps but none, by count, then by code): fills ``nib_of`` (128 int64: code ->
+    nibble, -1 if none; no change -> 0) and returns the table size. Consumes ``hist``."""
     hist[ZERO_CODE] = 0
     nib_of[:] = -1
     nib_of[ZERO_CODE] = 0
@@ -202,6 +207,14 @@ def tdelta_table(px, sp, nib_of):
 
 
 @njit(cache=True)
+def tdelta_table(px, sp, nib_of):
+    """numba twin of tglwire.tdelta_table: fills ``nib_of`` and returns the table size."""
+    hist = np.zeros(128, np.int64)
+    step_histogram(px, sp, hist)
+    return table_of(hist, nib_of)
+
+
+@njit(cache=True)
 def _tnib(nib_of, a, b):
     c = delta_code(a, b)
     return nib_of[c] if c >= 0 else -1
@@ -210,8 +223,7 @@ def _tnib(nib_of, a, b):
 @njit(cache=True)
 def _tdelta(px, sp, out, write):
     """TDELTA of the 1-D uint16 pixels ``px`` over the shadow pixels ``sp`` (tglwire.tdelta_encode's
-    rules); writes ``out`` if ``write``; returns (length, table size)."""
-    n = px.shape[0]
+    rules); writes ``out`` if ``write``; returns the length."""
     nib_of = np.empty(128, np.int64)
     t = tdelta_table(px, sp, nib_of)
     if write:
@@ -219,7 +231,14 @@ def _tdelta(px, sp, out, write):
         for c in range(128):
             if nib_of[c] > 0:
                 out[nib_of[c]] = c
-    o = 1 + t
+    return tdelta_ops(px, sp, nib_of, out, 1 + t, write)
+
+
+@njit(cache=True)
+def tdelta_ops(px, sp, nib_of, out, o, write):
+    """TDELTA's operations for ``px`` over ``sp`` with the table ``nib_of``, from out[o] (written
+    if ``write``); returns the end offset. With o = 0 and write False: the size without the table."""
+    n = px.shape[0]
     i = 0
     while i < n:
         r = 0
@@ -267,27 +286,20 @@ def _tdelta(px, sp, out, write):
                 out[o + 2 + 2 * (j - i)] = px[j] & 0xFF
         o += 1 + 2 * (k - i)
         i = k
-    return o, t
+    return o
 
 
 @njit(cache=True)
 def tdelta_encode_into(px, sp, out):
     """numba kernel: TDELTA of ``px`` over the shadow pixels ``sp`` into ``out`` (uint8, at least
     2*len + len//32 + 17 bytes); returns the length."""
-    return _tdelta(px, sp, out, True)[0]
+    return _tdelta(px, sp, out, True)
 
 
 @njit(cache=True)
 def tdelta_len(px, sp):
     """numba kernel: length in bytes of the TDELTA of ``px`` over ``sp``."""
-    return _tdelta(px, sp, np.empty(0, np.uint8), False)[0]
-
-
-@njit(cache=True)
-def tdelta_body_len(px, sp):
-    """numba kernel: tdelta_len without the table (what a row adds to a band of several rows)."""
-    o, t = _tdelta(px, sp, np.empty(0, np.uint8), False)
-    return o - 1 - t
+    return _tdelta(px, sp, np.empty(0, np.uint8), False)
 
 
 def _flat(block: np.ndarray) -> np.ndarray:
