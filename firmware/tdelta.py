@@ -9,6 +9,7 @@ it is decoded, so every prediction is the previous frame's pixel. Viper versions
 (tdelta_fast.py) are chosen at import where the emitter exists and pass a self-test.
 """
 import array
+import delta
 import fastpath
 
 import tglwire
@@ -58,29 +59,11 @@ def start(st, table, src, off, end, soff, rw, rh, stride):
 
 
 def _count(src, off, end):
-    """Pixels the stream src[off:end] decodes to, or -1 if its table or an operation is cut off."""
+    """Pixels the stream src[off:end] decodes to, or -1 if its table or an operation is cut off
+    (the operations are DELTA's, only their meaning differs)."""
     if off >= end or src[off] > tglwire.TDELTA_MAX_TABLE:
         return -1
-    off += 1 + src[off]
-    total = 0
-    while off < end:
-        c = src[off]
-        off += 1
-        if c < 0x80:
-            total += 1
-        elif c < 0xC0:
-            total += (c & 63) + 1
-        elif c < 0xE0:
-            k = (c & 31) + 1
-            off += 2 * k
-            total += k
-        else:
-            k = (c & 31) + 1
-            off += k
-            total += 2 * k
-    if off > end:
-        return -1
-    return total
+    return delta._count(src, off + 1 + src[off], end)
 
 
 def _expand(src, dst, st, table, sh):

@@ -5,39 +5,19 @@ tdelta.py then keeps its portable loops. tdelta.py also self-tests these before 
 """
 import array
 
+import delta_fast
 import micropython
 import tglwire
 
 _SINGLE = array.array("H", tglwire.DELTA_SINGLE)
 
 
-@micropython.viper
-def count(src, off: int, end: int) -> int:
-    s = ptr8(src)
-    if off >= end:
+def count(src, off, end):
+    """Pixels the stream decodes to, or -1: the table checked here, the operations (DELTA's) by
+    delta_fast.count."""
+    if off >= end or src[off] > 15:
         return -1
-    if s[off] > 15:
-        return -1
-    off += 1 + s[off]
-    total = 0
-    while off < end:
-        c = s[off]
-        off += 1
-        if c < 0x80:
-            total += 1
-        elif c < 0xC0:
-            total += (c & 63) + 1
-        elif c < 0xE0:
-            k = (c & 31) + 1
-            off += 2 * k
-            total += k
-        else:
-            k = (c & 31) + 1
-            off += k
-            total += 2 * k
-    if off > end:
-        return -1
-    return total
+    return delta_fast.count(src, off + 1 + src[off], end)
 
 
 @micropython.viper

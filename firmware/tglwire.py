@@ -530,6 +530,26 @@ def delta_encode(px):
     return out
 
 
+def _delta_op_pixels(c, data, pos, end, o, npixels, name):
+    """Pixels of the DELTA/TDELTA operation with control byte c whose data starts at pos; raises
+    ValueError if that data passes end or the pixels pass npixels (o bytes decoded so far)."""
+    if c < 0x80:
+        k = 1
+    elif c < 0xC0:
+        k = (c & 63) + 1
+    elif c < 0xE0:
+        k = (c & 31) + 1
+        if pos + 2 * k > end:
+            raise ValueError("%s literal overruns payload" % name)
+    else:
+        if pos + (c & 31) + 1 > end:
+            raise ValueError("%s nibble run overruns payload" % name)
+        k = 2 * ((c & 31) + 1)
+    if o + 2 * k > 2 * npixels:
+        raise ValueError("%s decodes to more than %d pixels" % (name, npixels))
+    return k
+
+
 def delta_decode(data, npixels):
     """Reference decoder: DELTA bytes -> bytearray of exactly npixels big-endian pixels.
 
@@ -543,20 +563,7 @@ def delta_decode(data, npixels):
     while pos < end:
         c = data[pos]
         pos += 1
-        if c < 0x80:
-            k = 1
-        elif c < 0xC0:
-            k = (c & 63) + 1
-        elif c < 0xE0:
-            k = (c & 31) + 1
-            if pos + 2 * k > end:
-                raise ValueError("DELTA literal overruns payload")
-        else:
-            if pos + (c & 31) + 1 > end:
-                raise ValueError("DELTA nibble run overruns payload")
-            k = 2 * ((c & 31) + 1)
-        if o + 2 * k > 2 * npixels:
-            raise ValueError("DELTA decodes to more than %d pixels" % npixels)
+        k = _delta_op_pixels(c, data, pos, end, o, npixels, "DELTA")
         if c < 0x80:
             p = (p + DELTA_SINGLE[c]) & 0xFFFF
             out[o] = p >> 8
@@ -679,20 +686,7 @@ def tdelta_decode(data, prev):
     while pos < end:
         c = data[pos]
         pos += 1
-        if c < 0x80:
-            k = 1
-        elif c < 0xC0:
-            k = (c & 63) + 1
-        elif c < 0xE0:
-            k = (c & 31) + 1
-            if pos + 2 * k > end:
-                raise ValueError("TDELTA literal overruns payload")
-        else:
-            if pos + (c & 31) + 1 > end:
-                raise ValueError("TDELTA nibble run overruns payload")
-            k = 2 * ((c & 31) + 1)
-        if o + 2 * k > 2 * npixels:
-            raise ValueError("TDELTA decodes to more than %d pixels" % npixels)
+        k = _delta_op_pixels(c, data, pos, end, o, npixels, "TDELTA")
         if c >= 0xC0 and c < 0xE0:
             out[o:o + 2 * k] = data[pos:pos + 2 * k]
             pos += 2 * k

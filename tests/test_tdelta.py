@@ -93,11 +93,21 @@ def test_numba_encoder_is_the_reference(pair):
 
 # ---- firmware decoders -------------------------------------------------------------------------
 def viper_tdelta(fw):
-    """tdelta_fast.py executed under CPython with hostsim's viper pointer stand-ins: checks the
-    viper code's logic (the MicroPython unix-port test runs it for real)."""
+    """tdelta_fast.py executed under CPython with hostsim's viper pointer stand-ins (and the
+    delta_fast.py it calls, likewise): checks the viper code's logic (the MicroPython unix-port
+    test runs it for real)."""
+    import types
+
+    from test_delta import viper_delta
+
+    delta_fast = types.SimpleNamespace(**viper_delta(fw))
     path = fw.module("tdelta").__file__.replace("tdelta.py", "tdelta_fast.py")
-    ns = {"__builtins__": fw.builtins, "ptr8": ptr8, "ptr16": ptr16, "ptr32": ptr32}
+    builtins = dict(fw.builtins) if isinstance(fw.builtins, dict) else dict(vars(fw.builtins))
+    real_import = builtins["__import__"]
+    builtins["__import__"] = lambda name, *a, **k: delta_fast if name == "delta_fast" else real_import(name, *a, **k)
+    ns = {"__builtins__": builtins, "ptr8": ptr8, "ptr16": ptr16, "ptr32": ptr32}
     exec(compile(open(path).read(), path, "exec"), ns)
+    assert ns["delta_fast"] is delta_fast
     return ns
 
 
