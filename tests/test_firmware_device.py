@@ -85,7 +85,7 @@ def test_boot_info_then_hello_echoes_session():
     boot = [w.unpack_info(p) for t, s, p in r.replies() if t == w.INFO]
     assert len(boot) == 1 and boot[0]["flags"] == w.INFO_BOOT | w.INFO_CHECKS_CRC
     assert (boot[0]["width"], boot[0]["height"], boot[0]["rotation"]) == (240, 240, 0)
-    assert boot[0]["encodings"] == 15 and boot[0]["inputs"] == w.INPUT_BUTTONS
+    assert boot[0]["encodings"] == 31 and boot[0]["inputs"] == w.INPUT_BUTTONS   # TDELTA: a shadow frame
     assert (boot[0]["max_payload"], boot[0]["window"]) == (2048, WINDOW)
     assert (boot[0]["board"], boot[0]["panel"]) == ("pico-st7789", "st7789")
     info = [w.unpack_info(p) for t, s, p in r.hello(0xDEADBEEF) if t == w.INFO]
