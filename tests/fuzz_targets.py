@@ -115,8 +115,13 @@ class HostileDevice:
 def host_session(seed: int, budget_s: float) -> dict:
     from tinygl.display.base import LinkDisplay
     from tinygl.link.errors import LinkError
+    from tinygl.link.encoder import Encoder
     from tinygl.link.session import info_problem
 
+    for version in (1, 2):   # the encoder's numba kernels loaded before the clock starts
+        warm = Encoder(48, 32, 256, 7, version=version)
+        for k in range(2):
+            warm.encode(np.full((32, 48), k, np.uint16))
     end, n, findings = _deadline(budget_s), 0, []
     while time.monotonic() < end:
         case = seed * 100_003 + n

@@ -214,7 +214,7 @@ class Encoder:
             rects = np.array([[0, 0, self.width - 1, self.height - 1]], np.int32)
         else:
             rects = tiles.find_rects(self._changed(frame, dirty), frame, self.room, tiles.GAP, int(self.packet_cost),
-                                     self.use_delta, self.shadow if tdelta else None)
+                                     self.use_delta, self.shadow if tdelta else tiles.NO_PREV)
         nb, used = bands.encode_rects(frame, rects, self.room, self.use_rle, self.use_solid,
                                       self._out, self._tab, self.use_delta, self.shadow, tdelta)
         table = self._tab[:nb].copy()

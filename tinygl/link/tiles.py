@@ -80,6 +80,8 @@ def delta_quarters(frame):
 # unchanged (in a skip or a nibble run), a 0rrgggbb step (a table nibble, mostly), anything else
 TQ_SAME, TQ_STEP, TQ_LITERAL = 1, 2, 9
 TQ_TABLE = 16  # quarters of a band's table (about 4 bytes on average)
+NO_TQ = np.zeros((0, 1), np.int32)          # rect_cost without TDELTA
+NO_PREV = np.zeros((0, 0), np.uint16)       # find_rects without TDELTA
 
 
 @njit(cache=True)
@@ -104,10 +106,10 @@ def temporal_quarters(frame, prev):
 
 
 @njit(cache=True)
-def rect_cost(brk, dq, frame, x0, y0, x1, y1, room, packet_cost, tq=None):
+def rect_cost(brk, dq, frame, x0, y0, x1, y1, room, packet_cost, tq=NO_TQ):
     """Estimated wire bytes of one rectangle (inclusive corners): SOLID, or the cheapest of RAW,
     RLE (about 2.5 bytes per run of equal pixels), DELTA (``dq``; pass an empty array when the
-    device has no DELTA) and TDELTA (``tq``, when the device has it), plus the overhead of its bands."""
+    device has no DELTA) and TDELTA (``tq``; empty when TDELTA is not used), plus the overhead of its bands."""
     c = frame[y0, x0]
     solid = True
     runs = 0
@@ -118,7 +120,7 @@ def rect_cost(brk, dq, frame, x0, y0, x1, y1, room, packet_cost, tq=None):
         runs += r
         if dq.shape[0]:
             quarters += DQ_LITERAL + dq[y, x1 + 1] - dq[y, x0 + 1]
-        if tq is not None:
+        if tq.shape[0]:
             tquarters += tq[y, x1 + 1] - tq[y, x0]
         if r != 1 or frame[y, x0] != c:
             solid = False
@@ -127,7 +129,7 @@ def rect_cost(brk, dq, frame, x0, y0, x1, y1, room, packet_cost, tq=None):
     data = min((5 * runs) // 2, 2 * (x1 - x0 + 1) * (y1 - y0 + 1))
     if dq.shape[0]:
         data = min(data, quarters // 4 + 1)
-    if tq is not None:
+    if tq.shape[0]:
         data = min(data, tquarters // 4 + 1)
     return data + packet_cost * (data // room + 1)
 
@@ -138,7 +140,7 @@ def _band(d, brk, dq, tq, frame, y0, y1, room, out, k, cols, gap, packet_cost):
     w = d.shape[1]
     # bridge a gap when carrying it along (about 2 bytes a pixel, a quarter with TDELTA) is
     # cheaper than a new packet
-    if tq is not None:
+    if tq.shape[0]:
         gap = max(gap, 4 * packet_cost // (y1 - y0))
     else:
         gap = max(gap, packet_cost // (2 * (y1 - y0)))
@@ -179,17 +181,17 @@ def _band(d, brk, dq, tq, frame, y0, y1, room, out, k, cols, gap, packet_cost):
 
 
 @njit(cache=True)
-def find_rects(d, frame, room, gap=GAP, packet_cost=PACKET_COST, use_delta=False, prev=None):
+def find_rects(d, frame, room, gap=GAP, packet_cost=PACKET_COST, use_delta=False, prev=NO_PREV):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
     ``use_delta``: price rectangles with DELTA too (the device announced it); ``prev``: the
-    image the panel shows, to price TDELTA too (given only when the device has it)."""
+    image the panel shows, to price TDELTA too (an empty array when TDELTA is not used)."""
     h, w = d.shape
     out = np.empty((h * w // 2 + h, 4), np.int32)
     trial = np.empty((BLOCK * (w // 2 + 1), 4), np.int32)
     cols = np.empty(w, np.bool_)
     brk = run_breaks(frame)
     dq = delta_quarters(frame) if use_delta else np.zeros((0, w + 1), np.int32)
-    tq = temporal_quarters(frame, prev) if prev is not None else None
+    tq = temporal_quarters(frame, prev) if prev.shape[0] else np.zeros((0, w + 1), np.int32)
     rows = np.zeros(h, np.bool_)
     for y in range(h):
         for x in range(w):
