@@ -10,7 +10,6 @@ from tinygl.core import enums as E
 from tinygl.gl.framebuffer import Framebuffer
 from tinygl.gl.program import Program, ShaderError, fragment_shader, vertex_shader
 from tinygl.pipeline import draw as D
-from tinygl.pipeline.fixed import GUARD_BAND_PX
 from tinygl.core.state import RenderState
 
 RED = 0xF800
@@ -365,10 +364,10 @@ def test_kernels_give_the_same_bits_compiled_and_interpreted(monkeypatch):
     pos = np.column_stack([rng.uniform(-3, 3, (300, 3)), rng.uniform(-0.5, 2, 300)])
     var = rng.uniform(-1, 1, (300, 5))
     vp = C.Viewport.from_state((3, -2, 50, 40), (0.1, 0.9))
-    for fused in (True, False):
-        args = (pos, np.array(vp.scale), np.array(vp.offset), vp.depth_lo, vp.depth_hi, float(GUARD_BAND_PX),
-                C.W_EPSILON, fused)
-        for got, want in zip(C._project(*args), C._project.py_func(*args)):
+    projected = {fused: C._project(pos, vp.kernel_params(), fused) for fused in (True, False)}
+    monkeypatch.setattr(C, "project_vertex", C.project_vertex.py_func)
+    for fused, results in projected.items():
+        for got, want in zip(results, C._project.py_func(pos, vp.kernel_params(), fused)):
             assert np.array_equal(got, want)
     tris = np.arange(300).reshape(100, 3)
     need = ~C.project(pos, vp)[2][tris].all(axis=1)

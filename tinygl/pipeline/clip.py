@@ -70,6 +70,11 @@ class Viewport:
         n, f = (float(v) for v in depth_range)
         return cls((w / 2, h / 2, (f - n) / 2), (x + w / 2, y + h / 2, (n + f) / 2), min(n, f), max(n, f))
 
+    def kernel_params(self) -> tuple[float, ...]:
+        """What project_vertex takes: (scale x, y, z, offset x, y, z, depth lo, hi, guard band, W_EPSILON)."""
+        return (*(float(v) for v in self.scale), *(float(v) for v in self.offset), float(self.depth_lo),
+                float(self.depth_hi), float(GUARD_BAND_PX), W_EPSILON)
+
     def clip_planes(self) -> np.ndarray:
         """The clipping planes (P, 5): VIEW_PLANES, then — only for a viewport reaching past the guard
         band, where they can cut anything — the guard band (window x >= -G, x <= G, y >= -G, y <= G)."""
@@ -259,52 +264,53 @@ def clip_lines(position: np.ndarray, varyings: np.ndarray, lines: np.ndarray, vi
                    np.concatenate([varyings, new_var]), merged[keep_rows])
 
 
-@njit(cache=True)
-def _project(pos, scale, offset, depth_lo, depth_hi, guard, eps, fused):
-    """Per vertex: window xyz (clamped), 1/w, and whether it is inside every plane of Viewport.clip_planes.
+@njit(cache=True, inline="always")
+def project_vertex(x, y, z, w, view, fused):
+    """One vertex: (window x, y, z (clamped), 1/w, inside every plane of Viewport.clip_planes).
 
-    float32 as Mesa: oow = 1/w, then x * oow, then * scale + offset — as one fused multiply-add when
-    ``fused`` (llvmpipe's JIT-compiled viewport for shaded vertices uses llvm.fmuladd; emulated exactly
-    enough by the float64 product, exact for two float32 factors, plus the offset, rounded to float32),
-    as two roundings when not (Mesa's C clipper for the vertices it creates).
+    ``view`` is Viewport.kernel_params(). float32 as Mesa: oow = 1/w, then x * oow, then * scale + offset —
+    as one fused multiply-add when ``fused`` (llvmpipe's JIT-compiled viewport for shaded vertices uses
+    llvm.fmuladd; emulated exactly enough by the float64 product, exact for two float32 factors, plus the
+    offset, rounded to float32), as two roundings when not (Mesa's C clipper for the vertices it creates).
     """
+    sx, sy, sz, ox, oy, oz, depth_lo, depth_hi, guard, eps = view
+    inside = (w - x >= 0.0 and x + w >= 0.0 and w - y >= 0.0 and y + w >= 0.0
+              and z + w >= 0.0 and w - z >= 0.0 and w - eps >= 0.0
+              and sx * x + (ox + guard) * w >= 0.0 and (guard - ox) * w - sx * x >= 0.0
+              and sy * y + (oy + guard) * w >= 0.0 and (guard - oy) * w - sy * y >= 0.0)
+    if not w >= eps:            # outside (or NaN): never drawn, only replaced by clipping
+        return 0.0, 0.0, 0.0, 0.0, inside
+    iw = np.float32(1.0) / np.float32(w)
+    vx, vy, vz = np.float32(x) * iw, np.float32(y) * iw, np.float32(z) * iw
+    if fused:
+        wx = np.float64(np.float32(np.float64(vx) * np.float64(np.float32(sx)) + np.float64(np.float32(ox))))
+        wy = np.float64(np.float32(np.float64(vy) * np.float64(np.float32(sy)) + np.float64(np.float32(oy))))
+        wz = np.float64(np.float32(np.float64(vz) * np.float64(np.float32(sz)) + np.float64(np.float32(oz))))
+    else:
+        wx = np.float64(np.float32(vx * np.float32(sx)) + np.float32(ox))
+        wy = np.float64(np.float32(vy * np.float32(sy)) + np.float32(oy))
+        wz = np.float64(np.float32(vz * np.float32(sz)) + np.float32(oz))
+    return (min(max(wx, -guard), guard), min(max(wy, -guard), guard), min(max(wz, depth_lo), depth_hi),
+            np.float64(iw), inside)
+
+
+@njit(cache=True)
+def _project(pos, view, fused):
+    """project_vertex over the rows of pos (N, 4): window xyz (N, 3), 1/w (N,), inside (N,)."""
     n = pos.shape[0]
     win = np.empty((n, 3))
     inv_w = np.empty(n)
     inside = np.empty(n, np.bool_)
-    sx, sy = scale[0], scale[1]
-    ox, oy = offset[0], offset[1]
-    scale32 = scale.astype(np.float32)
-    offset32 = offset.astype(np.float32)
-    one = np.float32(1.0)
     for i in range(n):
-        x, y, z, w = pos[i, 0], pos[i, 1], pos[i, 2], pos[i, 3]
-        inside[i] = (w - x >= 0.0 and x + w >= 0.0 and w - y >= 0.0 and y + w >= 0.0
-                     and z + w >= 0.0 and w - z >= 0.0 and w - eps >= 0.0
-                     and sx * x + (ox + guard) * w >= 0.0 and (guard - ox) * w - sx * x >= 0.0
-                     and sy * y + (oy + guard) * w >= 0.0 and (guard - oy) * w - sy * y >= 0.0)
-        if not w >= eps:            # outside (or NaN): never drawn, only replaced by clipping
-            inv_w[i] = 0.0
-            win[i, 0] = win[i, 1] = win[i, 2] = 0.0
-            continue
-        iw = one / np.float32(w)
-        inv_w[i] = iw
-        for c in range(3):
-            v = np.float32(pos[i, c]) * iw
-            if fused:
-                win[i, c] = np.float32(np.float64(v) * np.float64(scale32[c]) + np.float64(offset32[c]))
-            else:
-                win[i, c] = np.float32(v * scale32[c]) + offset32[c]
-        win[i, 0] = min(max(win[i, 0], -guard), guard)
-        win[i, 1] = min(max(win[i, 1], -guard), guard)
-        win[i, 2] = min(max(win[i, 2], depth_lo), depth_hi)
+        win[i, 0], win[i, 1], win[i, 2], inv_w[i], inside[i] = project_vertex(
+            pos[i, 0], pos[i, 1], pos[i, 2], pos[i, 3], view, fused)
     return win, inv_w, inside
 
 
 def project(position: np.ndarray, viewport: Viewport, fused: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Perspective divide and viewport/depth-range transform: (win (N, 3) float64, inv_w (N,), inside (N,) bool).
 
-    The divide and transform are float32 operations in Mesa's order (see _project; ``fused`` for the
+    The divide and transform are float32 operations in Mesa's order (see project_vertex; ``fused`` for the
     shader's vertices, not for those clipping creates); the inside test is exact for the view planes
     (it only needs signs). Results are clamped to the guard band in x, y and to the depth range in z:
     clipping put every used vertex on the right side of those planes, so the clamp only removes
@@ -313,8 +319,17 @@ def project(position: np.ndarray, viewport: Viewport, fused: bool = True) -> tup
     """
     position = np.ascontiguousarray(position, dtype=np.float64)
     with np.errstate(over="ignore", invalid="ignore"):    # only vertices outside overflow; they are unused
-        return _project(position, np.array(viewport.scale), np.array(viewport.offset), viewport.depth_lo,
-                        viewport.depth_hi, float(GUARD_BAND_PX), W_EPSILON, fused)
+        return _project(position, viewport.kernel_params(), fused)
+
+
+@dataclass
+class Projection:
+    """:func:`project`'s results for a vertex table, when the compiled vertex stage computed them with the shader."""
+
+    win: np.ndarray        # (N, 3) window x, y, z
+    inv_w: np.ndarray      # (N,) 1 / w_clip
+    inside: np.ndarray     # (N,) bool: inside every clip plane
+    all_inside: bool       # inside.all(): no primitive needs clipping
 
 
 @dataclass
@@ -328,15 +343,23 @@ class Geometry:
 
 
 def clip_and_project(kind: str, position: np.ndarray, varyings: np.ndarray, prims: np.ndarray,
-                     viewport: Viewport) -> Geometry:
+                     viewport: Viewport, projected: Projection | None = None) -> Geometry:
     """Clip primitives of ``kind`` ("points", "lines", "triangles") and map all their vertices to the window.
 
-    Positions are first rounded to float32 (gl_Position's precision). Points are kept or dropped
-    whole, by whether their vertex is inside the clip volume (2.13).
+    Positions are first rounded to float32 (gl_Position's precision), unless ``projected`` holds the
+    window coordinates already (then ``position`` must hold float32 values). Points are kept or dropped
+    whole, by whether their vertex is inside the clip volume (2.13). When every vertex is inside, the
+    primitives pass as they are, with no per-primitive work.
     """
-    with np.errstate(over="ignore", invalid="ignore"):     # invalid vertices may not fit; they are unused
-        position = position.astype(np.float32).astype(np.float64)
-    win, inv_w, inside = project(position, viewport)
+    if projected is None:
+        with np.errstate(over="ignore", invalid="ignore"):     # invalid vertices may not fit; they are unused
+            position = position.astype(np.float32).astype(np.float64)
+        win, inv_w, inside = project(position, viewport)
+        all_inside = bool(inside.all())
+    else:
+        win, inv_w, inside, all_inside = projected.win, projected.inv_w, projected.inside, projected.all_inside
+    if all_inside:
+        return Geometry(win, inv_w, varyings, prims)
     if kind == "points":
         return Geometry(win, inv_w, varyings, prims[inside[prims[:, 0]]])
     clipper = clip_triangles if kind == "triangles" else clip_lines

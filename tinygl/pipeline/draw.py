@@ -96,14 +96,14 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
         module = fused.program_module(program)
         uarr = fused.pack_uniforms(fused.uniform_layout(program.uniform_types), uniforms)
     lap("assemble")
+    viewport = Viewport.from_state(state.viewport, state.depth_range)
     verts = run_vertex_stage(program, attributes, uniforms, n, context.vertex_cache,
-                             (module, uarr) if compiled_vs else None)
+                             (module, uarr) if compiled_vs else None, viewport)
     if verts.row is not None:
         prims = verts.row[prims]
     prims = A.drop_invalid(prims, verts.valid)
     lap("vertex")
-    viewport = Viewport.from_state(state.viewport, state.depth_range)
-    geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
+    geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport, verts.projected)
     lap("clip")
     if geo.prims.shape[0] == 0:
         return

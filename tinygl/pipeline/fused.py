@@ -33,8 +33,9 @@ from tinygl.pipeline.raster import _clip_rect, _tri_setup
 _HEADER_VERSION = 1
 _MODULES: dict[tuple, Any] = {}
 _TEMPLATE = Path(__file__).resolve().parent / "fused_template.py"
+_VERTEX_TEMPLATE = Path(__file__).resolve().parent / "vertex_template.py"   # the compiled vertex stage
 # The code a generated module compiles in (numba's cache does not notice when these change; the file name does).
-_DEPENDENCIES = ("pipeline/raster.py", "pipeline/ops.py", "pipeline/fixed.py", "core/targets.py",
+_DEPENDENCIES = ("pipeline/raster.py", "pipeline/ops.py", "pipeline/fixed.py", "pipeline/clip.py", "core/targets.py",
                  "shaders/scalar.py", "shaders/libm.py", "pipeline/fused_types.py")
 # Components of the per-vertex types (attributes and varyings).
 _WIDTHS = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4}
@@ -196,7 +197,7 @@ def kernel_module(vs: Any, fs: Any, varyings: list[tuple[str, int]], uniform_typ
     if module is not None:
         return module
     layout = uniform_layout(uniform_types)
-    source = _header(vs, fs, varyings, layout) + _TEMPLATE.read_text()
+    source = _header(vs, fs, varyings, layout) + _TEMPLATE.read_text() + _VERTEX_TEMPLATE.read_text()
     root = Path(__file__).resolve().parent.parent
     digest = hashlib.sha256("\0".join(
         [source, str(_HEADER_VERSION), numba.__version__, *((root / d).read_text() for d in _DEPENDENCIES),

@@ -11,12 +11,13 @@ shader must keep to that too: nothing may depend on a vertex's position in the a
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 from numba import njit
 
 from tinygl.pipeline import fused
+from tinygl.pipeline.clip import Projection, Viewport
 
 if TYPE_CHECKING:
     from tinygl.gl.program import Program
@@ -40,6 +41,8 @@ class Vertices:
     point_size: np.ndarray | None   # (N,) float64 gl_PointSize, or None if the shader wrote none
     valid: np.ndarray               # (N,) bool: position finite (primitives using others are dropped)
     row: np.ndarray | None = None   # vertex id -> row of the tables above, when repeats were shaded once
+    # Window coordinates, when the compiled vertex stage projected its vertices (position is float32 then).
+    projected: Projection | None = None
 
 
 def pack_varyings(layout: list[tuple[str, int]], varyings: dict[str, np.ndarray], n: int) -> np.ndarray:
@@ -110,12 +113,14 @@ class VertexCache:
     ``distinct``: the previous call's frozen attribute arrays (kept alive, so identity cannot be reused; [] if
     any was not frozen), copies of its attribute bits, and its result: redrawing the same vertices skips the
     hashing, and redrawing the same frozen arrays skips the comparison too. ``gathered``: the previous gather's
-    frozen source arrays ([] if any was not), the ``first`` it used, and its rows.
+    frozen source arrays ([] if any was not), the ``first`` it used, and its rows. ``table``: the same for the
+    compiled vertex stage's (rows, A) attribute table.
     """
 
     def __init__(self) -> None:
         self.distinct: tuple = ([], [], None)
         self.gathered: tuple = ([], None, [])
+        self.table: tuple = ([], None, None)
 
 
 def distinct_vertices(attributes: dict[str, np.ndarray], cache: VertexCache) -> tuple[np.ndarray, np.ndarray] | None:
@@ -164,46 +169,88 @@ def _same_frozen_arrays(last: list[np.ndarray], arrays: list[np.ndarray]) -> boo
                     for x, y in zip(last, arrays)))
 
 
+def _derived(cache: VertexCache, slot: str, arrays: list[np.ndarray], first: np.ndarray | None,
+             build: Callable[[], Any]) -> Any:
+    """build(), or what it returned last time for this ``slot`` of the cache when that was built from the very
+    same frozen ``arrays`` and the same ``first`` (frozen arrays never change, so neither would the result)."""
+    last_arrays, last_first, last_value = getattr(cache, slot)
+    if last_first is first and _same_frozen_arrays(last_arrays, arrays):
+        return last_value
+    value = build()
+    setattr(cache, slot, (arrays if all(_is_frozen(a) for a in arrays) else [], first, value))
+    return value
+
+
 def _gather(attributes: dict[str, np.ndarray], first: np.ndarray, cache: VertexCache) -> dict[str, np.ndarray]:
     """The rows ``first`` of every attribute; reused, read-only, while the attributes are the same frozen arrays."""
     arrays = [np.asarray(a) for a in attributes.values()]
-    last_arrays, last_first, last_rows = cache.gathered
-    if last_first is first and _same_frozen_arrays(last_arrays, arrays):
-        rows = last_rows
-    else:
+
+    def build() -> list[np.ndarray]:
         rows = [np.take(a, first, axis=0) for a in arrays]
         for r in rows:
             r.flags.writeable = False
-        frozen = all(_is_frozen(a) for a in arrays)
-        cache.gathered = (arrays if frozen else [], first, rows)
-    return dict(zip(attributes, rows))
+        return rows
+
+    return dict(zip(attributes, _derived(cache, "gathered", arrays, first, build)))
+
+
+def _attribute_table(attributes: dict[str, np.ndarray], declared: dict[str, str], first: np.ndarray | None, n: int,
+                     cache: VertexCache) -> np.ndarray:
+    """The compiled shader's (n, A) attribute table of the rows ``first`` (all rows when None), reused while the
+    attributes are the same frozen arrays."""
+    arrays = [np.asarray(attributes[name]) for name in declared]
+
+    def build() -> np.ndarray:
+        rows = attributes if first is None else {name: np.take(a, first, axis=0) for name, a in zip(declared, arrays)}
+        return fused.attribute_table(rows, declared, n)
+
+    return _derived(cache, "table", arrays, first, build)
+
+
+def _compiled_vertices(module: Any, table: np.ndarray, uarr: np.ndarray, width: int,
+                       viewport: Viewport) -> Vertices:
+    """The compiled vertex stage (vertex_template.vertex_stage) over the rows of ``table``: positions rounded to
+    float32 and projected for ``viewport`` in the same loop."""
+    n = table.shape[0]
+    position, varyings = np.empty((n, 4)), np.empty((n, width))
+    win, inv_w = np.empty((n, 3)), np.empty(n)
+    inside, valid = np.empty(n, np.bool_), np.empty(n, np.bool_)
+    with np.errstate(over="ignore", invalid="ignore"):   # only under NUMBA_DISABLE_JIT: invalid vertices, unused
+        _, outside = module.vertex_stage(table, uarr, viewport.kernel_params(), MAX_CLIP_COORD, position, varyings,
+                                         win, inv_w, inside, valid)
+    return Vertices(position, varyings, None, valid, projected=Projection(win, inv_w, inside, outside == 0))
 
 
 def run_vertex_stage(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, n: int,
-                     cache: VertexCache, compiled: tuple | None = None) -> Vertices:
+                     cache: VertexCache, compiled: tuple | None = None, viewport: Viewport | None = None) -> Vertices:
     """Call ``program.run_vertex`` over every vertex and flag vertices with unusable positions.
 
     A position with a NaN, an infinity or a magnitude beyond MAX_CLIP_COORD marks its vertex
     invalid; primitive assembly then drops every primitive that uses it. ``n`` is the vertex count
     (needed when the shader declares no attributes). When repeated vertices were shaded once, the
     tables hold the distinct vertices and ``row`` maps vertex ids onto them. ``compiled`` = (module, packed
-    uniforms) runs a compiled vertex shader (tinygl.pipeline.fused) instead, over the same distinct vertices.
+    uniforms) runs a compiled vertex shader (tinygl.pipeline.fused) instead, over the same distinct vertices,
+    and projects them for ``viewport`` (required then) in the same loop.
     """
     distinct = distinct_vertices(attributes, cache)
-    row = None
+    first = row = None
     if distinct is not None:
         first, row = distinct
-        attributes = _gather(attributes, first, cache)
         n = first.shape[0]
-    point_size = None
     if compiled is not None:
+        if viewport is None:
+            raise TypeError("run_vertex_stage: a compiled vertex shader needs the viewport")
         module, uarr = compiled
-        width = sum(w for _, w in program.varying_layout)
-        position, table = fused.run_vertices(module, program.vertex, attributes, uarr, n, width)
-    else:
-        position, varyings, point_size = program.run_vertex(attributes, uniforms, n)
-        position = np.asarray(position, dtype=np.float64)
-        table = pack_varyings(program.varying_layout, varyings, n)
+        declared = program.vertex.attributes
+        verts = _compiled_vertices(module, _attribute_table(attributes, declared, first, n, cache),
+                                   uarr, sum(w for _, w in program.varying_layout), viewport)
+        verts.row = row
+        return verts
+    if first is not None:
+        attributes = _gather(attributes, first, cache)
+    position, varyings, point_size = program.run_vertex(attributes, uniforms, n)
+    position = np.asarray(position, dtype=np.float64)
+    table = pack_varyings(program.varying_layout, varyings, n)
     with np.errstate(invalid="ignore"):
         valid = (np.abs(position) <= MAX_CLIP_COORD).all(axis=1)   # False for NaN and inf too
     if point_size is not None:
