@@ -72,7 +72,8 @@ class Viewport:
 
     def kernel_params(self) -> tuple[float, ...]:
         """What project_vertex takes: (scale x, y, z, offset x, y, z, depth lo, hi, guard band, W_EPSILON)."""
-        return (*(float(v) for v in self.scale), *(float(v) for v in self.offset), float(self.depth_lo),
+        (sx, sy, sz), (ox, oy, oz) = self.scale, self.offset
+        return (float(sx), float(sy), float(sz), float(ox), float(oy), float(oz), float(self.depth_lo),
                 float(self.depth_hi), float(GUARD_BAND_PX), W_EPSILON)
 
     def clip_planes(self) -> np.ndarray:

@@ -22,7 +22,7 @@ from tinygl.pipeline.ops import ops_codes
 from tinygl.pipeline.raster import (Fragments, early_depth_plane, primitive_chunks, rasterize_lines,
                                    rasterize_points, rasterize_triangles)
 from tinygl.core.state import RenderState
-from tinygl.pipeline.vertex import VertexCache, run_vertex_stage
+from tinygl.pipeline.vertex import VertexCache, primitive_rows, run_vertex_stage
 
 if TYPE_CHECKING:
     from tinygl.core.targets import RenderTarget
@@ -99,8 +99,7 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     viewport = Viewport.from_state(state.viewport, state.depth_range)
     verts = run_vertex_stage(program, attributes, uniforms, n, context.vertex_cache,
                              (module, uarr) if compiled_vs else None, viewport)
-    if verts.row is not None:
-        prims = verts.row[prims]
+    prims = primitive_rows(verts, prims, context.vertex_cache)
     prims = A.drop_invalid(prims, verts.valid)
     lap("vertex")
     geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport, verts.projected)

@@ -66,44 +66,56 @@ def unpack_varyings(layout: list[tuple[str, int]], table: np.ndarray) -> dict[st
     return out
 
 
-@njit(cache=True)
-def _first_occurrences(words):
-    """Rows of words (N, A) uint64: (index of each distinct row's first occurrence, row -> distinct id).
+@njit(cache=True, _nrt=False)   # allocates nothing, calls nothing: no reference counting per row and array
+def _first_occurrences_into(words, table, first, hashes, inverse):
+    """Rows of the attribute bits ``words`` (a tuple of (N, a) uint64 arrays, read side by side): fills
+    first[:count] (each distinct row's first occurrence), inverse (N,: row -> distinct id) and returns count.
 
-    An open-addressing hash table keyed by the rows' bits; ids are numbered in order of first appearance.
+    An open-addressing hash table (``table``, a power of two >= 2N slots, all -1) keyed by the rows' bits;
+    each entry keeps its hash in ``hashes``, so a probe compares rows only when the hashes agree. Ids are
+    numbered in order of first appearance, whatever the hash.
     """
-    n, a = words.shape
-    size = 1
-    while size < 2 * n:
-        size *= 2
-    table = np.full(size, -1, np.int64)
-    first = np.empty(n, np.int64)
-    inverse = np.empty(n, np.int64)
+    n = inverse.shape[0]
+    mask = table.shape[0] - 1
     count = 0
     for i in range(n):
         h = np.uint64(1469598103934665603)
-        for j in range(a):
-            h = (h ^ words[i, j]) * np.uint64(1099511628211)
-            h ^= h >> np.uint64(29)
-        slot = np.int64(h & np.uint64(size - 1))
+        for w in words:
+            for j in range(w.shape[1]):
+                h = (h ^ w[i, j]) * np.uint64(1099511628211)
+                h ^= h >> np.uint64(29)
+        slot = np.int64(h & np.uint64(mask))
         while True:
             k = table[slot]
             if k < 0:
                 table[slot] = count
                 first[count] = i
+                hashes[count] = h
                 inverse[i] = count
                 count += 1
                 break
-            r = first[k]
-            same = True
-            for j in range(a):
-                if words[r, j] != words[i, j]:
-                    same = False
+            if hashes[k] == h:
+                r = first[k]
+                same = True
+                for w in words:
+                    for j in range(w.shape[1]):
+                        if w[r, j] != w[i, j]:
+                            same = False
+                            break
+                if same:
+                    inverse[i] = k
                     break
-            if same:
-                inverse[i] = k
-                break
-            slot = (slot + 1) & (size - 1)
+            slot = (slot + 1) & mask
+    return count
+
+
+def _first_occurrences(words: tuple[np.ndarray, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """(index of each distinct row's first occurrence, row -> distinct id) of the rows of ``words`` side by side."""
+    n = words[0].shape[0]
+    size = 1 << max(1, (2 * n - 1).bit_length())
+    first, inverse = np.empty(n, np.int64), np.empty(n, np.int64)
+    with np.errstate(over="ignore"):    # the hash wraps by design (only matters with NUMBA_DISABLE_JIT=1)
+        count = _first_occurrences_into(words, np.full(size, -1, np.int64), first, np.empty(n, np.uint64), inverse)
     return first[:count], inverse
 
 
@@ -111,16 +123,17 @@ class VertexCache:
     """What one context's vertex stage remembers between draws (never shared between contexts).
 
     ``distinct``: the previous call's frozen attribute arrays (kept alive, so identity cannot be reused; [] if
-    any was not frozen), copies of its attribute bits, and its result: redrawing the same vertices skips the
+    any was not frozen), copies of its attribute bits (for frozen arrays the arrays themselves: they never change), and its result: redrawing the same vertices skips the
     hashing, and redrawing the same frozen arrays skips the comparison too. ``gathered``: the previous gather's
     frozen source arrays ([] if any was not), the ``first`` it used, and its rows. ``table``: the same for the
-    compiled vertex stage's (rows, A) attribute table.
+    compiled vertex stage's (rows, A) attribute table; ``prims``: the same for the primitives as table rows.
     """
 
     def __init__(self) -> None:
         self.distinct: tuple = ([], [], None)
         self.gathered: tuple = ([], None, [])
         self.table: tuple = ([], None, None)
+        self.prims: tuple = ([], None, None)
 
 
 def distinct_vertices(attributes: dict[str, np.ndarray], cache: VertexCache) -> tuple[np.ndarray, np.ndarray] | None:
@@ -139,27 +152,32 @@ def distinct_vertices(attributes: dict[str, np.ndarray], cache: VertexCache) -> 
     if _same_frozen_arrays(last_arrays, arrays):
         return last_result              # the context's cached arrays of an unchanged redraw
     bits = [np.ascontiguousarray(a).reshape(n, -1).view(np.uint64) for a in arrays]
+    frozen = all(_is_frozen(a) for a in arrays)
     if len(last_bits) == len(bits) and all(x.shape == y.shape and np.array_equal(x, y)
                                            for x, y in zip(last_bits, bits)):
         result = last_result            # the same vertices as the previous draw (an animation frame)
     else:
-        with np.errstate(over="ignore"):    # the hash wraps by design (only matters with NUMBA_DISABLE_JIT=1)
-            first, inverse = _first_occurrences(np.concatenate(bits, axis=1))
+        first, inverse = _first_occurrences(tuple(bits))
         result = (first, inverse) if first.shape[0] <= DEDUP_MAX_FRACTION * n else None
-        last_bits = [b.copy() for b in bits]
-    cache.distinct = (arrays if all(_is_frozen(a) for a in arrays) else [], last_bits, result)
+        last_bits = bits if frozen else [b.copy() for b in bits]   # frozen arrays never change: no copy needed
+    cache.distinct = (arrays if frozen else [], last_bits, result)
     return result
 
 
 def _is_frozen(a: np.ndarray) -> bool:
-    """True for a read-only array owning its memory, such as the context's cached attribute arrays.
+    """True for a read-only array that no writable array reaches: one owning its memory, such as the context's
+    cached attribute arrays, or a read-only view of such an array (through read-only views only).
 
     tinygl.gl.draws creates each one, makes it read-only before handing it out and never writes to it
     again (a changed buffer gets a new array), so while such an array is alive its values do not change:
-    seeing the very same object again means seeing the same bits. An array without its own memory could
-    be the read-only view of something writable, so only owners qualify.
+    seeing the very same object again means seeing the same bits. A read-only view of writable memory, or of
+    memory that is not a numpy array, does not qualify.
     """
-    return not a.flags.writeable and a.base is None
+    while isinstance(a, np.ndarray) and not a.flags.writeable:
+        if a.base is None:
+            return True
+        a = a.base
+    return False
 
 
 def _same_frozen_arrays(last: list[np.ndarray], arrays: list[np.ndarray]) -> bool:
@@ -216,9 +234,18 @@ def _compiled_vertices(module: Any, table: np.ndarray, uarr: np.ndarray, width: 
     win, inv_w = np.empty((n, 3)), np.empty(n)
     inside, valid = np.empty(n, np.bool_), np.empty(n, np.bool_)
     with np.errstate(over="ignore", invalid="ignore"):   # only under NUMBA_DISABLE_JIT: invalid vertices, unused
-        _, outside = module.vertex_stage(table, uarr, viewport.kernel_params(), MAX_CLIP_COORD, position, varyings,
-                                         win, inv_w, inside, valid)
+        outside = module.vertex_stage(table, uarr, viewport.kernel_params(), MAX_CLIP_COORD, position, varyings,
+                                     win, inv_w, inside, valid)
     return Vertices(position, varyings, None, valid, projected=Projection(win, inv_w, inside, outside == 0))
+
+
+def primitive_rows(verts: Vertices, prims: np.ndarray, cache: VertexCache) -> np.ndarray:
+    """The primitives (P, k) as rows of the vertex tables (``verts.row[prims]`` when repeats were shaded once);
+    reused while the same frozen primitive array comes back with the same row map (an unchanged redraw)."""
+    row = verts.row
+    if row is None:
+        return prims
+    return _derived(cache, "prims", [prims], row, lambda: row[prims])
 
 
 def run_vertex_stage(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, n: int,
@@ -252,7 +279,9 @@ def run_vertex_stage(program: Program, attributes: dict[str, np.ndarray], unifor
     position = np.asarray(position, dtype=np.float64)
     table = pack_varyings(program.varying_layout, varyings, n)
     with np.errstate(invalid="ignore"):
-        valid = (np.abs(position) <= MAX_CLIP_COORD).all(axis=1)   # False for NaN and inf too
+        within = np.abs(position).reshape(n, 4) <= MAX_CLIP_COORD   # False for NaN and inf too
+    # A row's four bools (bytes 0 or 1) read as one uint32: all True is 0x01010101 (4x faster than .all(axis=1)).
+    valid = within.view(np.uint32).reshape(n) == 0x01010101
     if point_size is not None:
         point_size = np.asarray(point_size, dtype=np.float64).reshape(n)
     return Vertices(position, table, point_size, valid, row)
