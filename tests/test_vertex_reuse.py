@@ -51,3 +51,17 @@ def test_contexts_do_not_share_the_cache():
     mine, other = VertexCache(), VertexCache()
     first = distinct_vertices({"vPosition": pos}, mine)
     assert other.distinct[2] is None and distinct_vertices({"vPosition": pos}, other) is not first
+
+
+def test_repeats_are_found_across_attributes_of_different_widths():
+    """Rows equal in every attribute, bit for bit (so -0.0 is not 0.0), against numpy's unique rows."""
+    rng = np.random.default_rng(3)
+    n = 8 * DEDUP_MIN_VERTICES
+    pos = rng.integers(0, 3, (n, 4)).astype(np.float64)
+    uv = rng.integers(0, 2, (n, 2)).astype(np.float64)
+    uv[::5, 0] = np.where(uv[::5, 0] == 0, -0.0, uv[::5, 0])
+    first, inverse = distinct_vertices({"vPosition": pos, "vTexCoord": uv}, VertexCache())
+    bits = np.concatenate([pos.view(np.uint64), uv.view(np.uint64)], axis=1)
+    unique, index = np.unique(bits, axis=0, return_index=True)
+    assert sorted(first.tolist()) == first.tolist() == sorted(index.tolist())
+    assert np.array_equal(bits[first[inverse]], bits)
