@@ -279,7 +279,7 @@ def run_vertex_stage(program: Program, attributes: dict[str, np.ndarray], unifor
     position = np.asarray(position, dtype=np.float64)
     table = pack_varyings(program.varying_layout, varyings, n)
     with np.errstate(invalid="ignore"):
-        within = np.abs(position).reshape(n, 4) <= MAX_CLIP_COORD   # False for NaN and inf too
+        within = np.ascontiguousarray(np.abs(position).reshape(n, 4) <= MAX_CLIP_COORD)   # False for NaN, inf
     # A row's four bools (bytes 0 or 1) read as one uint32: all True is 0x01010101 (4x faster than .all(axis=1)).
     valid = within.view(np.uint32).reshape(n) == 0x01010101
     if point_size is not None:
