@@ -123,8 +123,9 @@ class VertexCache:
     """What one context's vertex stage remembers between draws (never shared between contexts).
 
     ``distinct``: the previous call's frozen attribute arrays (kept alive, so identity cannot be reused; [] if
-    any was not frozen), copies of its attribute bits (for frozen arrays the arrays themselves: they never change), and its result: redrawing the same vertices skips the
-    hashing, and redrawing the same frozen arrays skips the comparison too. ``gathered``: the previous gather's
+    any was not frozen), copies of its attribute bits (of frozen arrays their own bits: they never change), and
+    its result: redrawing the same vertices skips the hashing, and redrawing the same frozen arrays skips the
+    comparison too. ``gathered``: the previous gather's
     frozen source arrays ([] if any was not), the ``first`` it used, and its rows. ``table``: the same for the
     compiled vertex stage's (rows, A) attribute table; ``prims``: the same for the primitives as table rows.
     """
