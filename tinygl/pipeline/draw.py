@@ -22,7 +22,7 @@ from tinygl.pipeline.ops import ops_codes
 from tinygl.pipeline.raster import (Fragments, early_depth_plane, primitive_chunks, rasterize_lines,
                                    rasterize_points, rasterize_triangles)
 from tinygl.core.state import RenderState
-from tinygl.pipeline.vertex import VertexCache, run_vertex_stage
+from tinygl.pipeline.vertex import VertexCache, primitive_rows, run_vertex_stage
 
 if TYPE_CHECKING:
     from tinygl.core.targets import RenderTarget
@@ -96,15 +96,14 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
         module = fused.program_module(program)
         uarr = fused.pack_uniforms(fused.uniform_layout(program.uniform_types), uniforms)
     lap("assemble")
-    verts = run_vertex_stage(program, attributes, uniforms, n, context.vertex_cache,
-                             (module, uarr) if compiled_vs else None)
-    if verts.row is not None:
-        prims = verts.row[prims]
-    prims = A.drop_invalid(prims, verts.valid)
-    lap("vertex")
     (dx, dy), (vx, vy) = state.sample_offset, state.viewport[:2]   # a sample's pass: the geometry moves by -offset
     viewport = Viewport.from_state((vx - dx, vy - dy, vw, vh), state.depth_range)
-    geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
+    verts = run_vertex_stage(program, attributes, uniforms, n, context.vertex_cache,
+                             (module, uarr) if compiled_vs else None, viewport)
+    prims = primitive_rows(verts, prims, context.vertex_cache)
+    prims = A.drop_invalid(prims, verts.valid)
+    lap("vertex")
+    geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport, verts.projected)
     lap("clip")
     if geo.prims.shape[0] == 0:
         return
