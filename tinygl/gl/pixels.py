@@ -5,7 +5,7 @@ colour mask and dither; readPixels reads the RGB565 default framebuffer back in 
 """
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -14,7 +14,6 @@ from tinygl.gl.arguments import as_glboolean, as_glclampf, as_glint
 from tinygl.gl.errors import ErrorState
 from tinygl.core.targets import RenderTarget
 from tinygl.gl.limits import MAX_READ_PIXELS
-from tinygl.gl.state import snapshot
 from tinygl.core.state import RenderState
 
 CLEAR_BITS = E.COLOR_BUFFER_BIT | E.DEPTH_BUFFER_BIT | E.STENCIL_BUFFER_BIT
@@ -26,7 +25,8 @@ PIXEL_STORE_DEFAULTS = {E.PACK_ALIGNMENT: 4, E.UNPACK_ALIGNMENT: 4, E.UNPACK_FLI
 class PixelCalls(ErrorState):
     """clearColor, clearDepth, clearStencil, clear, pixelStorei, readPixels."""
 
-    _state: RenderState  # state.FixedFunctionState: what clear's snapshot copies
+    _state: RenderState  # state.FixedFunctionState
+    _render_state: Callable[[], RenderState]  # state.FixedFunctionState: the snapshot clear hands the pipeline
     _clear_color: tuple[float, float, float, float]
     _clear_depth: float
     _clear_stencil: int  # stencil.StencilCalls
@@ -62,7 +62,7 @@ class PixelCalls(ErrorState):
             return None
         from tinygl.pipeline.ops import clear  # looked up per call: tests swap in a recorder
 
-        clear(target, snapshot(self._state), color, depth, stencil)
+        clear(target, self._render_state(), color, depth, stencil)  # state.FixedFunctionState
         return None
 
     def pixelStorei(self, pname: int, param: Any) -> None:

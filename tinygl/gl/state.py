@@ -1,7 +1,9 @@
 """The context's fixed-function state: enable/disable, viewport, scissor, depth, culling, polygon offset, blending.
 
-The setters validate as WebGL 1.0 does and write a live RenderState (tinygl.core.state); draws
-and clears hand the pipeline a copy of it (snapshot), so later calls never change a past draw.
+The setters validate as WebGL 1.0 does (against precomputed tables) and write a live RenderState
+(tinygl.core.state). A setter that changes a value bumps ``state_version`` and drops the cached
+snapshot; draws and clears hand the pipeline that snapshot (a copy made once per change, never
+mutated), so later calls never change a past draw and an unchanged state costs nothing to hand over.
 """
 from __future__ import annotations
 
@@ -26,6 +28,26 @@ CAP_FIELDS = {E.BLEND: "blend", E.CULL_FACE: "cull_face", E.DEPTH_TEST: "depth_t
               E.POLYGON_OFFSET_FILL: "polygon_offset_fill", E.SCISSOR_TEST: "scissor_test",
               E.STENCIL_TEST: "stencil_test", E.SAMPLE_ALPHA_TO_COVERAGE: "sample_alpha_to_coverage",
               E.SAMPLE_COVERAGE: "sample_coverage"}
+_DEPTH_FUNC_SET = frozenset(DEPTH_FUNCS)
+_CULL_MODES = frozenset((E.FRONT, E.BACK, E.FRONT_AND_BACK))
+_FRONT_FACES = frozenset((E.CW, E.CCW))
+_BLEND_EQUATION_SET = frozenset(BLEND_EQUATIONS)
+# WebGL 1.0 section 6.13: a constant-colour and a constant-alpha factor together in the RGB pair is INVALID_OPERATION.
+_CONSTANT_COLOR = frozenset((E.CONSTANT_COLOR, E.ONE_MINUS_CONSTANT_COLOR))
+_CONSTANT_ALPHA = frozenset((E.CONSTANT_ALPHA, E.ONE_MINUS_CONSTANT_ALPHA))
+
+
+def _blend_factor_error(src: int, dst: int) -> int:
+    """The error blendFuncSeparate records for one (source, destination) pair, or NO_ERROR."""
+    if src not in BLEND_FACTORS or dst not in BLEND_FACTORS or dst == E.SRC_ALPHA_SATURATE:
+        return E.INVALID_ENUM
+    return E.NO_ERROR
+
+
+# Every valid (src_rgb, dst_rgb) pair -> NO_ERROR or INVALID_OPERATION (the constant rule); pairs absent are invalid enums.
+_RGB_PAIRS = {(s, d): (E.INVALID_OPERATION if {s, d} & _CONSTANT_COLOR and {s, d} & _CONSTANT_ALPHA else E.NO_ERROR)
+              for s in BLEND_FACTORS for d in BLEND_FACTORS if _blend_factor_error(s, d) == E.NO_ERROR}
+_ALPHA_PAIRS = frozenset(_RGB_PAIRS)
 
 
 def snapshot(state: RenderState) -> RenderState:
@@ -33,21 +55,50 @@ def snapshot(state: RenderState) -> RenderState:
     return copy.copy(state)  # every field is immutable (ints, tuples, frozen StencilFace)
 
 
+def same_value(a: Any, b: Any) -> bool:
+    """a == b, telling -0.0 from 0.0 (getParameter returns the sign, so a change of it is a change)."""
+    if a != b:
+        return False
+    if type(a) is float:
+        return math.copysign(1.0, a) == math.copysign(1.0, b)
+    if type(a) is tuple:
+        return all(map(same_value, a, b))
+    return True
+
+
 class FixedFunctionState(ErrorState):
     """The state setters of WebGL 1.0 chapter 5.14.3 and isEnabled, over a live RenderState."""
 
     _state: RenderState
     _hint: int
+    state_version: int  # bumped by every change of the live RenderState
+    _snapshot: RenderState | None
 
     def _init_state(self, width: int, height: int) -> None:
         """WebGL's initial state, with viewport and scissor box covering the width x height drawing buffer."""
         self._state = RenderState(viewport=(0, 0, width, height), scissor_box=(0, 0, width, height))
         self._hint = E.DONT_CARE
+        self.state_version = 0
+        self._snapshot = None
 
-    def _set(self, **fields: Any) -> None:
-        """Update the live state; draws and clears hand the pipeline a copy (snapshot)."""
-        for name, value in fields.items():
-            setattr(self._state, name, value)
+    def _set(self, name: str, value: Any) -> None:
+        """Update one field of the live state; only a real change bumps the version and drops the snapshot."""
+        state = self._state
+        if not same_value(getattr(state, name), value):
+            setattr(state, name, value)
+            self._state_changed()
+
+    def _state_changed(self) -> None:
+        """The live state was just changed: a new version, and the next draw or clear takes a new snapshot."""
+        self.state_version += 1
+        self._snapshot = None
+
+    def _render_state(self) -> RenderState:
+        """The snapshot draws and clears hand the pipeline: made once per change of the state, never mutated."""
+        snap = self._snapshot
+        if snap is None:
+            snap = self._snapshot = snapshot(self._state)
+        return snap
 
     def enable(self, cap: int) -> None:
         """Turn a capability on (DEPTH_TEST, CULL_FACE, BLEND, SCISSOR_TEST, DITHER, POLYGON_OFFSET_FILL, ...)."""
@@ -59,11 +110,13 @@ class FixedFunctionState(ErrorState):
 
     def _set_cap(self, cap: int, on: bool) -> None:
         """enable / disable: a RenderState capability, or INVALID_ENUM."""
-        cap = as_glint(cap)
-        if cap in CAP_FIELDS:
-            self._set(**{CAP_FIELDS[cap]: on})
-        else:
-            self._record(E.INVALID_ENUM)
+        name = CAP_FIELDS.get(cap if type(cap) is int else as_glint(cap))
+        if name is None:
+            return self._record(E.INVALID_ENUM)
+        if getattr(self._state, name) != on:
+            setattr(self._state, name, on)
+            self._state_changed()
+        return None
 
     def isEnabled(self, cap: int) -> bool:
         """Whether a capability is on (INVALID_ENUM and False for a non-capability)."""
@@ -75,12 +128,16 @@ class FixedFunctionState(ErrorState):
 
     def _rect(self, x: int, y: int, width: int, height: int) -> tuple[int, int, int, int] | None:
         """A window rectangle argument, clamped to GLint range; a negative size is INVALID_VALUE (None)."""
-        x, y, width, height = (min(max(as_glint(0 if isinstance(v, float) and not math.isfinite(v) else v),
-                                       INT32_MIN), INT32_MAX) for v in (x, y, width, height))  # WebIDL: NaN, inf -> 0
-        if width < 0 or height < 0:
+        rect = (x, y, width, height)
+        if not (type(x) is int and type(y) is int and type(width) is int and type(height) is int):
+            rect = tuple(as_glint(0 if isinstance(v, float) and not math.isfinite(v) else v)  # WebIDL: NaN, inf -> 0
+                         for v in rect)
+        if not all(INT32_MIN <= v <= INT32_MAX for v in rect):
+            rect = tuple(min(max(v, INT32_MIN), INT32_MAX) for v in rect)
+        if rect[2] < 0 or rect[3] < 0:
             self._record(E.INVALID_VALUE)
             return None
-        return x, y, width, height
+        return rect  # type: ignore[return-value]
 
     def viewport(self, x: int, y: int, width: int, height: int) -> None:
         """Map NDC to window rectangle (x, y, width, height); sizes clamp to MAX_VIEWPORT_DIMS, x/y to the bounds range."""
@@ -88,61 +145,62 @@ class FixedFunctionState(ErrorState):
         if rect is not None:
             lo, hi = VIEWPORT_BOUNDS
             x, y, w, h = rect
-            self._set(viewport=(min(max(x, lo), hi), min(max(y, lo), hi), min(w, MAX_VIEWPORT), min(h, MAX_VIEWPORT)))
+            self._set("viewport", (min(max(x, lo), hi), min(max(y, lo), hi), min(w, MAX_VIEWPORT), min(h, MAX_VIEWPORT)))
 
     def scissor(self, x: int, y: int, width: int, height: int) -> None:
         """Set the scissor box (used while SCISSOR_TEST is enabled)."""
         rect = self._rect(x, y, width, height)
         if rect is not None:
-            self._set(scissor_box=rect)
-
+            self._set("scissor_box", rect)
 
     def depthFunc(self, func: int) -> None:
         """The depth test's comparison (all eight: NEVER, LESS, EQUAL, LEQUAL, GREATER, NOTEQUAL, GEQUAL, ALWAYS)."""
         func = as_glint(func)
-        if func not in DEPTH_FUNCS:
+        if func not in _DEPTH_FUNC_SET:
             return self._record(E.INVALID_ENUM)
-        return self._set(depth_func=func)
+        return self._set("depth_func", func)
 
     def depthMask(self, flag: bool) -> None:
         """Whether fragments write depth."""
-        self._set(depth_mask=as_glboolean(flag))
+        self._set("depth_mask", as_glboolean(flag))
 
     def depthRange(self, z_near: float, z_far: float) -> None:
         """Window depth range, each end clamped to [0, 1]; near > far is INVALID_OPERATION (WebGL 1.0 section 6.12)."""
-        n, f = as_glclampf(z_near), as_glclampf(z_far)
-        if as_glfloat(z_near) > as_glfloat(z_far):
+        near, far = as_glfloat(z_near), as_glfloat(z_far)
+        if near > far:
             return self._record(E.INVALID_OPERATION)
-        return self._set(depth_range=(n, f))
+        return self._set("depth_range", (as_glclampf(near), as_glclampf(far)))
 
     def colorMask(self, r: bool, g: bool, b: bool, a: bool) -> None:
         """Which colour channels fragments and clear() write."""
-        self._set(color_mask=(as_glboolean(r), as_glboolean(g), as_glboolean(b), as_glboolean(a)))
+        self._set("color_mask", (as_glboolean(r), as_glboolean(g), as_glboolean(b), as_glboolean(a)))
 
     def cullFace(self, mode: int) -> None:
         """Which faces CULL_FACE removes: FRONT, BACK or FRONT_AND_BACK."""
         mode = as_glint(mode)
-        if mode not in (E.FRONT, E.BACK, E.FRONT_AND_BACK):
+        if mode not in _CULL_MODES:
             return self._record(E.INVALID_ENUM)
-        return self._set(cull_face_mode=mode)
+        return self._set("cull_face_mode", mode)
 
     def frontFace(self, mode: int) -> None:
         """Which winding is front-facing: CCW (default) or CW."""
         mode = as_glint(mode)
-        if mode not in (E.CW, E.CCW):
+        if mode not in _FRONT_FACES:
             return self._record(E.INVALID_ENUM)
-        return self._set(front_face=mode)
+        return self._set("front_face", mode)
 
     def lineWidth(self, width: float) -> None:
         """Stored as given (positive); lines rasterize at width 1 (ALIASED_LINE_WIDTH_RANGE is [1, 1])."""
         width = as_glfloat(width)
         if not width > 0:  # also NaN
             return self._record(E.INVALID_VALUE)
-        return self._set(line_width=width)
+        return self._set("line_width", width)
 
     def polygonOffset(self, factor: float, units: float) -> None:
         """Depth offset factor * max slope + units * r for filled triangles when POLYGON_OFFSET_FILL is on (NaN -> 0)."""
-        self._set(polygon_offset_factor=as_finite_glfloat(factor), polygon_offset_units=as_finite_glfloat(units))
+        factor, units = as_finite_glfloat(factor), as_finite_glfloat(units)
+        self._set("polygon_offset_factor", factor)
+        self._set("polygon_offset_units", units)
 
     def blendFunc(self, sfactor: int, dfactor: int) -> None:
         """Source and destination factors for RGB and alpha."""
@@ -150,16 +208,19 @@ class FixedFunctionState(ErrorState):
 
     def blendFuncSeparate(self, src_rgb: int, dst_rgb: int, src_alpha: int, dst_alpha: int) -> None:
         """Blend factors, RGB and alpha separately (ES 2.0 section 4.1.6 plus WebGL 1.0 section 6.13's constant rule)."""
-        factors = tuple(as_glint(f) for f in (src_rgb, dst_rgb, src_alpha, dst_alpha))
-        if any(f not in BLEND_FACTORS for f in factors) or E.SRC_ALPHA_SATURATE in factors[1::2]:
+        rgb = (as_glint(src_rgb), as_glint(dst_rgb))
+        alpha = (as_glint(src_alpha), as_glint(dst_alpha))
+        error = _RGB_PAIRS.get(rgb, E.INVALID_ENUM)
+        if error == E.INVALID_ENUM or alpha not in _ALPHA_PAIRS:
             return self._record(E.INVALID_ENUM)
-        constant_color = {E.CONSTANT_COLOR, E.ONE_MINUS_CONSTANT_COLOR}
-        constant_alpha = {E.CONSTANT_ALPHA, E.ONE_MINUS_CONSTANT_ALPHA}
-        rgb = set(factors[:2])
-        if (rgb & constant_color) and (rgb & constant_alpha):
-            return self._record(E.INVALID_OPERATION)
-        return self._set(blend_src_rgb=factors[0], blend_dst_rgb=factors[1],
-                         blend_src_alpha=factors[2], blend_dst_alpha=factors[3])
+        if error != E.NO_ERROR:
+            return self._record(error)
+        state = self._state
+        if (state.blend_src_rgb, state.blend_dst_rgb, state.blend_src_alpha, state.blend_dst_alpha) != rgb + alpha:
+            state.blend_src_rgb, state.blend_dst_rgb = rgb
+            state.blend_src_alpha, state.blend_dst_alpha = alpha
+            self._state_changed()
+        return None
 
     def blendEquation(self, mode: int) -> None:
         """Blend equation for RGB and alpha: FUNC_ADD, FUNC_SUBTRACT or FUNC_REVERSE_SUBTRACT."""
@@ -168,14 +229,15 @@ class FixedFunctionState(ErrorState):
     def blendEquationSeparate(self, mode_rgb: int, mode_alpha: int) -> None:
         """Blend equations, RGB and alpha separately."""
         mode_rgb, mode_alpha = as_glint(mode_rgb), as_glint(mode_alpha)
-        if mode_rgb not in BLEND_EQUATIONS or mode_alpha not in BLEND_EQUATIONS:
+        if mode_rgb not in _BLEND_EQUATION_SET or mode_alpha not in _BLEND_EQUATION_SET:
             return self._record(E.INVALID_ENUM)
-        return self._set(blend_equation_rgb=mode_rgb, blend_equation_alpha=mode_alpha)
+        self._set("blend_equation_rgb", mode_rgb)
+        self._set("blend_equation_alpha", mode_alpha)
+        return None
 
     def blendColor(self, r: float, g: float, b: float, a: float) -> None:
         """The constant colour of the CONSTANT_* blend factors, clamped to [0, 1]."""
-        self._set(blend_color=(as_glclampf(r), as_glclampf(g), as_glclampf(b), as_glclampf(a)))
-
+        self._set("blend_color", (as_glclampf(r), as_glclampf(g), as_glclampf(b), as_glclampf(a)))
 
     def hint(self, target: int, mode: int) -> None:
         """GENERATE_MIPMAP_HINT (DONT_CARE, FASTEST, NICEST): remembered for getParameter, no effect."""
@@ -188,5 +250,6 @@ class FixedFunctionState(ErrorState):
     def sampleCoverage(self, value: float, invert: bool) -> None:
         """Accepted state only: stored for getParameter, but with no multisample buffer (SAMPLE_BUFFERS 0) the
         coverage mask has no effect on rendering, as ES 2.0 section 4.1.3 specifies."""
-        self._set(sample_coverage_value=as_glclampf(value), sample_coverage_invert=as_glboolean(invert))
-
+        value, invert = as_glclampf(value), as_glboolean(invert)
+        self._set("sample_coverage_value", value)
+        self._set("sample_coverage_invert", invert)

@@ -6,6 +6,7 @@ Each call validates as WebGL 1.0 does and replaces the face's StencilFace in the
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Callable
 
 from tinygl.core import enums as E
 from tinygl.core.state import RenderState, StencilFace
@@ -23,6 +24,7 @@ class StencilCalls(ErrorState):
 
     _state: RenderState
     _clear_stencil: int
+    _state_changed: Callable[[], None]  # state.FixedFunctionState
 
     def _init_stencil(self) -> None:
         """clearStencil's value starts at 0 (the faces' defaults are StencilFace's)."""
@@ -33,8 +35,12 @@ class StencilCalls(ErrorState):
         names = FACES.get(face)
         if names is None:
             return self._record(E.INVALID_ENUM)
+        state = self._state
         for name in names:
-            setattr(self._state, name, replace(getattr(self._state, name), **fields))
+            old = getattr(state, name)
+            if any(getattr(old, key) != value for key, value in fields.items()):
+                setattr(state, name, replace(old, **fields))
+                self._state_changed()  # state.FixedFunctionState
         return None
 
     def stencilFunc(self, func: int, ref: int, mask: int) -> None:
