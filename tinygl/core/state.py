@@ -64,3 +64,14 @@ class RenderState:
     # Set by the draw from the program, not by the user: the fragment shader cannot discard, so the
     # rasterizer may run the exact depth test before shading (raster._early_depth).
     fragment_never_discards: bool = False
+
+
+class FrozenUniforms(dict):
+    """A draw's uniform table (name -> value) that cannot change once made: the context makes a new one after
+    each uniform set or relink, so the pipeline may key what it derives from the table (the packed float64
+    array of a compiled program) on the table itself."""
+
+    def _frozen(self, *args: object, **kwargs: object) -> None:
+        raise TypeError("a draw's uniform table is read-only (set uniforms through the context)")
+
+    __setitem__ = __delitem__ = __ior__ = clear = pop = popitem = setdefault = update = _frozen  # type: ignore[assignment]

@@ -5,7 +5,7 @@ WebGL 1.0 validation around it (section 5.14.5: a buffer keeps the first target 
 """
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
@@ -24,6 +24,7 @@ class BufferObjects(ErrorState):
 
     _bindings: dict[int, B.Buffer | None]
     _attribs: list[VertexAttrib]  # vertex_arrays.VertexArrays: deleteBuffer detaches pointers to the buffer
+    _vertices_changed: Callable[[], None]  # vertex_arrays.VertexArrays: a buffer's store changed
 
     def _init_buffers(self) -> None:
         """Nothing bound to ARRAY_BUFFER or ELEMENT_ARRAY_BUFFER."""
@@ -58,6 +59,7 @@ class BufferObjects(ErrorState):
             return
         buffer.deleted = True
         buffer.version += 1
+        self._vertices_changed()
         for target, bound in self._bindings.items():
             if bound is buffer:
                 self._bindings[target] = None
@@ -100,6 +102,7 @@ class BufferObjects(ErrorState):
         buffer.data = bytearray(size) if payload is None else bytearray(payload)
         buffer.usage = usage
         buffer.version += 1
+        self._vertices_changed()
         return None
 
     def bufferSubData(self, target: int, offset: int, data: Any) -> None:
@@ -115,6 +118,7 @@ class BufferObjects(ErrorState):
             return self._record(E.INVALID_VALUE)
         buffer.data[offset:offset + len(payload)] = payload
         buffer.version += 1
+        self._vertices_changed()
         return None
 
     def getBufferParameter(self, target: int, pname: int) -> int | None:

@@ -4,8 +4,18 @@ A draw validates as WebGL 1.0 does (sections 6.4-6.5: no out-of-bounds array rea
 the attributes the program reads for the vertices the primitive stream uses (tinygl.gl.buffers; the
 latest decode of each attribute is kept and reused while its buffer and pointer are unchanged), and
 calls ``tinygl.pipeline.draw.draw`` with relative indices and a snapshot of the fixed-function state.
+
+What a draw derives from the context's state is kept in a draw plan and reused while the version
+counters it was made under are unchanged: the validated attribute arrays (vertex_version: pointers,
+current values, buffer stores, the bound VAO), the uniform table (the program, its link generation and
+uniform_version), the state snapshot (state_version), the primitive stream (the element buffer's
+version) and the stencil rule's verdict. Every mutation bumps its counter, so a plan is never stale;
+the checks that depend on something unversioned (an incomplete framebuffer object, textures bound to
+samplers) run on every draw.
 """
 from __future__ import annotations
+
+from typing import Any, Callable
 
 import numpy as np
 
@@ -15,9 +25,9 @@ from tinygl.gl.arguments import as_glint
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import MAX_DRAW_VERTICES
 from tinygl.gl.program import PER_VERTEX_WIDTHS, Program
-from tinygl.gl.state import snapshot
 from tinygl.gl.vertex_arrays import VertexAttrib
-from tinygl.core.state import RenderState
+from tinygl.core.state import FrozenUniforms, RenderState
+from tinygl.core.targets import RenderTarget
 
 MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_STRIP, E.TRIANGLE_FAN)
 
@@ -25,12 +35,22 @@ MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_S
 class DrawCalls(ErrorState):
     """drawArrays and drawElements over the context's vertex arrays, current program and state."""
 
-    _state: RenderState  # state.FixedFunctionState
     _bindings: dict[int, B.Buffer | None]  # buffer_objects.BufferObjects: the ELEMENT_ARRAY_BUFFER
     _attribs: list[VertexAttrib]  # vertex_arrays.VertexArrays
     _program: Program | None  # program_objects.ProgramObjects
+    vertex_version: int  # vertex_arrays.VertexArrays
+    uniform_version: int  # uniforms.UniformCalls
+    _render_state: Callable[[], RenderState]  # state.FixedFunctionState: the snapshot of the live state
+    _bound_target: Callable[[], RenderTarget | None]  # framebuffer_objects.FramebufferObjects
     # This context's tinygl.pipeline.draw.DrawContext (vertex reuse cache, stage timing), made on the first draw.
     pipeline = None
+    # The draw plan's parts: each (key, value), reused while its key (the versions it was made under) matches.
+    _covered: tuple | None = None  # (program, generation, vertex_version, vertices, instances) of the last valid check
+    _rows: tuple | None = None  # (program, generation, vertex_version, first, count) -> per-vertex attribute arrays
+    _uniform_plan: tuple | None = None  # (program, generation, uniform_version) -> (frozen uniform table, samplers?)
+    _stencil_plan: tuple | None = None  # (state snapshot, stencil bits) whose faces agree
+    _sequence: np.ndarray | None = None  # 0..n-1 read-only: drawArrays' primitive stream
+    _elements: tuple | None = None  # (buffer, version, type, offset, count) -> (relative indices, lo, hi)
 
     def drawArrays(self, mode: int, first: int, count: int) -> None:
         """Draw vertices first..first+count-1 as primitives of mode."""
@@ -55,7 +75,16 @@ class DrawCalls(ErrorState):
             return None
         if count > MAX_DRAW_VERTICES:
             return self._record(E.OUT_OF_MEMORY)
-        return self._draw(program, mode, first, count, np.arange(count, dtype=np.int64), instances)
+        return self._draw(program, mode, first, count, self._arange(count), instances)
+
+    def _arange(self, count: int) -> np.ndarray:
+        """0..count-1 as read-only int64, the same array while count repeats (the pipeline then reuses its assembly)."""
+        seq = self._sequence
+        if seq is None or seq.shape[0] != count:
+            seq = np.arange(count, dtype=np.int64)
+            seq.flags.writeable = False
+            self._sequence = seq
+        return seq
 
     def _draw_elements(self, mode: int, count: int, type: int, offset: int, instances: int | None) -> None:
         """drawElements, or with ``instances`` drawElementsInstancedANGLE."""
@@ -76,11 +105,25 @@ class DrawCalls(ErrorState):
             return None
         if count > MAX_DRAW_VERTICES:
             return self._record(E.OUT_OF_MEMORY)
-        indices = B.decode_indices(elements.data, index_dtypes[gl_type], offset, count)
-        lo, hi = (int(indices.min()), int(indices.max())) if count else (0, -1)
+        relative, lo, hi = self._element_stream(elements, index_dtypes[gl_type], gl_type, offset, count)
         if not self._attribs_cover(program, hi + 1, instances) or count == 0 or instances == 0:
             return None
-        return self._draw(program, mode, lo, hi - lo + 1, indices - lo, instances)
+        return self._draw(program, mode, lo, hi - lo + 1, relative, instances)
+
+    def _element_stream(self, elements: B.Buffer, dtype: np.dtype, gl_type: int, offset: int,
+                        count: int) -> tuple[np.ndarray, int, int]:
+        """The indices relative to their smallest (read-only int64), the smallest and the largest; decoded again
+        only when the element buffer's store (its version) or the range read changed."""
+        key = (elements, elements.version, gl_type, offset, count)
+        cached = self._elements
+        if cached is not None and cached[0] == key:
+            return cached[1]
+        indices = B.decode_indices(elements.data, dtype, offset, count)
+        lo, hi = (int(indices.min()), int(indices.max())) if count else (0, -1)
+        relative = indices - lo
+        relative.flags.writeable = False
+        self._elements = (key, (relative, lo, hi))
+        return relative, lo, hi
 
     def _draw_program(self) -> Program | None:
         """The current program, or INVALID_OPERATION when there is none (or it no longer links)."""
@@ -93,7 +136,11 @@ class DrawCalls(ErrorState):
         """WebGL 1.0 section 6.5: every enabled array needs a buffer, and those the program reads must
         hold ``vertices`` vertices (an instanced array: ceil(instances / divisor) elements); otherwise
         INVALID_OPERATION (never an out-of-bounds read). An instanced draw also needs one enabled array the
-        program reads with divisor 0 (ANGLE_instanced_arrays in WebGL)."""
+        program reads with divisor 0 (ANGLE_instanced_arrays in WebGL). A success is remembered for the same
+        program, vertex state and counts."""
+        key = (program, program.generation, self.vertex_version, vertices, instances)
+        if self._covered == key:
+            return True
         used = set(program.attrib_locations.values())
         per_vertex = False
         for index, attrib in enumerate(self._attribs):
@@ -111,7 +158,44 @@ class DrawCalls(ErrorState):
         if instances is not None and not per_vertex:
             self._record(E.INVALID_OPERATION)
             return False
+        self._covered = key
         return True
+
+    def _stencil_ok(self, state: RenderState, target: RenderTarget) -> bool:
+        """WebGL's stencil rule (stencil.StencilCalls._stencil_faces_agree) for this snapshot and target's plane,
+        remembered while both stay the same."""
+        bits = 8 if target.has_stencil else 0
+        if self._stencil_plan is not None and self._stencil_plan[0] is state and self._stencil_plan[1] == bits:
+            return True
+        if not self._stencil_faces_agree(bits):
+            return False
+        self._stencil_plan = (state, bits)
+        return True
+
+    def _vertex_rows(self, program: Program, first: int, count: int) -> dict[str, np.ndarray]:
+        """Vertices first..first+count-1 of every attribute the program reads per vertex (divisor 0, or a
+        disabled array's current value), remade only when the vertex state or the range changed."""
+        key = (program, program.generation, self.vertex_version, first, count)
+        if self._rows is not None and self._rows[0] == key:
+            return self._rows[1]
+        assert program.vertex is not None
+        attributes = program.vertex.attributes
+        rows = {name: _attribute_rows(self._attribs[location], PER_VERTEX_WIDTHS[attributes[name]], first, count)
+                for name, location in program.attrib_locations.items()
+                if not (self._attribs[location].enabled and self._attribs[location].divisor)}
+        self._rows = (key, rows)
+        return rows
+
+    def _uniform_table(self, program: Program) -> tuple[FrozenUniforms, bool]:
+        """The program's uniform values as the pipeline gets them, a frozen copy (read-only arrays: GLSL uniforms
+        are read-only) remade only after a uniform set or a relink, and whether any of them is a sampler."""
+        key = (program, program.generation, self.uniform_version)
+        if self._uniform_plan is not None and self._uniform_plan[0] == key:
+            return self._uniform_plan[1]
+        table = FrozenUniforms({name: _read_only_copy(v) for name, v in program.uniform_values.items()})
+        samplers = any(t.kind == "sampler" for t in program.uniform_types.values())
+        self._uniform_plan = (key, (table, samplers))
+        return table, samplers
 
     def _draw(self, program: Program, mode: int, first: int, count: int, indices: np.ndarray,
               instances: int | None = None) -> None:
@@ -120,35 +204,45 @@ class DrawCalls(ErrorState):
         per instance for an instanced draw (an array with divisor d gives every vertex its element i // d)."""
         assert program.vertex is not None
         target = self._bound_target()
-        if target is None or not self._stencil_faces_agree(8 if target.has_stencil else 0):
+        if target is None:
             return None
-        per_vertex = {name: _attribute_rows(self._attribs[location], PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
-                                            first, count)
-                      for name, location in program.attrib_locations.items()
-                      if not (self._attribs[location].enabled and self._attribs[location].divisor)}
-        uniforms = {name: np.copy(v) if isinstance(v, np.ndarray) else v
-                    for name, v in program.uniform_values.items()}
-        if not self._sampler_uniforms(program, uniforms):  # textures.TextureCalls: units -> bound textures
+        state = self._render_state()
+        if not self._stencil_ok(state, target):
             return None
+        per_vertex = self._vertex_rows(program, first, count)
+        uniforms, samplers = self._uniform_table(program)
+        if samplers:  # textures.TextureCalls: units -> bound textures, looked up at every draw
+            uniforms = dict(uniforms)
+            if not self._sampler_uniforms(program, uniforms):
+                return None
         from tinygl.pipeline.draw import DrawContext, draw  # looked up per call: tests swap in a recorder
 
         if self.pipeline is None:
             self.pipeline = DrawContext()
         for instance in range(instances or 1):
-            attributes = dict(per_vertex)
-            for name, location in program.attrib_locations.items():
-                attrib = self._attribs[location]
-                if name not in attributes:  # instanced: this instance's element for every vertex
-                    element = _attribute_rows(attrib, PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
-                                              instance // attrib.divisor, 1)
-                    attributes[name] = np.repeat(element, count, axis=0)
+            attributes = per_vertex
+            if instances is not None:
+                attributes = dict(per_vertex)
+                for name, location in program.attrib_locations.items():
+                    attrib = self._attribs[location]
+                    if name not in attributes:  # instanced: this instance's element for every vertex
+                        element = _attribute_rows(attrib, PER_VERTEX_WIDTHS[program.vertex.attributes[name]],
+                                                  instance // attrib.divisor, 1)
+                        attributes[name] = np.repeat(element, count, axis=0)
             try:
-                draw(program, attributes, uniforms, mode, indices, snapshot(self._state), target,
-                     context=self.pipeline)
+                draw(program, attributes, uniforms, mode, indices, state, target, context=self.pipeline)
             except MemoryError:  # GL lets any command fail so; what was drawn before the failure stays drawn
                 self._record(E.OUT_OF_MEMORY)
                 return None
         return None
+
+
+def _read_only_copy(value: Any) -> Any:
+    """A uniform value for one plan: arrays copied and made read-only, scalars as they are."""
+    if isinstance(value, np.ndarray):
+        value = np.copy(value)
+        value.flags.writeable = False
+    return value
 
 
 def _attribute_rows(attrib: VertexAttrib, width: int, first: int, count: int) -> np.ndarray:

@@ -28,10 +28,6 @@ CAP_FIELDS = {E.BLEND: "blend", E.CULL_FACE: "cull_face", E.DEPTH_TEST: "depth_t
               E.POLYGON_OFFSET_FILL: "polygon_offset_fill", E.SCISSOR_TEST: "scissor_test",
               E.STENCIL_TEST: "stencil_test", E.SAMPLE_ALPHA_TO_COVERAGE: "sample_alpha_to_coverage",
               E.SAMPLE_COVERAGE: "sample_coverage"}
-_DEPTH_FUNC_SET = frozenset(DEPTH_FUNCS)
-_CULL_MODES = frozenset((E.FRONT, E.BACK, E.FRONT_AND_BACK))
-_FRONT_FACES = frozenset((E.CW, E.CCW))
-_BLEND_EQUATION_SET = frozenset(BLEND_EQUATIONS)
 # WebGL 1.0 section 6.13: a constant-colour and a constant-alpha factor together in the RGB pair is INVALID_OPERATION.
 _CONSTANT_COLOR = frozenset((E.CONSTANT_COLOR, E.ONE_MINUS_CONSTANT_COLOR))
 _CONSTANT_ALPHA = frozenset((E.CONSTANT_ALPHA, E.ONE_MINUS_CONSTANT_ALPHA))
@@ -145,7 +141,9 @@ class FixedFunctionState(ErrorState):
         if rect is not None:
             lo, hi = VIEWPORT_BOUNDS
             x, y, w, h = rect
-            self._set("viewport", (min(max(x, lo), hi), min(max(y, lo), hi), min(w, MAX_VIEWPORT), min(h, MAX_VIEWPORT)))
+            if not (lo <= x <= hi and lo <= y <= hi and w <= MAX_VIEWPORT and h <= MAX_VIEWPORT):
+                rect = (min(max(x, lo), hi), min(max(y, lo), hi), min(w, MAX_VIEWPORT), min(h, MAX_VIEWPORT))
+            self._set("viewport", rect)
 
     def scissor(self, x: int, y: int, width: int, height: int) -> None:
         """Set the scissor box (used while SCISSOR_TEST is enabled)."""
@@ -156,7 +154,7 @@ class FixedFunctionState(ErrorState):
     def depthFunc(self, func: int) -> None:
         """The depth test's comparison (all eight: NEVER, LESS, EQUAL, LEQUAL, GREATER, NOTEQUAL, GEQUAL, ALWAYS)."""
         func = as_glint(func)
-        if func not in _DEPTH_FUNC_SET:
+        if func not in DEPTH_FUNCS:
             return self._record(E.INVALID_ENUM)
         return self._set("depth_func", func)
 
@@ -178,14 +176,14 @@ class FixedFunctionState(ErrorState):
     def cullFace(self, mode: int) -> None:
         """Which faces CULL_FACE removes: FRONT, BACK or FRONT_AND_BACK."""
         mode = as_glint(mode)
-        if mode not in _CULL_MODES:
+        if mode not in (E.FRONT, E.BACK, E.FRONT_AND_BACK):
             return self._record(E.INVALID_ENUM)
         return self._set("cull_face_mode", mode)
 
     def frontFace(self, mode: int) -> None:
         """Which winding is front-facing: CCW (default) or CW."""
         mode = as_glint(mode)
-        if mode not in _FRONT_FACES:
+        if mode not in (E.CW, E.CCW):
             return self._record(E.INVALID_ENUM)
         return self._set("front_face", mode)
 
@@ -229,7 +227,7 @@ class FixedFunctionState(ErrorState):
     def blendEquationSeparate(self, mode_rgb: int, mode_alpha: int) -> None:
         """Blend equations, RGB and alpha separately."""
         mode_rgb, mode_alpha = as_glint(mode_rgb), as_glint(mode_alpha)
-        if mode_rgb not in _BLEND_EQUATION_SET or mode_alpha not in _BLEND_EQUATION_SET:
+        if mode_rgb not in BLEND_EQUATIONS or mode_alpha not in BLEND_EQUATIONS:
             return self._record(E.INVALID_ENUM)
         self._set("blend_equation_rgb", mode_rgb)
         self._set("blend_equation_alpha", mode_alpha)

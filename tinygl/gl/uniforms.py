@@ -11,16 +11,31 @@ from typing import Any
 import numpy as np
 
 from tinygl.core import enums as E
-from tinygl.gl.arguments import as_float_array, as_glboolean, round_to_glfloat
+from tinygl.gl.arguments import as_float_array, as_glboolean, as_glfloat, round_to_glfloat
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import MAX_TEXTURE_UNITS
 from tinygl.gl.program import Program, UniformLocation
+
+
+def _plain_number(v: Any) -> bool:
+    """A float, or an int float64 holds exactly: what the uniform{n}{f,i} fast path converts without numpy."""
+    return type(v) is float or (type(v) is int and -(1 << 53) <= v <= 1 << 53)
+
+
+_SCALAR_OF_KIND = {"float": float, "int": int, "bool": bool, "sampler": int}  # as GLSLType.coerce stores them
+
+
+def _glint_value(x: float | int) -> float:
+    """WebGL's ToInt32 of one number as the setters store it: truncated toward zero, NaN and infinities -> 0."""
+    v = float(x)
+    return float(int(v)) if v - v == 0.0 else 0.0  # v - v is NaN for NaN and +-inf
 
 
 class UniformCalls(ErrorState):
     """Setting and reading the uniforms of the current program through WebGLUniformLocations."""
 
     _program: Program | None  # program_objects.ProgramObjects: uniform setters write the current program
+    uniform_version = 0  # bumped by every uniform set (draw plans compare it; linking bumps the program's generation)
 
     def _uniform_target(self, location: UniformLocation | None) -> UniformLocation | None:
         """The location if it belongs to the current program's current link; records INVALID_OPERATION if not."""
@@ -36,6 +51,12 @@ class UniformCalls(ErrorState):
 
     def _set_uniform(self, location: UniformLocation | None, kind: str, n: int, values: Any) -> None:
         """Set a uniform from n values given to uniform{n}{f,i}[v]; the setter's kind and size must fit the type."""
+        if type(values) is tuple and len(values) == n and all(map(_plain_number, values)):
+            return self._set_scalars(location, kind, values)
+        return self._set_values(location, kind, n, values)
+
+    def _set_values(self, location: UniformLocation | None, kind: str, n: int, values: Any) -> None:
+        """_set_uniform through numpy: any array-like of values (also several elements of an array uniform)."""
         flat = as_float_array(values)
         location = self._uniform_target(location)
         if location is None:
@@ -60,8 +81,33 @@ class UniformCalls(ErrorState):
             rows = flat.reshape(-1, n)[:gtype.length - location.index]
             array[location.index:location.index + len(rows)] = rows if n > 1 else rows[:, 0]
             location.program.uniform_values[location.name] = array
+            self.uniform_version += 1
             return None
         location.program.uniform_values[location.name] = gtype.coerce(flat)
+        self.uniform_version += 1
+        return None
+
+    def _set_scalars(self, location: UniformLocation | None, kind: str, values: tuple) -> None:
+        """_set_uniform for uniform{n}{f,i}'s n plain Python numbers: the same checks and stored values, no numpy
+        on the way except the vector a vecN/ivecN/bvecN uniform stores."""
+        location = self._uniform_target(location)
+        if location is None:
+            return None
+        n, gtype = len(values), location.type
+        if gtype.length:  # one element of an array uniform
+            return self._set_values(location, kind, n, values)
+        fits = gtype.setter_size == n and gtype.kind != "mat" and (
+            gtype.kind == "bool" or (gtype.kind == "float") == (kind == "f"))
+        if not fits:
+            return self._record(E.INVALID_OPERATION)
+        if gtype.kind == "sampler" and not 0 <= values[0] < MAX_TEXTURE_UNITS:
+            return self._record(E.INVALID_VALUE)
+        flat = [as_glfloat(v) for v in values] if kind == "f" else [_glint_value(v) for v in values]
+        if gtype.kind == "bool":
+            flat = [v != 0 for v in flat]
+        value = _SCALAR_OF_KIND[gtype.kind](flat[0]) if gtype.components == 1 else gtype.coerce(flat)
+        location.program.uniform_values[location.name] = value
+        self.uniform_version += 1
         return None
 
     def _set_matrix(self, location: UniformLocation | None, n: int, transpose: bool, values: Any) -> None:
@@ -84,8 +130,10 @@ class UniformCalls(ErrorState):
             return self._record(E.INVALID_VALUE)
         if location.type.kind != "mat" or location.type.setter_size != n or arr.size != n * n:
             return self._record(E.INVALID_OPERATION)
-        columns = round_to_glfloat(arr).reshape(n, n)  # columns[j] is column j
-        location.program.uniform_values[location.name] = columns.T.copy()
+        if not (isinstance(values, np.ndarray) and values.dtype == np.float32):  # float32 needs no rounding
+            arr = round_to_glfloat(arr)
+        location.program.uniform_values[location.name] = arr.reshape(n, n).T.copy()  # row j of the reshape: column j
+        self.uniform_version += 1
         return None
 
     def uniform1f(self, location: UniformLocation | None, x: float) -> None:

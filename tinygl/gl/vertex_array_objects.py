@@ -8,7 +8,7 @@ for every vertex (WebGL 1 has no gl_InstanceID).
 """
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Callable
 
 from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glint
@@ -39,6 +39,7 @@ class VertexArrayObjects(ErrorState):
     _attribs: list[VertexAttrib]
     _bindings: dict[int, Any]
     _vao: VertexArrayObject | None
+    _vertices_changed: Callable[[], None]  # vertex_arrays.VertexArrays
 
     def _init_vertex_array_objects(self) -> None:
         """The default vertex array object is bound: it is the context's own attribute list."""
@@ -60,6 +61,7 @@ class VertexArrayObjects(ErrorState):
         self._attribs = new.attribs
         self._bindings[E.ELEMENT_ARRAY_BUFFER] = new.element_buffer
         self._vao = vao
+        self._vertices_changed()  # vertex_arrays.VertexArrays
 
     def _delete_vertex_array(self, vao: VertexArrayObject | None) -> None:
         """deleteVertexArrayOES: deleting the bound one binds the default VAO."""
@@ -74,7 +76,9 @@ class VertexArrayObjects(ErrorState):
         index, divisor = as_glint(index), as_glint(divisor)
         if not 0 <= index < MAX_VERTEX_ATTRIBS or divisor < 0:
             return self._record(E.INVALID_VALUE)
-        self._attribs[index].divisor = divisor
+        if self._attribs[index].divisor != divisor:
+            self._attribs[index].divisor = divisor
+            self._vertices_changed()  # vertex_arrays.VertexArrays
         return None
 
 

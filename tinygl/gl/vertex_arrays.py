@@ -42,9 +42,17 @@ class VertexArrays(ErrorState):
     _attribs: list[VertexAttrib]
     _bindings: dict[int, B.Buffer | None]  # buffer_objects.BufferObjects: the ARRAY_BUFFER a pointer captures
 
+    vertex_version: int  # bumped by every change of what draws read as vertices (pointers, values, buffers, VAO)
+
     def _init_vertex_arrays(self) -> None:
         """MAX_VERTEX_ATTRIBS attributes, all disabled, with current value (0, 0, 0, 1)."""
         self._attribs = [VertexAttrib() for _ in range(MAX_VERTEX_ATTRIBS)]
+        self.vertex_version = 0
+
+    def _vertices_changed(self) -> None:
+        """An attribute pointer, current value, divisor, buffer store or the bound VAO changed: draw plans
+        made before are stale."""
+        self.vertex_version += 1
 
     def _attrib(self, index: int) -> VertexAttrib | None:
         """Attribute index, or INVALID_VALUE and None past MAX_VERTEX_ATTRIBS."""
@@ -76,21 +84,25 @@ class VertexArrays(ErrorState):
         buffer = self._bindings[E.ARRAY_BUFFER]
         if buffer is None and offset != 0:
             return self._record(E.INVALID_OPERATION)
-        attrib.buffer, attrib.size, attrib.type = buffer, size, gl_type
-        attrib.normalized, attrib.stride, attrib.offset = as_glboolean(normalized), stride, offset
+        pointer = (buffer, size, gl_type, as_glboolean(normalized), stride, offset)
+        if pointer != (attrib.buffer, attrib.size, attrib.type, attrib.normalized, attrib.stride, attrib.offset):
+            attrib.buffer, attrib.size, attrib.type, attrib.normalized, attrib.stride, attrib.offset = pointer
+            self._vertices_changed()
         return None
 
     def enableVertexAttribArray(self, index: int) -> None:
         """Read attribute index from its array pointer in draws."""
         attrib = self._attrib(index)
-        if attrib is not None:
+        if attrib is not None and not attrib.enabled:
             attrib.enabled = True
+            self._vertices_changed()
 
     def disableVertexAttribArray(self, index: int) -> None:
         """Read attribute index's current value (vertexAttrib*) in draws."""
         attrib = self._attrib(index)
-        if attrib is not None:
+        if attrib is not None and attrib.enabled:
             attrib.enabled = False
+            self._vertices_changed()
 
     def _set_current(self, index: int, values: Sequence[float]) -> None:
         """Attribute index's current value: values as GLfloats, the missing components from (0, 0, 0, 1)."""
@@ -98,6 +110,7 @@ class VertexArrays(ErrorState):
         if attrib is not None:
             filled = tuple(as_glfloat(v) for v in values) + B.ATTRIB_DEFAULT[len(values):]
             attrib.current = filled  # type: ignore[assignment]
+            self._vertices_changed()
 
     def vertexAttrib1f(self, index: int, x: float) -> None:
         """Current value (x, 0, 0, 1)."""
