@@ -86,7 +86,9 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
     times: dict[str, list[float]] = {k: [] for k in ("compiled", "compiled_cpu", "batch", "batch_cpu", "llvmpipe")}
     stage_samples = []
     for i in range(frames + WARMUP):  # frames alternate between the renderers, so load changes hit all three
-        gl.pipeline = DrawContext(stage_times={})
+        if gl.pipeline is None:  # kept across frames, as a program keeps its context (and the caches in it)
+            gl.pipeline = DrawContext()
+        gl.pipeline.stage_times = {}
         wall, cpu = _timed(lambda: compiled.render(compiled_scenes[i]))
         stages = gl.pipeline.stage_times
         b_wall, b_cpu = _timed(lambda: batch.render(batch_scenes[i]))

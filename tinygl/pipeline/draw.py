@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from time import perf_counter
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,7 +21,7 @@ from tinygl.pipeline.fragment import shade_and_write
 from tinygl.pipeline.ops import ops_codes
 from tinygl.pipeline.raster import (Fragments, early_depth_plane, primitive_chunks, rasterize_lines,
                                    rasterize_points, rasterize_triangles)
-from tinygl.core.state import RenderState
+from tinygl.core.state import FrozenUniforms, RenderState
 from tinygl.pipeline.vertex import VertexCache, run_vertex_stage
 
 if TYPE_CHECKING:
@@ -43,6 +43,66 @@ class DrawContext:
     # The fused path's last (state, target, its shape) and the ops codes built for them: reused while an equal
     # state draws into the same target (comparing two states costs a twentieth of building the codes).
     last_ops: tuple | None = None
+    # The last draw's (mode, read-only indices, N) and its (kind, prims): the same stream assembles once.
+    last_assembly: tuple | None = None
+    # The last program's (program, link generation) and its (compiled vs?, compiled fs?, module, uniform layout).
+    last_program: tuple | None = None
+    # The last (frozen uniform table, layout) and its packed float64 array (compiled shaders).
+    last_packed: tuple | None = None
+    # The last (viewport, depth range) and its clip.Viewport.
+    last_viewport: tuple | None = None
+
+    def assemble(self, mode: int, indices: np.ndarray, n: int) -> tuple[str, np.ndarray]:
+        """assemble_primitives(mode, indices), checking (when a primitive is complete) every id lies in 0..n-1
+        (ValueError if not);
+        reused while the same read-only indices array comes back for the same mode and N."""
+        last = self.last_assembly
+        if last is not None and last[1] is indices and last[0] == mode and last[2] == n:
+            return last[3]
+        ids = np.asarray(indices, dtype=np.int64).reshape(-1)
+        assembled = A.assemble_primitives(mode, ids)
+        if assembled[1].shape[0]:
+            lo, hi = int(ids.min()), int(ids.max())
+            if lo < 0 or hi >= n:
+                raise ValueError(f"draw: vertex ids must lie in 0..{n - 1}, got {lo}..{hi}")
+        if isinstance(indices, np.ndarray) and not indices.flags.writeable:  # a writeable one may change
+            self.last_assembly = (mode, indices, n, assembled)
+        return assembled
+
+    def program_info(self, program: Program) -> tuple[bool, bool, Any, dict | None]:
+        """(vertex shader compiled?, fragment shader compiled?, the compiled module or None, uniform layout or
+        None) of a linked program, found once per link."""
+        last = self.last_program
+        if last is not None and last[0] is program and last[1] == program.generation:
+            return last[2]
+        compiled_vs, compiled_fs = fused.is_compiled(program.vertex), fused.is_compiled(program.fragment)
+        module = layout = None
+        if compiled_vs or compiled_fs:
+            module = fused.program_module(program)
+            layout = fused.uniform_layout(program.uniform_types)
+        info = (compiled_vs, compiled_fs, module, layout)
+        self.last_program = (program, program.generation, info)
+        return info
+
+    def packed_uniforms(self, layout: dict, uniforms: dict) -> np.ndarray:
+        """fused.pack_uniforms(layout, uniforms), reused while the same FrozenUniforms table comes back."""
+        last = self.last_packed
+        if last is not None and last[0] is uniforms and last[1] is layout:
+            return last[2]
+        packed = fused.pack_uniforms(layout, uniforms)
+        if type(uniforms) is FrozenUniforms:
+            self.last_packed = (uniforms, layout, packed)
+        return packed
+
+    def viewport(self, state: RenderState) -> Viewport:
+        """clip.Viewport.from_state(state.viewport, state.depth_range), reused while both are equal."""
+        key = (state.viewport, state.depth_range)
+        last = self.last_viewport
+        if last is not None and last[0] == key:
+            return last[1]
+        viewport = Viewport.from_state(*key)
+        self.last_viewport = (key, viewport)
+        return viewport
 
     def ops_codes(self, state: RenderState, target: RenderTarget) -> np.ndarray:
         """ops.ops_codes(state, target), reused from the previous draw when nothing it reads changed."""
@@ -82,19 +142,15 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     def add(stage: str, seconds: float) -> None:
         times[stage] = times.get(stage, 0.0) + seconds
 
-    indices = np.asarray(indices, dtype=np.int64).reshape(-1)
-    kind, prims = A.assemble_primitives(mode, indices)
     vx, vy, vw, vh = state.viewport
-    if prims.shape[0] == 0 or vw <= 0 or vh <= 0 or fb.width <= 0 or fb.height <= 0:
+    if vw <= 0 or vh <= 0 or fb.width <= 0 or fb.height <= 0:
         return
     n = _vertex_count(attributes, indices)
-    if indices.min() < 0 or indices.max() >= n:
-        raise ValueError(f"draw: vertex ids must lie in 0..{n - 1}, got {indices.min()}..{indices.max()}")
-    compiled_vs, compiled_fs = fused.is_compiled(program.vertex), fused.is_compiled(program.fragment)
-    module = uarr = None
-    if compiled_vs or compiled_fs:
-        module = fused.program_module(program)
-        uarr = fused.pack_uniforms(fused.uniform_layout(program.uniform_types), uniforms)
+    kind, prims = context.assemble(mode, indices, n)
+    if prims.shape[0] == 0:
+        return
+    compiled_vs, compiled_fs, module, layout = context.program_info(program)
+    uarr = context.packed_uniforms(layout, uniforms) if layout is not None else None
     lap("assemble")
     verts = run_vertex_stage(program, attributes, uniforms, n, context.vertex_cache,
                              (module, uarr) if compiled_vs else None)
@@ -102,8 +158,7 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
         prims = verts.row[prims]
     prims = A.drop_invalid(prims, verts.valid)
     lap("vertex")
-    viewport = Viewport.from_state(state.viewport, state.depth_range)
-    geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
+    geo = clip_and_project(kind, verts.position, verts.varyings, prims, context.viewport(state))
     lap("clip")
     if geo.prims.shape[0] == 0:
         return
