@@ -56,10 +56,14 @@ def as_float_array(values: Any) -> np.ndarray:
 def as_glclampf(x: Any) -> float:
     """A GLclampf argument: float32, clamped to [0, 1] (OpenGL ES 2.0 section 2.3); NaN, which GL
     leaves undefined, becomes 0 so frames stay deterministic."""
-    v = as_glfloat(x)
+    return clamp01(as_glfloat(x))
+
+
+def clamp01(v: float) -> float:
+    """A float clamped to [0, 1]: -0.0 stays -0.0, a negative value and NaN give 0."""
     if v > 1.0:
         return 1.0
-    return v if v >= 0.0 else 0.0  # -0.0 stays -0.0; a negative value and NaN give 0
+    return v if v >= 0.0 else 0.0
 
 
 def as_finite_glfloat(x: Any) -> float:

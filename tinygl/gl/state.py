@@ -9,11 +9,12 @@ from __future__ import annotations
 
 import copy
 import math
+import struct
 from typing import Any
 
 from tinygl.core import enums as E
 from tinygl.gl.arguments import (INT32_MAX, INT32_MIN, as_finite_glfloat, as_glboolean, as_glclampf, as_glfloat,
-                                 as_glint)
+                                 as_glint, clamp01)
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import MAX_VIEWPORT, VIEWPORT_BOUNDS
 from tinygl.core.state import RenderState
@@ -55,10 +56,11 @@ def same_value(a: Any, b: Any) -> bool:
     """a == b, telling -0.0 from 0.0 (getParameter returns the sign, so a change of it is a change)."""
     if a != b:
         return False
-    if type(a) is float:
-        return math.copysign(1.0, a) == math.copysign(1.0, b)
-    if type(a) is tuple:
-        return all(map(same_value, a, b))
+    kind = type(a)
+    if kind is float:
+        return a != 0.0 or math.copysign(1.0, a) == math.copysign(1.0, b)
+    if kind is tuple and 0.0 in a and type(a[0]) is float:  # depth range, blend colour with a zero: by the bits
+        return struct.pack(f"<{len(a)}d", *a) == struct.pack(f"<{len(b)}d", *b)
     return True
 
 
@@ -167,7 +169,7 @@ class FixedFunctionState(ErrorState):
         near, far = as_glfloat(z_near), as_glfloat(z_far)
         if near > far:
             return self._record(E.INVALID_OPERATION)
-        return self._set("depth_range", (as_glclampf(near), as_glclampf(far)))
+        return self._set("depth_range", (clamp01(near), clamp01(far)))
 
     def colorMask(self, r: bool, g: bool, b: bool, a: bool) -> None:
         """Which colour channels fragments and clear() write."""

@@ -6,6 +6,7 @@ Each call validates as WebGL 1.0 does and replaces the face's StencilFace in the
 from __future__ import annotations
 
 from dataclasses import replace
+from operator import attrgetter
 from typing import Callable
 
 from tinygl.core import enums as E
@@ -17,6 +18,11 @@ STENCIL_FUNCS = (E.NEVER, E.LESS, E.EQUAL, E.LEQUAL, E.GREATER, E.NOTEQUAL, E.GE
 STENCIL_OPS = (E.KEEP, E.ZERO, E.REPLACE, E.INCR, E.DECR, E.INVERT, E.INCR_WRAP, E.DECR_WRAP)
 FACES = {E.FRONT: ("stencil_front",), E.BACK: ("stencil_back",), E.FRONT_AND_BACK: ("stencil_front", "stencil_back")}
 GLUINT_MASK = 0xFFFFFFFF
+# What each setter writes, read back as a tuple in its keyword order (to skip a face that would not change).
+_TEST_FIELDS = ("func", "ref", "value_mask")
+_OP_FIELDS = ("fail", "zfail", "zpass")
+_MASK_FIELDS = ("write_mask",)
+_FIELD_READERS = {fields: attrgetter(*fields) for fields in (_TEST_FIELDS, _OP_FIELDS, _MASK_FIELDS)}
 
 
 class StencilCalls(ErrorState):
@@ -30,16 +36,18 @@ class StencilCalls(ErrorState):
         """clearStencil's value starts at 0 (the faces' defaults are StencilFace's)."""
         self._clear_stencil = 0
 
-    def _set_faces(self, face: int, **fields: int) -> None:
-        """Replace fields of the faces ``face`` names (FRONT, BACK, FRONT_AND_BACK; else INVALID_ENUM)."""
+    def _set_faces(self, face: int, fields: tuple[str, ...], values: tuple[int, ...]) -> None:
+        """Set ``fields`` of the faces ``face`` names (FRONT, BACK, FRONT_AND_BACK; else INVALID_ENUM) to ``values``;
+        a face already holding them is left as it is (no new StencilFace, no state change)."""
         names = FACES.get(face)
         if names is None:
             return self._record(E.INVALID_ENUM)
         state = self._state
         for name in names:
             old = getattr(state, name)
-            if any(getattr(old, key) != value for key, value in fields.items()):
-                setattr(state, name, replace(old, **fields))
+            current = _FIELD_READERS[fields](old)
+            if (current if len(fields) > 1 else (current,)) != values:  # one field: attrgetter gives it bare
+                setattr(state, name, replace(old, **dict(zip(fields, values))))
                 self._state_changed()  # state.FixedFunctionState
         return None
 
@@ -52,7 +60,7 @@ class StencilCalls(ErrorState):
         face, func, ref, mask = as_glint(face), as_glint(func), as_glint(ref), as_glint(mask)
         if func not in STENCIL_FUNCS:
             return self._record(E.INVALID_ENUM)
-        return self._set_faces(face, func=func, ref=ref, value_mask=mask & GLUINT_MASK)
+        return self._set_faces(face, _TEST_FIELDS, (func, ref, mask & GLUINT_MASK))
 
     def stencilOp(self, fail: int, zfail: int, zpass: int) -> None:
         """What both faces do to the stored value on stencil fail, depth fail and depth pass."""
@@ -60,10 +68,10 @@ class StencilCalls(ErrorState):
 
     def stencilOpSeparate(self, face: int, fail: int, zfail: int, zpass: int) -> None:
         """Stencil ops of one face: KEEP, ZERO, REPLACE, INCR, DECR, INVERT, INCR_WRAP, DECR_WRAP."""
-        face, ops = as_glint(face), tuple(as_glint(v) for v in (fail, zfail, zpass))
-        if any(op not in STENCIL_OPS for op in ops):
+        face, ops = as_glint(face), (as_glint(fail), as_glint(zfail), as_glint(zpass))
+        if ops[0] not in STENCIL_OPS or ops[1] not in STENCIL_OPS or ops[2] not in STENCIL_OPS:
             return self._record(E.INVALID_ENUM)
-        return self._set_faces(face, fail=ops[0], zfail=ops[1], zpass=ops[2])
+        return self._set_faces(face, _OP_FIELDS, ops)
 
     def stencilMask(self, mask: int) -> None:
         """Which stencil bits both faces (and clear, through the front mask) write."""
@@ -71,7 +79,7 @@ class StencilCalls(ErrorState):
 
     def stencilMaskSeparate(self, face: int, mask: int) -> None:
         """The stencil write mask of one face."""
-        return self._set_faces(as_glint(face), write_mask=as_glint(mask) & GLUINT_MASK)
+        return self._set_faces(as_glint(face), _MASK_FIELDS, (as_glint(mask) & GLUINT_MASK,))
 
     def clearStencil(self, s: int) -> None:
         """The value clear(STENCIL_BUFFER_BIT) writes (its low 8 bits reach the STENCIL_INDEX8 plane)."""

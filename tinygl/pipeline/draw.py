@@ -108,7 +108,7 @@ class DrawContext:
         """ops.ops_codes(state, target), reused from the previous draw when nothing it reads changed."""
         shape = (target.width, target.height, target.has_depth, target.has_stencil, target.bits)
         last = self.last_ops
-        if last is not None and last[1] is target and last[2] == shape and last[0] == state:
+        if last is not None and last[1] is target and last[2] == shape and (last[0] is state or last[0] == state):
             return last[3]
         codes = ops_codes(state, target)
         self.last_ops = (state, target, shape, codes)
@@ -118,7 +118,7 @@ class DrawContext:
 def _vertex_count(attributes: dict[str, np.ndarray], indices: np.ndarray) -> int:
     """N: the attribute arrays' length, or (no attributes) one past the largest vertex id used."""
     for arr in attributes.values():
-        return int(np.shape(arr)[0])
+        return int(arr.shape[0]) if isinstance(arr, np.ndarray) else len(arr)
     return int(indices.max()) + 1 if indices.size else 0
 
 
@@ -163,7 +163,7 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     if geo.prims.shape[0] == 0:
         return
     if compiled_fs and kind == A.TRIANGLES:
-        nan_colors = fused.draw_triangles(module, np.take(geo.win, geo.prims, axis=0), np.take(geo.inv_w, geo.prims),
+        nan_colors = fused.draw_triangles(module, geo.win.take(geo.prims, axis=0), geo.inv_w.take(geo.prims),
                                           geo.prims, geo.varyings, uarr, state, fb, context.ops_codes(state, fb))
         lap("fused")
         if nan_colors:
