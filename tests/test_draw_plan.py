@@ -1,0 +1,245 @@
+"""The draw plan is never stale: after any change of state between two draws, the second frame equals what a
+fresh context draws with that state from the start.
+
+Each case changes one kind of state a plan is made from (uniforms, relinking, the program, every group of
+fixed-function state, buffer stores, attribute pointers and current values, the bound VAO, the element buffer,
+the bound framebuffer). A context draws once (making its plan), takes the change, and draws again; a fresh
+context takes the same change before its only draw. The frames must be equal byte for byte, and the change must
+show (the frame differs from the one before it), or the case would prove nothing. Both shader forms run: the
+compiled one also reuses its packed uniforms.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+import pytest
+from reference import compiled_scenes as CS
+from reference import scenes as S
+
+import tinygl
+from tinygl.core import enums as E
+
+W = H = 24
+POS, COL = S.cube()  # 36 vertices: 12 triangles, one colour per face
+
+
+def mvp(angle: float) -> np.ndarray:
+    """The cube seen under perspective, turned ``angle`` degrees: column-major float32, as uniformMatrix4fv takes."""
+    m = S.perspective(60.0, 1.0, 0.5, 10.0) @ S.translation(0, 0, -5.0) @ S.rotation((1.0, 0.7, 0.2), angle)
+    return S.f32(m.T.reshape(-1))
+
+
+@dataclass
+class Scene:
+    """What a case needs to reach: the context, its program, buffers and locations."""
+
+    gl: Any
+    form: str
+    program: Any = None
+    pos_buffer: Any = None
+    col_buffer: Any = None
+    index_buffer: Any = None
+    pos: int = 0
+    col: int = 0
+    extra: dict = field(default_factory=dict)
+
+
+def shaders(form: str, pair: S.ShaderPair) -> S.ShaderPair:
+    """The batch pair, or its compiled twin."""
+    return pair if form == "batch" else CS.TWINS[pair.name]
+
+
+def set_mvp(sc: Scene, program: Any, angle: float) -> None:
+    sc.gl.uniformMatrix4fv(sc.gl.getUniformLocation(program, "mvp"), False, mvp(angle))
+
+
+def setup(form: str) -> Scene:
+    """A depth-tested, culled cube on a stencil-bearing 24x24 panel, with an element buffer of its 36 vertices."""
+    gl = tinygl.create_context(W, H, stencil=True)
+    pair = shaders(form, S.COLOR)
+    sc = Scene(gl, form, tinygl.create_program(gl, pair.vertex, pair.fragment))
+    gl.useProgram(sc.program)
+    sc.pos, sc.col = gl.getAttribLocation(sc.program, "vPosition"), gl.getAttribLocation(sc.program, "vColor")
+    for name, data, loc in (("pos_buffer", POS, sc.pos), ("col_buffer", COL, sc.col)):
+        buf = gl.createBuffer()
+        gl.bindBuffer(gl.ARRAY_BUFFER, buf)
+        gl.bufferData(gl.ARRAY_BUFFER, data, gl.STATIC_DRAW)
+        gl.vertexAttribPointer(loc, data.shape[1], gl.FLOAT, False, 0, 0)
+        gl.enableVertexAttribArray(loc)
+        setattr(sc, name, buf)
+    sc.index_buffer = gl.createBuffer()
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, sc.index_buffer)
+    gl.bufferData(gl.ELEMENT_ARRAY_BUFFER, np.arange(36, dtype=np.uint16), gl.STATIC_DRAW)
+    set_mvp(sc, sc.program, 35.0)
+    gl.uniform1f(gl.getUniformLocation(sc.program, "pointSize"), 1.0)
+    gl.enable(gl.DEPTH_TEST)
+    gl.enable(gl.CULL_FACE)
+    gl.clearColor(0.1, 0.2, 0.3, 1.0)
+    return sc
+
+
+def frame(sc: Scene, elements: bool) -> np.ndarray:
+    """Clear all of every plane (scissor test off and colour mask on meanwhile, so both contexts start from the
+    same planes) and draw the cube; the bound framebuffer's RGBA8 read-back."""
+    gl = sc.gl
+    scissor, mask = gl.isEnabled(gl.SCISSOR_TEST), gl.getParameter(gl.COLOR_WRITEMASK)
+    gl.disable(gl.SCISSOR_TEST)
+    gl.colorMask(True, True, True, True)
+    gl.clear(gl.COLOR_BUFFER_BIT | gl.DEPTH_BUFFER_BIT | gl.STENCIL_BUFFER_BIT)
+    gl.colorMask(*mask)
+    if scissor:
+        gl.enable(gl.SCISSOR_TEST)
+    if elements:
+        gl.drawElements(gl.TRIANGLES, 36, gl.UNSIGNED_SHORT, 0)
+    else:
+        gl.drawArrays(gl.TRIANGLES, 0, 36)
+    return gl.readPixels(0, 0, W, H, gl.RGBA, gl.UNSIGNED_BYTE)
+
+
+# -- the changes: (made in both contexts before the first frame, the change itself, draw with drawElements) -----
+
+def _fbo(sc: Scene) -> None:
+    gl = sc.gl
+    fbo = gl.createFramebuffer()
+    gl.bindFramebuffer(gl.FRAMEBUFFER, fbo)
+    for fmt, point in ((gl.RGBA4, gl.COLOR_ATTACHMENT0), (gl.DEPTH_COMPONENT16, gl.DEPTH_ATTACHMENT)):
+        rb = gl.createRenderbuffer()
+        gl.bindRenderbuffer(gl.RENDERBUFFER, rb)
+        gl.renderbufferStorage(gl.RENDERBUFFER, fmt, W, H)
+        gl.framebufferRenderbuffer(gl.FRAMEBUFFER, point, gl.RENDERBUFFER, rb)
+    gl.bindFramebuffer(gl.FRAMEBUFFER, None)
+    sc.extra["fbo"] = fbo
+
+
+def _vao(sc: Scene) -> None:
+    """A vertex array object reading the colour from the position buffer (size 3: alpha 1)."""
+    gl = sc.gl
+    ext = gl.getExtension("OES_vertex_array_object")
+    vao = ext.createVertexArrayOES()
+    ext.bindVertexArrayOES(vao)
+    gl.bindBuffer(gl.ARRAY_BUFFER, sc.pos_buffer)
+    gl.vertexAttribPointer(sc.pos, 3, gl.FLOAT, False, 0, 0)
+    gl.enableVertexAttribArray(sc.pos)
+    gl.vertexAttribPointer(sc.col, 3, gl.FLOAT, False, 0, 0)
+    gl.enableVertexAttribArray(sc.col)
+    gl.bindBuffer(gl.ELEMENT_ARRAY_BUFFER, sc.index_buffer)
+    ext.bindVertexArrayOES(None)
+    sc.extra["vao"] = (ext, vao)
+
+
+def _other_program(sc: Scene) -> None:
+    pair = shaders(sc.form, S.FRAG_COORD)
+    program = tinygl.create_program(sc.gl, pair.vertex, pair.fragment)
+    sc.gl.useProgram(program)
+    set_mvp(sc, program, 35.0)
+    sc.gl.uniform2f(sc.gl.getUniformLocation(program, "size"), float(W), float(H))
+
+
+def _disabled_colour(sc: Scene) -> None:
+    sc.gl.disableVertexAttribArray(sc.col)
+    sc.gl.vertexAttrib4f(sc.col, 0.9, 0.1, 0.1, 1.0)
+
+
+def _nothing(sc: Scene) -> None:
+    del sc
+
+
+Change = tuple[Callable[[Scene], None], Callable[[Scene], None], bool]
+CHANGES: dict[str, Change] = {
+    "uniformMatrix4fv": (_nothing, lambda sc: set_mvp(sc, sc.program, 65.0), False),
+    "relink (uniforms back to zero)": (_nothing, lambda sc: sc.gl.linkProgram(sc.program), False),
+    "useProgram": (_nothing, _other_program, False),
+    "blend": (_nothing, lambda sc: (sc.gl.enable(E.BLEND), sc.gl.blendFunc(E.CONSTANT_COLOR, E.ONE),
+                                    sc.gl.blendColor(0.5, 0.25, 0.0, 1.0)), False),
+    "blendColor": (lambda sc: (sc.gl.enable(E.BLEND), sc.gl.blendFunc(E.CONSTANT_COLOR, E.ONE)),
+                   lambda sc: sc.gl.blendColor(0.5, 0.25, 0.0, 1.0), False),
+    "blendEquation": (lambda sc: (sc.gl.enable(E.BLEND), sc.gl.blendFunc(E.ONE, E.ONE)),
+                      lambda sc: sc.gl.blendEquation(E.FUNC_REVERSE_SUBTRACT), False),
+    "cullFace": (_nothing, lambda sc: sc.gl.cullFace(E.FRONT), False),
+    "frontFace": (_nothing, lambda sc: sc.gl.frontFace(E.CW), False),
+    "disable CULL_FACE": (lambda sc: sc.gl.cullFace(E.FRONT), lambda sc: sc.gl.disable(E.CULL_FACE), False),
+    "depthFunc": (_nothing, lambda sc: sc.gl.depthFunc(E.GREATER), False),
+    "depthMask": (lambda sc: (sc.gl.disable(E.CULL_FACE), sc.gl.clearDepth(0.0), sc.gl.depthFunc(E.GREATER)),
+                  lambda sc: sc.gl.depthMask(False), False),
+    "depthRange": (_nothing, lambda sc: sc.gl.depthRange(1.0, 1.0), False),
+    "polygonOffset": (lambda sc: sc.gl.enable(E.POLYGON_OFFSET_FILL), lambda sc: sc.gl.polygonOffset(0.0, 1e5), False),
+    "viewport": (_nothing, lambda sc: sc.gl.viewport(2, 3, 12, 14), False),
+    "scissor": (lambda sc: sc.gl.enable(E.SCISSOR_TEST), lambda sc: sc.gl.scissor(4, 4, 9, 13), False),
+    "colorMask": (_nothing, lambda sc: sc.gl.colorMask(False, True, True, True), False),
+    "dither": (_nothing, lambda sc: sc.gl.disable(E.DITHER), False),
+    "stencilFunc": (lambda sc: sc.gl.enable(E.STENCIL_TEST), lambda sc: sc.gl.stencilFunc(E.NEVER, 0, 0xFF), False),
+    "stencilOp and ref": (lambda sc: (sc.gl.enable(E.STENCIL_TEST), sc.gl.stencilFunc(E.ALWAYS, 1, 0xFF)),
+                          lambda sc: (sc.gl.stencilOp(E.KEEP, E.KEEP, E.REPLACE), sc.gl.disable(E.CULL_FACE),
+                                      sc.gl.depthFunc(E.ALWAYS), sc.gl.stencilFunc(E.NOTEQUAL, 1, 0xFF)), False),
+    "bufferData": (_nothing, lambda sc: (sc.gl.bindBuffer(E.ARRAY_BUFFER, sc.pos_buffer),
+                                         sc.gl.bufferData(E.ARRAY_BUFFER, S.f32(POS * 0.5), E.STATIC_DRAW)), False),
+    "bufferSubData": (_nothing, lambda sc: (sc.gl.bindBuffer(E.ARRAY_BUFFER, sc.col_buffer),
+                                            sc.gl.bufferSubData(E.ARRAY_BUFFER, 16, S.f32(np.ones((35, 4))))), False),
+    "vertexAttribPointer": (_nothing, lambda sc: (sc.gl.bindBuffer(E.ARRAY_BUFFER, sc.pos_buffer),
+                                                  sc.gl.vertexAttribPointer(sc.col, 3, E.FLOAT, False, 0, 0)), False),
+    "disableVertexAttribArray": (lambda sc: sc.gl.vertexAttrib4f(sc.col, 0.9, 0.1, 0.1, 1.0),
+                                 lambda sc: sc.gl.disableVertexAttribArray(sc.col), False),
+    "vertexAttrib4f (disabled array)": (_disabled_colour, lambda sc: sc.gl.vertexAttrib4f(sc.col, 0.1, 0.9, 0.1, 1.0),
+                                        False),
+    "enableVertexAttribArray": (_disabled_colour, lambda sc: sc.gl.enableVertexAttribArray(sc.col), False),
+    "deleteBuffer": (_nothing, lambda sc: sc.gl.deleteBuffer(sc.pos_buffer), False),
+    "bindVertexArrayOES": (_vao, lambda sc: sc.extra["vao"][0].bindVertexArrayOES(sc.extra["vao"][1]), False),
+    "bindFramebuffer": (_fbo, lambda sc: sc.gl.bindFramebuffer(E.FRAMEBUFFER, sc.extra["fbo"]), False),
+    "element bufferSubData": (_nothing, lambda sc: sc.gl.bufferSubData(E.ELEMENT_ARRAY_BUFFER, 12,
+                                                                      np.zeros(30, dtype=np.uint16)), True),
+    "bind another element buffer": (
+        _nothing, lambda sc: (sc.gl.bindBuffer(E.ELEMENT_ARRAY_BUFFER, sc.gl.createBuffer()),
+                              sc.gl.bufferData(E.ELEMENT_ARRAY_BUFFER, np.arange(18, 36, dtype=np.uint16),
+                                               E.STATIC_DRAW)), True),
+}
+
+
+@pytest.mark.parametrize("form", ["batch", "compiled"])
+@pytest.mark.parametrize("name", list(CHANGES))
+def test_a_change_between_two_draws_is_drawn_like_a_fresh_context(form: str, name: str) -> None:
+    before, change, elements = CHANGES[name]
+    drawn = setup(form)
+    before(drawn)
+    first = frame(drawn, elements)
+    assert drawn.gl.getError() == E.NO_ERROR
+    change(drawn)
+    second = frame(drawn, elements)
+    fresh = setup(form)
+    before(fresh)
+    change(fresh)
+    expected = frame(fresh, elements)
+    assert drawn.gl.getError() == fresh.gl.getError()
+    assert not np.array_equal(first, expected), f"{name}: the change does not show, the case proves nothing"
+    np.testing.assert_array_equal(second, expected)
+
+
+def test_an_unchanged_draw_reuses_its_plan() -> None:
+    """With nothing changed, the pipeline gets the very same state, uniform table and attribute arrays again;
+    a uniform set gives a new table (and a new one is made only then)."""
+    from tinygl.pipeline import draw as D
+
+    calls = []
+    sc = setup("batch")
+    real = D.draw
+
+    def spy(*args: Any, **kwargs: Any) -> None:
+        calls.append(args)
+        real(*args, **kwargs)
+
+    D.draw = spy
+    try:
+        frame(sc, False)
+        frame(sc, False)
+        set_mvp(sc, sc.program, 30.0)
+        frame(sc, False)
+    finally:
+        D.draw = real
+    (_, attrs1, uni1, _, idx1, state1, _), (_, attrs2, uni2, _, idx2, state2, _), (_, attrs3, uni3, *_) = calls
+    assert attrs1 is attrs2 and uni1 is uni2 and idx1 is idx2 and state1 is state2
+    assert attrs3 is attrs1 and uni3 is not uni1
+    with pytest.raises(TypeError):
+        uni1["mvp"] = None  # the table a plan hands out cannot be changed
+    with pytest.raises(ValueError):
+        uni1["mvp"][0, 0] = 2.0  # nor its arrays (GLSL uniforms are read-only)
