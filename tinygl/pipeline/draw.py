@@ -89,9 +89,10 @@ class DrawContext:
         last = self.last_packed
         if last is not None and last[0] is uniforms and last[1] is layout:
             return last[2]
-        packed = fused.pack_uniforms(layout, uniforms)
-        if type(uniforms) is FrozenUniforms:
-            self.last_packed = (uniforms, layout, packed)
+        if type(uniforms) is not FrozenUniforms or not uniforms.keys() >= layout.keys():
+            return fused.pack_uniforms(layout, uniforms)
+        packed = _pack_coerced(layout, uniforms)
+        self.last_packed = (uniforms, layout, packed)
         return packed
 
     def viewport(self, state: RenderState) -> Viewport:
@@ -113,6 +114,19 @@ class DrawContext:
         codes = ops_codes(state, target)
         self.last_ops = (state, target, shape, codes)
         return codes
+
+
+def _pack_coerced(layout: dict, uniforms: FrozenUniforms) -> np.ndarray:
+    """fused.pack_uniforms for a table the context made: its values are already in the form GLSLType.coerce
+    gives (floats, ints, bools, arrays of the uniform's shape), so they go in without coercing again."""
+    out = np.zeros(max(sum(gtype.components for _, gtype in layout.values()), 1), np.float64)
+    for name, (offset, gtype) in layout.items():
+        value = uniforms[name]
+        if gtype.components == 1 and not isinstance(value, np.ndarray):
+            out[offset] = value
+        else:
+            out[offset:offset + gtype.components] = np.asarray(value, np.float64).reshape(-1)
+    return out
 
 
 def _vertex_count(attributes: dict[str, np.ndarray], indices: np.ndarray) -> int:
