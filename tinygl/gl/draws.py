@@ -192,7 +192,7 @@ class DrawCalls(ErrorState):
         key = (program, program.generation, self.uniform_version)
         if self._uniform_plan is not None and self._uniform_plan[0] == key:
             return self._uniform_plan[1]
-        table = FrozenUniforms({name: _read_only_copy(v) for name, v in program.uniform_values.items()})
+        table = FrozenUniforms({name: _read_only(v) for name, v in program.uniform_values.items()})
         samplers = any(t.kind == "sampler" for t in program.uniform_types.values())
         self._uniform_plan = (key, (table, samplers))
         return table, samplers
@@ -237,9 +237,10 @@ class DrawCalls(ErrorState):
         return None
 
 
-def _read_only_copy(value: Any) -> Any:
-    """A uniform value for one plan: arrays copied and made read-only, scalars as they are."""
-    if isinstance(value, np.ndarray):
+def _read_only(value: Any) -> Any:
+    """A uniform value for one plan: a read-only array as it is (what the uniform setters store), another array
+    copied and made read-only (a link's defaults), scalars as they are."""
+    if isinstance(value, np.ndarray) and value.flags.writeable:
         value = np.copy(value)
         value.flags.writeable = False
     return value

@@ -80,12 +80,16 @@ class UniformCalls(ErrorState):
             array = np.array(location.program.uniform_values[location.name])
             rows = flat.reshape(-1, n)[:gtype.length - location.index]
             array[location.index:location.index + len(rows)] = rows if n > 1 else rows[:, 0]
-            location.program.uniform_values[location.name] = array
-            self.uniform_version += 1
-            return None
-        location.program.uniform_values[location.name] = gtype.coerce(flat)
+            return self._store(location, array)
+        return self._store(location, gtype.coerce(flat))
+
+    def _store(self, location: UniformLocation, value: Any) -> None:
+        """Store a uniform's new value (an array made read-only: draws hand it to shaders as it is, and a new set
+        replaces it rather than writing into it) and bump uniform_version."""
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+        location.program.uniform_values[location.name] = value
         self.uniform_version += 1
-        return None
 
     def _set_scalars(self, location: UniformLocation | None, kind: str, values: tuple) -> None:
         """_set_uniform for uniform{n}{f,i}'s n plain Python numbers: the same checks and stored values, no numpy
@@ -105,10 +109,8 @@ class UniformCalls(ErrorState):
         flat = [as_glfloat(v) for v in values] if kind == "f" else [_glint_value(v) for v in values]
         if gtype.kind == "bool":
             flat = [v != 0 for v in flat]
-        value = _SCALAR_OF_KIND[gtype.kind](flat[0]) if gtype.components == 1 else gtype.coerce(flat)
-        location.program.uniform_values[location.name] = value
-        self.uniform_version += 1
-        return None
+        return self._store(location, _SCALAR_OF_KIND[gtype.kind](flat[0]) if gtype.components == 1
+                           else gtype.coerce(flat))
 
     def _set_matrix(self, location: UniformLocation | None, n: int, transpose: bool, values: Any) -> None:
         """uniformMatrix{n}fv: column-major data (what mv.flatten gives) -> the mathematical (n, n) matrix."""
@@ -132,9 +134,7 @@ class UniformCalls(ErrorState):
             return self._record(E.INVALID_OPERATION)
         if not (isinstance(values, np.ndarray) and values.dtype == np.float32):  # float32 needs no rounding
             arr = round_to_glfloat(arr)
-        location.program.uniform_values[location.name] = arr.reshape(n, n).T.copy()  # row j of the reshape: column j
-        self.uniform_version += 1
-        return None
+        return self._store(location, arr.reshape(n, n).T.copy())  # row j of the reshape: column j
 
     def uniform1f(self, location: UniformLocation | None, x: float) -> None:
         """Set a float (or bool) uniform."""
