@@ -47,6 +47,9 @@ _RGB_PAIRS = {(s, d): (E.INVALID_OPERATION if {s, d} & _CONSTANT_COLOR and {s, d
 _ALPHA_PAIRS = frozenset(_RGB_PAIRS)
 
 
+_PLAIN = (int, bool)  # equal values of these types are the same value (no signed zero)
+
+
 def snapshot(state: RenderState) -> RenderState:
     """A copy of the fixed-function state for one pipeline call."""
     return copy.copy(state)  # every field is immutable (ints, tuples, frozen StencilFace)
@@ -82,9 +85,11 @@ class FixedFunctionState(ErrorState):
     def _set(self, name: str, value: Any) -> None:
         """Update one field of the live state; only a real change bumps the version and drops the snapshot."""
         state = self._state
-        if not same_value(getattr(state, name), value):
-            setattr(state, name, value)
-            self._state_changed()
+        old = getattr(state, name)
+        if old == value and (type(value) in _PLAIN or same_value(old, value)):
+            return
+        setattr(state, name, value)
+        self._state_changed()
 
     def _state_changed(self) -> None:
         """The live state was just changed: a new version, and the next draw or clear takes a new snapshot."""
@@ -130,7 +135,7 @@ class FixedFunctionState(ErrorState):
         if not (type(x) is int and type(y) is int and type(width) is int and type(height) is int):
             rect = tuple(as_glint(0 if isinstance(v, float) and not math.isfinite(v) else v)  # WebIDL: NaN, inf -> 0
                          for v in rect)
-        if not all(INT32_MIN <= v <= INT32_MAX for v in rect):
+        if not (INT32_MIN <= min(rect) and max(rect) <= INT32_MAX):
             rect = tuple(min(max(v, INT32_MIN), INT32_MAX) for v in rect)
         if rect[2] < 0 or rect[3] < 0:
             self._record(E.INVALID_VALUE)
