@@ -12,16 +12,31 @@ from typing import Any
 import numpy as np
 
 from tinygl.core import enums as E
-from tinygl.gl.arguments import as_float_array, as_glboolean, round_to_glfloat
+from tinygl.gl.arguments import as_float_array, as_glboolean, as_glfloat, round_to_glfloat
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import MAX_TEXTURE_UNITS
 from tinygl.gl.program import Program, UniformLocation
+
+
+def _plain_number(v: Any) -> bool:
+    """A float, or an int float64 holds exactly: what the uniform{n}{f,i} fast path converts without numpy."""
+    return type(v) is float or (type(v) is int and -(1 << 53) <= v <= 1 << 53)
+
+
+_SCALAR_OF_KIND = {"float": float, "int": int, "bool": bool, "sampler": int}  # as GLSLType.coerce stores them
+
+
+def _glint_value(x: float | int) -> float:
+    """WebGL's ToInt32 of one number as the setters store it: truncated toward zero, NaN and infinities -> 0."""
+    v = float(x)
+    return float(int(v)) if v - v == 0.0 else 0.0  # v - v is NaN for NaN and +-inf
 
 
 class UniformCalls(ErrorState):
     """Setting and reading the uniforms of the current program through WebGLUniformLocations."""
 
     _program: Program | None  # program_objects.ProgramObjects: uniform setters write the current program
+    uniform_version = 0  # bumped by every uniform set (draw plans compare it; linking bumps the program's generation)
 
     def _uniform_target(self, location: UniformLocation | None) -> UniformLocation | None:
         """The location if it belongs to the current program's current link; records INVALID_OPERATION if not."""
@@ -37,6 +52,12 @@ class UniformCalls(ErrorState):
 
     def _set_uniform(self, location: UniformLocation | None, kind: str, n: int, values: Any) -> None:
         """Set a uniform from n values given to uniform{n}{f,i}[v]; the setter's kind and size must fit the type."""
+        if type(values) is tuple and len(values) == n and all(map(_plain_number, values)):
+            return self._set_scalars(location, kind, values)
+        return self._set_values(location, kind, n, values)
+
+    def _set_values(self, location: UniformLocation | None, kind: str, n: int, values: Any) -> None:
+        """_set_uniform through numpy: any array-like of values (also several elements of an array uniform)."""
         flat = as_float_array(values)
         location = self._uniform_target(location)
         if location is None:
@@ -60,10 +81,37 @@ class UniformCalls(ErrorState):
             array = np.array(location.program.uniform_values[location.name])
             rows = flat.reshape(-1, n)[:gtype.length - location.index]
             array[location.index:location.index + len(rows)] = rows if n > 1 else rows[:, 0]
-            location.program.uniform_values[location.name] = array
+            return self._store(location, array)
+        return self._store(location, gtype.coerce(flat))
+
+    def _store(self, location: UniformLocation, value: Any) -> None:
+        """Store a uniform's new value (an array made read-only: draws hand it to shaders as it is, and a new set
+        replaces it rather than writing into it) and bump uniform_version."""
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+        location.program.uniform_values[location.name] = value
+        self.uniform_version += 1
+
+    def _set_scalars(self, location: UniformLocation | None, kind: str, values: tuple) -> None:
+        """_set_uniform for uniform{n}{f,i}'s n plain Python numbers: the same checks and stored values, no numpy
+        on the way except the vector a vecN/ivecN/bvecN uniform stores."""
+        location = self._uniform_target(location)
+        if location is None:
             return None
-        location.program.uniform_values[location.name] = gtype.coerce(flat)
-        return None
+        n, gtype = len(values), location.type
+        if gtype.length:  # one element of an array uniform
+            return self._set_values(location, kind, n, values)
+        fits = gtype.setter_size == n and gtype.kind != "mat" and (
+            gtype.kind == "bool" or (gtype.kind == "float") == (kind == "f"))
+        if not fits:
+            return self._record(E.INVALID_OPERATION)
+        if gtype.kind == "sampler" and not 0 <= values[0] < MAX_TEXTURE_UNITS:
+            return self._record(E.INVALID_VALUE)
+        flat = [as_glfloat(v) for v in values] if kind == "f" else [_glint_value(v) for v in values]
+        if gtype.kind == "bool":
+            flat = [v != 0 for v in flat]
+        return self._store(location, _SCALAR_OF_KIND[gtype.kind](flat[0]) if gtype.components == 1
+                           else gtype.coerce(flat))
 
     def _set_matrix(self, location: UniformLocation | None, n: int, transpose: bool, values: Any) -> None:
         """uniformMatrix{n}fv: column-major data (what mv.flatten gives) -> the mathematical (n, n) matrix; into a
@@ -87,16 +135,15 @@ class UniformCalls(ErrorState):
         gtype = location.type
         if gtype.kind != "mat" or gtype.setter_size != n or (arr.size != n * n and not gtype.length):
             return self._record(E.INVALID_OPERATION)
-        columns = round_to_glfloat(arr).reshape(-1, n, n)  # columns[k, j] is column j of matrix k
-        matrices = columns.transpose(0, 2, 1)
+        if not (isinstance(values, np.ndarray) and values.dtype == np.float32):  # float32 needs no rounding
+            arr = round_to_glfloat(arr)
+        matrices = arr.reshape(-1, n, n).transpose(0, 2, 1)  # matrices[k] is matrix k (the data is column-major)
         if gtype.length:  # elements index.. of the array; matrices past its end are ignored (ES 2.0 2.10.4)
             array = np.array(location.program.uniform_values[location.name])
             rows = matrices[:gtype.length - location.index]
             array[location.index:location.index + len(rows)] = rows
-            location.program.uniform_values[location.name] = array
-            return None
-        location.program.uniform_values[location.name] = matrices[0].copy()
-        return None
+            return self._store(location, array)
+        return self._store(location, matrices[0].copy())
 
     def uniform1f(self, location: UniformLocation | None, x: float) -> None:
         """Set a float (or bool) uniform."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 from time import perf_counter
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -21,7 +21,7 @@ from tinygl.pipeline.fragment import shade_and_write
 from tinygl.pipeline.ops import ops_codes
 from tinygl.pipeline.raster import (Fragments, early_depth_plane, primitive_chunks, rasterize_lines,
                                    rasterize_points, rasterize_triangles)
-from tinygl.core.state import RenderState
+from tinygl.core.state import FrozenUniforms, RenderState
 from tinygl.pipeline.vertex import VertexCache, primitive_rows, run_vertex_stage
 
 if TYPE_CHECKING:
@@ -43,22 +43,98 @@ class DrawContext:
     # The fused path's last (state, target, its shape) and the ops codes built for them: reused while an equal
     # state draws into the same target (comparing two states costs a twentieth of building the codes).
     last_ops: tuple | None = None
+    # The last draw's (mode, read-only indices, N) and its (kind, prims): the same stream assembles once.
+    last_assembly: tuple | None = None
+    # The last program's (program, link generation) and its (compiled vs?, compiled fs?, module, uniform layout).
+    last_program: tuple | None = None
+    # The last (frozen uniform table, layout) and its packed float64 array (compiled shaders).
+    last_packed: tuple | None = None
+    # The last (viewport, depth range) and its clip.Viewport.
+    last_viewport: tuple | None = None
+
+    def assemble(self, mode: int, indices: np.ndarray, n: int) -> tuple[str, np.ndarray]:
+        """assemble_primitives(mode, indices), checking (when a primitive is complete) every id lies in 0..n-1
+        (ValueError if not);
+        reused while the same read-only indices array comes back for the same mode and N."""
+        last = self.last_assembly
+        if last is not None and last[1] is indices and last[0] == mode and last[2] == n:
+            return last[3]
+        ids = np.asarray(indices, dtype=np.int64).reshape(-1)
+        assembled = A.assemble_primitives(mode, ids)
+        if assembled[1].shape[0]:
+            lo, hi = int(ids.min()), int(ids.max())
+            if lo < 0 or hi >= n:
+                raise ValueError(f"draw: vertex ids must lie in 0..{n - 1}, got {lo}..{hi}")
+        if isinstance(indices, np.ndarray) and not indices.flags.writeable:  # a writeable one may change
+            self.last_assembly = (mode, indices, n, assembled)
+        return assembled
+
+    def program_info(self, program: Program) -> tuple[bool, bool, Any, dict | None]:
+        """(vertex shader compiled?, fragment shader compiled?, the compiled module or None, uniform layout or
+        None) of a linked program, found once per link."""
+        last = self.last_program
+        if last is not None and last[0] is program and last[1] == program.generation:
+            return last[2]
+        compiled_vs, compiled_fs = fused.is_compiled(program.vertex), fused.is_compiled(program.fragment)
+        module = layout = None
+        if compiled_vs or compiled_fs:
+            module = fused.program_module(program)
+            layout = fused.uniform_layout(program.uniform_types)
+        info = (compiled_vs, compiled_fs, module, layout)
+        self.last_program = (program, program.generation, info)
+        return info
+
+    def packed_uniforms(self, layout: dict, uniforms: dict) -> np.ndarray:
+        """fused.pack_uniforms(layout, uniforms), reused while the same FrozenUniforms table comes back."""
+        last = self.last_packed
+        if last is not None and last[0] is uniforms and last[1] is layout:
+            return last[2]
+        if type(uniforms) is not FrozenUniforms or not uniforms.keys() >= layout.keys():
+            return fused.pack_uniforms(layout, uniforms)
+        packed = _pack_coerced(layout, uniforms)
+        self.last_packed = (uniforms, layout, packed)
+        return packed
+
+    def viewport(self, state: RenderState) -> Viewport:
+        """clip.Viewport.from_state of the state's viewport moved by -sample_offset (an antialiased sample's pass)
+        and its depth range, reused while all three are equal."""
+        key = (state.viewport, state.sample_offset, state.depth_range)
+        last = self.last_viewport
+        if last is not None and last[0] == key:
+            return last[1]
+        (vx, vy, vw, vh), (dx, dy) = state.viewport, state.sample_offset
+        viewport = Viewport.from_state((vx - dx, vy - dy, vw, vh), state.depth_range)
+        self.last_viewport = (key, viewport)
+        return viewport
 
     def ops_codes(self, state: RenderState, target: RenderTarget) -> np.ndarray:
         """ops.ops_codes(state, target), reused from the previous draw when nothing it reads changed."""
         shape = (target.width, target.height, target.has_depth, target.has_stencil, target.bits)
         last = self.last_ops
-        if last is not None and last[1] is target and last[2] == shape and last[0] == state:
+        if last is not None and last[1] is target and last[2] == shape and (last[0] is state or last[0] == state):
             return last[3]
         codes = ops_codes(state, target)
         self.last_ops = (state, target, shape, codes)
         return codes
 
 
+def _pack_coerced(layout: dict, uniforms: FrozenUniforms) -> np.ndarray:
+    """fused.pack_uniforms for a table the context made: its values are already in the form GLSLType.coerce
+    gives (floats, ints, bools, arrays of the uniform's shape), so they go in without coercing again."""
+    out = np.zeros(max(sum(gtype.components for _, gtype in layout.values()), 1), np.float64)
+    for name, (offset, gtype) in layout.items():
+        value = uniforms[name]
+        if gtype.components == 1 and not isinstance(value, np.ndarray):
+            out[offset] = value
+        else:
+            out[offset:offset + gtype.components] = np.asarray(value, np.float64).reshape(-1)
+    return out
+
+
 def _vertex_count(attributes: dict[str, np.ndarray], indices: np.ndarray) -> int:
     """N: the attribute arrays' length, or (no attributes) one past the largest vertex id used."""
     for arr in attributes.values():
-        return int(np.shape(arr)[0])
+        return int(arr.shape[0]) if isinstance(arr, np.ndarray) else len(arr)
     return int(indices.max()) + 1 if indices.size else 0
 
 
@@ -82,22 +158,17 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     def add(stage: str, seconds: float) -> None:
         times[stage] = times.get(stage, 0.0) + seconds
 
-    indices = np.asarray(indices, dtype=np.int64).reshape(-1)
-    kind, prims = A.assemble_primitives(mode, indices)
     vx, vy, vw, vh = state.viewport
-    if prims.shape[0] == 0 or vw <= 0 or vh <= 0 or fb.width <= 0 or fb.height <= 0:
+    if vw <= 0 or vh <= 0 or fb.width <= 0 or fb.height <= 0:
         return
     n = _vertex_count(attributes, indices)
-    if indices.min() < 0 or indices.max() >= n:
-        raise ValueError(f"draw: vertex ids must lie in 0..{n - 1}, got {indices.min()}..{indices.max()}")
-    compiled_vs, compiled_fs = fused.is_compiled(program.vertex), fused.is_compiled(program.fragment)
-    module = uarr = None
-    if compiled_vs or compiled_fs:
-        module = fused.program_module(program)
-        uarr = fused.pack_uniforms(fused.uniform_layout(program.uniform_types), uniforms)
+    kind, prims = context.assemble(mode, indices, n)
+    if prims.shape[0] == 0:
+        return
+    compiled_vs, compiled_fs, module, layout = context.program_info(program)
+    uarr = context.packed_uniforms(layout, uniforms) if layout is not None else None
     lap("assemble")
-    (dx, dy), (vx, vy) = state.sample_offset, state.viewport[:2]   # a sample's pass: the geometry moves by -offset
-    viewport = Viewport.from_state((vx - dx, vy - dy, vw, vh), state.depth_range)
+    viewport = context.viewport(state)
     verts = run_vertex_stage(program, attributes, uniforms, n, context.vertex_cache,
                              (module, uarr) if compiled_vs else None, viewport)
     prims = primitive_rows(verts, prims, context.vertex_cache)
@@ -108,7 +179,7 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     if geo.prims.shape[0] == 0:
         return
     if compiled_fs and kind == A.TRIANGLES:
-        nan_colors = fused.draw_triangles(module, np.take(geo.win, geo.prims, axis=0), np.take(geo.inv_w, geo.prims),
+        nan_colors = fused.draw_triangles(module, geo.win.take(geo.prims, axis=0), geo.inv_w.take(geo.prims),
                                           geo.prims, geo.varyings, uarr, state, fb, context.ops_codes(state, fb))
         lap("fused")
         if nan_colors:
