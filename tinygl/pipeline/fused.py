@@ -9,6 +9,10 @@ shaders' source, tinygl's kernels, numba's version), so a changed shader gets a 
 
 Uniforms arrive packed in one float64 array (``uniform_layout`` gives each one's offset; a matrix is its
 mathematical (i, j) matrix row-major); varyings are the (N, K) float64 vertex table of the batch path.
+A program with sampler uniforms gets, in place of that array, the tuple (floats, textures, fragment ctx, rec,
+vertex ctx): textures holds each sampler's (texels, levels, params) in declaration order, and the ctx / rec
+arrays are tinygl.pipeline.quad_lod's, through which a compiled fragment shader's lookups find their level of
+detail (the header then wraps the fragment shader in ``fragment_main``, which runs the quad's recording runs).
 """
 from __future__ import annotations
 
@@ -26,6 +30,8 @@ import numpy as np
 
 from tinygl.core import enums as E
 from tinygl.core.targets import kernel_args
+from tinygl.pipeline import fused_types
+from tinygl.pipeline import quad_lod as Q
 from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
 from tinygl.pipeline.raster import _clip_rect, _tri_setup
 
@@ -35,7 +41,8 @@ _MODULES: dict[tuple, Any] = {}
 _TEMPLATE = Path(__file__).resolve().parent / "fused_template.py"
 # The code a generated module compiles in (numba's cache does not notice when these change; the file name does).
 _DEPENDENCIES = ("pipeline/raster.py", "pipeline/ops.py", "pipeline/fixed.py", "core/targets.py",
-                 "shaders/scalar.py", "shaders/libm.py", "pipeline/fused_types.py")
+                 "shaders/scalar.py", "shaders/libm.py", "pipeline/fused_types.py", "shaders/scalar_texture.py",
+                 "pipeline/sampler.py", "pipeline/quad_lod.py")
 # Components of the per-vertex types (attributes and varyings).
 _WIDTHS = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4}
 
@@ -54,14 +61,56 @@ def uniform_layout(uniform_types: dict[str, Any]) -> dict[str, tuple[int, Any]]:
     return layout
 
 
-def pack_uniforms(layout: dict[str, tuple[int, Any]], uniforms: dict[str, Any]) -> np.ndarray:
-    """The uniform values (defaults where unset, as GL's zero) packed as ``layout`` says."""
+def pack_uniforms(layout: dict[str, tuple[int, Any]], uniforms: dict[str, Any]) -> np.ndarray | tuple:
+    """The uniform values (defaults where unset, as GL's zero) packed as ``layout`` says; with sampler uniforms
+    (floats, textures), textures each sampler's bound (texels, levels, params) in declaration order."""
     size = sum(gtype.components for _, gtype in layout.values())
     out = np.zeros(max(size, 1), np.float64)
+    textures = []
     for name, (offset, gtype) in layout.items():
+        if gtype.kind == "sampler":
+            textures.append(_texture_arrays(uniforms.get(name)))
+            continue
         value = gtype.coerce(uniforms[name]) if name in uniforms else gtype.default()
         out[offset:offset + gtype.components] = np.asarray(value, np.float64).reshape(-1)
-    return out
+    return (out, tuple(textures)) if textures else out
+
+
+def _texture_arrays(bound: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(texels, levels, params) of a sampler uniform's value: a sampler.BoundTexture, else incomplete (a unit
+    number outside a GL context, or unset)."""
+    if hasattr(bound, "texels"):
+        return bound.texels, bound.levels, bound.params
+    from tinygl.pipeline import sampler as S
+    return S.INCOMPLETE_TEXELS, S.INCOMPLETE_LEVELS, S.INCOMPLETE_PARAMS
+
+
+def _samplers(layout: dict[str, tuple[int, Any]]) -> list[str]:
+    """The sampler uniforms of a layout, in declaration order (their index in the textures tuple)."""
+    return [name for name, (_, gtype) in layout.items() if gtype.kind == "sampler"]
+
+
+def kernel_uniforms(uarr: np.ndarray | tuple, columns: int = 0, stage: float = Q.STAGE_TRIANGLES) -> Any:
+    """What a kernel's ``uarr`` argument gets: the packed array as it is, or for a program with samplers the
+    tuple (floats, textures, fragment ctx, rec, vertex ctx) with a fresh quad_lod context of ``columns``."""
+    if not isinstance(uarr, tuple):
+        return uarr
+    ctx, rec = Q.new_context(max(columns, 1), stage)
+    vctx, _ = Q.vertex_context()
+    return (uarr[0], uarr[1], ctx, rec, vctx)
+
+
+def _lookup_errors(module: Any, ctx: np.ndarray) -> None:
+    """ValueError if the fragment shader's lookups could not get their quad's level of detail (quad_lod)."""
+    name = getattr(module, "fragment_name", "?")
+    if ctx[Q.C_OVERFLOW]:
+        raise ValueError(f"fragment shader '{name}': more than {Q.MAX_LOOKUPS} texture lookups in one run; the "
+                         f"compiled form records at most {Q.MAX_LOOKUPS} per fragment (use the batch form)")
+    if ctx[Q.C_MISMATCH]:
+        raise ValueError(f"fragment shader '{name}': {int(ctx[Q.C_MISMATCH])} texture lookups got coordinates "
+                         f"that depend on an earlier lookup's result or differ in which lookups the pixels of a "
+                         f"2x2 quad make; the compiled form computes a lookup's level of detail from the same "
+                         f"lookup at the quad's other pixels and cannot do that (use the batch form)")
 
 
 # -- the generated header --------------------------------------------------------------------------------------
@@ -70,7 +119,11 @@ def _scalar(kind: str, expr: str) -> str:
     return {"int": f"int({expr})", "sampler": f"int({expr})", "bool": f"({expr} != 0.0)"}.get(kind, expr)
 
 
-def _uniform_expr(offset: int, gtype: Any) -> str:
+def _uniform_expr(offset: int, gtype: Any, sampler: str | None = None) -> str:
+    """The expression unpacking one uniform from ``u`` (the float array), or a sampler (``sampler``: its
+    Sampler(...) expression over the kernel's uniform tuple ``uarr``)."""
+    if gtype.kind == "sampler" and sampler is not None:
+        return sampler
     if gtype.components == 1:
         return _scalar(gtype.kind, f"u[{offset}]")
     items = ", ".join(_scalar(gtype.kind, f"u[{offset + k}]") for k in range(gtype.components))
@@ -81,9 +134,22 @@ def _tuple_class(name: str, fields: list[str]) -> str:
     return f"{name} = fused_types.record({name!r}, {fields!r})\n"
 
 
-def _uniform_unpacker(fn_name: str, cls: str, names: list[str], layout: dict[str, tuple[int, Any]]) -> str:
-    args = ", ".join(_uniform_expr(*layout[n]) for n in names)
-    return f"@njit(cache=CACHE)\ndef {fn_name}(u):\n    return {cls}({args})\n\n"
+def _uniform_unpacker(fn_name: str, cls: str, names: list[str], layout: dict[str, tuple[int, Any]],
+                      ctx: int = 2) -> str:
+    """``fn_name(uarr)``: the named tuple of a shader's uniforms; with samplers in the program, uarr is the tuple
+    of ``kernel_uniforms`` and each sampler a Sampler over its texture and the ctx at ``uarr[ctx]``."""
+    samplers = _samplers(layout)
+    if not samplers:
+        args = ", ".join(_uniform_expr(*layout[n]) for n in names)
+        return f"@njit(cache=CACHE)\ndef {fn_name}(u):\n    return {cls}({args})\n\n"
+    exprs = []
+    for n in names:
+        offset, gtype = layout[n]
+        j = samplers.index(n) if n in samplers else -1
+        exprs.append(_uniform_expr(offset, gtype, f"Sampler(uarr[1][{j}][0], uarr[1][{j}][1], uarr[1][{j}][2], "
+                                                  f"{gtype.name == 'samplerCube'}, uarr[{ctx}], uarr[3])"))
+    return (f"@njit(cache=CACHE)\ndef {fn_name}(uarr):\n    u = uarr[0]\n"
+            f"    return {cls}({', '.join(exprs)})\n\n")
 
 
 def _vector(width: int, element) -> str:
@@ -101,11 +167,14 @@ def _header(vs: Any, fs: Any, varyings: list[tuple[str, int]], layout: dict[str,
         col += width
     src = [f"# Generated by tinygl.pipeline.fused for {getattr(vs, 'name', None)} + {getattr(fs, 'name', None)}.\n",
            "from numba import njit\n", "from tinygl.pipeline import fused_types\n", "CACHE = True\n"]
+    if _samplers(layout):
+        src.append("import numpy as np\nfrom tinygl.pipeline import quad_lod as Q\n")
+        src.append(_tuple_class("Sampler", fused_types.SAMPLER_FIELDS))
     if vs is not None:
         attrs = list(vs.attributes)
         src.append(_tuple_class("VsAttributes", attrs))
         src.append(_tuple_class("VsUniforms", list(vs.uniforms)))
-        src.append(_uniform_unpacker("vs_uniforms", "VsUniforms", list(vs.uniforms), layout))
+        src.append(_uniform_unpacker("vs_uniforms", "VsUniforms", list(vs.uniforms), layout, ctx=4))
         items, acol = [], 0
         for name in attrs:
             w = _WIDTHS[vs.attributes[name]]
@@ -132,7 +201,7 @@ def _header(vs: Any, fs: Any, varyings: list[tuple[str, int]], layout: dict[str,
                        f"(q0 * t[i0, {c + k}] + q1 * t[i1, {c + k}]) + q2 * t[i2, {c + k}]") for n in names]
         src.append("@njit(cache=CACHE, _nrt=False)\ndef fs_varyings_tri(t, i0, i1, i2, q0, q1, q2):\n"
                    f"    return FsVaryings({', '.join(tri)})\n\n")
-        src.append(_builtins(fs, names, columns))
+        src.append(_builtins(fs, names, columns, layout))
         if fs.discard:
             src.append("@njit(cache=CACHE)\ndef fs_result(res):\n    c, kill = res\n"
                        "    return c[0], c[1], c[2], c[3], kill\n\n")
@@ -141,31 +210,73 @@ def _header(vs: Any, fs: Any, varyings: list[tuple[str, int]], layout: dict[str,
     return "".join(src)
 
 
-def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]]) -> str:
+def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],
+              layout: dict[str, tuple[int, Any]]) -> str:
     """Builtins and how the template builds them: with ``derivatives``, dFdx / dFdy of every varying over the
     fragment's 2x2 quad, coarse as llvmpipe's: the values at window pixels (x0 + 1, y0) and (x0, y0 + 1) minus
-    those at the quad's origin (x0, y0), x0 and y0 even, each evaluated as if that pixel were covered."""
-    if not getattr(fs, "derivatives", False):
-        return (_tuple_class("Builtins", ["FragCoord", "FrontFacing", "PointCoord"])
+    those at the quad's origin (x0, y0), x0 and y0 even, each evaluated as if that pixel were covered.
+    A fragment shader with samplers also gets ``quad`` (what its quad's recording runs need) and the wrapper."""
+    derivatives = getattr(fs, "derivatives", False)
+    samplers = [n for n in _samplers(layout) if n in fs.uniforms]
+    fields = ["FragCoord", "FrontFacing", "PointCoord"] + (["dFdx", "dFdy"] if derivatives else [])
+    quad_tri = quad_row = ""
+    if samplers:
+        fields.append("quad")
+        quad_tri = ", (t, i0, i1, i2, g, w0, w1, w2, ix, iy)"
+        quad_row = ", (_NO_TABLE, 0, 0, 0, _NO_PLANES, 0.0, 0.0, 0.0, 0, 0)"
+    src = _tuple_class("Builtins", fields)
+    if not derivatives:
+        src += ("@njit(cache=CACHE, _nrt=False)\ndef fs_builtins_tri(fc, ff, t, i0, i1, i2, g, w0, w1, w2, ix, iy):\n"
+                f"    return Builtins(fc, ff, (0.0, 0.0){quad_tri})\n\n"
+                f"@njit(cache=CACHE)\ndef fs_builtins_row(fc, ff, pc):\n    return Builtins(fc, ff, pc{quad_row})\n\n")
+    else:
+        diffs = [_vector(columns[n][1], lambda k, n=n: f"a.{n}[{k}] - b.{n}[{k}]") if columns[n][1] > 1
+                 else f"a.{n} - b.{n}" for n in names]
+        zeros = [_vector(columns[n][1], lambda k: "0.0") for n in names]
+        src += (f"@njit(cache=CACHE)\ndef fs_diff(a, b):\n    return FsVaryings({', '.join(diffs)})\n\n"
                 + "@njit(cache=CACHE, _nrt=False)\ndef fs_builtins_tri(fc, ff, t, i0, i1, i2, g, w0, w1, w2, ix, iy):\n"
-                "    return Builtins(fc, ff, (0.0, 0.0))\n\n"
-                "@njit(cache=CACHE)\ndef fs_builtins_row(fc, ff, pc):\n    return Builtins(fc, ff, pc)\n\n")
-    diffs = [_vector(columns[n][1], lambda k, n=n: f"a.{n}[{k}] - b.{n}[{k}]") if columns[n][1] > 1
-             else f"a.{n} - b.{n}" for n in names]
-    zeros = [_vector(columns[n][1], lambda k: "0.0") for n in names]
-    return (_tuple_class("Builtins", ["FragCoord", "FrontFacing", "PointCoord", "dFdx", "dFdy"])
-            + f"@njit(cache=CACHE)\ndef fs_diff(a, b):\n    return FsVaryings({', '.join(diffs)})\n\n"
-            + "@njit(cache=CACHE, _nrt=False)\ndef fs_builtins_tri(fc, ff, t, i0, i1, i2, g, w0, w1, w2, ix, iy):\n"
-            "    qx, qy = ix - (ix & 1), iy - (iy & 1)\n"
-            "    a0, a1, a2 = quad_weights(g, w0, w1, w2, qx, qy)\n"
-            "    b0, b1, b2 = quad_weights(g, w0, w1, w2, qx + 1, qy)\n"
-            "    c0, c1, c2 = quad_weights(g, w0, w1, w2, qx, qy + 1)\n"
-            "    tl = fs_varyings_tri(t, i0, i1, i2, a0, a1, a2)\n"
-            "    dx = fs_diff(fs_varyings_tri(t, i0, i1, i2, b0, b1, b2), tl)\n"
-            "    dy = fs_diff(fs_varyings_tri(t, i0, i1, i2, c0, c1, c2), tl)\n"
-            "    return Builtins(fc, ff, (0.0, 0.0), dx, dy)\n\n"
-            f"@njit(cache=CACHE)\ndef fs_builtins_row(fc, ff, pc):\n"
-            f"    zero = FsVaryings({', '.join(zeros)})\n    return Builtins(fc, ff, pc, zero, zero)\n\n")
+                "    qx, qy = ix - (ix & 1), iy - (iy & 1)\n"
+                "    a0, a1, a2 = quad_weights(g, w0, w1, w2, qx, qy)\n"
+                "    b0, b1, b2 = quad_weights(g, w0, w1, w2, qx + 1, qy)\n"
+                "    c0, c1, c2 = quad_weights(g, w0, w1, w2, qx, qy + 1)\n"
+                "    tl = fs_varyings_tri(t, i0, i1, i2, a0, a1, a2)\n"
+                "    dx = fs_diff(fs_varyings_tri(t, i0, i1, i2, b0, b1, b2), tl)\n"
+                "    dy = fs_diff(fs_varyings_tri(t, i0, i1, i2, c0, c1, c2), tl)\n"
+                f"    return Builtins(fc, ff, (0.0, 0.0), dx, dy{quad_tri})\n\n"
+                f"@njit(cache=CACHE)\ndef fs_builtins_row(fc, ff, pc):\n"
+                f"    zero = FsVaryings({', '.join(zeros)})\n    return Builtins(fc, ff, pc, zero, zero{quad_row})\n\n")
+    if samplers:
+        src += _quad_wrapper(samplers[0], derivatives)
+    return src
+
+
+def _quad_wrapper(sampler: str, derivatives: bool) -> str:
+    """``fragment_main``: the program's fragment shader (``shader_fragment``) preceded, at the first of a quad's
+    pixels the loop shades, by the recording runs at its TL, TR and BL pixels (tinygl.pipeline.quad_lod), with
+    the varyings, gl_FragCoord x, y, w and gl_FrontFacing those pixels have (gl_FragCoord.z: this fragment's)."""
+    rest = "b.FrontFacing, b.PointCoord" + (", b.dFdx, b.dFdy" if derivatives else "") + ", b.quad"
+    return ("_NO_TABLE = np.zeros((1, 1))\n_NO_PLANES = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)\n\n"
+            "@njit(cache=CACHE)\ndef quad_pixel(g, w0, w1, w2, x, y):\n"
+            "    \"\"\"The weights and 1/w of pixel (x, y), as raster._tri_fragment computes them.\"\"\"\n"
+            "    b0 = g[0] * x + (g[1] * y + g[2])\n    b1 = g[3] * x + (g[4] * y + g[5])\n"
+            "    b2 = g[6] * x + (g[7] * y + g[8])\n    p0, p1, p2 = b0 * w0, b1 * w1, b2 * w2\n"
+            "    sw = p0 + p1 + p2\n    if sw > 0.0 and sw < np.inf:\n        r = 1.0 / sw\n"
+            "        return p0 * r, p1 * r, p2 * r, sw\n    return b0, b1, b2, sw\n\n"
+            "@njit(cache=CACHE)\ndef fragment_main(v, u, b):\n"
+            f"    ctx = u.{sampler}.ctx\n"
+            "    if ctx[Q.C_STAGE] == Q.STAGE_ROWS:\n        Q.begin_row(ctx)\n"
+            "        return shader_fragment(v, u, b)\n"
+            "    t, i0, i1, i2, g, w0, w1, w2, ix, iy = b.quad\n"
+            "    qx, qy = ix - (ix & 1), iy - (iy & 1)\n    column = qx >> 1\n"
+            "    if not Q.quad_is_recorded(ctx, column, qy, i0, i1, i2, g, w0, w1, w2):\n"
+            "        for p in range(3):\n"
+            "            x, y = qx + (p & 1), qy + (p >> 1)\n"
+            "            a0, a1, a2, sw = quad_pixel(g, w0, w1, w2, x, y)\n"
+            "            Q.begin_run(ctx, Q.MODE_RECORD, 3 * column + p)\n"
+            "            shader_fragment(fs_varyings_tri(t, i0, i1, i2, a0, a1, a2), u,\n"
+            f"                            Builtins((x + 0.5, y + 0.5, b.FragCoord[2], sw), {rest}))\n"
+            "    Q.begin_final(ctx, column, (ix & 1) + 2 * (iy & 1))\n"
+            "    return shader_fragment(v, u, b)\n\n")
 
 
 def _source_of(fn: Any) -> str:
@@ -210,7 +321,13 @@ def kernel_module(vs: Any, fs: Any, varyings: list[tuple[str, int]], uniform_typ
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     module.vertex_main = vs.kernel if vs is not None else None
-    module.fragment_main = fs.kernel if fs is not None else None
+    textured = fs is not None and any(n in fs.uniforms for n in _samplers(layout))
+    if textured:
+        module.shader_fragment = fs.kernel   # the header's fragment_main wraps it (_quad_wrapper)
+    else:
+        module.fragment_main = fs.kernel if fs is not None else None
+    module.fragment_name = getattr(fs, "name", None)
+    module.textured_fragment = textured
     sys.modules[name] = module          # numba's cache refers to the module's functions by module name
     spec.loader.exec_module(module)
     _MODULES[key] = module
@@ -235,7 +352,7 @@ def run_vertices(module: Any, vs: Any, attributes: dict[str, np.ndarray], uarr: 
     """A compiled vertex shader over n vertices: clip positions (n, 4) and the packed varying table (n, width)."""
     position = np.empty((n, 4), np.float64)
     varyings = np.empty((n, width), np.float64)
-    module.run_vertices(attribute_table(attributes, vs.attributes, n), uarr, position, varyings)
+    module.run_vertices(attribute_table(attributes, vs.attributes, n), kernel_uniforms(uarr), position, varyings)
     return position, varyings
 
 
@@ -245,9 +362,24 @@ def shade_rows(module: Any, values: np.ndarray, coord: np.ndarray, front: np.nda
     m = values.shape[0]
     colors = np.empty((m, 4), np.float64)
     discard = np.empty(m, np.bool_)
-    module.shade_rows(np.ascontiguousarray(values, np.float64), np.ascontiguousarray(coord, np.float64),
-                      np.ascontiguousarray(front, np.bool_), np.ascontiguousarray(point_coord, np.float64), uarr,
-                      colors, discard)
+    args = (np.ascontiguousarray(values, np.float64), np.ascontiguousarray(coord, np.float64),
+            np.ascontiguousarray(front, np.bool_), np.ascontiguousarray(point_coord, np.float64))
+    if not module.textured_fragment:
+        module.shade_rows(*args, kernel_uniforms(uarr), colors, discard)
+        return colors, discard
+    if m % 4:
+        raise ValueError(f"fragment shader '{module.fragment_name}': texture lookups need rows in whole 2x2 quads, "
+                         f"got {m} rows")
+    kernel_uarr = kernel_uniforms(uarr, Q.ROW_CHUNK // 4, Q.STAGE_ROWS)
+    ctx = kernel_uarr[2]
+    for lo in range(0, m, Q.ROW_CHUNK):   # per chunk: the recording pass, then the final one (quad_lod)
+        hi = min(lo + Q.ROW_CHUNK, m)
+        part = tuple(a[lo:hi] for a in args)
+        for mode in (Q.MODE_RECORD, Q.MODE_FINAL):
+            ctx[Q.C_PASS] = mode
+            ctx[Q.C_ROW] = 0.0
+            module.shade_rows(*part, kernel_uarr, colors[lo:hi], discard[lo:hi])
+    _lookup_errors(module, ctx)
     return colors, discard
 
 
@@ -266,8 +398,12 @@ def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.nd
     w = max(int(target.width), 1)
     span = (np.empty(w, np.int32), np.empty(w, np.int32), np.empty(w, np.uint16), np.empty(w, np.bool_),
             np.empty((w, 4), np.float64), np.ones(1, np.bool_))
-    return int(module.draw_triangles(X, Y, live, win, inv_w, np.ascontiguousarray(prims, np.int64),
-                                     np.ascontiguousarray(varyings, np.float64), clip, front_ccw,
-                                     INCLUDE_LOWER_HORIZONTAL_EDGES, bool(state.polygon_offset_fill),
-                                     float(state.polygon_offset_factor), float(state.polygon_offset_units),
-                                     kernel_args(target), codes, uarr, *span))
+    kernel_uarr = kernel_uniforms(uarr, w // 2 + 1)
+    nan_colors = int(module.draw_triangles(X, Y, live, win, inv_w, np.ascontiguousarray(prims, np.int64),
+                                           np.ascontiguousarray(varyings, np.float64), clip, front_ccw,
+                                           INCLUDE_LOWER_HORIZONTAL_EDGES, bool(state.polygon_offset_fill),
+                                           float(state.polygon_offset_factor), float(state.polygon_offset_units),
+                                           kernel_args(target), codes, kernel_uarr, *span))
+    if module.textured_fragment:
+        _lookup_errors(module, kernel_uarr[2])
+    return nan_colors

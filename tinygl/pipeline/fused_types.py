@@ -26,3 +26,8 @@ def __getattr__(name: str) -> type:
     cls.__module__ = __name__
     globals()[name] = cls
     return cls
+
+
+# The fields of a sampler uniform's value in a compiled shader (tinygl.shaders.scalar_texture reads them): the
+# texture as tinygl.pipeline.sampler packs it, whether the uniform is a samplerCube, and quad_lod's ctx and rec.
+SAMPLER_FIELDS = ["texels", "levels", "params", "cube", "ctx", "rec"]

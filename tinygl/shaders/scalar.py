@@ -6,6 +6,7 @@ Python (it runs as is under NUMBA_DISABLE_JIT=1) and numba compiles it where a c
 with the same operations in the same order as the array form in tinygl.shaders.glsl, so the two forms
 give the same bits: sums run left to right, normalize divides by the length, pow of an integer exponent
 is repeated squaring. Tuples do not add with ``+`` (Python concatenates them): use add / sub / scale.
+The texture lookups (texture2D, ...) are tinygl.shaders.scalar_texture's.
 """
 from __future__ import annotations
 
@@ -14,10 +15,13 @@ import math
 from numba import njit
 
 from tinygl.shaders import libm
+from tinygl.shaders.scalar_texture import (texture2D, texture2DLod, texture2DProj, texture2DProjLod, textureCube,
+                                           textureCubeLod)
 
 __all__ = ["add", "sub", "neg", "scale", "vmul", "dot", "length", "normalize", "mul", "max", "min", "clamp",
            "mix", "pow", "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "exp2",
-           "log2", "floor", "fract", "mod", "step", "reflect", "abs"]
+           "log2", "floor", "fract", "mod", "step", "reflect", "abs", "texture2D", "texture2DProj", "texture2DLod",
+           "texture2DProjLod", "textureCube", "textureCubeLod"]
 
 # Integer exponents up to this magnitude are done by repeated squaring, as glsl.pow does.
 _MAX_SQUARING_EXPONENT = 1 << 16

@@ -1,0 +1,161 @@
+"""Implicit level of detail for compiled fragment shaders: a lookup's coordinates at its 2x2 quad's other pixels.
+
+The batch form shades whole quads at once, so texture2D takes its LOD from the same lookup's coordinates at
+the quad's TL, TR and BL pixels (sampler.quad_lods_2d; cube maps: sampler.pixel_lods_cube). A compiled shader
+runs one fragment at a time, so the fused loop first runs it once at each of those three pixels in a
+*recording* run (each lookup stores its coordinate, the k-th lookup in slot k, and returns (0, 0, 0, 1)
+without sampling), once per quad, then runs it for the fragment itself (the *final* run), whose k-th lookup
+computes its LOD from the recorded k-th coordinates with the batch form's formulas: the same bits.
+
+This is exact when a lookup's coordinate does not depend on an earlier lookup's result and every pixel of a
+quad makes the same lookups in the same order. A final run at TL, TR or BL checks that its coordinates equal
+the recorded ones and counts a mismatch otherwise (a dependent texture read, or lookups in non-uniform control
+flow, where GL leaves derivatives undefined); the draw then fails with a clear error.
+
+All the state lives in two arrays a sampler value carries (``context``): ``ctx`` float64 (header below, then
+one COLUMN block per quad column: the quad's key and the three recorded lookup counts) and ``rec``
+(slots, MAX_LOOKUPS, 3) float64, slot 3 * column + pixel (0 TL, 1 TR, 2 BL).
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+# ctx header
+C_MODE, C_CALL, C_SLOT, C_BASE, C_ROLE, C_MISMATCH, C_OVERFLOW, C_ROW, C_STAGE, C_PASS = range(10)
+HEADER = 10
+# per quad column: key (qy, i0, i1, i2, nine weight-plane terms, three 1/w) at 0..15, recorded counts at 16..18
+COLUMN = 20
+KEY_SIZE = 16
+COUNTS = 16
+# C_MODE values: vertex shader (LOD 0, nothing recorded), recording run, final run
+MODE_VERTEX, MODE_RECORD, MODE_FINAL = 0.0, 1.0, 2.0
+# C_STAGE values: the fused triangle loop (quads found from the pixel), or rows that come as whole quads
+STAGE_TRIANGLES, STAGE_ROWS = 0.0, 1.0
+# Lookups recorded per shader run; a shader making more fails with a clear error (C_OVERFLOW).
+MAX_LOOKUPS = 32
+# Rows of the row form (points, lines, the batch contract) handled per recording + final pass.
+ROW_CHUNK = 4096
+
+
+def new_context(columns: int, stage: float, mode: float = MODE_FINAL) -> tuple[np.ndarray, np.ndarray]:
+    """(ctx, rec) for ``columns`` quad columns (keys NaN: nothing recorded yet)."""
+    ctx = np.full(HEADER + columns * COLUMN, np.nan)
+    ctx[:HEADER] = 0.0
+    ctx[C_MODE] = mode
+    ctx[C_STAGE] = stage
+    return ctx, np.zeros((columns * 3, MAX_LOOKUPS, 3))
+
+
+def vertex_context() -> tuple[np.ndarray, np.ndarray]:
+    """(ctx, rec) of a vertex shader's samplers: LOD 0, nothing recorded."""
+    return new_context(0, STAGE_ROWS, MODE_VERTEX)
+
+
+@njit(cache=True)
+def begin_lookup(ctx, rec, c0: float, c1: float, c2: float):
+    """Number this run's next lookup k and, in a recording run, store its coordinate; returns (k, recording)."""
+    k = int(ctx[C_CALL])
+    ctx[C_CALL] = k + 1
+    if ctx[C_MODE] != MODE_RECORD:
+        return k, False
+    slot = int(ctx[C_SLOT])
+    if slot >= 0:
+        if k < rec.shape[1]:
+            rec[slot, k, 0] = c0
+            rec[slot, k, 1] = c1
+            rec[slot, k, 2] = c2
+            ctx[HEADER + (slot // 3) * COLUMN + COUNTS + slot % 3] = k + 1
+        else:
+            ctx[C_OVERFLOW] = 1.0
+    return k, True
+
+
+@njit(cache=True)
+def _same(a: float, b: float) -> bool:
+    return a == b or (a != a and b != b)
+
+
+@njit(cache=True)
+def quad_coordinates(ctx, rec, k: int, c0: float, c1: float, c2: float):
+    """In a final run, lookup k's coordinates at the quad's TL, TR and BL (this pixel's own where one recorded
+    fewer lookups), as nine floats; counts a mismatch when this pixel is one of the three and differs from its
+    recording."""
+    base = int(ctx[C_BASE])
+    role = int(ctx[C_ROLE])
+    counts = HEADER + (base // 3) * COLUMN + COUNTS
+    if k >= rec.shape[1]:
+        ctx[C_OVERFLOW] = 1.0
+        return c0, c1, c2, c0, c1, c2, c0, c1, c2
+    if role < 3:
+        if not (k < ctx[counts + role] and _same(rec[base + role, k, 0], c0) and _same(rec[base + role, k, 1], c1)
+                and _same(rec[base + role, k, 2], c2)):
+            ctx[C_MISMATCH] += 1.0
+    if k < ctx[counts]:
+        a0, a1, a2 = rec[base, k, 0], rec[base, k, 1], rec[base, k, 2]
+    else:
+        a0, a1, a2 = c0, c1, c2
+    if k < ctx[counts + 1]:
+        b0, b1, b2 = rec[base + 1, k, 0], rec[base + 1, k, 1], rec[base + 1, k, 2]
+    else:
+        b0, b1, b2 = c0, c1, c2
+    if k < ctx[counts + 2]:
+        d0, d1, d2 = rec[base + 2, k, 0], rec[base + 2, k, 1], rec[base + 2, k, 2]
+    else:
+        d0, d1, d2 = c0, c1, c2
+    return a0, a1, a2, b0, b1, b2, d0, d1, d2
+
+
+@njit(cache=True)
+def begin_run(ctx, mode: float, slot: int) -> None:
+    """Start a shader run: recording into ``slot`` (its count reset; -1: record nothing) or final."""
+    ctx[C_MODE] = mode
+    ctx[C_CALL] = 0.0
+    if mode == MODE_RECORD:
+        ctx[C_SLOT] = slot
+        if slot >= 0:
+            ctx[HEADER + (slot // 3) * COLUMN + COUNTS + slot % 3] = 0.0
+
+
+@njit(cache=True)
+def begin_final(ctx, column: int, role: int) -> None:
+    """Start the final run of pixel ``role`` (0 TL, 1 TR, 2 BL, 3 BR) of the quad in ``column``."""
+    ctx[C_MODE] = MODE_FINAL
+    ctx[C_CALL] = 0.0
+    ctx[C_BASE] = 3 * column
+    ctx[C_ROLE] = role
+
+
+@njit(cache=True)
+def quad_is_recorded(ctx, column: int, qy: int, i0: int, i1: int, i2: int, g, w0: float, w1: float,
+                     w2: float) -> bool:
+    """Whether ``column`` holds the recordings of this quad of this triangle; if not, it is keyed to it now."""
+    at = HEADER + column * COLUMN
+    same = (ctx[at] == qy and ctx[at + 1] == i0 and ctx[at + 2] == i1 and ctx[at + 3] == i2
+            and ctx[at + 13] == w0 and ctx[at + 14] == w1 and ctx[at + 15] == w2)
+    for j in range(9):
+        same = same and ctx[at + 4 + j] == g[j]
+    if same:
+        return True
+    ctx[at] = qy
+    ctx[at + 1] = i0
+    ctx[at + 2] = i1
+    ctx[at + 3] = i2
+    for j in range(9):
+        ctx[at + 4 + j] = g[j]
+    ctx[at + 13] = w0
+    ctx[at + 14] = w1
+    ctx[at + 15] = w2
+    return False
+
+
+@njit(cache=True)
+def begin_row(ctx) -> None:
+    """In the row form, start the run of the next row (rows come as whole quads, TL TR BL BR)."""
+    m = int(ctx[C_ROW])
+    ctx[C_ROW] = m + 1
+    role = m & 3
+    if ctx[C_PASS] == MODE_RECORD:
+        begin_run(ctx, MODE_RECORD, 3 * (m >> 2) + role if role < 3 else -1)
+    else:
+        begin_final(ctx, m >> 2, role)
