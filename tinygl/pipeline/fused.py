@@ -220,13 +220,15 @@ def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],
     samplers = [n for n in _samplers(layout) if n in fs.uniforms]
     fields = ["FragCoord", "FrontFacing", "PointCoord"] + (["dFdx", "dFdy"] if derivatives else [])
     quad_tri = quad_row = ""
+    tri_deco = "@njit(cache=CACHE, _nrt=False)"
     if samplers:
+        tri_deco = "@njit(cache=CACHE)"   # it returns the vertex table inside ``quad``: references must be counted
         fields.append("quad")
         quad_tri = ", (t, i0, i1, i2, g, w0, w1, w2, ix, iy)"
         quad_row = ", (_NO_TABLE, 0, 0, 0, _NO_PLANES, 0.0, 0.0, 0.0, 0, 0)"
     src = _tuple_class("Builtins", fields)
     if not derivatives:
-        src += ("@njit(cache=CACHE, _nrt=False)\ndef fs_builtins_tri(fc, ff, t, i0, i1, i2, g, w0, w1, w2, ix, iy):\n"
+        src += (f"{tri_deco}\ndef fs_builtins_tri(fc, ff, t, i0, i1, i2, g, w0, w1, w2, ix, iy):\n"
                 f"    return Builtins(fc, ff, (0.0, 0.0){quad_tri})\n\n"
                 f"@njit(cache=CACHE)\ndef fs_builtins_row(fc, ff, pc):\n    return Builtins(fc, ff, pc{quad_row})\n\n")
     else:
@@ -234,7 +236,7 @@ def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],
                  else f"a.{n} - b.{n}" for n in names]
         zeros = [_vector(columns[n][1], lambda k: "0.0") for n in names]
         src += (f"@njit(cache=CACHE)\ndef fs_diff(a, b):\n    return FsVaryings({', '.join(diffs)})\n\n"
-                + "@njit(cache=CACHE, _nrt=False)\ndef fs_builtins_tri(fc, ff, t, i0, i1, i2, g, w0, w1, w2, ix, iy):\n"
+                + f"{tri_deco}\ndef fs_builtins_tri(fc, ff, t, i0, i1, i2, g, w0, w1, w2, ix, iy):\n"
                 "    qx, qy = ix - (ix & 1), iy - (iy & 1)\n"
                 "    a0, a1, a2 = quad_weights(g, w0, w1, w2, qx, qy)\n"
                 "    b0, b1, b2 = quad_weights(g, w0, w1, w2, qx + 1, qy)\n"

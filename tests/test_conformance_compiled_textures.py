@@ -1,0 +1,169 @@
+"""Compiled textured shaders (tinygl.shaders.scalar_texture): every textured conformance scene with a compiled twin
+draws its batch twin's frame bit for bit and conforms to Mesa llvmpipe (tests/test_conformance.py's contract),
+lines (the row form) and vertex-shader lookups included; misuse is a clear error."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import zlib
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from reference import compiled_textures as CT
+from reference import llvmpipe
+from reference import scenes as S
+from reference.textures import _tex_vs
+from test_conformance import assert_conforms, ref, tiny  # noqa: F401 - the fixtures
+from test_conformance_textures import SCENES, TEX2D, _image, _scene
+
+from tinygl import fragment_shader, vertex_shader
+from tinygl.core import enums as E
+from tinygl.core.state import RenderState
+from tinygl.gl.framebuffer import Framebuffer
+from tinygl.gl.program import Program
+from tinygl.pipeline import draw as D
+from tinygl.pipeline import sampler as SM
+from tinygl.shaders import glsl
+from tinygl.shaders.compiled import compiled_fragment_shader, compiled_vertex_shader
+from tinygl.shaders.scalar import mul, texture2D, texture2DLod
+
+TWINS = {name: twin for name, twin in ((n, CT.compiled_twin(s)) for n, s in SCENES.items()) if twin is not None}
+
+
+def test_every_textured_scene_but_the_derivative_one_has_a_twin() -> None:
+    assert set(SCENES) - set(TWINS) == {"tex_derivatives"} and len(TWINS) >= 28
+
+
+@pytest.mark.parametrize("name", list(TWINS))
+def test_compiled_textured_scene_is_its_batch_twin_bit_for_bit(name: str, tiny: S.TinyglRenderer) -> None:
+    batch = tiny.render(SCENES[name])
+    assert (batch != batch[0, 0]).sum() > 1000, f"{name}: the batch frame is almost empty"
+    assert np.array_equal(tiny.render(TWINS[name]), batch), f"{name}: the compiled form differs from the batch form"
+
+
+@pytest.mark.parametrize("name", list(TWINS))
+def test_compiled_textured_scene_matches_llvmpipe(name: str, ref: llvmpipe.Llvmpipe, tiny: S.TinyglRenderer) -> None:
+    twin = TWINS[name]
+    assert_conforms(twin, tiny.render(twin), ref.render(twin))
+
+
+def _lines_of(scene: S.Scene) -> S.Scene:
+    """The scene's quad drawn as LINES along its edges and diagonals (the row form: quads of line pixels)."""
+    steps = [replace(s, mode=E.LINES, indices=np.array([0, 1, 1, 2, 2, 3, 3, 0, 0, 2, 1, 3], np.uint16))
+             if not s.is_clear else s for s in scene.steps]
+    return replace(scene, name=scene.name + "_lines", steps=steps)
+
+
+@pytest.mark.parametrize("name", ["tex_min_linear_mipmap_linear", "tex_levels_nearest_mipmap_nearest", "tex_proj",
+                                  "cube_linear_mipmap_linear_spun"])
+def test_textured_lines_take_the_row_form_bit_for_bit(name: str, tiny: S.TinyglRenderer) -> None:
+    batch = tiny.render(_lines_of(SCENES[name]))
+    assert (batch != batch[0, 0]).sum() > 200
+    assert np.array_equal(tiny.render(_lines_of(TWINS[name])), batch)
+
+
+# -- vertex-shader lookups: colour each vertex from a texture level chosen explicitly --------------------------
+
+@vertex_shader(attributes={"vPosition": "vec4", "vTex": "vec4"}, uniforms={"mvp": "mat4", "tex": "sampler2D"},
+               varyings={"fColor": "vec4"})
+def _vtex_vs(a, u):
+    return glsl.mul(u["mvp"], a["vPosition"]), {"fColor": glsl.texture2DLod(u["tex"], a["vTex"][:, :2], 1.6)}
+
+
+@compiled_vertex_shader(attributes={"vPosition": "vec4", "vTex": "vec4"}, uniforms={"mvp": "mat4", "tex": "sampler2D"},
+                        varyings={"fColor": "vec4"})
+def _vtex_vs_compiled(a, u):
+    return mul(u.mvp, a.vPosition), (texture2DLod(u.tex, (a.vTex[0], a.vTex[1]), 1.6),)
+
+
+@fragment_shader(varyings={"fColor": "vec4"})
+def _color_fs(v, u, b):
+    return v["fColor"]
+
+
+def test_vertex_shader_lookups_match_the_batch_form(ref: llvmpipe.Llvmpipe, tiny: S.TinyglRenderer) -> None:
+    floor = SCENES["tex_min_linear_mipmap_linear"]
+    tex = S.f32(np.array([[0.13, 0.21, 0, 1], [0.61, 0.33, 0, 1], [0.71, 0.93, 0, 1], [0.23, 0.77, 0, 1]]))
+    base = replace(floor, steps=[s if s.is_clear else replace(s, attributes={**s.attributes, "vTex": tex})
+                                 for s in floor.steps])
+    glsl_vs = ("#version 330 core\nin vec4 vPosition; in vec4 vTex; uniform mat4 mvp; uniform sampler2D tex;"
+               " out vec4 fColor;\nvoid main() { gl_Position = mvp * vPosition; fColor = textureLod(tex, vTex.xy, 1.6); }\n")
+    glsl_fs = "#version 330 core\nin vec4 fColor; out vec4 fragColor;\nvoid main() { fragColor = fColor; }\n"
+    batch, compiled = (replace(base, name=f"vtex_{k}", steps=[replace(s, shaders=S.ShaderPair(f"vtex_{k}", vs, _color_fs,
+                                                                                              glsl_vs, glsl_fs))
+                                                             if not s.is_clear else s for s in base.steps])
+                       for k, vs in (("batch", _vtex_vs), ("compiled", _vtex_vs_compiled)))
+    frame = tiny.render(batch)
+    assert len(np.unique(frame)) > 20
+    assert np.array_equal(tiny.render(compiled), frame)
+    assert_conforms(batch, frame, ref.render(batch))
+
+
+# -- misuse ---------------------------------------------------------------------------------------------------
+
+@compiled_fragment_shader(varyings={"fTex": "vec4"}, uniforms={"tex": "sampler2D"})
+def _dependent_fs(v, u, b):
+    c = texture2D(u.tex, (v.fTex[0], v.fTex[1]))
+    return texture2D(u.tex, (c[0] * 3.0 + v.fTex[0], c[1]))   # a coordinate from an earlier lookup
+
+
+@compiled_fragment_shader(varyings={"fTex": "vec4"}, uniforms={"tex": "sampler2D"})
+def _lod_in_fragment_fs(v, u, b):
+    return texture2DLod(u.tex, (v.fTex[0], v.fTex[1]), 0.0)
+
+
+def _draw_floor(fragment) -> None:
+    scene = SCENES["tex_min_linear_mipmap_linear"]
+    draw = scene.steps[1]
+    spec = draw.uniforms["tex"]
+    texels, levels, params = SM.pack([list(spec.images[0])], SM.KIND_2D, SM.LINEAR_MIPMAP_LINEAR, SM.LINEAR,
+                                     SM.REPEAT, SM.REPEAT)
+    fb = Framebuffer(S.W, S.H)
+    attrs = {k: np.asarray(v, np.float64) for k, v in draw.attributes.items()}
+    D.draw(Program(CT.tex_vs, fragment), attrs,
+           {"mvp": draw.uniforms["mvp"], "tex": SM.BoundTexture(0, False, texels, levels, params)}, E.TRIANGLES,
+           draw.indices.astype(np.int64), RenderState(viewport=(0, 0, S.W, S.H)), fb)
+
+
+def test_a_dependent_read_is_a_clear_error() -> None:
+    with pytest.raises(ValueError, match="depend on an earlier lookup"):
+        _draw_floor(_dependent_fs)
+
+
+def test_texture2d_lod_in_a_fragment_shader_is_an_error() -> None:
+    with pytest.raises(ValueError, match="vertex-shader function"):
+        _draw_floor(_lod_in_fragment_fs)
+
+
+def test_a_cube_lookup_on_a_sampler2d_is_an_error() -> None:
+    from tinygl.shaders.scalar import textureCube
+
+    @compiled_fragment_shader(varyings={"fTex": "vec4"}, uniforms={"tex": "sampler2D"})
+    def wrong_fs(v, u, b):
+        return textureCube(u.tex, (v.fTex[0], v.fTex[1], 1.0))
+    with pytest.raises(TypeError, match="samplerCube"):
+        _draw_floor(wrong_fs)
+
+
+_SUBPROCESS = """
+import sys, zlib
+sys.path[:0] = ["tests"]
+from reference import scenes as S
+from reference import compiled_textures as CT
+import test_conformance_textures as T
+r = S.TinyglRenderer()
+print([zlib.crc32(r.render(CT.compiled_twin(T.SCENES[n])).tobytes()) for n in ("tex_levels_linear_mipmap_linear",
+                                                                               "cube_linear_mipmap_linear_spun")])
+"""
+
+
+def test_same_textured_frames_with_numba_disabled(tiny: S.TinyglRenderer) -> None:
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    out = subprocess.run([sys.executable, "-c", _SUBPROCESS], env=env, cwd=Path(__file__).resolve().parent.parent,
+                         capture_output=True, text=True, check=True).stdout
+    expected = [zlib.crc32(tiny.render(SCENES[n]).tobytes()) for n in ("tex_levels_linear_mipmap_linear",
+                                                                       "cube_linear_mipmap_linear_spun")]
+    assert out.strip() == str(expected)
