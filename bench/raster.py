@@ -76,7 +76,7 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
     """Time ``frames`` frames of one case on the three renderers; the JSON-ready result."""
     make, triangles = CASES[name]
     batch_scenes = [make(3.0 * i) for i in range(frames + WARMUP)]
-    # no compiled twin (e.g. textured shaders: the compiled form has no samplers yet): both columns are the batch form
+    # a case without a compiled twin (none today) would time the batch form in both columns and say so
     twins = [C.compiled_twin(s) for s in batch_scenes]
     compiled_form = all(t is not None for t in twins)
     compiled_scenes = twins if compiled_form else batch_scenes

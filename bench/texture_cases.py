@@ -3,8 +3,8 @@
 textured_quad_trilinear: a perspective floor filling the panel, 256x256 mipmapped texture, LINEAR_MIPMAP_LINEAR (a
 tests/reference Scene, timed by bench/raster.py's run_case like the other scenes).
 render_to_texture: the six-coloured cube rendered into a 128x128 RGBA texture (with a depth renderbuffer), then
-that texture on a full-panel square; the same two passes through tinygl's API and through moderngl on llvmpipe,
-each ending with the panel's RGB565 frame.
+that texture on a full-panel square; the same two passes through tinygl's API (shaders in the compiled form, and
+again in the batch form) and through moderngl on llvmpipe, each ending with the panel's RGB565 frame.
 """
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ from time import perf_counter
 from typing import Any
 
 import numpy as np
+from reference import compiled_scenes as C
 from reference import llvmpipe
 from reference import scenes as S
 from reference.textures import TEX2D_FS_GLSL, TEX_VS_GLSL, TextureSpec, _tex2d_fs, _tex_vs, mip_chain
@@ -48,13 +49,15 @@ def _cube_mvp(angle: float) -> np.ndarray:
 
 
 class _TinyglRTT:
-    """The two passes through tinygl's WebGL calls (set up once; frame() draws and returns the panel)."""
+    """The two passes through tinygl's WebGL calls (set up once; frame() draws and returns the panel), with the
+    shaders in the compiled form (tests/reference/compiled_scenes.py's twins) or the batch form."""
 
-    def __init__(self, size: int) -> None:
+    def __init__(self, size: int, compiled: bool) -> None:
         gl = self.gl = tinygl.create_context(size, size)
         self.size = size
-        self.cube = tinygl.create_program(gl, S.COLOR.vertex, S.COLOR.fragment)
-        self.quad = tinygl.create_program(gl, TEX2D.vertex, TEX2D.fragment)
+        cube, quad = (C.COLOR_COMPILED, C.compiled_textures.twin_of(TEX2D)) if compiled else (S.COLOR, TEX2D)
+        self.cube = tinygl.create_program(gl, cube.vertex, cube.fragment)
+        self.quad = tinygl.create_program(gl, quad.vertex, quad.fragment)
         pos, col = S.cube()
         self.cube_buffers = [self._buffer(pos), self._buffer(col)]
         self.quad_buffers = [self._buffer(_SQUARE), self._buffer(_SQUARE_TEX)]
@@ -151,27 +154,31 @@ class _LlvmpipeRTT:
 
 
 def run_render_to_texture(size: int, frames: int, warmup: int, ref: llvmpipe.Llvmpipe | None) -> dict:
-    """Time the render_to_texture case on both renderers, alternating frames; the JSON-ready result."""
-    tiny = _TinyglRTT(size)
-    other = _LlvmpipeRTT(ref, size) if ref is not None else None
-    tiny_times, ref_times = [], []
+    """Time the render_to_texture case on the three renderers (tinygl compiled, tinygl batch, llvmpipe),
+    alternating frames; the JSON-ready result."""
+    renderers = {"compiled": _TinyglRTT(size, True).frame, "batch": _TinyglRTT(size, False).frame}
+    if ref is not None:
+        renderers["llvmpipe"] = _LlvmpipeRTT(ref, size).frame
+    times: dict[str, list[float]] = {k: [] for k in renderers}
     for i in range(frames + warmup):
-        start = perf_counter()
-        tiny.frame(3.0 * i)
-        elapsed = perf_counter() - start
-        if other is not None:
-            ref_start = perf_counter()
-            other.frame(3.0 * i)
-            ref_elapsed = perf_counter() - ref_start
-        if i >= warmup:
-            tiny_times.append(elapsed)
-            if other is not None:
-                ref_times.append(ref_elapsed)
-    tiny_ms = round(statistics.median(tiny_times) * 1000.0, 3)
-    ref_ms = round(statistics.median(ref_times) * 1000.0, 3) if ref_times else None
-    return {"case": "render_to_texture", "tinygl_ms": tiny_ms, "llvmpipe_ms": ref_ms,
+        for name, frame in renderers.items():
+            start = perf_counter()
+            frame(3.0 * i)
+            if i >= warmup:
+                times[name].append(perf_counter() - start)
+
+    def median(name: str) -> float | None:
+        return round(statistics.median(times[name]) * 1000.0, 3) if times.get(name) else None
+
+    def fastest(name: str) -> float | None:
+        return round(min(times[name]) * 1000.0, 3) if times.get(name) else None
+
+    tiny_ms, batch_ms, ref_ms = median("compiled"), median("batch"), median("llvmpipe")
+    return {"case": "render_to_texture", "compiled_form": True, "tinygl_ms": tiny_ms, "tinygl_batch_ms": batch_ms,
+            "llvmpipe_ms": ref_ms,
             "ratio": round(tiny_ms / ref_ms, 3) if ref_ms else None,
-            "tinygl_min_ms": round(min(tiny_times) * 1000.0, 3),
-            "llvmpipe_min_ms": round(min(ref_times) * 1000.0, 3) if ref_times else None,
+            "ratio_batch": round(batch_ms / ref_ms, 3) if ref_ms else None,
+            "tinygl_min_ms": fastest("compiled"), "tinygl_batch_min_ms": fastest("batch"),
+            "llvmpipe_min_ms": fastest("llvmpipe"),
             "frames": frames, "triangles": 12 + 2, "size": [size, size], "texture": [RTT_SIZE, RTT_SIZE],
             "loadavg_1min": round(os.getloadavg()[0], 2)}

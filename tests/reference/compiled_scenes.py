@@ -9,6 +9,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+from reference import compiled_textures
 from reference import scenes as S
 
 from tinygl.core import enums as E
@@ -63,13 +64,15 @@ LIT_COMPILED, PHONG_COMPILED, COLOR_COMPILED = TWINS[S.LIT.name], TWINS[S.PHONG.
 
 
 def compiled_twin(scene: S.Scene) -> S.Scene | None:
-    """The scene with every shader swapped for its compiled twin, or None if some draw has none (or draws points)."""
+    """The scene with every shader swapped for its compiled twin (the textured ones: compiled_textures), or None if
+    some draw has none (or draws points)."""
     steps = []
     for step in scene.steps:
         if not step.is_clear:
-            if step.shaders.name not in TWINS or step.mode == E.POINTS:
+            twin = TWINS.get(step.shaders.name) or compiled_textures.twin_of(step.shaders)
+            if twin is None or step.mode == E.POINTS:
                 return None
-            step = replace(step, shaders=TWINS[step.shaders.name])
+            step = replace(step, shaders=twin)
         steps.append(step)
     return replace(scene, name=scene.name + "_compiled", steps=steps)
 

@@ -9,7 +9,8 @@ from __future__ import annotations
 from dataclasses import replace
 
 from reference import scenes as S
-from reference.textures import BIAS_FS_GLSL, CUBE_FS_GLSL, PROJ_FS_GLSL, TEX2D_FS_GLSL, TEX_VS_GLSL
+from reference.textures import (BIAS_FS_GLSL, CUBE_FS_GLSL, PROJ_FS_GLSL, TEX2D_FS_GLSL, TEX_VS_GLSL, _bias_fs,
+                                _cube_fs, _proj_fs, _tex2d_fs, _tex_vs)
 
 from tinygl.shaders.compiled import compiled_fragment_shader, compiled_vertex_shader
 from tinygl.shaders.scalar import mul, texture2D, texture2DProj, textureCube
@@ -41,12 +42,19 @@ def proj_fs(v, u, b):
     return texture2DProj(u.tex, v.fTex)
 
 
+# (batch vertex shader, batch fragment shader) -> the compiled pair, whatever the batch pair is named
 TWINS = {
-    "tex2d": S.ShaderPair("tex2d_compiled", tex_vs, tex2d_fs, TEX_VS_GLSL, TEX2D_FS_GLSL),
-    "texcube": S.ShaderPair("texcube_compiled", tex_vs, cube_fs, TEX_VS_GLSL, CUBE_FS_GLSL),
-    "texbias": S.ShaderPair("texbias_compiled", tex_vs, bias_fs, TEX_VS_GLSL, BIAS_FS_GLSL),
-    "texproj": S.ShaderPair("texproj_compiled", tex_vs, proj_fs, TEX_VS_GLSL, PROJ_FS_GLSL),
+    (_tex_vs, _tex2d_fs): S.ShaderPair("tex2d_compiled", tex_vs, tex2d_fs, TEX_VS_GLSL, TEX2D_FS_GLSL),
+    (_tex_vs, _cube_fs): S.ShaderPair("texcube_compiled", tex_vs, cube_fs, TEX_VS_GLSL, CUBE_FS_GLSL),
+    (_tex_vs, _bias_fs): S.ShaderPair("texbias_compiled", tex_vs, bias_fs, TEX_VS_GLSL, BIAS_FS_GLSL),
+    (_tex_vs, _proj_fs): S.ShaderPair("texproj_compiled", tex_vs, proj_fs, TEX_VS_GLSL, PROJ_FS_GLSL),
 }
+TEX2D_COMPILED = TWINS[(_tex_vs, _tex2d_fs)]
+
+
+def twin_of(shaders: S.ShaderPair) -> S.ShaderPair | None:
+    """The compiled twin of a textured batch pair, or None."""
+    return TWINS.get((shaders.vertex, shaders.fragment))
 
 
 def compiled_twin(scene: S.Scene) -> S.Scene | None:
@@ -54,8 +62,9 @@ def compiled_twin(scene: S.Scene) -> S.Scene | None:
     steps = []
     for step in scene.steps:
         if not step.is_clear:
-            if step.shaders.name not in TWINS:
+            twin = twin_of(step.shaders)
+            if twin is None:
                 return None
-            step = replace(step, shaders=TWINS[step.shaders.name])
+            step = replace(step, shaders=twin)
         steps.append(step)
     return replace(scene, name=scene.name + "_compiled", steps=steps)
