@@ -264,7 +264,7 @@ def _quad_wrapper(sampler: str, derivatives: bool) -> str:
             "    b2 = g[6] * x + (g[7] * y + g[8])\n    p0, p1, p2 = b0 * w0, b1 * w1, b2 * w2\n"
             "    sw = p0 + p1 + p2\n    if sw > 0.0 and sw < np.inf:\n        r = 1.0 / sw\n"
             "        return p0 * r, p1 * r, p2 * r, sw\n    return b0, b1, b2, sw\n\n"
-            "@njit(cache=CACHE)\ndef fragment_main(v, u, b):\n"
+            "@njit(cache=CACHE, inline=\"always\")\ndef fragment_main(v, u, b):\n"
             f"    ctx = u.{sampler}.ctx\n"
             "    if ctx[Q.C_STAGE] == Q.STAGE_ROWS:\n        Q.begin_row(ctx)\n"
             "        return shader_fragment(v, u, b)\n"
@@ -325,7 +325,9 @@ def kernel_module(vs: Any, fs: Any, varyings: list[tuple[str, int]], uniform_typ
     module.vertex_main = vs.kernel if vs is not None else None
     textured = fs is not None and any(n in fs.uniforms for n in _samplers(layout))
     if textured:
-        module.shader_fragment = fs.kernel   # the header's fragment_main wraps it (_quad_wrapper)
+        # the header's fragment_main wraps it (_quad_wrapper); both are inlined into the loop, so the sampler arrays
+        # in u are not reference-counted per call
+        module.shader_fragment = numba.njit(inline="always")(fs.kernel_py)
     else:
         module.fragment_main = fs.kernel if fs is not None else None
     module.fragment_name = getattr(fs, "name", None)

@@ -12,9 +12,12 @@ quad makes the same lookups in the same order. A final run at TL, TR or BL check
 the recorded ones and counts a mismatch otherwise (a dependent texture read, or lookups in non-uniform control
 flow, where GL leaves derivatives undefined); the draw then fails with a clear error.
 
-All the state lives in two arrays a sampler value carries (``context``): ``ctx`` float64 (header below, then
+Every function here is a leaf over arrays that allocates nothing, so it runs without reference counting
+(``_nrt=False``: numba's per-call counting of array arguments would cost more than the lookup). All the state
+lives in two arrays a sampler value carries (``context``): ``ctx`` float64 (header below, then
 one COLUMN block per quad column: the quad's key and the three recorded lookup counts) and ``rec``
-(slots, MAX_LOOKUPS, 3) float64, slot 3 * column + pixel (0 TL, 1 TR, 2 BL).
+(MAX_LOOKUPS, slots, 3) float64, slot 3 * column + pixel (0 TL, 1 TR, 2 BL): lookup-major, so a row of quads'
+first lookups share a few kilobytes of cache.
 """
 from __future__ import annotations
 
@@ -44,7 +47,7 @@ def new_context(columns: int, stage: float, mode: float = MODE_FINAL) -> tuple[n
     ctx[:HEADER] = 0.0
     ctx[C_MODE] = mode
     ctx[C_STAGE] = stage
-    return ctx, np.zeros((columns * 3, MAX_LOOKUPS, 3))
+    return ctx, np.zeros((MAX_LOOKUPS, columns * 3, 3))
 
 
 def vertex_context() -> tuple[np.ndarray, np.ndarray]:
@@ -52,7 +55,7 @@ def vertex_context() -> tuple[np.ndarray, np.ndarray]:
     return new_context(0, STAGE_ROWS, MODE_VERTEX)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, inline="always")
 def begin_lookup(ctx, rec, c0: float, c1: float, c2: float):
     """Number this run's next lookup k and, in a recording run, store its coordinate; returns (k, recording)."""
     k = int(ctx[C_CALL])
@@ -61,22 +64,22 @@ def begin_lookup(ctx, rec, c0: float, c1: float, c2: float):
         return k, False
     slot = int(ctx[C_SLOT])
     if slot >= 0:
-        if k < rec.shape[1]:
-            rec[slot, k, 0] = c0
-            rec[slot, k, 1] = c1
-            rec[slot, k, 2] = c2
+        if k < rec.shape[0]:
+            rec[k, slot, 0] = c0
+            rec[k, slot, 1] = c1
+            rec[k, slot, 2] = c2
             ctx[HEADER + (slot // 3) * COLUMN + COUNTS + slot % 3] = k + 1
         else:
             ctx[C_OVERFLOW] = 1.0
     return k, True
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, inline="always")
 def _same(a: float, b: float) -> bool:
     return a == b or (a != a and b != b)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, inline="always")
 def quad_coordinates(ctx, rec, k: int, c0: float, c1: float, c2: float):
     """In a final run, lookup k's coordinates at the quad's TL, TR and BL (this pixel's own where one recorded
     fewer lookups), as nine floats; counts a mismatch when this pixel is one of the three and differs from its
@@ -84,29 +87,29 @@ def quad_coordinates(ctx, rec, k: int, c0: float, c1: float, c2: float):
     base = int(ctx[C_BASE])
     role = int(ctx[C_ROLE])
     counts = HEADER + (base // 3) * COLUMN + COUNTS
-    if k >= rec.shape[1]:
+    if k >= rec.shape[0]:
         ctx[C_OVERFLOW] = 1.0
         return c0, c1, c2, c0, c1, c2, c0, c1, c2
     if role < 3:
-        if not (k < ctx[counts + role] and _same(rec[base + role, k, 0], c0) and _same(rec[base + role, k, 1], c1)
-                and _same(rec[base + role, k, 2], c2)):
+        if not (k < ctx[counts + role] and _same(rec[k, base + role, 0], c0) and _same(rec[k, base + role, 1], c1)
+                and _same(rec[k, base + role, 2], c2)):
             ctx[C_MISMATCH] += 1.0
     if k < ctx[counts]:
-        a0, a1, a2 = rec[base, k, 0], rec[base, k, 1], rec[base, k, 2]
+        a0, a1, a2 = rec[k, base, 0], rec[k, base, 1], rec[k, base, 2]
     else:
         a0, a1, a2 = c0, c1, c2
     if k < ctx[counts + 1]:
-        b0, b1, b2 = rec[base + 1, k, 0], rec[base + 1, k, 1], rec[base + 1, k, 2]
+        b0, b1, b2 = rec[k, base + 1, 0], rec[k, base + 1, 1], rec[k, base + 1, 2]
     else:
         b0, b1, b2 = c0, c1, c2
     if k < ctx[counts + 2]:
-        d0, d1, d2 = rec[base + 2, k, 0], rec[base + 2, k, 1], rec[base + 2, k, 2]
+        d0, d1, d2 = rec[k, base + 2, 0], rec[k, base + 2, 1], rec[k, base + 2, 2]
     else:
         d0, d1, d2 = c0, c1, c2
     return a0, a1, a2, b0, b1, b2, d0, d1, d2
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def begin_run(ctx, mode: float, slot: int) -> None:
     """Start a shader run: recording into ``slot`` (its count reset; -1: record nothing) or final."""
     ctx[C_MODE] = mode
@@ -117,7 +120,7 @@ def begin_run(ctx, mode: float, slot: int) -> None:
             ctx[HEADER + (slot // 3) * COLUMN + COUNTS + slot % 3] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def begin_final(ctx, column: int, role: int) -> None:
     """Start the final run of pixel ``role`` (0 TL, 1 TR, 2 BL, 3 BR) of the quad in ``column``."""
     ctx[C_MODE] = MODE_FINAL
@@ -126,7 +129,7 @@ def begin_final(ctx, column: int, role: int) -> None:
     ctx[C_ROLE] = role
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def quad_is_recorded(ctx, column: int, qy: int, i0: int, i1: int, i2: int, g, w0: float, w1: float,
                      w2: float) -> bool:
     """Whether ``column`` holds the recordings of this quad of this triangle; if not, it is keyed to it now."""
@@ -149,7 +152,7 @@ def quad_is_recorded(ctx, column: int, qy: int, i0: int, i1: int, i2: int, g, w0
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def begin_row(ctx) -> None:
     """In the row form, start the run of the next row (rows come as whole quads, TL TR BL BR)."""
     m = int(ctx[C_ROW])

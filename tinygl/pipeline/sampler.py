@@ -126,21 +126,29 @@ def lod_2d(levels, dsdx: float, dtdx: float, dsdy: float, dtdy: float) -> float:
     return lod_from_rho2(max(ax * ax + ay * ay, bx * bx + by * by))
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def _floor_int(u: float) -> int:
     """floor(u) as an int, for |u| < 2**62 (callers reduce larger values first)."""
     i = int(u)
     return i - 1 if i > u else i
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
+def _floor(u: float) -> float:
+    """floor(u) as a float for |u| < 2**52 (coordinates are bounded first): the value of math.floor, without
+    its int result, which costs numba 60 ns a call."""
+    f = float(int(u))
+    return f - 1.0 if f > u else f
+
+
+@njit(cache=True, _nrt=False, inline="always")
 def _mirror(s: float) -> float:
     """GL's mirror: frac(s) when floor(s) is even, 1 - frac(s) when odd."""
-    f = s - 2.0 * math.floor(0.5 * s)  # in [0, 2)
+    f = s - 2.0 * _floor(0.5 * s)  # in [0, 2)
     return 2.0 - f if f > 1.0 else f
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def _finite_coord(s: float) -> float:
     """NaN -> 0 and infinities to a large finite value, so every later step stays defined."""
     if s != s:
@@ -148,12 +156,12 @@ def _finite_coord(s: float) -> float:
     return min(max(s, -1e15), 1e15)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def _wrap_nearest(s: float, n: int, mode: int) -> int:
     """Texel index of NEAREST filtering along one axis of n texels."""
     s = _finite_coord(s)
     if mode == REPEAT:  # only complete with power-of-two sizes (WebGL 1), so & (n - 1) is the modulo
-        s = s - math.floor(s)
+        s = s - _floor(s)
         i = _floor_int(s * n)
         return i & (n - 1)
     if mode == MIRRORED_REPEAT:
@@ -162,12 +170,12 @@ def _wrap_nearest(s: float, n: int, mode: int) -> int:
     return min(max(i, 0), n - 1)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def _wrap_linear(s: float, n: int, mode: int):
     """(i0, i1, alpha) of LINEAR filtering along one axis: u = s n - 1/2, the texels floor(u) and floor(u) + 1."""
     s = _finite_coord(s)
     if mode == REPEAT:
-        s = s - math.floor(s)
+        s = s - _floor(s)
     elif mode == MIRRORED_REPEAT:
         s = _mirror(s)
     u = s * n - 0.5
@@ -183,14 +191,14 @@ def _wrap_linear(s: float, n: int, mode: int):
     return i0, i1, a
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def _texel(texels, off: int, w: int, i: int, j: int):
     """Texel (i, j) of an image at texel offset off and width w, as four floats 0..255."""
     k = (off + j * w + i) * 4
     return float(texels[k]), float(texels[k + 1]), float(texels[k + 2]), float(texels[k + 3])
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, wrap_s: int, wrap_t: int):
     """NEAREST or LINEAR (bilinear) filtering of image ``levels[index]`` at (s, t)."""
     off, w, h = levels[index, 0], levels[index, 1], levels[index, 2]
@@ -213,7 +221,7 @@ def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, w
             (((w00 * a00 + w10 * a10) + w01 * a01) + w11 * a11) / 255.0)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def sample_face(texels, levels, params, face: int, s: float, t: float, lod: float, wrap_s: int, wrap_t: int):
     """Filter one face's mip chain at (s, t) with level of detail lod (min/mag and mipmap selection)."""
     nlev = params[P_LEVELS]
@@ -249,7 +257,7 @@ def sample_2d(texels, levels, params, s: float, t: float, lod: float):
     return sample_face(texels, levels, params, 0, s, t, lod, params[P_WRAP_S], params[P_WRAP_T])
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def cube_face(x: float, y: float, z: float):
     """OpenGL's cube map face selection (ES 2.0 table 3.21): (face, sc, tc, ma) with ma the major axis value."""
     ax, ay, az = abs(x), abs(y), abs(z)
@@ -266,7 +274,7 @@ def cube_face(x: float, y: float, z: float):
     return 3, x, -z, y
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def _face_derivative(sc: float, ma: float, dsc: float, dma: float) -> float:
     """d/dx of (sc / |ma| + 1) / 2, from the derivatives of sc and ma."""
     m = abs(ma)
@@ -274,7 +282,7 @@ def _face_derivative(sc: float, ma: float, dsc: float, dma: float) -> float:
     return 0.5 * (dsc * m - sc * dm) / (m * m)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def _face_terms(face: int, x: float, y: float, z: float):
     """(sc, tc, ma) of a direction on a given face (the same table as cube_face, face fixed)."""
     if face == 0:

@@ -1,4 +1,4 @@
-"""The book's standard shader pairs (chapters 2, 4-6), written against tinygl's shader contract.
+"""The book's standard shader pairs (chapters 2, 4-7), written against tinygl's shader contract.
 
 Each pair is a :class:`ShaderPair` ``(vertex, fragment)``, so
 ``tinygl.create_program(gl, *book.gouraud_blinn_phong)`` is the book's
@@ -18,11 +18,12 @@ import numpy as np
 
 from tinygl import mv
 from tinygl.gl.program import FragmentShader, VertexShader, fragment_shader, vertex_shader
-from tinygl.shaders.glsl import dot, max, mul, normalize, pow, vec4
+from tinygl.shaders.glsl import dot, max, mul, normalize, pow, reflect, texture2D, textureCube, vec4
 
 __all__ = [
     "ShaderPair", "color_passthrough", "uniform_color", "gasket3_position_colour", "transform_color",
-    "gouraud_blinn_phong", "phong_per_fragment", "toon", "shadow", "shadow_matrix",
+    "gouraud_blinn_phong", "phong_per_fragment", "toon", "shadow", "shadow_matrix", "texture_color", "texture_replace",
+    "reflection_map",
 ]
 
 _LIGHT_UNIFORMS = {"ambientProduct": "vec4", "diffuseProduct": "vec4", "specularProduct": "vec4",
@@ -172,6 +173,41 @@ def _toon_fs(v: dict, u: dict, b: Any) -> np.ndarray:
     return np.where(np.abs(dot(e, n)) < TOON_SILHOUETTE, TOON_EDGE, color)
 
 
+@vertex_shader(attributes={"vPosition": "vec4", "vColor": "vec4", "vTexCoord": "vec2"}, uniforms=_MATRIX_UNIFORMS,
+               varyings={"fColor": "vec4", "fTexCoord": "vec2"})
+def _texture_vs(a: dict, u: dict) -> tuple:
+    """fColor = vColor; fTexCoord = vTexCoord; gl_Position = projectionMatrix * modelViewMatrix * vPosition (7.5)."""
+    return (mul(u["projectionMatrix"], mul(u["modelViewMatrix"], a["vPosition"])),
+            {"fColor": a["vColor"], "fTexCoord": a["vTexCoord"]})
+
+
+@fragment_shader(varyings={"fColor": "vec4", "fTexCoord": "vec2"}, uniforms={"texMap": "sampler2D"})
+def _texture_color_fs(v: dict, u: dict, b: Any) -> np.ndarray:
+    """gl_FragColor = fColor * texture2D(texMap, fTexCoord) (7.5.3: the texture as a mask)."""
+    return v["fColor"] * texture2D(u["texMap"], v["fTexCoord"])
+
+
+@fragment_shader(varyings={"fColor": "vec4", "fTexCoord": "vec2"}, uniforms={"texture": "sampler2D"})
+def _texture_replace_fs(v: dict, u: dict, b: Any) -> np.ndarray:
+    """gl_FragColor = texture2D(texture, fTexCoord) (7.5.3: the texture alone)."""
+    return texture2D(u["texture"], v["fTexCoord"])
+
+
+@vertex_shader(attributes={"vPosition": "vec4", "Normal": "vec4"}, uniforms=_MATRIX_UNIFORMS, varyings={"R": "vec3"})
+def _reflection_vs(a: dict, u: dict) -> tuple:
+    """eyePos = modelViewMatrix * vPosition; N = modelViewMatrix * Normal; R = reflect(eyePos.xyz, N.xyz) (7.8;
+    the book builds its ModelView from theta in the shader and draws without a projection)."""
+    eye = mul(u["modelViewMatrix"], a["vPosition"])
+    n = mul(u["modelViewMatrix"], a["Normal"])
+    return mul(u["projectionMatrix"], eye), {"R": reflect(eye[:, :3], n[:, :3])}
+
+
+@fragment_shader(varyings={"R": "vec3"}, uniforms={"texMap": "samplerCube"})
+def _reflection_fs(v: dict, u: dict, b: Any) -> np.ndarray:
+    """gl_FragColor = textureCube(texMap, R) (7.8)."""
+    return textureCube(u["texMap"], v["R"])
+
+
 #: 2.10.3: vPosition, vColor -> fColor interpolated (the coloured gasket).
 color_passthrough = ShaderPair(_color_passthrough_vs, _interpolated_color)
 #: 2.8.3: vPosition as is; every fragment gets the uniform fColor.
@@ -189,6 +225,12 @@ toon = ShaderPair(_phong_vs, _toon_fs)
 #: 5.10.1: transformed vPosition in the uniform colour fColor (draw once with
 #: ``mult(modelView, shadow_matrix(light))`` and black for the shadow).
 shadow = ShaderPair(_transform_vs, _uniform_color)
+#: 7.5: the textured cube, vertex colour times the texture (sampler ``texMap``).
+texture_color = ShaderPair(_texture_vs, _texture_color_fs)
+#: 7.5: the texture alone (sampler ``texture``).
+texture_replace = ShaderPair(_texture_vs, _texture_replace_fs)
+#: 7.8: the reflection map: R = reflect(eyePos, N) per vertex, textureCube(texMap, R) per fragment.
+reflection_map = ShaderPair(_reflection_vs, _reflection_fs)
 
 
 def shadow_matrix(light: Any) -> mv.Mat:

@@ -11,10 +11,11 @@ from numba import njit
 from tinygl.shaders.book import (_LIGHT_UNIFORMS, _MATRIX_UNIFORMS, TOON_DARK, TOON_EDGE, TOON_LIGHT, TOON_SILHOUETTE,
                                  TOON_THRESHOLD, ShaderPair)
 from tinygl.shaders.compiled import compiled_fragment_shader, compiled_vertex_shader
-from tinygl.shaders.scalar import add, dot, max, mul, neg, normalize, pow, sub
+from tinygl.shaders.scalar import add, dot, max, mul, neg, normalize, pow, reflect, sub, texture2D, textureCube, vmul
 
 __all__ = ["color_passthrough", "uniform_color", "gasket3_position_colour", "transform_color",
-           "gouraud_blinn_phong", "phong_per_fragment", "toon", "shadow"]
+           "gouraud_blinn_phong", "phong_per_fragment", "toon", "shadow", "texture_color", "texture_replace",
+           "reflection_map"]
 
 _TOON_LIGHT, _TOON_DARK, _TOON_EDGE = (tuple(float(c) for c in col) for col in (TOON_LIGHT, TOON_DARK, TOON_EDGE))
 
@@ -122,6 +123,40 @@ def _toon_fs(v, u, b):
     return _TOON_LIGHT if dot(l, n) > TOON_THRESHOLD else _TOON_DARK
 
 
+@compiled_vertex_shader(attributes={"vPosition": "vec4", "vColor": "vec4", "vTexCoord": "vec2"},
+                        uniforms=_MATRIX_UNIFORMS, varyings={"fColor": "vec4", "fTexCoord": "vec2"})
+def _texture_vs(a, u):
+    """fColor = vColor; fTexCoord = vTexCoord; gl_Position = projectionMatrix * modelViewMatrix * vPosition (7.5)."""
+    return mul(u.projectionMatrix, mul(u.modelViewMatrix, a.vPosition)), (a.vColor, a.vTexCoord)
+
+
+@compiled_fragment_shader(varyings={"fColor": "vec4", "fTexCoord": "vec2"}, uniforms={"texMap": "sampler2D"})
+def _texture_color_fs(v, u, b):
+    """gl_FragColor = fColor * texture2D(texMap, fTexCoord) (7.5.3)."""
+    return vmul(v.fColor, texture2D(u.texMap, v.fTexCoord))
+
+
+@compiled_fragment_shader(varyings={"fColor": "vec4", "fTexCoord": "vec2"}, uniforms={"texture": "sampler2D"})
+def _texture_replace_fs(v, u, b):
+    """gl_FragColor = texture2D(texture, fTexCoord) (7.5.3)."""
+    return texture2D(u.texture, v.fTexCoord)
+
+
+@compiled_vertex_shader(attributes={"vPosition": "vec4", "Normal": "vec4"}, uniforms=_MATRIX_UNIFORMS,
+                        varyings={"R": "vec3"})
+def _reflection_vs(a, u):
+    """R = reflect(eyePos.xyz, N.xyz) with eyePos and N by modelViewMatrix (7.8)."""
+    eye = mul(u.modelViewMatrix, a.vPosition)
+    n = mul(u.modelViewMatrix, a.Normal)
+    return mul(u.projectionMatrix, eye), (reflect((eye[0], eye[1], eye[2]), (n[0], n[1], n[2])),)
+
+
+@compiled_fragment_shader(varyings={"R": "vec3"}, uniforms={"texMap": "samplerCube"})
+def _reflection_fs(v, u, b):
+    """gl_FragColor = textureCube(texMap, R) (7.8)."""
+    return textureCube(u.texMap, v.R)
+
+
 color_passthrough = ShaderPair(_color_passthrough_vs, _interpolated_color)
 uniform_color = ShaderPair(_position_vs, _uniform_color)
 gasket3_position_colour = ShaderPair(_gasket3_vs, _interpolated_color)
@@ -130,3 +165,6 @@ gouraud_blinn_phong = ShaderPair(_gouraud_vs, _interpolated_color)
 phong_per_fragment = ShaderPair(_phong_vs, _phong_fs)
 toon = ShaderPair(_phong_vs, _toon_fs)
 shadow = ShaderPair(_transform_vs, _uniform_color)
+texture_color = ShaderPair(_texture_vs, _texture_color_fs)
+texture_replace = ShaderPair(_texture_vs, _texture_replace_fs)
+reflection_map = ShaderPair(_reflection_vs, _reflection_fs)
