@@ -167,3 +167,71 @@ def test_same_textured_frames_with_numba_disabled(tiny: S.TinyglRenderer) -> Non
     expected = [zlib.crc32(tiny.render(SCENES[n]).tobytes()) for n in ("tex_levels_linear_mipmap_linear",
                                                                        "cube_linear_mipmap_linear_spun")]
     assert out.strip() == str(expected)
+
+
+# -- the book's textured pairs (tinygl.shaders.book / book_compiled): the 7.5 cube and the 7.8 reflection map --
+
+_TEXTURE_VS_GLSL = """#version 330 core
+in vec4 vPosition; in vec4 vColor; in vec2 vTexCoord; uniform mat4 modelViewMatrix; uniform mat4 projectionMatrix;
+out vec4 fColor; out vec2 fTexCoord;
+void main() { fColor = vColor; fTexCoord = vTexCoord; gl_Position = projectionMatrix * modelViewMatrix * vPosition; }
+"""
+_TEXTURE_FS_GLSL = """#version 330 core
+in vec4 fColor; in vec2 fTexCoord; uniform sampler2D texMap; out vec4 fragColor;
+void main() { fragColor = fColor * texture(texMap, fTexCoord); }
+"""
+_REFLECT_VS_GLSL = """#version 330 core
+in vec4 vPosition; in vec4 Normal; uniform mat4 modelViewMatrix; uniform mat4 projectionMatrix; out vec3 R;
+void main() { vec4 eyePos = modelViewMatrix * vPosition; vec4 N = modelViewMatrix * Normal;
+              R = reflect(eyePos.xyz, N.xyz); gl_Position = projectionMatrix * eyePos; }
+"""
+_REFLECT_FS_GLSL = """#version 330 core
+in vec3 R; uniform samplerCube texMap; out vec4 fragColor;
+void main() { fragColor = texture(texMap, R); }
+"""
+
+
+def _book_cube_scenes(angle: float) -> list[tuple[S.Scene, S.Scene]]:
+    """(batch, compiled) scenes: the textured cube (mipmapped checker times the face colours) and the mirror cube
+    in a six-colour cube map, depth tested and culled, under perspective."""
+    from reference.textures import TextureSpec, mip_chain
+
+    from tinygl.shaders import book, book_compiled
+    pos, col = S.cube()
+    p = np.asarray(pos, np.float64).reshape(-1, 3, 3)
+    normals = np.repeat(np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 1]), 3, axis=0)
+    normals = np.column_stack([normals / np.linalg.norm(normals, axis=1, keepdims=True), np.zeros(len(normals))])
+    corner = np.array([[0, 0], [1, 0], [1, 1], [0, 0], [1, 1], [0, 1]], np.float64) * 2.37 + 0.013
+    tex = np.tile(corner, (6, 1))
+    checker = np.kron((np.indices((8, 8)).sum(axis=0) % 2) * 200 + 40, np.ones((4, 4), np.int64)).astype(np.uint8)
+    image = np.dstack([checker, checker, 255 - checker, np.full_like(checker, 255)])
+    spec2d = TextureSpec((mip_chain(image),), min_filter=E.LINEAR_MIPMAP_LINEAR, mag_filter=E.LINEAR)
+    faces = tuple(mip_chain(_image(8, 8, 20 + f)) for f in range(6))
+    cube = TextureSpec(faces, cube=True, min_filter=E.LINEAR, mag_filter=E.LINEAR)
+    mv = S.translation(0, 0, -3.4) @ S.rotation((1.0, 0.7, 0.2), angle)
+    proj = S.perspective(60.0, S.W / S.H, 0.5, 10.0)
+    state = S.State(enable=(E.DEPTH_TEST, E.CULL_FACE))
+    out = []
+    for pair, compiled_pair, attrs, texture, vs, fs in (
+            (book.texture_color, book_compiled.texture_color, {"vColor": col, "vTexCoord": S.f32(tex)}, spec2d,
+             _TEXTURE_VS_GLSL, _TEXTURE_FS_GLSL),
+            (book.reflection_map, book_compiled.reflection_map, {"Normal": S.f32(normals)}, cube, _REFLECT_VS_GLSL,
+             _REFLECT_FS_GLSL)):
+        scenes = []
+        for kind, (vertex, fragment) in (("batch", pair), ("compiled", compiled_pair)):
+            draw = S.Draw(S.ShaderPair(f"book_{fs[-30:]}_{kind}", vertex, fragment, vs, fs),
+                          {"vPosition": pos, **attrs}, E.TRIANGLES,
+                          {"modelViewMatrix": mv, "projectionMatrix": proj, "texMap": texture}, state)
+            scenes.append(S.Scene(f"book_{kind}", S.W, S.H, [S.Clear((0.05, 0.05, 0.05, 1.0), 1.0), draw]))
+        out.append(tuple(scenes))
+    return out
+
+
+@pytest.mark.parametrize("angle", [20.0, 113.0])
+def test_the_books_textured_pairs_compiled_draw_the_batch_frame_and_match_llvmpipe(
+        angle: float, ref: llvmpipe.Llvmpipe, tiny: S.TinyglRenderer) -> None:
+    for batch, compiled in _book_cube_scenes(angle):
+        frame = tiny.render(batch)
+        assert len(np.unique(frame)) > 30
+        assert np.array_equal(tiny.render(compiled), frame)
+        assert_conforms(batch, frame, ref.render(batch))
