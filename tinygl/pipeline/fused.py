@@ -374,7 +374,7 @@ def shade_rows(module: Any, values: np.ndarray, coord: np.ndarray, front: np.nda
     if m % 4:
         raise ValueError(f"fragment shader '{module.fragment_name}': texture lookups need rows in whole 2x2 quads, "
                          f"got {m} rows")
-    kernel_uarr = kernel_uniforms(uarr, Q.ROW_CHUNK // 4, Q.STAGE_ROWS)
+    kernel_uarr = kernel_uniforms(uarr, min(m, Q.ROW_CHUNK) // 4, Q.STAGE_ROWS)
     ctx = kernel_uarr[2]
     for lo in range(0, m, Q.ROW_CHUNK):   # per chunk: the recording pass, then the final one (quad_lod)
         hi = min(lo + Q.ROW_CHUNK, m)
