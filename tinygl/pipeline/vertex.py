@@ -226,7 +226,7 @@ def _attribute_table(attributes: dict[str, np.ndarray], declared: dict[str, str]
     return _derived(cache, "table", arrays, first, build)
 
 
-def _compiled_vertices(module: Any, table: np.ndarray, uarr: np.ndarray, width: int,
+def _compiled_vertices(module: Any, table: np.ndarray, uarr: np.ndarray | tuple, width: int,
                        viewport: Viewport) -> Vertices:
     """The compiled vertex stage (vertex_template.vertex_stage) over the rows of ``table``: positions rounded to
     float32 and projected for ``viewport`` in the same loop."""
@@ -235,7 +235,7 @@ def _compiled_vertices(module: Any, table: np.ndarray, uarr: np.ndarray, width: 
     win, inv_w = np.empty((n, 3)), np.empty(n)
     inside, valid = np.empty(n, np.bool_), np.empty(n, np.bool_)
     with np.errstate(over="ignore", invalid="ignore"):   # only under NUMBA_DISABLE_JIT: invalid vertices, unused
-        outside = module.vertex_stage(table, uarr, viewport.kernel_params(), MAX_CLIP_COORD, position, varyings,
+        outside = module.vertex_stage(table, fused.kernel_uniforms(uarr), viewport.kernel_params(), MAX_CLIP_COORD, position, varyings,
                                      win, inv_w, inside, valid)
     return Vertices(position, varyings, None, valid, projected=Projection(win, inv_w, inside, outside == 0))
 
