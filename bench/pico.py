@@ -50,11 +50,38 @@ from device import Device
 if PORTABLE:
     rle.count, rle.expand = rle._count, rle._expand
     delta.count, delta.expand = delta._count, delta._expand
+FORCED = rle.expand is rle._expand
 dev = None
 gc.collect()
 board = boards.load(config.BOARD)
 link = linkio.open_link(board.get("link") or {"kind": "usb"})
 dev = Device(board, link.write)
+PROF = {}
+if PROFILE:
+    import device as devmod, tglwire
+
+    def timed(key, fn):
+        acc = PROF.setdefault(key, [0, 0])
+
+        def wrapper(*a):
+            t = time.ticks_us()
+            r = fn(*a)
+            acc[0] += time.ticks_diff(time.ticks_us(), t)
+            acc[1] += 1
+            return r
+        return wrapper
+
+    class TimedCrc:
+        crc32 = staticmethod(timed("frame_crc", devmod.binascii.crc32))
+    devmod.binascii = TimedCrc
+    tglwire.crc32 = timed("packet_crc", tglwire.crc32)
+    rle.count, rle.expand = timed("rle_count", rle.count), timed("rle_expand", rle.expand)
+    delta.count, delta.expand = timed("delta_count", delta.count), timed("delta_expand", delta.expand)
+    p = dev.panel
+    p.write, p.blit, p.fill = timed("spi_write", p.write), timed("spi_blit", p.blit), timed("spi_fill", p.fill)
+    dev._shadow_put, dev._shadow_fill = timed("shadow_put", dev._shadow_put), timed("shadow_fill", dev._shadow_fill)
+    dev.parser.feed = timed("parser_feed", dev.parser.feed)
+prof_frames = []
 gc.collect()
 start_alloc, start_free = gc.mem_alloc(), gc.mem_free()
 busy, frames, per = 0, 0, []
@@ -73,6 +100,10 @@ while not (frames and time.ticks_diff(time.ticks_ms(), last) > IDLE_END_MS):  # 
             if dev.frames != frames:
                 per.append(busy)
                 busy, frames = 0, dev.frames
+                if PROFILE:
+                    prof_frames.append({k: v[0] for k, v in PROF.items()})
+                    for v in PROF.values():
+                        v[0] = 0
         tick()
     except Exception as e:  # as main.py: count it and keep serving; keep the first traceback
         errors += 1
@@ -83,10 +114,11 @@ while not (frames and time.ticks_diff(time.ticks_ms(), last) > IDLE_END_MS):  # 
 micropython.kbd_intr(3)
 end_alloc, end_free = gc.mem_alloc(), gc.mem_free()
 gc.collect()
-print("\\nSTATS" + json.dumps({"emitter": rle.EMITTER, "forced": rle.expand is rle._expand, "busy_us": per,
+print("\\nSTATS" + json.dumps({"emitter": rle.EMITTER, "forced": FORCED, "busy_us": per,
                                "start": [start_alloc, start_free], "before_collect": [end_alloc, end_free],
                                "after_collect": [gc.mem_alloc(), gc.mem_free()],
-                               "shadow": dev.shadow is not None, "errors": errors, "first_error": first}))
+                               "shadow": dev.shadow is not None, "errors": errors, "first_error": first,
+                               "profile_us": prof_frames}))
 """
 
 
@@ -100,11 +132,11 @@ def frames_for(case: str, n: int, width: int, height: int) -> list[np.ndarray]:
     return out
 
 
-def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
+def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool, profile: bool = False) -> dict:
     """One animation through the whole stack; the device loop runs from the raw REPL."""
     board.reset()
     board.enter_raw_repl()
-    board.paste_raw("PORTABLE = %r\nIDLE_END_MS = 300\n" % portable + DEVICE_LOOP)
+    board.paste_raw("PORTABLE = %r\nPROFILE = %r\nIDLE_END_MS = 300\n" % (portable, profile) + DEVICE_LOOP)
     board.console = None
     board.upstream_log = bytearray()
     link = SimLink(board, bytes_per_s=USB_CDC_BPS, latency_s=0.001)
@@ -138,7 +170,7 @@ def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
     spi_ms = spi_bytes * 8 / hz * 1000
     link_ms = np.array(sent[1:]) / USB_CDC_BPS * 1000
     span_s = (shown_at[-1] - shown_at[0]) / 1e6
-    return {"board": board.name, "case": case, "decoder": "portable" if portable else "viper",
+    out = {"board": board.name, "case": case, "decoder": "portable" if portable else "viper",
             "frames": n, "device_ms": round(float(busy.mean()), 2), "spi_ms": round(float(spi_ms.mean()), 2),
             "cpu_ms": round(float((busy - spi_ms).mean()), 2), "link_ms": round(float(link_ms.mean()), 2),
             "bytes_per_frame": int(np.mean(sent[1:])), "fps": round((n - 1) / span_s, 2),
@@ -147,6 +179,11 @@ def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool) -> dict:
             "heap_end_after_gc": stats["after_collect"],
             "shadow": stats["shadow"], "statuses": sorted(set(statuses)), "loop_errors": stats["errors"],
             "first_error": stats["first_error"], "frame_ends": len(stats["busy_us"])}
+    if profile:
+        later = stats["profile_us"][1:]
+        out["profile_ms"] = {k: round(sum(f.get(k, 0) for f in later) / max(len(later), 1) / 1000, 2)
+                             for k in sorted(stats["profile_us"][0]) if any(f.get(k) for f in later)}
+    return out
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -156,6 +193,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--board", action="append", choices=BOARDS)
     ap.add_argument("--portable-cases", default="cube_gouraud,ui_slider",
                     help="comma-separated cases also run with the portable decoders ('all' for every one)")
+    ap.add_argument("--profile", action="store_true",
+                    help="also time the device's parts (decode, SPI, shadow, CRCs) with ticks_us wrappers")
     args = ap.parse_args(argv)
     cases = args.case or list(CASES)
     portable = cases if args.portable_cases == "all" else args.portable_cases.split(",")
@@ -167,7 +206,7 @@ def main(argv: list[str] | None = None) -> int:
             board.power_on()
             for case in cases:
                 for port in (False, True) if case in portable else (False,):
-                    print(json.dumps(run_case(board, case, args.frames, port)), flush=True)
+                    print(json.dumps(run_case(board, case, args.frames, port, args.profile)), flush=True)
         finally:
             board.close()
     return 0

@@ -401,16 +401,27 @@ class Device:
         self._sh_wb = rw * 2
 
     def _shadow_put(self, src, n):
-        """Copy n bytes of the rectangle's row-major pixel stream into the shadow rows."""
+        """Copy the n bytes of src (the rectangle's row-major pixel stream) into the shadow rows.
+
+        Each copy goes into a view of exactly its target (``sh[o:o + k][:] = ...``): MicroPython's
+        slice store into a buffer also memmoves everything after the slice onto itself, which for
+        a row near the top of the 115 KB shadow cost about 1.3 ms on the Pico (measured on the
+        emulated RP2040), 600 ms per cube frame; into an exact view that tail is empty."""
         sh = self._sh
         stride = self.panel.width * 2
+        if self._sh_wb == stride:  # full-width rows are one contiguous run of the shadow
+            o = self._sh_row + self._sh_col
+            sh[o:o + n][:] = src
+            self._sh_row += (self._sh_col + n) // stride * stride
+            self._sh_col = (self._sh_col + n) % stride
+            return
         i = 0
         while i < n:
             k = self._sh_wb - self._sh_col
             if k > n - i:
                 k = n - i
             o = self._sh_row + self._sh_col
-            sh[o:o + k] = src[i:i + k]
+            sh[o:o + k][:] = src[i:i + k]
             i += k
             self._sh_col += k
             if self._sh_col == self._sh_wb:
@@ -423,6 +434,7 @@ class Device:
         o = (y * self.panel.width + x) * 2
         wb = rw * 2
         pattern_fill(sh[o:o + wb], colour)
+        row = sh[o:o + wb]
         for r in range(1, rh):
             q = o + r * stride
-            sh[q:q + wb] = sh[o:o + wb]
+            sh[q:q + wb][:] = row  # into an exact view: see _shadow_put

@@ -149,7 +149,8 @@ class Panel:
 
 
 def pattern_fill(buf, colour):
-    """Fill buf (even length) with the big-endian 16-bit colour by doubling copies."""
+    """Fill buf (even length) with the big-endian 16-bit colour by doubling copies (each into an
+    exact view: MicroPython's slice store would also memmove the rest of the buffer onto itself)."""
     n = len(buf)
     if n < 2:
         return
@@ -159,5 +160,5 @@ def pattern_fill(buf, colour):
     mv = memoryview(buf)
     while done < n:
         k = done if done * 2 <= n else n - done
-        mv[done:done + k] = mv[0:k]
+        mv[done:done + k][:] = mv[0:k]
         done += k

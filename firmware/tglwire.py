@@ -266,7 +266,7 @@ class Parser:
         elif self._start > 0 and len(self.buf) - self._end < self._need:
             n = self._end - self._start
             # slicing copies first, so the overlapping move is safe on CPython and MicroPython
-            self.buf[0:n] = self.buf[self._start:self._end]
+            self._mv[0:n][:] = self.buf[self._start:self._end]  # into an exact view: see feed
             self._start = 0
             self._end = n
 
@@ -287,7 +287,9 @@ class Parser:
         free = len(self.buf) - self._end
         if n > free:
             n = free
-        self.buf[self._end:self._end + n] = data[:n] if n < len(data) else data
+        # into a view of exactly the target: MicroPython's slice store into the whole buffer would
+        # also memmove the rest of it onto itself (about 20 ms per cube frame on a Pico)
+        self._mv[self._end:self._end + n][:] = data[:n] if n < len(data) else data
         self._end += n
         self._earn(n)
         return n

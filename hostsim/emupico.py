@@ -26,7 +26,9 @@ from pathlib import Path
 from typing import Callable
 
 from tinygl.firmware import tglwire
-from tinygl.hostsim.board import FIRMWARE_DIR, SimBoard, board_module_name, board_names, load_board_config
+from tinygl.rawrepl import RawRepl, ReplError
+from tinygl.device_files import board_files, precompiled
+from tinygl.hostsim.board import SimBoard, board_module_name, board_names, load_board_config
 from tinygl.hostsim.clock import SimClock
 from tinygl.hostsim.hardware import Hardware
 from tinygl.hostsim.touch import RawMapping
@@ -36,8 +38,6 @@ ENV_TOOLS = "TINYGL_RP2040"
 FIRMWARE_IMAGE = "micropython-v1.28.0-RPI_PICO.bin"
 BOOTROM = "bootrom-b1.bin"
 SLICE_US = 250                 # longest emulator run between two looks at the hostsim clock
-RAW_REPL_BANNER = b"raw REPL; CTRL-B to exit\r\n>"
-WRITE_CHUNK = 4096             # file bytes per raw-REPL exec while installing
 
 
 EMU_SUFFIX = "-emu"             # "pico-st7789-emu": the pico-st7789 board on the emulated RP2040
@@ -165,43 +165,42 @@ class Emulator:
 _PIN_STATES = {0: (0, None), 1: (1, None), 2: (None, None), 3: (None, 1), 4: (None, 0), 5: (None, None)}
 
 
-def compile_mpy(name: str, source: bytes) -> bytes:
-    """``mpy-cross -march=armv6m`` of one module (the viper code becomes Cortex-M0+ code)."""
-    import mpy_cross
-    exe = Path(mpy_cross.__file__).parent / "mpy-cross"
-    with tempfile.TemporaryDirectory() as d:
-        src, out = Path(d) / (name + ".py"), Path(d) / (name + ".mpy")
-        src.write_bytes(source)
-        r = subprocess.run([str(exe), "-march=armv6m", "-o", out.name, src.name], cwd=d, capture_output=True,
-                           text=True)   # relative names: the .mpy records the source name
-        if r.returncode:
-            raise EmulatorError(f"mpy-cross {name}.py: {r.stderr}")
-        return out.read_bytes()
-
-
-def firmware_files(module: str, calibration: tuple[float, ...] | None = None, *, precompile: bool = True,
+def firmware_files(board: str, calibration: tuple[float, ...] | None = None, *, precompile: bool = True,
                    boot_grace_ms: int | None = None) -> dict[str, bytes]:
-    """Device path -> contents as docs/hardware.md deploys them with mpremote: every module flat
-    in the root (``precompile``: as mpy-cross .mpy files, except main.py and config.py), the
-    boards package in boards/, config.py naming the board (and BOOT_GRACE_MS when given), and a
+    """Device path -> contents: what ``tinygl flash`` copies for ``board`` (``precompile``: as
+    ``--mpy`` does, every module but main.py and config.py through mpy-cross -march=armv6m, so
+    the viper code becomes Cortex-M0+ code), config.py with BOOT_GRACE_MS when given, and a
     touch calibration file when given."""
-    files = {}
-    for p in sorted(FIRMWARE_DIR.glob("*.py")):
-        if p.stem in ("__init__", "config"):
-            continue
-        if precompile and p.stem != "main":
-            files[p.stem + ".mpy"] = compile_mpy(p.stem, p.read_bytes())
-        else:
-            files[p.name] = p.read_bytes()
-    for p in sorted((FIRMWARE_DIR / "boards").glob("*.py")):
-        files["boards/" + p.name] = p.read_bytes()
-    config = f'BOARD = "{module}"\n'
+    files = board_files(board)
+    if precompile:
+        files = precompiled(files, board)
     if boot_grace_ms is not None:
-        config += f"BOOT_GRACE_MS = {int(boot_grace_ms)}\n"
-    files["config.py"] = config.encode()
+        files["config.py"] += f"BOOT_GRACE_MS = {int(boot_grace_ms)}\n".encode()
     if calibration is not None:
         files["touch_cal.txt"] = (" ".join(repr(float(v)) for v in calibration) + "\n").encode()
     return files
+
+
+class ConsoleStream:
+    """The emulated Pico's USB CDC as tinygl.rawrepl's ByteStream: writes reach the device, reads
+    take what it printed (``board.console``), running emulated time (1 ms) when nothing is there."""
+
+    def __init__(self, board: "EmuPicoBoard") -> None:
+        self.board = board
+
+    def write(self, data: bytes) -> None:
+        self.board.feed(data)
+
+    def read(self, size: int = 1) -> bytes:
+        b = self.board
+        if not b.console:
+            b.clock.run_until(b.clock.now_us + 1000)
+        out = bytes(b.console[:size])
+        del b.console[:size]
+        return out
+
+    def reset_input_buffer(self) -> None:
+        self.board.console.clear()
 
 
 class EmuPicoBoard(SimBoard):
@@ -236,7 +235,7 @@ class EmuPicoBoard(SimBoard):
         self.boots = 0
         self.firmware = None
         self.device = None
-        self.files = firmware_files(self.module, calibration, precompile=precompile, boot_grace_ms=boot_grace_ms)
+        self.files = firmware_files(name, calibration, precompile=precompile, boot_grace_ms=boot_grace_ms)
         self.with_firmware = firmware           # False: plain MicroPython on a blank flash (to flash it)
         self.boot_output = bytearray()          # what the device printed before its first packet
         self._boots_seen = 0                    # INFO(BOOT) packets received
@@ -250,6 +249,7 @@ class EmuPicoBoard(SimBoard):
         self.tools = tools_dir()
         self.emulator = Emulator()
         self.console: bytearray | None = None   # raw-REPL output while installing, else None
+        self.repl: RawRepl | None = None        # the raw-REPL conversation (enter_raw_repl)
         self.notes = self.emulator.notes
         self._watch_inputs()
         self.clock.runner = self._run_emulator
@@ -416,93 +416,40 @@ class EmuPicoBoard(SimBoard):
     def set_calibration(self, matrix: tuple[float, ...]) -> None:
         raise NotImplementedError("pass calibration= to EmuPicoBoard (it is installed with the firmware)")
 
-    # -- the raw REPL, as mpremote talks to it -------------------------------------------------
-    def _expect(self, token: bytes, timeout_s: float) -> bytes:
-        """Console bytes up to and including ``token`` (emulated time runs meanwhile)."""
-        deadline = self.clock.now_us + int(timeout_s * 1e6)
-        while True:
-            i = self.console.find(token)
-            if i >= 0:
-                out = bytes(self.console[:i + len(token)])
-                del self.console[:i + len(token)]
-                return out
-            if self.clock.now_us >= deadline:
-                raise EmulatorError(f"no {token!r} from the device within {timeout_s} s; "
-                                    f"it said {bytes(self.console[-300:])!r}")
-            self.clock.run_until(min(self.clock.now_us + 1000, deadline))
-
-    def enter_raw_repl(self, soft_reset: bool = True) -> None:
+    # -- the raw REPL, as mpremote talks to it (tinygl.rawrepl, in emulated time) --------------
+    def enter_raw_repl(self, soft_reset: bool = True) -> RawRepl:
         """Interrupt whatever runs (Ctrl-C twice), enter the raw REPL (Ctrl-A) and, as mpremote
-        does, soft-reset there (Ctrl-D: a fresh interpreter, main.py not run), so no module
-        that main.py was importing when interrupted stays half-initialised."""
+        does, soft-reset there (a fresh interpreter, main.py not run), so no module that main.py
+        was importing when interrupted stays half-initialised. Returns the conversation; its
+        bytes are the board's console until ``console`` is set back to None."""
         self.console = bytearray()
         self.clock.run_until(self.clock.now_us + 50_000)     # USB enumeration
-        self.feed(b"\r\x03\x03")
-        self.clock.run_until(self.clock.now_us + 20_000)
-        self.console.clear()
-        self.feed(b"\r\x01")
-        self._expect(RAW_REPL_BANNER, 5)
-        if soft_reset:
-            self.feed(b"\x04")
-            self._expect(b"soft reboot\r\n", 5)
-            self._expect(RAW_REPL_BANNER, 5)
+        self.repl = RawRepl(ConsoleStream(self), timeout=20.0, clock=lambda: self.clock.now_us / 1e6,
+                            sleep=lambda s: self.clock.run_until(self.clock.now_us + int(s * 1e6)))
+        self._repl_call(self.repl.enter, soft_reset)
+        return self.repl
 
-    def exec_raw(self, code: str, timeout_s: float = 20) -> bytes:
-        """Run ``code`` through raw-paste mode (flow-controlled, as mpremote does); its stdout.
-        A Python error on the device raises EmulatorError with its traceback."""
-        self.paste_raw(code, timeout_s)
-        out = self._expect(b"\x04", timeout_s)[:-1]
-        err = self._expect(b"\x04", timeout_s)[:-1]
-        self._expect(b">", timeout_s)
-        if err:
-            raise EmulatorError(f"device error running {code[:80]!r}...: {err.decode(errors='replace')}")
-        return out
+    def _repl_call(self, fn: Callable, *args):
+        try:
+            return fn(*args)
+        except ReplError as e:
+            raise EmulatorError(f"the emulated Pico's raw REPL: {e}") from e
 
-    def paste_raw(self, code: str, timeout_s: float = 20) -> None:
-        """Send ``code`` in raw-paste mode and return once the device has it all (it then runs)."""
-        data = code.encode()
-        self.feed(b"\x05A\x01")
-        if self._expect(b"R", 2) != b"R" or self._expect_n(1) != b"\x01":
-            raise EmulatorError("the device does not support raw-paste mode")
-        window = struct.unpack("<H", self._expect_n(2))[0]
-        room, i = window, 0
-        while i < len(data):
-            while room == 0 or self.console:
-                c = self._expect_n(1, timeout_s)
-                if c == b"\x01":
-                    room += window
-                else:
-                    raise EmulatorError(f"unexpected {c!r} during raw paste")
-            chunk = data[i:i + room]
-            self.feed(chunk)
-            room -= len(chunk)
-            i += len(chunk)
-        self.feed(b"\x04")
-        self._expect(b"\x04", timeout_s)
+    def exec_raw(self, code: str) -> bytes:
+        """Run ``code`` in the raw REPL (entered first); its stdout. A Python error on the
+        device raises EmulatorError with its traceback."""
+        return self._repl_call(self.repl.exec, code)
 
-    def _expect_n(self, n: int, timeout_s: float = 2) -> bytes:
-        deadline = self.clock.now_us + int(timeout_s * 1e6)
-        while len(self.console) < n:
-            if self.clock.now_us >= deadline:
-                raise EmulatorError(f"the device sent {bytes(self.console)!r}, wanted {n} bytes")
-            self.clock.run_until(min(self.clock.now_us + 200, deadline))
-        out = bytes(self.console[:n])
-        del self.console[:n]
-        return out
+    def paste_raw(self, code: str) -> None:
+        """Send ``code`` to the raw REPL and return once the device runs it (its output follows)."""
+        self._repl_call(self.repl.start, code)
 
     def install(self, files: dict[str, bytes]) -> None:
-        """Write ``files`` (device path -> bytes) to the filesystem as ``mpremote cp`` does."""
-        self.enter_raw_repl()
-        dirs = sorted({p.rsplit("/", 1)[0] for p in files if "/" in p})
-        self.exec_raw("import os\nfor d in %r:\n try:\n  os.mkdir(d)\n except OSError:\n  pass\n" % (dirs,))
-        for path, data in files.items():
-            for k in range(0, max(len(data), 1), WRITE_CHUNK):
-                chunk = data[k:k + WRITE_CHUNK]
-                self.exec_raw("f=open(%r,%r)\nf.write(%r)\nf.close()\n" % (path, "ab" if k else "wb", chunk))
-        listed = self.exec_raw("import os\nprint(sorted(os.listdir()), sorted(os.listdir('boards')))")
-        for path in files:
-            if path.rsplit("/", 1)[-1].encode() not in listed:
-                raise EmulatorError(f"{path} is not on the device after installing: {listed!r}")
+        """Write ``files`` (device path -> bytes) as ``tinygl flash`` does (each read back by its
+        SHA-256), then record what the firmware picked and the heap (``install_facts``)."""
+        from tinygl.flash import copy_files
+        repl = self.enter_raw_repl()
+        self._repl_call(copy_files, repl, files, lambda line: None)
         out = self.exec_raw("import gc\ngc.collect()\nfree0 = gc.mem_free()\nimport rle, delta, main, device\n"
                             "gc.collect()\nprint(rle.EMITTER, delta.EMITTER, free0, gc.mem_free())").split()
         self.install_facts = {"rle_emitter": out[0].decode(), "delta_emitter": out[1].decode(),
