@@ -5,7 +5,8 @@ mpy-cross) -> SPI -> hostsim's ILI9341 panel and XPT2046 models.
 One pico-ili9341 board serves the module (installing the firmware costs about a minute of host
 time; the flash image is then cached): frames of the cube and of the UI animation (glass CRC =
 the host frame's tinygl.frame_crc32), a tap read by the firmware over SPI and delivered as an
-EVENT, and a reset of the emulated chip the host recovers from. Needs node, npm and
+EVENT, and a reset of the emulated chip the host recovers from. A blank pico-st7789 is then
+flashed with ``tinygl flash`` over a pty and answers the handshake. Needs node, npm and
 TINYGL_RP2040 (.ci/run sets it); under CI a missing one fails, elsewhere the tests skip.
 """
 from __future__ import annotations
@@ -144,30 +145,33 @@ def test_open_board_routes_emu_names():
             assert isinstance(emu, EmuPicoBoard) and emu.config["name"] == "pico-st7789"
 
 
-def test_a_blank_emulated_pico_serves_its_raw_repl_on_a_pty():
-    """The bridge a flashing tool uses: plain MicroPython on the emulated chip, its USB CDC on a
-    pty that pyserial opens; Ctrl-C, Ctrl-A give the raw REPL and code runs there."""
+def test_tinygl_flash_onto_a_blank_emulated_pico_then_the_handshake():
+    """``tinygl flash`` over the bridge a user would use: plain MicroPython on a blank emulated
+    chip, its USB CDC on a pty (StreamServer); every file is written through the raw REPL and read
+    back by SHA-256, the soft reset runs main.py, and the flashed board answers the handshake.
+    Waits (the raw REPL's answers, the boot grace) run on the emulated clock, which is slower than
+    the wall clock here."""
     require_emulator()
-    import serial
+    from tinygl.device_files import board_files
+    from tinygl.flash import flash
     from tinygl.hostsim.emupico import EmuPicoBoard
     from tinygl.hostsim.link import StreamServer
 
-    def read_until(port, token, wall_s=120):
-        got = bytearray()
-        end = time.monotonic() + wall_s
-        while token not in got and time.monotonic() < end:
-            got += port.read(256)
-        assert token in got, f"wanted {token!r}, got {bytes(got[-200:])!r}"
-        return bytes(got)
+    def emulated_sleep(seconds):
+        end = board.clock.now_us + int(seconds * 1e6)
+        while board.clock.now_us < end:
+            time.sleep(0.05)
 
     with EmuPicoBoard("pico-st7789", firmware=False) as board:
         server = StreamServer(board, pty=True).start()
         try:
-            with serial.Serial(server.url, timeout=0.2) as port:
-                port.write(b"\r\x03\x03\r\x01")
-                read_until(port, b"raw REPL; CTRL-B to exit\r\n>")
-                port.write(b"import sys\nprint(sys.implementation._machine, 6 * 7)\x04")
-                out = read_until(port, b"\x04>")
-                assert b"OKRaspberry Pi Pico with RP2040 42\r\n\x04\x04>" in out
+            report = flash("pico-st7789", server.url, progress=lambda line: None, mpy=True, timeout=120,
+                           handshake_s=300, sleep=emulated_sleep)
         finally:
             server.stop()
+    expected = set(board_files("pico-st7789"))
+    assert {p[:-4] + ".py" if p.endswith(".mpy") else p for p in report.files} == expected
+    info = report.info
+    assert (info["board"], info["panel"], info["width"], info["height"]) == ("pico-st7789", "st7789", 240, 240)
+    assert info["firmware"].startswith("tinygl-fw") and info["encodings"] & w.ENCMASK_DELTA
+    assert board.panel.display_on and board.panel.log.ignored == []

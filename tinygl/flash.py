@@ -111,9 +111,11 @@ def remove_code(paths: list[str]) -> str:
 
 
 def flash(board: str, port: str, stream: ByteStream | None = None,
-          progress: Callable[[str], None] = print, mpy: bool = False) -> FlashReport:
+          progress: Callable[[str], None] = print, mpy: bool = False, timeout: float = 5.0,
+          handshake_s: float = HANDSHAKE_S, sleep: Callable[[float], None] = time.sleep) -> FlashReport:
     """Copy ``board``'s firmware to the board on ``port`` (``mpy``: precompiled with mpy-cross for its
-    CPU), verify, soft-reset, handshake."""
+    CPU), verify, soft-reset, handshake. ``timeout``: seconds to wait for each raw-REPL answer;
+    ``sleep`` waits out the boot grace (a slower-than-real board, e.g. an emulated one, passes its own)."""
     import serial
 
     files = board_files(board)            # ValueError for an unknown board, before touching the port
@@ -123,7 +125,7 @@ def flash(board: str, port: str, stream: ByteStream | None = None,
     stream = stream or serial.serial_for_url(port, baudrate=115200, timeout=0.05)
     report = FlashReport(board, port)
     try:
-        repl = RawRepl(stream)
+        repl = RawRepl(stream, timeout=timeout)
         try:
             repl.enter()
         except ReplError as e:
@@ -139,8 +141,8 @@ def flash(board: str, port: str, stream: ByteStream | None = None,
         if own:
             stream.close()
     # main.py runs now; until its boot grace ends a 0x03 in any packet would stop it (Ctrl-C)
-    time.sleep(boot_grace_ms() / 1000 + 0.3)
-    report.info = handshake(port)
+    sleep(boot_grace_ms() / 1000 + 0.3)
+    report.info = handshake(port, handshake_s)
     return report
 
 
