@@ -81,6 +81,9 @@ if PROFILE:
     p.write, p.blit, p.fill = timed("spi_write", p.write), timed("spi_blit", p.blit), timed("spi_fill", p.fill)
     dev._shadow_put, dev._shadow_fill = timed("shadow_put", dev._shadow_put), timed("shadow_fill", dev._shadow_fill)
     dev.parser.feed = timed("parser_feed", dev.parser.feed)
+    dev.parser.next_packet = timed("next_packet", dev.parser.next_packet)
+    p.set_window = timed("set_window", p.set_window)
+    dev._handle = timed("handle_all", dev._handle)   # every packet's handling: holds the parts above
 prof_frames = []
 gc.collect()
 start_alloc, start_free = gc.mem_alloc(), gc.mem_free()

@@ -108,7 +108,9 @@ class PanelBus:
             self.rst.value(1)
         else:
             self.command(SWRESET)
-        time.sleep_ms(RESET_WAIT_MS)
+        # + 1: MicroPython's sleep_ms counts whole ticks_ms, so it may return up to 1 ms early (seen
+        # on the emulated Pico: SLPOUT 0.2 ms inside the datasheet's 120 ms after reset)
+        time.sleep_ms(RESET_WAIT_MS + 1)
 
     def sleep_ms(self, ms):
         time.sleep_ms(ms)

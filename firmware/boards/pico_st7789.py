@@ -14,4 +14,8 @@ BOARD = {
                 "UP": 2, "DOWN": 18, "LEFT": 16, "RIGHT": 20, "CTRL": 3},
     "shadow_framebuffer": True,
     "max_payload": 2048, "window": 16,
+    # two max-size packets (the parser's minimum), not the 8 KB default: over USB the host never has
+    # more than rx_buffer bytes in flight and the device reads one packet at a time, so 4 KB more
+    # heap beside the 115 KB shadow costs no link time (bench/pico.py measures both)
+    "rx_buffer": 2 * (2048 + 14),
 }
