@@ -87,6 +87,7 @@ if PROFILE:
 prof_frames = []
 gc.collect()
 start_alloc, start_free = gc.mem_alloc(), gc.mem_free()
+print("READY")  # Ctrl-C is off now (the link's kbd_intr(-1)): the host may send
 busy, frames, per = 0, 0, []
 read, feed, tick, wanted = link.read, dev.feed, dev.tick, dev.bytes_wanted
 ticks_us, ticks_diff = time.ticks_us, time.ticks_diff
@@ -140,6 +141,8 @@ def run_case(board: EmuPicoBoard, case: str, n: int, portable: bool, profile: bo
     board.reset()
     board.enter_raw_repl()
     board.paste_raw("PORTABLE = %r\nPROFILE = %r\nIDLE_END_MS = 300\n" % (portable, profile) + DEVICE_LOOP)
+    # a HELLO sent while the script still starts could carry a 0x03 (Ctrl-C) and stop it
+    board.repl.read_until(b"READY")
     board.console = None
     board.upstream_log = bytearray()
     link = SimLink(board, bytes_per_s=USB_CDC_BPS, latency_s=0.001)
@@ -198,18 +201,28 @@ def main(argv: list[str] | None = None) -> int:
                     help="comma-separated cases also run with the portable decoders ('all' for every one)")
     ap.add_argument("--profile", action="store_true",
                     help="also time the device's parts (decode, SPI, shadow, CRCs) with ticks_us wrappers")
+    ap.add_argument("--decoders", default="viper,portable",
+                    help="viper, portable or both (comma-separated): every viper case runs before any portable one")
     args = ap.parse_args(argv)
     cases = args.case or list(CASES)
     portable = cases if args.portable_cases == "all" else args.portable_cases.split(",")
+    passes = [(False, cases)] * ("viper" in args.decoders) + \
+        [(True, [c for c in cases if c in portable])] * ("portable" in args.decoders)
     for name in args.board or BOARDS:
         # any stored calibration skips the boot-time 3-point routine; touch is not measured here
         cal = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0) if name == "pico-ili9341" else None
         board = EmuPicoBoard(name, calibration=cal, boot=False)
         try:
             board.power_on()
-            for case in cases:
-                for port in (False, True) if case in portable else (False,):
-                    print(json.dumps(run_case(board, case, args.frames, port, args.profile)), flush=True)
+            for port, pass_cases in passes:
+                for case in pass_cases:
+                    try:
+                        out = run_case(board, case, args.frames, port, args.profile)
+                    except Exception as e:   # one JSON line saying what failed; the next case resets the board
+                        out = {"board": name, "case": case, "decoder": "portable" if port else "viper",
+                               "error": f"{type(e).__name__}: {e}"[:300],
+                               "device_said": bytes(board.boot_output[-300:]).decode(errors="replace")}
+                    print(json.dumps(out), flush=True)
         finally:
             board.close()
     return 0
