@@ -166,7 +166,7 @@ def test_tinygl_flash_onto_a_blank_emulated_pico_then_the_handshake():
         server = StreamServer(board, pty=True).start()
         try:
             report = flash("pico-st7789", server.url, progress=lambda line: None, mpy=True, timeout=120,
-                           handshake_s=300, sleep=emulated_sleep)
+                           handshake_s=300, hello_s=30, sleep=emulated_sleep)
         finally:
             server.stop()
     expected = set(board_files("pico-st7789"))

@@ -77,8 +77,8 @@ def copy_files(repl: RawRepl, files: dict[str, bytes], progress: Callable[[str],
     return done
 
 
-def handshake(url: str, timeout: float = HANDSHAKE_S) -> dict:
-    """INFO from the tinygl firmware on ``url``, retrying while it boots."""
+def handshake(url: str, timeout: float = HANDSHAKE_S, hello_s: float = 0.3) -> dict:
+    """INFO from the tinygl firmware on ``url``, retrying while it boots (``hello_s`` per HELLO)."""
     from tinygl.display.serial import SerialTransport
     from tinygl.link.errors import LinkError
     from tinygl.link.session import Session
@@ -87,7 +87,7 @@ def handshake(url: str, timeout: float = HANDSHAKE_S) -> dict:
     while True:
         transport = SerialTransport(url, reconnect_s=0.0)
         try:
-            return Session(transport, url, ack_timeout=0.3, max_retries=1).handshake()
+            return Session(transport, url, ack_timeout=hello_s, max_retries=1).handshake()
         except LinkError:
             if time.monotonic() > deadline:
                 raise
@@ -112,10 +112,12 @@ def remove_code(paths: list[str]) -> str:
 
 def flash(board: str, port: str, stream: ByteStream | None = None,
           progress: Callable[[str], None] = print, mpy: bool = False, timeout: float = 5.0,
-          handshake_s: float = HANDSHAKE_S, sleep: Callable[[float], None] = time.sleep) -> FlashReport:
+          handshake_s: float = HANDSHAKE_S, hello_s: float = 0.3,
+          sleep: Callable[[float], None] = time.sleep) -> FlashReport:
     """Copy ``board``'s firmware to the board on ``port`` (``mpy``: precompiled with mpy-cross for its
-    CPU), verify, soft-reset, handshake. ``timeout``: seconds to wait for each raw-REPL answer;
-    ``sleep`` waits out the boot grace (a slower-than-real board, e.g. an emulated one, passes its own)."""
+    CPU), verify, soft-reset, handshake. ``timeout``: seconds to wait for each raw-REPL answer,
+    ``hello_s`` for each HELLO's INFO; ``sleep`` waits out the boot grace (a slower-than-real board,
+    e.g. an emulated one, passes longer waits and its own sleep)."""
     import serial
 
     files = board_files(board)            # ValueError for an unknown board, before touching the port
@@ -142,7 +144,7 @@ def flash(board: str, port: str, stream: ByteStream | None = None,
             stream.close()
     # main.py runs now; until its boot grace ends a 0x03 in any packet would stop it (Ctrl-C)
     sleep(boot_grace_ms() / 1000 + 0.3)
-    report.info = handshake(port, handshake_s)
+    report.info = handshake(port, handshake_s, hello_s)
     return report
 
 
