@@ -1,7 +1,8 @@
 """A Pico's per-frame budget, measured on the emulated RP2040 (hostsim.emupico) in emulated time.
 
     TINYGL_RP2040=... python bench/pico.py [--frames 4] [--case cube_gouraud] [--board pico-st7789]
-                                           [--portable-cases cube_gouraud,ui_slider]
+                                           [--decoders viper,portable] [--portable-cases cube_gouraud,ui_slider]
+                                           [--profile]
 
 For each animation of bench/link.py (240x240 frames; on the 320x240 board drawn at column 40 of a
 dark frame) the host sends the frames through tinygl's LinkDisplay over a SimLink at the USB CDC
@@ -21,7 +22,11 @@ forced), means over the frames after the first (a full refresh):
   collection), after the frames before a collection (garbage included: the most the loop held)
   and after it. Not sampled inside the loop: gc.mem_free() there stalled the emulated device's
   USB reads (not understood yet); shadow: frames were CRC-checked on the device;
-- loop_errors / first_error: exceptions the loop survived, as main.py's does, and the first one.
+- loop_errors / first_error: exceptions the loop survived, as main.py's does, and the first one;
+- profile_ms (``--profile``): ms per frame inside ticks_us wrappers around the device's parts
+  (decode, validate, SPI writes, windows, shadow copies and fills, frame and packet CRCs, parser
+  copy, packet framing, and ``handle_all``, every packet's handling, which holds most of them).
+A case that fails prints one line with ``error`` and the device's last console bytes.
 """
 from __future__ import annotations
 
