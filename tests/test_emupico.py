@@ -148,25 +148,20 @@ def test_open_board_routes_emu_names():
 def test_tinygl_flash_onto_a_blank_emulated_pico_then_the_handshake():
     """``tinygl flash`` over the bridge a user would use: plain MicroPython on a blank emulated
     chip, its USB CDC on a pty (StreamServer); every file is written through the raw REPL and read
-    back by SHA-256, the soft reset runs main.py, and the flashed board answers the handshake.
-    Waits (the raw REPL's answers, the boot grace) run on the emulated clock, which is slower than
-    the wall clock here."""
+    back by SHA-256, the soft reset runs main.py, flash waits for its INFO(BOOT) (a HELLO inside
+    the boot grace could carry a Ctrl-C) and the flashed board answers the handshake. The emulated
+    chip runs slower than the wall clock here, so the waits are longer than the CLI's."""
     require_emulator()
     from tinygl.device_files import board_files
     from tinygl.flash import flash
     from tinygl.hostsim.emupico import EmuPicoBoard
     from tinygl.hostsim.link import StreamServer
 
-    def emulated_sleep(seconds):
-        end = board.clock.now_us + int(seconds * 1e6)
-        while board.clock.now_us < end:
-            time.sleep(0.05)
-
     with EmuPicoBoard("pico-st7789", firmware=False) as board:
         server = StreamServer(board, pty=True).start()
         try:
             report = flash("pico-st7789", server.url, progress=lambda line: None, mpy=True, timeout=120,
-                           handshake_s=300, hello_s=30, sleep=emulated_sleep)
+                           handshake_s=300, hello_s=30, boot_s=600)
         finally:
             server.stop()
     expected = set(board_files("pico-st7789"))

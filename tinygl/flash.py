@@ -17,6 +17,7 @@ from tinygl.rawrepl import ByteStream, RawRepl, ReplError
 
 CHUNK = 192          # file bytes per write() line sent to the board
 HANDSHAKE_S = 4.0    # for the first INFO once the boot grace is over
+BOOT_S = 3.0         # for INFO(BOOT) once the boot grace is over (imports, panel init)
 ENCODING_NAMES = ((w.ENCMASK_RAW, "raw"), (w.ENCMASK_RLE, "rle"), (w.ENCMASK_SOLID, "solid"),
                   (w.ENCMASK_DELTA, "delta"))
 INPUT_NAMES = ((w.INPUT_TOUCH, "touch"), (w.INPUT_JOYSTICK, "joystick"), (w.INPUT_BUTTONS, "buttons"))
@@ -95,6 +96,20 @@ def handshake(url: str, timeout: float = HANDSHAKE_S, hello_s: float = 0.3) -> d
             transport.close()
 
 
+def wait_for_boot(stream: ByteStream, timeout: float) -> bool:
+    """Read ``stream`` until the firmware's INFO(BOOT) packet; False if none came within ``timeout`` s."""
+    parser = w.Parser(w.UPSTREAM_MAX_PAYLOAD)
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        for ptype, _, _, payload in parser.packets(stream.read(256)):
+            try:
+                if ptype == w.INFO and w.unpack_info(payload)["flags"] & w.INFO_BOOT:
+                    return True
+            except ValueError:        # a malformed INFO is not the announcement
+                continue
+    return False
+
+
 def check_mpy(repl: RawRepl, files: dict[str, bytes]) -> None:
     """ReplError if the board's MicroPython cannot load the .mpy files (version, or arch of viper code)."""
     device_mpy = int(repl.exec("import sys\nprint(getattr(sys.implementation, '_mpy', 0))").decode().strip() or 0)
@@ -112,12 +127,11 @@ def remove_code(paths: list[str]) -> str:
 
 def flash(board: str, port: str, stream: ByteStream | None = None,
           progress: Callable[[str], None] = print, mpy: bool = False, timeout: float = 5.0,
-          handshake_s: float = HANDSHAKE_S, hello_s: float = 0.3,
-          sleep: Callable[[float], None] = time.sleep) -> FlashReport:
+          handshake_s: float = HANDSHAKE_S, hello_s: float = 0.3, boot_s: float = BOOT_S) -> FlashReport:
     """Copy ``board``'s firmware to the board on ``port`` (``mpy``: precompiled with mpy-cross for its
-    CPU), verify, soft-reset, handshake. ``timeout``: seconds to wait for each raw-REPL answer,
-    ``hello_s`` for each HELLO's INFO; ``sleep`` waits out the boot grace (a slower-than-real board,
-    e.g. an emulated one, passes longer waits and its own sleep)."""
+    CPU), verify, soft-reset, wait for the firmware's INFO(BOOT), handshake. ``timeout``: seconds to
+    wait for each raw-REPL answer, ``boot_s`` for the boot after the boot grace, ``hello_s`` for each
+    HELLO's INFO (a slower-than-real board, e.g. an emulated one, passes longer waits)."""
     import serial
 
     files = board_files(board)            # ValueError for an unknown board, before touching the port
@@ -139,11 +153,12 @@ def flash(board: str, port: str, stream: ByteStream | None = None,
             repl.exec(remove_code([p[:-4] + ".py" for p in files if p.endswith(".mpy")]))
         report.files = copy_files(repl, files, progress)
         repl.leave_and_soft_reset()
+        # main.py runs now; until its boot grace ends a 0x03 in any packet would stop it (Ctrl-C), so
+        # nothing is sent before the firmware announces itself (its link is up, Ctrl-C off)
+        wait_for_boot(stream, boot_grace_ms() / 1000 + boot_s)
     finally:
         if own:
             stream.close()
-    # main.py runs now; until its boot grace ends a 0x03 in any packet would stop it (Ctrl-C)
-    sleep(boot_grace_ms() / 1000 + 0.3)
     report.info = handshake(port, handshake_s, hello_s)
     return report
 
