@@ -63,8 +63,6 @@ class _RawGL:
         "glRenderbufferStorage": (None, ctypes.c_uint, ctypes.c_uint, ctypes.c_int, ctypes.c_int),
         "glGetRenderbufferParameteriv": (None, ctypes.c_uint, ctypes.c_uint, ctypes.POINTER(ctypes.c_int)),
         "glGenFramebuffers": (None, ctypes.c_int, ctypes.POINTER(ctypes.c_uint)),
-        "glDeleteFramebuffers": (None, ctypes.c_int, ctypes.POINTER(ctypes.c_uint)),
-        "glDeleteRenderbuffers": (None, ctypes.c_int, ctypes.POINTER(ctypes.c_uint)),
         "glBindFramebuffer": (None, ctypes.c_uint, ctypes.c_uint),
         "glFramebufferRenderbuffer": (None, ctypes.c_uint, ctypes.c_uint, ctypes.c_uint, ctypes.c_uint),
         "glCheckFramebufferStatus": (ctypes.c_uint, ctypes.c_uint),
@@ -128,6 +126,12 @@ class Llvmpipe:
         self._texture_gl: Any = None  # reference.textures.RawTextureGL, made on the first textured draw
         self.depth_bits = 0
 
+    def make_current(self) -> None:
+        """Make this context current again: a test that creates its own moderngl context (test_book_shaders,
+        test_gl_buffers) leaves that one current, and the raw GL calls here would then go to it (or, once it is
+        released, to no context: GL errors in later scenes that depend on the order the tests ran in)."""
+        self.ctx.__enter__()
+
     # -- framebuffer -------------------------------------------------------------------------------------
     def target(self, width: int, height: int, kind: str = "panel") -> Any:
         """The offscreen RGB8 + 16-bit depth framebuffer of this size (created once, moderngl-wrapped).
@@ -135,6 +139,7 @@ class Llvmpipe:
         Where DEPTH_COMPONENT16 cannot be attached, moderngl's 24-bit depth renderbuffer stands in
         (``depth_bits`` says which; the harness's own test then fails, naming it).
         """
+        self.make_current()
         key = (width, height, kind)
         if key not in self._targets:
             gl = self.gl
@@ -267,7 +272,7 @@ class Llvmpipe:
     def render_rgba8(self, scene: Any) -> np.ndarray:
         """Draw ``scene`` and return the framebuffer as (H, W, 4) uint8 in GL order (row 0 = bottom)."""
         w, h = scene.width, scene.height
-        fbo = self.target(w, h, getattr(scene, "target", "panel"))
+        fbo = self.target(w, h, getattr(scene, "target", "panel"))   # makes this context current
         self.gl.BindFramebuffer(_GL_FRAMEBUFFER, fbo.glo)
         for step in scene.steps:
             (self._clear if step.is_clear else self._draw)(step, w, h)
@@ -276,6 +281,7 @@ class Llvmpipe:
     def read_pixels(self, x: int, y: int, width: int, height: int) -> np.ndarray:
         """glReadPixels(RGBA, UNSIGNED_BYTE) of the bound framebuffer: (height, width, 4), row 0 = window y."""
         out = np.empty((height, width, 4), dtype=np.uint8)
+        self.make_current()
         self.gl.Finish()
         self.gl.ReadPixels(x, y, width, height, E.RGBA, E.UNSIGNED_BYTE, out.ctypes.data)
         err = self.gl.GetError()
@@ -286,6 +292,7 @@ class Llvmpipe:
     def read_depth(self, width: int, height: int) -> np.ndarray:
         """The bound framebuffer's DEPTH_COMPONENT16 values as (H, W) uint16, row 0 at the top."""
         out = np.empty((height, width), dtype=np.uint16)
+        self.make_current()
         self.gl.ReadPixels(0, 0, width, height, _GL_DEPTH_COMPONENT, E.UNSIGNED_SHORT, out.ctypes.data)
         return out[::-1].copy()
 
@@ -299,22 +306,9 @@ class Llvmpipe:
         the resolved bytes), row 0 at the top."""
         w, h = scene.width, scene.height
         gl = self.gl
-        rbs = (ctypes.c_uint * 3)()
-        gl.GenRenderbuffers(3, rbs)
-        fbos = (ctypes.c_uint * 2)()
-        gl.GenFramebuffers(2, fbos)
-        msaa, resolved = fbos[0], fbos[1]
-        for rb, fmt, count in ((rbs[0], _GL_RGB8, samples), (rbs[1], _GL_DEPTH_COMPONENT16, samples),
-                               (rbs[2], _GL_RGB8, 0)):
-            gl.BindRenderbuffer(_GL_RENDERBUFFER, rb)
-            gl.RenderbufferStorageMultisample(_GL_RENDERBUFFER, count, fmt, w, h)
-        gl.BindFramebuffer(_GL_FRAMEBUFFER, resolved)
-        gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_COLOR_ATTACHMENT0, _GL_RENDERBUFFER, rbs[2])
+        self.make_current()
+        msaa, resolved = self._multisampled_target(w, h, samples)
         gl.BindFramebuffer(_GL_FRAMEBUFFER, msaa)
-        gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_COLOR_ATTACHMENT0, _GL_RENDERBUFFER, rbs[0])
-        gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_DEPTH_ATTACHMENT, _GL_RENDERBUFFER, rbs[1])
-        if gl.CheckFramebufferStatus(_GL_FRAMEBUFFER) != _GL_FRAMEBUFFER_COMPLETE:
-            raise RuntimeError(f"llvmpipe cannot render into a {samples}x multisampled RGB8 + DEPTH16 framebuffer")
         for step in scene.steps:
             (self._clear if step.is_clear else self._draw)(step, w, h)
         gl.Disable(E.SCISSOR_TEST)  # the blit honours scissor and colour mask: the whole image, every channel
@@ -323,11 +317,31 @@ class Llvmpipe:
         gl.BindFramebuffer(_GL_DRAW_FRAMEBUFFER, resolved)
         gl.BlitFramebuffer(0, 0, w, h, 0, 0, w, h, E.COLOR_BUFFER_BIT, E.NEAREST)
         gl.BindFramebuffer(_GL_FRAMEBUFFER, resolved)
-        try:
-            return rgba8_to_rgb565(self.read_pixels(0, 0, w, h))[::-1].copy()
-        finally:
-            gl.DeleteFramebuffers(2, fbos)
-            gl.DeleteRenderbuffers(3, rbs)
+        return rgba8_to_rgb565(self.read_pixels(0, 0, w, h))[::-1].copy()
+
+    def _multisampled_target(self, w: int, h: int, samples: int) -> tuple[int, int]:
+        """(multisampled FBO, resolve FBO) for this size, made once and kept like ``target``'s: deleting them
+        would hand their names to later framebuffers that moderngl already knows by those names."""
+        key = (w, h, "multisampled", samples)
+        if key not in self._targets:
+            gl = self.gl
+            rbs = (ctypes.c_uint * 3)()
+            gl.GenRenderbuffers(3, rbs)
+            fbos = (ctypes.c_uint * 2)()
+            gl.GenFramebuffers(2, fbos)
+            for rb, fmt, count in ((rbs[0], _GL_RGB8, samples), (rbs[1], _GL_DEPTH_COMPONENT16, samples),
+                                   (rbs[2], _GL_RGB8, 0)):
+                gl.BindRenderbuffer(_GL_RENDERBUFFER, rb)
+                gl.RenderbufferStorageMultisample(_GL_RENDERBUFFER, count, fmt, w, h)
+            gl.BindFramebuffer(_GL_FRAMEBUFFER, fbos[1])
+            gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_COLOR_ATTACHMENT0, _GL_RENDERBUFFER, rbs[2])
+            gl.BindFramebuffer(_GL_FRAMEBUFFER, fbos[0])
+            gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_COLOR_ATTACHMENT0, _GL_RENDERBUFFER, rbs[0])
+            gl.FramebufferRenderbuffer(_GL_FRAMEBUFFER, _GL_DEPTH_ATTACHMENT, _GL_RENDERBUFFER, rbs[1])
+            if gl.CheckFramebufferStatus(_GL_FRAMEBUFFER) != _GL_FRAMEBUFFER_COMPLETE:
+                raise RuntimeError(f"llvmpipe cannot render into a {samples}x multisampled RGB8 + DEPTH16 framebuffer")
+            self._targets[key] = (fbos[0], fbos[1])
+        return self._targets[key]
 
 
 @functools.lru_cache(maxsize=1)
