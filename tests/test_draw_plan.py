@@ -254,12 +254,12 @@ def test_packing_a_context_table_equals_pack_uniforms() -> None:
     from tinygl.pipeline.draw import _pack_coerced
 
     types = {n: glsl_type(t) for n, t in dict(a="float", b="vec3", c="mat4", d="int", e="bvec2", f="bool",
-                                              s="sampler2D", m="mat3", i="ivec4", z="mat2").items()}
+                                              m="mat3", i="ivec4", z="mat2").items()}   # samplers: pack_uniforms
     rng = np.random.default_rng(1)
     values = {n: t.coerce(rng.integers(0, 2, t.components) if t.kind == "bool" else rng.standard_normal(t.components)
                           * 10) for n, t in types.items()}
     layout = fused.uniform_layout(types)
     expected = fused.pack_uniforms(layout, values)
-    assert expected.shape == (1 + 3 + 16 + 1 + 2 + 1 + 1 + 9 + 4 + 4,)
+    assert expected.shape == (1 + 3 + 16 + 1 + 2 + 1 + 9 + 4 + 4,)
     np.testing.assert_array_equal(_pack_coerced(layout, FrozenUniforms(values)).view(np.int64),
                                   expected.view(np.int64))

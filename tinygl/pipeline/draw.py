@@ -89,7 +89,8 @@ class DrawContext:
         last = self.last_packed
         if last is not None and last[0] is uniforms and last[1] is layout:
             return last[2]
-        if type(uniforms) is not FrozenUniforms or not uniforms.keys() >= layout.keys():
+        if (type(uniforms) is not FrozenUniforms or not uniforms.keys() >= layout.keys()
+                or any(gtype.kind == "sampler" for _, gtype in layout.values())):   # samplers: their textures
             return fused.pack_uniforms(layout, uniforms)
         packed = _pack_coerced(layout, uniforms)
         self.last_packed = (uniforms, layout, packed)
