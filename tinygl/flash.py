@@ -17,7 +17,7 @@ from tinygl.rawrepl import ByteStream, RawRepl, ReplError
 
 CHUNK = 192          # file bytes per write() line sent to the board
 HANDSHAKE_S = 4.0    # for the first INFO once the boot grace is over
-BOOT_S = 3.0         # for INFO(BOOT) once the boot grace is over (imports, panel init)
+BOOT_S = 15.0        # at most, for INFO(BOOT) after the boot grace (imports, panel init); it returns on INFO(BOOT)
 ENCODING_NAMES = ((w.ENCMASK_RAW, "raw"), (w.ENCMASK_RLE, "rle"), (w.ENCMASK_SOLID, "solid"),
                   (w.ENCMASK_DELTA, "delta"), (w.ENCMASK_TDELTA, "tdelta"))
 INPUT_NAMES = ((w.INPUT_TOUCH, "touch"), (w.INPUT_JOYSTICK, "joystick"), (w.INPUT_BUTTONS, "buttons"))
