@@ -9,9 +9,11 @@ enables it) whose CRC-32 is compared with the host's at FRAME_END.
 """
 import binascii
 import gc
+import sys
 import time
 
 import delta
+import panels
 import rle
 import tdelta
 import tglwire as w
@@ -50,6 +52,8 @@ class Device:
         pcfg = board["panel"]
         self.bus = bus if bus is not None else PanelBus.from_config(pcfg)
         self.panel = make_panel(pcfg, self.bus)
+        if sys.implementation.name == "micropython":   # one panel per device: free the other variants
+            panels.keep_only(self.panel.variant)
         self.max_payload = board.get("max_payload", w.DEFAULT_MAX_PAYLOAD)
         self.window = board.get("window", w.DEFAULT_WINDOW)
         self.parser = w.Parser(self.max_payload, board.get("rx_buffer", w.DEFAULT_RX_BUFFER))

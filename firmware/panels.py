@@ -221,3 +221,10 @@ def find(controller, width, height, name=None):
         raise ValueError("variant %s is %dx%d in rotation 0, board says %dx%d"
                          % (name, r0[1], r0[2], width, height))
     return v
+
+
+def keep_only(variant):
+    """Drop every variant's tables but ``variant``'s: a device drives one panel, and on a Pico the
+    other variants' init sequences and rotation tables are heap it needs (about 5 KB)."""
+    for name in [k for k, v in VARIANTS.items() if v is not variant]:
+        del VARIANTS[name]
