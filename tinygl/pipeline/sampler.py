@@ -222,29 +222,37 @@ def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, w
 
 
 @njit(cache=True, _nrt=False, inline="always")
-def sample_face(texels, levels, params, face: int, s: float, t: float, lod: float, wrap_s: int, wrap_t: int):
-    """Filter one face's mip chain at (s, t) with level of detail lod (min/mag and mipmap selection)."""
+def _face_levels(params, base: int, lod: float):
+    """(first level, second level or -1, second's weight, linear) of a face's mip chain at lod: the min/mag and
+    mipmap selection of ES 2.0 section 3.7.7-3.7.8."""
     nlev = params[P_LEVELS]
-    base = face * nlev
     if not lod > 0.0:  # magnification (NaN too): the mag filter on the base level
-        return sample_image(texels, levels, base, s, t, params[P_MAG] == LINEAR, wrap_s, wrap_t)
+        return base, -1, 0.0, params[P_MAG] == LINEAR
     mode = params[P_MIN]
     if mode <= LINEAR:
-        return sample_image(texels, levels, base, s, t, mode == LINEAR, wrap_s, wrap_t)
+        return base, -1, 0.0, mode == LINEAR
     linear = mode == LINEAR_MIPMAP_NEAREST or mode == LINEAR_MIPMAP_LINEAR
     last = nlev - 1
     if mode <= LINEAR_MIPMAP_NEAREST:
-        level = min(_floor_int(min(lod, 1e6) + 0.5), last)
-        return sample_image(texels, levels, base + level, s, t, linear, wrap_s, wrap_t)
+        return base + min(_floor_int(min(lod, 1e6) + 0.5), last), -1, 0.0, linear
     lod = min(lod, 1e6)
     level = _floor_int(lod)
     frac = lod - level
     if level >= last:
-        return sample_image(texels, levels, base + last, s, t, linear, wrap_s, wrap_t)
-    r0, g0, b0, a0 = sample_image(texels, levels, base + level, s, t, linear, wrap_s, wrap_t)
+        return base + last, -1, 0.0, linear
     if frac == 0.0:
+        return base + level, -1, 0.0, linear
+    return base + level, base + level + 1, frac, linear
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def sample_face(texels, levels, params, face: int, s: float, t: float, lod: float, wrap_s: int, wrap_t: int):
+    """Filter one face's mip chain at (s, t) with level of detail lod (min/mag and mipmap selection)."""
+    first, second, frac, linear = _face_levels(params, face * params[P_LEVELS], lod)
+    r0, g0, b0, a0 = sample_image(texels, levels, first, s, t, linear, wrap_s, wrap_t)
+    if second < 0:
         return r0, g0, b0, a0
-    r1, g1, b1, a1 = sample_image(texels, levels, base + level + 1, s, t, linear, wrap_s, wrap_t)
+    r1, g1, b1, a1 = sample_image(texels, levels, second, s, t, linear, wrap_s, wrap_t)
     k = 1.0 - frac
     return k * r0 + frac * r1, k * g0 + frac * g1, k * b0 + frac * b1, k * a0 + frac * a1
 
