@@ -13,8 +13,11 @@ MicroPython's documented behaviour (docs/reference/repl.rst; ports' main.c and s
   send one window, and one more per \\x01 the board sends after it has taken a window. Bytes past
   the granted window overflow the board's receive buffer: they are dropped and listed in
   ``flow_violations``. Ctrl-D ends the code (acknowledged with Ctrl-D); then it runs as in raw mode.
-- after main.py starts the tinygl firmware, Ctrl-C interrupts it only within its boot grace
-  (firmware/main.py BOOT_GRACE_MS); after that every byte is the wire protocol's.
+- main.py first sleeps its boot grace (firmware/main.py BOOT_GRACE_MS, or config.py's): a Ctrl-C then stops it
+  (KeyboardInterrupt, back to the normal REPL); other bytes wait in the receive buffer. Then it
+  turns Ctrl-C off, starts the tinygl firmware (which announces itself with INFO(BOOT)) and hands
+  it the waiting bytes; from then on every byte is the wire protocol's. ``bytes_in_grace`` counts
+  the host bytes that arrived while main.py could still be interrupted.
 
 Code runs in the device's namespace (hostsim.runtime: its filesystem, ``os``, ``hashlib``...);
 ``python -m tinygl.hostsim.mprepl --pty`` serves one over a pseudo-terminal.
@@ -63,12 +66,14 @@ class ReplBoard:
         self.mode = "normal"
         self.flow_violations: list[str] = []
         self.soft_resets = 0
+        self.bytes_in_grace = 0
+        self._waiting = bytearray()               # bytes received during the boot grace
+        self._grace_generation = 0                # a newer soft reset or a Ctrl-C cancels the grace's end
         self.executed: list[str] = []             # every piece of code the board ran, in order
         self._out: Callable[[bytes], None] = lambda data: None
         self._line = bytearray()
         self._paste_state = 0                     # how much of Ctrl-E "A" Ctrl-A has arrived
         self._credit = self._taken = self._granted = 0
-        self._firmware_since_us = 0
         self._new_namespace()
         self._banner()
 
@@ -88,21 +93,24 @@ class ReplBoard:
             # in the same arrival were already on their way and could not have waited for them.
             self._credit += self._granted
             self._granted = 0
-            for i, byte in enumerate(bytes(data)):
+            data = bytes(data)
+            for i, byte in enumerate(data):
                 if self.mode == "firmware":
-                    self._to_firmware(bytes(data)[i:])
+                    self.board.feed(data[i:])
                     return
-                {"normal": self._normal, "raw": self._raw, "paste": self._paste}[self.mode](byte)
+                {"normal": self._normal, "raw": self._raw, "paste": self._paste, "grace": self._grace}[self.mode](byte)
 
     def reset(self) -> None:
         """The reset button: MicroPython starts again and runs main.py (the USB port stays, as a
         soft reset keeps it; the REPL state is lost)."""
         with self.lock:
-            self._stop_firmware()
+            self._stop_main()
             self.mode = "normal"
             self._soft_reset(run_main=True)
 
-    def _stop_firmware(self) -> None:
+    def _stop_main(self) -> None:
+        self._grace_generation += 1        # a pending end of the boot grace does nothing now
+        self._waiting = bytearray()
         if self.mode == "firmware":
             self.board.device = None
             self.board.boots += 1          # ends the firmware's tick loop (SimBoard checks its generation)
@@ -233,26 +241,48 @@ class ReplBoard:
         if not (self.board.fs_dir / "main.py").is_file():
             self._banner()
             return
-        try:
-            self.board.boot()              # main.py: the board from config.py, Device on the USB link
-        except Exception as e:
-            self._out(cooked(f'Traceback (most recent call last):\n  File "main.py", in <module>\n'
-                             f"{type(e).__name__}: {e}\n"))
-            self._banner()
-            return
-        self.mode = "firmware"
-        self._firmware_since_us = self.clock.now_us
+        self.mode = "grace"                # main.py sleeps its boot grace, Ctrl-C still on
+        self._grace_generation += 1
+        generation = self._grace_generation
+        self.clock.call_later(self._grace_ms() * 1000, lambda: self._start_firmware(generation), isr=False)
 
-    def _to_firmware(self, data: bytes) -> None:
-        """Bytes for the running firmware; Ctrl-C during its boot grace drops back to the REPL."""
-        if self.clock.now_us - self._firmware_since_us < boot_grace_ms() * 1000 and CTRL_C in data:
-            self._stop_firmware()
-            self.mode = "normal"
-            self._out(cooked('Traceback (most recent call last):\n  File "main.py", in <module>\n'
-                             "KeyboardInterrupt: \n"))
-            self._banner()
+    def _grace_ms(self) -> int:
+        """main.py's boot grace: config.py's BOOT_GRACE_MS if it sets one, else main.py's own."""
+        try:
+            return int(getattr(self.firmware.import_module("config"), "BOOT_GRACE_MS", boot_grace_ms()))
+        except Exception:  # no or a broken config.py: main.py fails at its import, after the default
+            return boot_grace_ms()
+
+    def _grace(self, c: int) -> None:
+        """A byte during main.py's boot grace: Ctrl-C stops main.py, anything else waits for the firmware."""
+        self.bytes_in_grace += 1
+        if c != CTRL_C:
+            self._waiting.append(c)
             return
-        self.board.feed(data)
+        self._stop_main()
+        self.mode = "normal"
+        self._out(cooked('Traceback (most recent call last):\n  File "main.py", in <module>\n'
+                         "KeyboardInterrupt: \n"))
+        self._banner()
+
+    def _start_firmware(self, generation: int) -> None:
+        """The boot grace is over: Ctrl-C off, the board from config.py, Device on the USB link (its
+        INFO(BOOT)), then the bytes that waited in the receive buffer."""
+        with self.lock:
+            if generation != self._grace_generation or self.mode != "grace":
+                return
+            waiting, self._waiting = bytes(self._waiting), bytearray()
+            try:
+                self.board.boot()
+            except Exception as e:
+                self.mode = "normal"
+                self._out(cooked(f'Traceback (most recent call last):\n  File "main.py", in <module>\n'
+                                 f"{type(e).__name__}: {e}\n"))
+                self._banner()
+                return
+            self.mode = "firmware"
+            if waiting:
+                self.board.feed(waiting)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,6 +1,7 @@
 """`tinygl flash` / `tinygl devices` against a simulated MicroPython board on a pty (hostsim.mprepl):
 the bytes are the raw REPL's, the files land on the board's filesystem, main.py then runs the firmware."""
 import ast
+import itertools
 import subprocess
 import time
 from pathlib import Path
@@ -11,12 +12,14 @@ import serial
 
 import tinygl
 from tinygl.__main__ import main
-from tinygl.device_files import FIRMWARE_DIR, board_files, device_wire_source, firmware_modules
+from tinygl.device_files import FIRMWARE_DIR, board_files, boot_grace_ms, device_wire_source, firmware_modules
 from tinygl.display.serial import SerialDisplay
-from tinygl.flash import devices, flash
+from tinygl.firmware import tglwire as w
+from tinygl.flash import devices, flash, wait_for_boot
+from tinygl.link import session
 from tinygl.hostsim.link import StreamServer
 from tinygl.hostsim.mprepl import PASTE_WINDOW, ReplBoard
-from tinygl.rawrepl import RAW_BANNER, RawRepl, ReplError
+from tinygl.rawrepl import CTRL_C, RAW_BANNER, RawRepl, ReplError
 
 
 @pytest.fixture
@@ -29,8 +32,32 @@ def pico():
     board.board.close()
 
 
-def test_flash_copies_verifies_resets_and_reports_the_handshake(pico, capsys):
+def hello_with_ctrl_c() -> int:
+    """The first session id whose HELLO packet carries a 0x03 byte (Ctrl-C to a REPL)."""
+    return next(sid for sid in itertools.count(1)
+                if CTRL_C in w.build_packet(w.HELLO, 0, w.pack_hello(w.MIN_VERSION, w.MAX_VERSION, sid)))
+
+
+def install_and_boot(board: ReplBoard, port: str, grace_ms: int | None = None) -> None:
+    """The firmware on the board's filesystem (as an earlier flash leaves it; ``grace_ms``: a shorter
+    boot grace in config.py), then the reset button, returning once the firmware announced itself."""
+    for path, data in board_files("pico-st7789").items():
+        if path == "config.py" and grace_ms is not None:
+            data += f"BOOT_GRACE_MS = {grace_ms}\n".encode()
+        (board.board.fs_dir / path).parent.mkdir(exist_ok=True)
+        (board.board.fs_dir / path).write_bytes(data)
+    with serial.serial_for_url(port, timeout=0.05) as stream:
+        board.reset()
+        wait_for_boot(stream, boot_grace_ms() / 1000 + 15)
+
+
+def test_flash_copies_verifies_resets_and_reports_the_handshake(pico, capsys, monkeypatch):
+    """Also: a HELLO's bytes depend on its session id (a per-process counter) and some carry 0x03.
+    Inside main.py's boot grace that would stop main.py (a second soft reset), so flash sends nothing
+    before the firmware's INFO(BOOT), which main.py sends only once Ctrl-C is off."""
     board, port = pico
+    sid = hello_with_ctrl_c()
+    monkeypatch.setattr(session, "_session_ids", itertools.count(sid))
     assert main(["flash", "--board", "pico-st7789", "--port", port]) == 0
     out = capsys.readouterr().out
     assert "copied and verified 21 files" in out   # 19 + tdelta.py, tdelta_fast.py
@@ -40,6 +67,7 @@ def test_flash_copies_verifies_resets_and_reports_the_handshake(pico, capsys):
                 for p in board.board.fs_dir.rglob("*.py")}
     assert on_board == board_files("pico-st7789")
     assert board.flow_violations == [] and board.soft_resets == 1 and board.mode == "firmware"
+    assert board.bytes_in_grace == 0 and board.board.infos[-1]["session"] == sid
     # every file went through raw paste in windows (the biggest file is many windows long)
     assert max(len(c) for c in board.executed) > 10 * PASTE_WINDOW
     # and the firmware it booted from those files draws a frame that the glass shows
@@ -50,9 +78,24 @@ def test_flash_copies_verifies_resets_and_reports_the_handshake(pico, capsys):
     assert tinygl.frame_crc32(board.board.glass()) == tinygl.frame_crc32(fb)
 
 
+def test_flash_sends_nothing_to_a_board_that_does_not_announce_its_firmware(monkeypatch):
+    """However slow the boot: a board whose clock stands still never ends main.py's boot grace, so
+    flash gives up with a clear error and no byte (no HELLO, no Ctrl-C) went to main.py."""
+    monkeypatch.setattr(session, "_session_ids", itertools.count(hello_with_ctrl_c()))
+    board = ReplBoard("pico-st7789")
+    server = StreamServer(board, pty=True, max_step_us=0).start()   # its simulated time does not move
+    try:
+        with pytest.raises(ReplError, match="no INFO.BOOT. from the tinygl firmware within 1 s"):
+            flash("pico-st7789", server.url, progress=lambda line: None, boot_s=1 - boot_grace_ms() / 1000)
+    finally:
+        server.stop()
+        board.board.close()
+    assert board.mode == "grace" and board.bytes_in_grace == 0 and board.soft_resets == 1
+
+
 def test_devices_lists_the_boards_that_answer(pico, capsys):
     board, port = pico
-    flash("pico-st7789", port, progress=lambda line: None)
+    install_and_boot(board, port, grace_ms=100)
     found = devices([port, "/dev/tinygl-no-such-port"])
     assert [(p, info["board"], info["panel"]) for p, info in found] == [(port, "pico-st7789", "st7789")]
     assert main(["devices", "--port", port]) == 0
@@ -66,7 +109,7 @@ def test_a_blank_board_answers_nothing_to_devices(pico):
 def test_a_port_without_micropython_fails_with_a_hint(capsys):
     with serial.serial_for_url("loop://", timeout=0.05) as silent:  # echoes, never answers
         with pytest.raises(ReplError, match="no MicroPython raw REPL.*press reset"):
-            flash("pico-st7789", "loop://", stream=silent, progress=lambda line: None)
+            flash("pico-st7789", "loop://", stream=silent, progress=lambda line: None, timeout=0.5)
 
 
 class Corrupting:
@@ -168,22 +211,20 @@ def test_precompiled_files_are_mpy_for_the_boards_cpu():
 def test_flash_mpy_checks_the_boards_mpy_version_and_replaces_sources(pico):
     pytest.importorskip("mpy_cross", reason="pip install mpy-cross (MicroPython's compiler)")
     from tinygl.device_files import precompiled
-    from tinygl.link.errors import LinkError
     board, port = pico
-    flash("pico-st7789", port, progress=lambda line: None)      # source first: device.py etc. on the board
-    with serial.serial_for_url(port, timeout=0.05) as stream:
-        repl = RawRepl(stream)
-        time.sleep(2.5)                                          # past main.py's boot grace: the firmware runs
-        # the firmware ignores Ctrl-C now, so the REPL is not reachable: the hint says what to do
+    install_and_boot(board, port, grace_ms=100)                 # source on the board, the firmware running:
+    with serial.serial_for_url(port, timeout=0.05) as stream:   # it ignores Ctrl-C, the hint says what to do
         with pytest.raises(ReplError, match="press reset and flash within 2 s"):
-            flash("pico-st7789", port, stream=stream, progress=lambda line: None, mpy=True)
+            flash("pico-st7789", port, stream=stream, progress=lambda line: None, mpy=True, timeout=0.5)
+    (board.board.fs_dir / "config.py").write_bytes(board_files("pico-st7789")["config.py"])   # main.py's grace
     board.reset()                                                # the reset button, then at once:
     with serial.serial_for_url(port, timeout=0.05) as stream:
         repl = RawRepl(stream)
         repl.enter()                                             # Ctrl-C within the boot grace: the REPL
         repl.exec(f"import sys\nsys.implementation._mpy = {RP2_MICROPYTHON_1_23}")   # an RP2040 on 1.23
-        # hostsim runs .py only: the copy and the checks are real, the boot after it cannot be
-        with pytest.raises(LinkError):
+        # hostsim runs .py only: the copy and the checks are real; main.py then fails to import,
+        # which flash reports with the board's traceback instead of sending a HELLO
+        with pytest.raises(ReplError, match="main.py ended without starting the tinygl firmware(.|\n)*ImportError"):
             flash("pico-st7789", port, stream=stream, progress=lambda line: None, mpy=True)
     on_board = {p.relative_to(board.board.fs_dir).as_posix(): p.read_bytes()
                 for p in board.board.fs_dir.rglob("*") if p.is_file()}

@@ -15,6 +15,7 @@ from tinygl.device_files import board_files, boot_grace_ms, mpy_mismatch, precom
 from tinygl.firmware import tglwire as w
 from tinygl.rawrepl import ByteStream, RawRepl, ReplError
 
+REPL_PROMPT = b"\r\n>>> "   # MicroPython's normal REPL, back after main.py ended (a traceback, safe mode)
 CHUNK = 192          # file bytes per write() line sent to the board
 HANDSHAKE_S = 4.0    # for the first INFO once the boot grace is over
 BOOT_S = 15.0        # at most, for INFO(BOOT) after the boot grace (imports, panel init); it returns on INFO(BOOT)
@@ -96,18 +97,27 @@ def handshake(url: str, timeout: float = HANDSHAKE_S, hello_s: float = 0.3) -> d
             transport.close()
 
 
-def wait_for_boot(stream: ByteStream, timeout: float) -> bool:
-    """Read ``stream`` until the firmware's INFO(BOOT) packet; False if none came within ``timeout`` s."""
+def wait_for_boot(stream: ByteStream, timeout: float) -> None:
+    """Read ``stream`` until the firmware's INFO(BOOT) packet. ReplError if main.py ended first (the
+    REPL's prompt came back) or nothing came within ``timeout`` s; the caller then sends nothing."""
     parser = w.Parser(w.UPSTREAM_MAX_PAYLOAD)
+    printed = bytearray()
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
-        for ptype, _, _, payload in parser.packets(stream.read(256)):
+        data = stream.read(256)
+        for ptype, _, _, payload in parser.packets(data):
             try:
                 if ptype == w.INFO and w.unpack_info(payload)["flags"] & w.INFO_BOOT:
-                    return True
+                    return
             except ValueError:        # a malformed INFO is not the announcement
                 continue
-    return False
+        printed += data
+        if REPL_PROMPT in printed:
+            raise ReplError("main.py ended without starting the tinygl firmware; the board printed:\n"
+                            + printed.decode(errors="replace").strip())
+    raise ReplError(f"no INFO(BOOT) from the tinygl firmware within {timeout:.0f} s of the soft reset "
+                    f"(the board printed {bytes(printed[-200:])!r}); nothing was sent to it, since a byte "
+                    "0x03 would stop main.py during its boot grace")
 
 
 def check_mpy(repl: RawRepl, files: dict[str, bytes]) -> None:
@@ -129,7 +139,8 @@ def flash(board: str, port: str, stream: ByteStream | None = None,
           progress: Callable[[str], None] = print, mpy: bool = False, timeout: float = 5.0,
           handshake_s: float = HANDSHAKE_S, hello_s: float = 0.3, boot_s: float = BOOT_S) -> FlashReport:
     """Copy ``board``'s firmware to the board on ``port`` (``mpy``: precompiled with mpy-cross for its
-    CPU), verify, soft-reset, wait for the firmware's INFO(BOOT), handshake. ``timeout``: seconds to
+    CPU), verify, soft-reset, wait for the firmware's INFO(BOOT) (ReplError if main.py ends or it
+    does not come: no byte is sent before it), handshake. ``timeout``: seconds to
     wait for each raw-REPL answer, ``boot_s`` for the boot after the boot grace, ``hello_s`` for each
     HELLO's INFO (a slower-than-real board, e.g. an emulated one, passes longer waits)."""
     import serial
@@ -154,7 +165,7 @@ def flash(board: str, port: str, stream: ByteStream | None = None,
         report.files = copy_files(repl, files, progress)
         repl.leave_and_soft_reset()
         # main.py runs now; until its boot grace ends a 0x03 in any packet would stop it (Ctrl-C), so
-        # nothing is sent before the firmware announces itself (its link is up, Ctrl-C off)
+        # nothing is sent before the firmware announces itself (it sends INFO(BOOT) once Ctrl-C is off)
         wait_for_boot(stream, boot_grace_ms() / 1000 + boot_s)
     finally:
         if own:
