@@ -63,7 +63,7 @@ link = linkio.open_link(board.get("link") or {"kind": "usb"})
 dev = Device(board, link.write)
 PROF = {}
 if PROFILE:
-    import device as devmod, tglwire
+    import tglwire
 
     def timed(key, fn):
         acc = PROF.setdefault(key, [0, 0])
@@ -76,9 +76,7 @@ if PROFILE:
             return r
         return wrapper
 
-    class TimedCrc:
-        crc32 = staticmethod(timed("frame_crc", devmod.binascii.crc32))
-    devmod.binascii = TimedCrc
+    dev._crc.frame = timed("frame_crc", dev._crc.frame)
     tglwire.crc32 = timed("packet_crc", tglwire.crc32)
     rle.count, rle.expand = timed("rle_count", rle.count), timed("rle_expand", rle.expand)
     delta.count, delta.expand = timed("delta_count", delta.count), timed("delta_expand", delta.expand)

@@ -6,7 +6,7 @@ this bus on a microcontroller, over spidev on a Raspberry Pi and over hostsim's 
 import machine
 import time
 
-from panels import RESET_PULSE_MS, RESET_WAIT_MS, SWRESET
+from panels import CASET, RAMWR, RASET, RESET_PULSE_MS, RESET_WAIT_MS, SWRESET
 
 _SPI_CACHE = {}
 
@@ -91,6 +91,32 @@ class PanelBus:
         if data:
             self.dc.value(1)
             self.spi.write(data)
+        self._release()
+
+    def window(self, caset, raset):
+        """CASET with ``caset``, RASET with ``raset`` (either None: that register keeps its value),
+        then RAMWR, in one CS-low transfer: the 4-line interface takes any number of commands
+        while CS stays low, D/C marking each byte (ST7789VW 8.4.2). Pixels follow
+        with write_data."""
+        dc = self.dc
+        write = self.spi.write
+        cmd = self._cmd
+        self._select()
+        if caset is not None:
+            dc.value(0)
+            cmd[0] = CASET
+            write(cmd)
+            dc.value(1)
+            write(caset)
+        if raset is not None:
+            dc.value(0)
+            cmd[0] = RASET
+            write(cmd)
+            dc.value(1)
+            write(raset)
+        dc.value(0)
+        cmd[0] = RAMWR
+        write(cmd)
         self._release()
 
     def write_data(self, buf):

@@ -5,9 +5,9 @@
 events, ``bytes_wanted()`` says how many bytes complete the packet in progress. Every packet's
 CRC is checked (tglwire.Parser) before it can draw; RAW, RLE, DELTA and SOLID rectangles go
 straight to the panel through preallocated buffers, mirrored into a shadow frame (when the board
-enables it) whose CRC-32 is compared with the host's at FRAME_END.
+enables it) whose CRC-32 is compared with the host's at FRAME_END (folded from row CRCs, of
+which only the rows drawn since the last frame are recomputed: shadowcrc.py).
 """
-import binascii
 import gc
 import sys
 import time
@@ -15,6 +15,7 @@ import time
 import delta
 import panels
 import rle
+import shadowcrc
 import tdelta
 import tglwire as w
 from bus import PanelBus
@@ -71,6 +72,9 @@ class Device:
         self.inputs = Inputs(board, self.panel)
         self.shadow = self._alloc_shadow(pcfg) if board.get("shadow_framebuffer") else None
         self._sh = memoryview(self.shadow) if self.shadow is not None else None
+        if self.shadow is not None:
+            self._crc = shadowcrc.RowCrc(max(pcfg["width"], pcfg["height"]))
+            self._crc.reset(self.shadow, self.panel.width * 2, self.panel.height)
         self.handshaken = False
         self.session = 0
         self.version = w.MIN_VERSION  # until a HELLO negotiates more: v1 hosts must understand BOOT
@@ -310,11 +314,12 @@ class Device:
         panel.fill(0, 0, panel.width, panel.height, 0)
         if self.shadow is not None:
             pattern_fill(self.shadow, 0)
+            self._crc.reset(self.shadow, panel.width * 2, panel.height)
         self.send_info(0)
 
     def _frame_end(self, frame_no, crc):
         if self.shadow is not None and not self.panel.asleep:  # "match" means the glass shows it
-            dev = binascii.crc32(self.shadow) & 0xFFFFFFFF
+            dev = self._crc.frame()
             status = w.DONE_MATCH if dev == crc else w.DONE_MISMATCH
         else:
             dev = 0
@@ -351,6 +356,8 @@ class Device:
             self._error(w.ERR_RECT_BOUNDS, seq, "rect %d,%d %dx%d outside %dx%d"
                         % (x, y, rw, rh, panel.width, panel.height))
             return False
+        if self._sh is not None:
+            self._crc.touch(y, rh)
         if enc == w.ENC_RAW:
             if n - d0 != rw * rh * 2:
                 self._error(w.ERR_BAD_PAYLOAD, seq, "RAW data %d bytes, want %d" % (n - d0, rw * rh * 2))

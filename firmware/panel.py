@@ -43,7 +43,11 @@ class Panel:
         self._start_rotation = rotation
         bgr = panels.BGR if self.variant["bgr"] else 0
         self._madctl = [bytes((row[0] | bgr,)) for row in self.variant["rotations"]]
-        self._win = bytearray(4)
+        self._caset = bytearray(4)
+        self._raset = bytearray(4)
+        self._cols = self._rows = -1  # CASET/RASET values the chip holds (-1: unknown, after a reset)
+        # a bus that sends CASET/RASET/RAMWR in one transfer offers window(); others get three commands
+        self._window = getattr(bus, "window", None) or self._window_by_commands
         self._fill = bytearray(FILL_CHUNK)
         self._fill_mv = memoryview(self._fill)
         self._fill_colour = 0  # the pattern buffer starts all zero = black
@@ -52,6 +56,7 @@ class Panel:
         """Reset, run the init table, set inversion and rotation, clear to black, display on."""
         bus = self.bus
         bus.hard_reset()
+        self._cols = self._rows = -1
         for cmd, data, delay in self.variant["init"]:
             bus.command(cmd, data)
             if delay:
@@ -69,6 +74,7 @@ class Panel:
             raise ValueError("rotation must be 0..3, got %r" % (rotation,))
         _, w, h, xo, yo = self.variant["rotations"][rotation]
         self.bus.command(panels.MADCTL, self._madctl[rotation])
+        self._cols = self._rows = -1
         self.rotation = rotation
         self.width = w
         self.height = h
@@ -76,15 +82,32 @@ class Panel:
         self.y_offset = yo
 
     def set_window(self, x, y, w, h):
-        """CASET/RASET to the inclusive window (offsets added), then RAMWR: pixels may follow."""
-        win = self._win
+        """CASET/RASET to the inclusive window (offsets added), then RAMWR: pixels may follow.
+        A column or row range the chip already holds is not sent again (the registers keep their
+        values until the next CASET/RASET or reset, ST7789VW 9.1.20-21, ILI9341 8.2.20-21)."""
         x0 = x + self.x_offset
         y0 = y + self.y_offset
-        struct.pack_into(">HH", win, 0, x0, x0 + w - 1)
-        self.bus.command(panels.CASET, win)
-        struct.pack_into(">HH", win, 0, y0, y0 + h - 1)
-        self.bus.command(panels.RASET, win)
-        self.bus.command(panels.RAMWR)
+        cols = (x0 << 16) | (x0 + w - 1)
+        rows = (y0 << 16) | (y0 + h - 1)
+        caset = raset = None
+        if cols != self._cols:
+            caset = self._caset
+            struct.pack_into(">HH", caset, 0, x0, x0 + w - 1)
+            self._cols = cols
+        if rows != self._rows:
+            raset = self._raset
+            struct.pack_into(">HH", raset, 0, y0, y0 + h - 1)
+            self._rows = rows
+        self._window(caset, raset)
+
+    def _window_by_commands(self, caset, raset):
+        """set_window's commands one by one, for a bus without window()."""
+        bus = self.bus
+        if caset is not None:
+            bus.command(panels.CASET, caset)
+        if raset is not None:
+            bus.command(panels.RASET, raset)
+        bus.command(panels.RAMWR)
 
     def write(self, buf):
         """Stream big-endian RGB565 bytes into the current window (after set_window)."""

@@ -17,15 +17,17 @@ from tinygl.firmware import tglwire as w
 from firmware_fakes import Board, Firmware, decode_in_chunks
 
 
-def gram_replay(cmds, gram: np.ndarray) -> None:
-    """Apply CASET/RASET/RAMWR (MADCTL 0, no offsets) to a (rows, cols) uint16 frame memory."""
-    x0 = x1 = y0 = y1 = 0
+def gram_replay(cmds, gram: np.ndarray, window: list[int]) -> None:
+    """Apply CASET/RASET/RAMWR (MADCTL 0, no offsets) to a (rows, cols) uint16 frame memory;
+    ``window`` [x0, x1, y0, y1] is the chip's CASET/RASET registers, kept from call to call as
+    the chip keeps them (the firmware does not resend a range they already hold)."""
     for c, d, _ in cmds:
         if c == 0x2A:
-            x0, x1 = (d[0] << 8) | d[1], (d[2] << 8) | d[3]
+            window[:2] = (d[0] << 8) | d[1], (d[2] << 8) | d[3]
         elif c == 0x2B:
-            y0, y1 = (d[0] << 8) | d[1], (d[2] << 8) | d[3]
+            window[2:] = (d[0] << 8) | d[1], (d[2] << 8) | d[3]
         elif c == 0x2C:
+            x0, x1, y0, y1 = window
             px = np.frombuffer(d, ">u2")
             w_, h_ = x1 - x0 + 1, y1 - y0 + 1
             n = len(px)
@@ -51,10 +53,11 @@ class Rig:
         self.seq = 0
         p = self.dev.panel
         self.gram = np.zeros((p.height, p.width), np.uint16)
+        self.window = [0, 0, 0, 0]
         self.flush_bus()
 
     def flush_bus(self):
-        gram_replay(self.fw.board.commands(), self.gram)
+        gram_replay(self.fw.board.commands(), self.gram, self.window)
 
     def replies(self):
         out = []
@@ -583,3 +586,27 @@ def test_hello_negotiates_the_highest_common_version():
     r.dev.feed(w.build_packet(w.HELLO, 0, w.pack_hello(1, 200, 5)))
     infos = [w.unpack_info(p) for t, s, p in r.replies() if t == w.INFO]
     assert infos[0]["version"] == w.MAX_VERSION and r.dev.session == 5
+
+
+def test_the_shadow_crc_from_row_crcs_is_the_whole_frames_crc32():
+    """shadowcrc.RowCrc against zlib.crc32 of the whole shadow: after random rectangles (only
+    their rows touched) and after a reset to another row length (a rotation of a 320x240 panel)."""
+    shadowcrc = Firmware(Board(0, 0)).module("shadowcrc")
+    rng = np.random.default_rng(5)
+    shadow = bytearray(320 * 240 * 2)
+    rows = shadowcrc.RowCrc(320)
+    rows.reset(shadow, 640, 240)
+    assert rows.frame() == zlib.crc32(shadow)
+    for stride, height in ((640, 240), (480, 320)):
+        shadow[:] = bytes(len(shadow))
+        rows.reset(shadow, stride, height)
+        for _ in range(20):
+            y, h = int(rng.integers(0, height)), int(rng.integers(1, 12))
+            h = min(h, height - y)
+            x, w_ = int(rng.integers(0, stride // 2 - 4)), 4
+            for r in range(y, y + h):
+                shadow[r * stride + 2 * x:r * stride + 2 * (x + w_)] = rng.bytes(2 * w_)
+            rows.touch(y, h)
+            assert rows.frame() == zlib.crc32(shadow)
+    shadow[5] ^= 1                                     # a change nobody announced is not seen:
+    assert rows.frame() != zlib.crc32(shadow)          # every shadow write must touch its rows

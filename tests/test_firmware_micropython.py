@@ -79,6 +79,7 @@ def test_micropython_protocol_decoder_and_frame_crc(mp, tmp_path):
                   {"stream.bin": bytes(stream),
                    "config.json": json.dumps({"board": "pico_st7789", "chunk": 97}).encode()})
     assert res["emitter"] == emitter(mp)  # the WebAssembly port: the fallback; the unix port: viper
+    assert res["crc_emitter"] == emitter(mp)  # the frame CRC's fold of row CRCs (shadowcrc.py)
     assert res["windows"] == expect_windows
     assert res["crc_errors"] == 0 and res["header_errors"] == 0
     up = [(t, s, bytes.fromhex(p)) for t, _, s, p in res["up"]]

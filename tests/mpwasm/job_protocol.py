@@ -6,6 +6,7 @@ import delta
 import device
 import machine
 import rle
+import shadowcrc
 import tglwire as w
 
 cfg = json.loads(open("config.json").read())
@@ -31,6 +32,6 @@ for d in out:
     for ptype, flags, seq, payload in parser.packets(d):
         up.append([ptype, flags, seq, bytes(payload).hex()])
 
-print(json.dumps({"emitter": rle.EMITTER, "delta_emitter": delta.EMITTER, "boot_windows": boot_windows, "boot_cmds": [[c, p.hex()] for c, p in boot_cmds],
+print(json.dumps({"emitter": rle.EMITTER, "delta_emitter": delta.EMITTER, "crc_emitter": shadowcrc.EMITTER, "boot_windows": boot_windows, "boot_cmds": [[c, p.hex()] for c, p in boot_cmds],
                   "windows": windows, "cmds": [[c, p.hex()] for c, p in cmds], "up": up,
                   "crc_errors": dev.parser.crc_errors, "header_errors": dev.parser.header_errors}))
