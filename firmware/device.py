@@ -5,8 +5,8 @@
 events, ``bytes_wanted()`` says how many bytes complete the packet in progress. Every packet's
 CRC is checked (tglwire.Parser) before it can draw; RAW, RLE, DELTA and SOLID rectangles go
 straight to the panel through preallocated buffers, mirrored into a shadow frame (when the board
-enables it) whose CRC-32 is compared with the host's at FRAME_END (folded from row CRCs, of
-which only the rows drawn since the last frame are recomputed: shadowcrc.py).
+enables it) whose CRC-32 is compared with the host's at FRAME_END (folded from band CRCs, of
+which only the bands of rows drawn since the last frame are recomputed: shadowcrc.py).
 """
 import gc
 import sys
@@ -73,7 +73,7 @@ class Device:
         self.shadow = self._alloc_shadow(pcfg) if board.get("shadow_framebuffer") else None
         self._sh = memoryview(self.shadow) if self.shadow is not None else None
         if self.shadow is not None:
-            self._crc = shadowcrc.RowCrc(max(pcfg["width"], pcfg["height"]))
+            self._crc = shadowcrc.BandCrc(max(pcfg["width"], pcfg["height"]))
             self._crc.reset(self.shadow, self.panel.width * 2, self.panel.height)
         self.handshaken = False
         self.session = 0

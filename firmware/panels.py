@@ -224,7 +224,10 @@ def find(controller, width, height, name=None):
 
 
 def keep_only(variant):
-    """Drop every variant's tables but ``variant``'s: a device drives one panel, and on a Pico the
-    other variants' init sequences and rotation tables are heap it needs (about 5 KB)."""
+    """Drop every variant's tables but ``variant``'s, and the other controllers' init sequences:
+    a device drives one panel, and on a Pico the rest is heap it needs (about 5 KB)."""
     for name in [k for k, v in VARIANTS.items() if v is not variant]:
         del VARIANTS[name]
+    g = globals()
+    for name in [k for k in g if k.endswith("_INIT") and g[k] is not variant["init"]]:
+        del g[name]

@@ -1,12 +1,14 @@
-"""The shadow frame's CRC-32 at FRAME_END without re-reading unchanged rows.
+"""The shadow frame's CRC-32 at FRAME_END without re-reading unchanged bands of rows.
 
-Each row's CRC-32 is kept and recomputed only for rows a rectangle touched since the last
-frame; the frame's CRC-32 (binascii.crc32 of the whole shadow, what the host's
-tinygl.frame_crc32 computes) is then folded from the row CRCs with the combination rule zlib's
-crc32_combine uses: crc(A + B) = Z(crc(A)) ^ crc(B), where Z is the linear map "feed len(B) zero
-bytes to the CRC register", a 32x32 bit matrix (one word per input bit) found once per row
-length from binascii.crc32 itself. The fold is viper code (shadowcrc_fast.py) where a real
-MicroPython has the emitter and passes a self-test against binascii.crc32; portable elsewhere.
+The shadow is cut into bands of BAND rows; each band's CRC-32 is kept and recomputed only if a
+rectangle touched the band since the last frame. The frame's CRC-32 (binascii.crc32 of the whole
+shadow, what the host's tinygl.frame_crc32 computes) is folded from the band CRCs with the rule
+zlib's crc32_combine uses: crc(A + B) = Z(crc(A)) ^ crc(B), Z being the linear map "feed len(B)
+zero bytes to the CRC register", a 32x32 bit matrix (one word per input bit) found once per
+band length from binascii.crc32 itself. Bands, not rows: one crc32 call per 8 rows costs less
+than the per-call overhead of eight (measured on the emulated Pico), and the tables stay small.
+The fold is viper code (shadowcrc_fast.py) where a real MicroPython has the emitter and it
+passes a self-test against binascii.crc32; portable elsewhere.
 """
 import array
 import binascii
@@ -15,6 +17,7 @@ import sys
 import fastpath
 
 MASK = 0xFFFFFFFF
+BAND = 8  # rows per band (the host's tiles are 8 rows high)
 
 
 def zeros_operator(op, zeros):
@@ -24,10 +27,10 @@ def zeros_operator(op, zeros):
         op[i] = binascii.crc32(zeros, (1 << i) ^ MASK) ^ MASK
 
 
-def _fold(crcs, rows, op):
-    """crc32 of the rows' concatenation from their CRCs ``crcs[0:rows]`` (all rows the same length, ``op`` its Z)."""
+def _fold(crcs, n, op):
+    """crc32 of the concatenation of n equally long blocks from their CRCs ``crcs[0:n]`` (``op``: Z of the block length)."""
     acc = crcs[0]
-    for r in range(1, rows):
+    for r in range(1, n):
         x = acc
         acc = 0
         j = 0
@@ -41,7 +44,7 @@ def _fold(crcs, rows, op):
 
 
 def _selftest(fold):
-    """True if ``fold`` gives binascii.crc32 of three 8-byte rows from their row CRCs."""
+    """True if ``fold`` gives binascii.crc32 of three 8-byte blocks from their CRCs."""
     data = bytes(range(1, 25))
     crcs = array.array("I", [binascii.crc32(data[i:i + 8]) for i in (0, 8, 16)])
     op = array.array("I", bytes(128))
@@ -63,44 +66,58 @@ def _choose():
 fold, EMITTER = _choose()
 
 
-class RowCrc:
-    """Row CRCs of a shadow frame: ``touch(y, h)`` when rows y..y+h-1 change, ``frame()`` for
+class BandCrc:
+    """Band CRCs of a shadow frame: ``touch(y, h)`` when rows y..y+h-1 change, ``frame()`` for
     the CRC-32 of the whole shadow. ``max_rows``: the most rows any rotation gives."""
 
     def __init__(self, max_rows):
-        self.crcs = array.array("I", bytes(4 * max_rows))
-        self.dirty = bytearray(max_rows)
+        bands = (max_rows + BAND - 1) // BAND
+        self.crcs = array.array("I", bytes(4 * bands))
+        self.dirty = bytearray(bands)
         self._dirty_mv = memoryview(self.dirty)
-        self._ones = memoryview(b"\x01" * max_rows)
-        self.op = array.array("I", bytes(128))
+        self._ones = memoryview(b"\x01" * bands)
+        self.op = array.array("I", bytes(128))     # Z of a full band
+        self.op_last = array.array("I", bytes(128))  # Z of the last band where it is shorter
+        self._pair = array.array("I", bytes(8))
         self.shadow = None
-        self.rows = self.stride = 0
+        self.rows = self.stride = self.bands = 0
 
     def reset(self, shadow, stride, rows):
-        """The shadow holds ``rows`` rows of ``stride`` bytes (after a rotation, or at start):
-        every row to be recomputed; Z for that row length from the shadow's first row, which the
-        caller has just cleared to zeros."""
+        """The shadow holds ``rows`` rows of ``stride`` bytes (at start, after a rotation) and the
+        caller has just cleared it to zeros: every band to be recomputed; Z from its zero rows."""
         self.shadow = memoryview(shadow)
         self.stride = stride
         self.rows = rows
-        zeros_operator(self.op, self.shadow[0:stride])
+        self.bands = (rows + BAND - 1) // BAND
+        zeros_operator(self.op, self.shadow[0:stride * min(BAND, rows)])
+        if rows % BAND:
+            zeros_operator(self.op_last, self.shadow[0:stride * (rows % BAND)])
         self.touch(0, rows)
 
     def touch(self, y, h):
         """Rows y..y+h-1 of the shadow changed."""
-        self._dirty_mv[y:y + h][:] = self._ones[:h]   # into an exact view (see device._shadow_put)
+        b0 = y // BAND
+        b1 = (y + h - 1) // BAND + 1
+        self._dirty_mv[b0:b1][:] = self._ones[:b1 - b0]   # into an exact view (see device._shadow_put)
 
     def frame(self):
-        """binascii.crc32 of the shadow's rows (unsigned), reading only the rows touched since the last call."""
+        """binascii.crc32 of the shadow (unsigned), reading only the bands touched since the last call."""
         dirty = self.dirty
         sh = self.shadow
-        stride = self.stride
+        span = self.stride * BAND
+        end = self.stride * self.rows
         crcs = self.crcs
+        n = self.bands
         crc32 = binascii.crc32
-        r = dirty.find(b"\x01", 0, self.rows)
-        while r >= 0:
-            dirty[r] = 0
-            o = r * stride
-            crcs[r] = crc32(sh[o:o + stride])
-            r = dirty.find(b"\x01", r + 1, self.rows)
-        return fold(crcs, self.rows, self.op) & MASK
+        b = dirty.find(b"\x01", 0, n)
+        while b >= 0:
+            dirty[b] = 0
+            o = b * span
+            crcs[b] = crc32(sh[o:o + span if o + span < end else end])
+            b = dirty.find(b"\x01", b + 1, n)
+        if not self.rows % BAND:
+            return fold(crcs, n, self.op) & MASK
+        pair = self._pair
+        pair[0] = fold(crcs, n - 1, self.op) & MASK if n > 1 else 0
+        pair[1] = crcs[n - 1]
+        return (fold(pair, 2, self.op_last) & MASK) if n > 1 else pair[1]

@@ -235,7 +235,9 @@ class EmuPicoBoard(SimBoard):
         self.boots = 0
         self.firmware = None
         self.device = None
-        self.files = firmware_files(name, calibration, precompile=precompile, boot_grace_ms=boot_grace_ms)
+        # what install writes (none on a blank chip: mpy-cross is not run for nothing)
+        self.files = firmware_files(name, calibration, precompile=precompile,
+                                    boot_grace_ms=boot_grace_ms) if firmware else {}
         self.with_firmware = firmware           # False: plain MicroPython on a blank flash (to flash it)
         self.boot_output = bytearray()          # what the device printed before its first packet
         self._boots_seen = 0                    # INFO(BOOT) packets received

@@ -588,25 +588,26 @@ def test_hello_negotiates_the_highest_common_version():
     assert infos[0]["version"] == w.MAX_VERSION and r.dev.session == 5
 
 
-def test_the_shadow_crc_from_row_crcs_is_the_whole_frames_crc32():
-    """shadowcrc.RowCrc against zlib.crc32 of the whole shadow: after random rectangles (only
-    their rows touched) and after a reset to another row length (a rotation of a 320x240 panel)."""
+def test_the_shadow_crc_from_band_crcs_is_the_whole_frames_crc32():
+    """shadowcrc.BandCrc against zlib.crc32 of the whole shadow: after random rectangles (only
+    their rows touched) and after a reset to other sizes (a rotated 320x240 panel; 135 rows,
+    whose last band is shorter; a panel of fewer rows than a band)."""
     shadowcrc = Firmware(Board(0, 0)).module("shadowcrc")
     rng = np.random.default_rng(5)
     shadow = bytearray(320 * 240 * 2)
-    rows = shadowcrc.RowCrc(320)
-    rows.reset(shadow, 640, 240)
-    assert rows.frame() == zlib.crc32(shadow)
-    for stride, height in ((640, 240), (480, 320)):
-        shadow[:] = bytes(len(shadow))
-        rows.reset(shadow, stride, height)
-        for _ in range(20):
-            y, h = int(rng.integers(0, height)), int(rng.integers(1, 12))
-            h = min(h, height - y)
-            x, w_ = int(rng.integers(0, stride // 2 - 4)), 4
+    bands = shadowcrc.BandCrc(320)
+    for stride, height in ((640, 240), (480, 320), (480, 135), (640, 5)):
+        view = memoryview(shadow)[:stride * height]
+        view[:] = bytes(len(view))
+        bands.reset(view, stride, height)
+        assert bands.frame() == zlib.crc32(view)
+        for _ in range(12):
+            y = int(rng.integers(0, height))
+            h = min(int(rng.integers(1, 12)), height - y)
+            x = int(rng.integers(0, stride // 2 - 4))
             for r in range(y, y + h):
-                shadow[r * stride + 2 * x:r * stride + 2 * (x + w_)] = rng.bytes(2 * w_)
-            rows.touch(y, h)
-            assert rows.frame() == zlib.crc32(shadow)
-    shadow[5] ^= 1                                     # a change nobody announced is not seen:
-    assert rows.frame() != zlib.crc32(shadow)          # every shadow write must touch its rows
+                view[r * stride + 2 * x:r * stride + 2 * x + 8] = rng.bytes(8)
+            bands.touch(y, h)
+            assert bands.frame() == zlib.crc32(view)
+    view[5] ^= 1                                      # a change nobody announced is not seen:
+    assert bands.frame() != zlib.crc32(view)          # every shadow write must touch its rows

@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import io
 import shutil
 import subprocess
 import tempfile
+import tokenize
 from pathlib import Path
 
 from tinygl.firmware import tglwire
@@ -78,8 +80,25 @@ def _wire_names_used(modules: list[str]) -> set[str]:
     return used
 
 
+def _private_consts(source: str, keep: set[str]) -> str:
+    """``source`` with each public ``NAME = const(...)`` not in ``keep`` renamed ``_NAME`` everywhere
+    (NAME tokens only): MicroPython inlines such a constant and, unlike a public one, does not
+    keep it as a module global (a name and a dict entry of heap on the device)."""
+    tree = ast.parse(source)
+    private = {t.id for n in tree.body if isinstance(n, ast.Assign) and isinstance(n.value, ast.Call)
+               and isinstance(n.value.func, ast.Name) and n.value.func.id == "const"
+               for t in n.targets if isinstance(t, ast.Name) and not t.id.startswith("_") and t.id not in keep}
+    out = []
+    for tok in tokenize.generate_tokens(io.StringIO(source).readline):
+        if tok.type == tokenize.NAME and tok.string in private:
+            tok = tok._replace(string="_" + tok.string)
+        out.append(tok)
+    return tokenize.untokenize(out)
+
+
 def device_wire_source(modules: list[str]) -> str:
-    """firmware/tglwire.py without the top-level defs that nothing on the device reaches."""
+    """firmware/tglwire.py without the top-level defs that nothing on the device reaches, and its
+    constants that no other device module names made private (see _private_consts)."""
     source = (FIRMWARE_DIR / f"{WIRE}.py").read_text()
     tree = ast.parse(source)
     defs = {n.name: n for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
@@ -104,7 +123,7 @@ def device_wire_source(modules: list[str]) -> str:
         while end < len(lines) and not lines[end].strip():   # and the blank lines after it
             end += 1
         del lines[first:end]
-    return "".join(lines)
+    return _private_consts("".join(lines), _wire_names_used(modules))
 
 
 def board_files(board: str) -> dict[str, bytes]:
@@ -153,7 +172,9 @@ def precompiled(files: dict[str, bytes], board: str) -> dict[str, bytes]:
             src = Path(tmp) / path
             src.write_bytes(data)
             dst = src.with_suffix(".mpy")
-            cmd = [exe, f"-march={march}", "-s", path, "-o", str(dst), str(src)]  # -s: the name tracebacks show
+            # -s: the name tracebacks show; -O3: no line numbers (tracebacks name the function
+            # only) and no asserts, about 2 KB less bytecode, which on a Pico is heap
+            cmd = [exe, f"-march={march}", "-O3", "-s", path, "-o", str(dst), str(src)]
             r = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
             if r.returncode:
                 raise ValueError(f"mpy-cross failed on {path}: {(r.stderr or r.stdout).strip()}")
