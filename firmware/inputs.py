@@ -8,7 +8,6 @@ import machine
 import time
 
 import buttons as _buttons
-import calibrate
 import tglwire as w
 
 TOUCH_POLL_MS = 10
@@ -74,7 +73,7 @@ def rotate_point(u, v, rotation, w0, h0):
 class Inputs:
     """poll(now, emit) calls emit(kind, timestamp_ms, a, b, c) for each new input event."""
 
-    def __init__(self, board, panel, cal_path=calibrate.CAL_FILE):
+    def __init__(self, board, panel, cal_path=None):
         self.panel = panel
         r0 = panel.variant["rotations"][0]
         self.w0 = r0[1]
@@ -83,7 +82,9 @@ class Inputs:
         self.touch = make_touch(tcfg, board["panel"])
         self.matrix = None
         if self.touch is not None:
-            self.matrix = calibrate.load(cal_path) or default_matrix(tcfg, self.w0, self.h0)
+            import calibrate  # only with touch: a board without it keeps that module's heap
+            self._apply = calibrate.apply
+            self.matrix = calibrate.load(cal_path or calibrate.CAL_FILE) or default_matrix(tcfg, self.w0, self.h0)
         jcfg = board.get("joystick")
         self.joystick = None
         if jcfg:
@@ -105,7 +106,7 @@ class Inputs:
 
     def glass_point(self, rx, ry):
         """Raw touch reading -> pixel of the glass in rotation 0, clamped."""
-        u, v = calibrate.apply(self.matrix, rx, ry)
+        u, v = self._apply(self.matrix, rx, ry)
         u = int(u + 0.5)
         v = int(v + 0.5)
         u = 0 if u < 0 else (self.w0 - 1 if u >= self.w0 else u)
