@@ -77,8 +77,7 @@ class BandCrc:
         self._dirty_mv = memoryview(self.dirty)
         self._ones = memoryview(b"\x01" * bands)
         self.op = array.array("I", bytes(128))     # Z of a full band
-        self.op_last = array.array("I", bytes(128))  # Z of the last band where it is shorter
-        self._pair = array.array("I", bytes(8))
+        self.op_last = self._pair = None  # Z of a shorter last band and a fold's two words, if needed
         self.shadow = None
         self.rows = self.stride = self.bands = 0
 
@@ -91,6 +90,9 @@ class BandCrc:
         self.bands = (rows + BAND - 1) // BAND
         zeros_operator(self.op, self.shadow[0:stride * min(BAND, rows)])
         if rows % BAND:
+            if self.op_last is None:
+                self.op_last = array.array("I", bytes(128))
+                self._pair = array.array("I", bytes(8))
             zeros_operator(self.op_last, self.shadow[0:stride * (rows % BAND)])
         self.touch(0, rows)
 

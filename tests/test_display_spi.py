@@ -161,9 +161,9 @@ def test_raw_rows_big_endian_and_chunked():
     fb[10, :] = np.arange(240, dtype=np.uint16) + 0x0100
     d.show(fb)
     stream = spi_stream(log)
-    assert stream[:5] == [("lo", b"\x2a"), ("hi", b"\x00\x00\x00\xef"), ("lo", b"\x2b"),
-                          ("hi", b"\x00\x0a\x00\x0a"), ("lo", b"\x2c")]
-    assert stream[5] == ("hi", b"".join(int(v).to_bytes(2, "big") for v in fb[10]))
+    # the full-width row needs no CASET: the chip still holds columns 0..239 from the clear at init
+    assert stream[:3] == [("lo", b"\x2b"), ("hi", b"\x00\x0a\x00\x0a"), ("lo", b"\x2c")]
+    assert stream[3] == ("hi", b"".join(int(v).to_bytes(2, "big") for v in fb[10]))
     assert max(len(e[1]) for e in log if e[0] == "spi") <= 64
 
 
