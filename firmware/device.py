@@ -62,7 +62,6 @@ class Device:
         self._out_mv = memoryview(self._out)
         self._chunk = bytearray(CHUNK)
         self._chunk_mv = memoryview(self._chunk)
-        self.panel.scratch = self._chunk  # fill()'s pattern buffer too: one KB less heap
         self._rle = rle.new_state()
         self._delta = delta.new_state()
         self._tdelta = tdelta.new_state()
@@ -405,7 +404,6 @@ class Device:
         shadow); ``extra``: TDELTA's table and shadow (read before each chunk is copied in)."""
         panel = self.panel
         panel.set_window(x, y, rw, rh)
-        panel.scratch_colour = -1  # the chunk no longer holds fill()'s pattern
         chunk = self._chunk_mv
         if self._sh is not None:
             self._shadow_start(x, y, rw)

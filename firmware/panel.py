@@ -48,10 +48,9 @@ class Panel:
         self._cols = self._rows = -1  # CASET/RASET values the chip holds (-1: unknown, after a reset)
         # a bus that sends CASET/RASET/RAMWR in one transfer offers window(); others get three commands
         self._window = getattr(bus, "window", None) or self._window_by_commands
-        # fill()'s pattern buffer, FILL_CHUNK bytes made at the first fill unless the owner lends one
-        # (the device lends its decode chunk, and sets scratch_colour = -1 whenever it writes it)
-        self.scratch = None
-        self.scratch_colour = -1  # the colour the scratch buffer holds (-1: none)
+        self._fill = bytearray(FILL_CHUNK)
+        self._fill_mv = memoryview(self._fill)
+        self._fill_colour = 0  # the pattern buffer starts all zero = black
 
     def init(self):
         """Reset, run the init table, set inversion and rotation, clear to black, display on."""
@@ -123,16 +122,13 @@ class Panel:
         """Fill a rectangle with one RGB565 colour from a preallocated pattern chunk."""
         if w <= 0 or h <= 0:
             return
-        buf = self.scratch
-        if buf is None:
-            buf = self.scratch = bytearray(FILL_CHUNK)
-        if colour != self.scratch_colour:
-            pattern_fill(buf, colour)
-            self.scratch_colour = colour
+        if colour != self._fill_colour:
+            pattern_fill(self._fill, colour)
+            self._fill_colour = colour
         self.set_window(x, y, w, h)
         left = w * h * 2
-        mv = memoryview(buf)
-        n = len(buf)
+        mv = self._fill_mv
+        n = len(self._fill)
         while left >= n:
             self.bus.write_data(mv)
             left -= n
