@@ -74,8 +74,6 @@ class BandCrc:
         bands = (max_rows + BAND - 1) // BAND
         self.crcs = array.array("I", bytes(4 * bands))
         self.dirty = bytearray(bands)
-        self._dirty_mv = memoryview(self.dirty)
-        self._ones = memoryview(b"\x01" * bands)
         self.op = array.array("I", bytes(128))     # Z of a full band
         self.op_last = self._pair = None  # Z of a shorter last band and a fold's two words, if needed
         self.shadow = None
@@ -97,10 +95,14 @@ class BandCrc:
         self.touch(0, rows)
 
     def touch(self, y, h):
-        """Rows y..y+h-1 of the shadow changed."""
-        b0 = y // BAND
-        b1 = (y + h - 1) // BAND + 1
-        self._dirty_mv[b0:b1][:] = self._ones[:b1 - b0]   # into an exact view (see device._shadow_put)
+        """Rows y..y+h-1 of the shadow changed (a loop: most rectangles span one or two bands, and
+        a slice store would allocate two views per rectangle)."""
+        dirty = self.dirty
+        b = y // BAND
+        last = (y + h - 1) // BAND
+        while b <= last:
+            dirty[b] = 1
+            b += 1
 
     def frame(self):
         """binascii.crc32 of the shadow (unsigned), reading only the bands touched since the last call."""
