@@ -82,41 +82,31 @@ class PanelBus:
         if self.cs is not None:
             self.cs.value(1)
 
-    def command(self, cmd, data=None):
-        """CS low, D/C low for the command byte, D/C high for its parameters, CS high."""
-        self._select()
+    def _send(self, cmd, data):
+        """D/C low for the command byte, D/C high for its parameters (CS already low)."""
         self.dc.value(0)
         self._cmd[0] = cmd
         self.spi.write(self._cmd)
         if data:
             self.dc.value(1)
             self.spi.write(data)
+
+    def command(self, cmd, data=None):
+        """CS low, the command and its parameters, CS high."""
+        self._select()
+        self._send(cmd, data)
         self._release()
 
     def window(self, caset, raset):
         """CASET with ``caset``, RASET with ``raset`` (either None: that register keeps its value),
         then RAMWR, in one CS-low transfer: the 4-line interface takes any number of commands
-        while CS stays low, D/C marking each byte (ST7789VW 8.4.2). Pixels follow
-        with write_data."""
-        dc = self.dc
-        write = self.spi.write
-        cmd = self._cmd
+        while CS stays low, D/C marking each byte (ST7789VW 8.4.2). Pixels follow with write_data."""
         self._select()
         if caset is not None:
-            dc.value(0)
-            cmd[0] = CASET
-            write(cmd)
-            dc.value(1)
-            write(caset)
+            self._send(CASET, caset)
         if raset is not None:
-            dc.value(0)
-            cmd[0] = RASET
-            write(cmd)
-            dc.value(1)
-            write(raset)
-        dc.value(0)
-        cmd[0] = RAMWR
-        write(cmd)
+            self._send(RASET, raset)
+        self._send(RAMWR, None)
         self._release()
 
     def write_data(self, buf):
