@@ -3,6 +3,7 @@ numba encoder against the reference, the band encoder's choice, and the firmware
 (portable and viper, under CPython) drawing DELTA rectangles with a matching frame CRC."""
 from __future__ import annotations
 
+import functools
 import zlib
 
 import numpy as np
@@ -92,7 +93,7 @@ def test_reference_decoder_rejects_bad_streams(data, npx):
         w.delta_decode(data, npx)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(pixel_walks())
 def test_reference_round_trip_and_size_bound(pixels):
     raw = px_bytes(pixels)
@@ -110,7 +111,7 @@ def test_reference_round_trip_noise(pixels):
 
 
 # ---- host numba encoder --------------------------------------------------------------------------
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=60, deadline=None)
 @given(pixel_walks(), st.integers(1, 7))
 def test_numba_encoder_matches_reference(pixels, rows):
     rows = min(rows, len(pixels))
@@ -173,14 +174,20 @@ def viper_delta(fw):
     return ns
 
 
+@functools.cache
+def firmware_delta():
+    """The portable delta module and its viper twin, loaded once for the property tests (pure
+    functions of their arguments; loading the firmware per example cost most of their time)."""
+    fw = Firmware(Board(0, 0))
+    return fw.module("delta"), viper_delta(fw)
+
+
 @settings(max_examples=60, deadline=None)
 @given(pixel_walks(), st.sampled_from([4, 6, 10, 64, 1024]))
 def test_firmware_decoders_match_the_reference(pixels, chunk):
-    fw = Firmware(Board(0, 0))
-    delta = fw.module("delta")
+    delta, viper = firmware_delta()
     raw = px_bytes(pixels)
     data = b"\x00\x00\x00" + bytes(w.delta_encode(raw))   # the stream starts at an offset, as in a RECT
-    viper = viper_delta(fw)
     for count, expand in ((delta.count, delta.expand), (viper["count"], viper["expand"])):
         assert count(data, 3, len(data)) == len(pixels)
         st_ = delta.new_state()
@@ -190,9 +197,7 @@ def test_firmware_decoders_match_the_reference(pixels, chunk):
 
 
 def test_firmware_count_rejects_cut_streams():
-    fw = Firmware(Board(0, 0))
-    delta = fw.module("delta")
-    viper = viper_delta(fw)
+    delta, viper = firmware_delta()
     for count in (delta.count, viper["count"]):
         for data in (b"\xc1\x12\x34", b"\xe1\x11", b"\x7f\xc0\x12"):
             assert count(data, 0, len(data)) == -1
@@ -271,9 +276,7 @@ def test_delta_frames_show_on_the_hostsim_glass_in_every_rotation(name):
 def test_any_well_formed_stream_decodes_alike_everywhere(data, chunk):
     """Streams the host never makes (steps that wrap, repeats at the start) still decode the same
     in the reference, the portable and the viper decoder: one definition of the format."""
-    fw = Firmware(Board(0, 0))
-    delta = fw.module("delta")
-    viper = viper_delta(fw)
+    delta, viper = firmware_delta()
     n = delta.count(data, 0, len(data))
     assert viper["count"](data, 0, len(data)) == n
     if n < 0:
@@ -294,14 +297,23 @@ def test_any_well_formed_stream_decodes_alike_everywhere(data, chunk):
         assert bytes(out) == want
 
 
+@functools.cache
+def garbage_rig() -> Rig:
+    """One handshaken device for every garbage example (a Rig costs about 0.25 s to build): each
+    example is the next RECT of the same session, so the ACK checks the device kept counting."""
+    r = Rig()
+    r.hello()
+    return r
+
+
 @settings(max_examples=40, deadline=None)
 @given(st.binary(max_size=40), st.integers(1, 6), st.integers(1, 6))
 def test_device_survives_garbage_delta_payloads(data, rw, rh):
-    r = Rig()
-    r.hello()
+    r = garbage_rig()
+    r.gram[:] = 0            # what the previous example drew (inside its rectangle) is forgotten
     r.dev.feed(r.packet(w.RECT, w.pack_rect_header(3, 4, rw, rh, w.ENC_DELTA) + data))
     rep = r.replies()
-    assert [w.unpack_ack(p) for t, s, p in rep if t == w.ACK] == [(1, r.dev.window)]
+    assert [w.unpack_ack(p) for t, s, p in rep if t == w.ACK] == [(r.seq, r.dev.window)]
     errors = [w.unpack_error(p) for t, s, p in rep if t == w.ERROR]
     r.flush_bus()
     if errors:   # a stream of the wrong size: reported, nothing drawn

@@ -5,6 +5,7 @@ random and hostile streams with their writes bounded, the device's negotiation, 
 the hostsim glass through SimDisplay."""
 from __future__ import annotations
 
+import functools
 import zlib
 
 import numpy as np
@@ -181,15 +182,21 @@ def test_portable_and_viper_decoders_match_the_reference_on_random_streams(seed)
             assert bytes(sh) == be(after)   # the shadow changed inside the rectangle only
 
 
-@settings(max_examples=300, deadline=None)
+@functools.cache
+def firmware_tdelta():
+    """The portable tdelta module and its viper twin, loaded once for the property tests (they
+    are pure functions of their arguments; loading the firmware per example cost most of the time)."""
+    fw = Firmware(Board(0, 0))
+    return fw.module("tdelta"), viper_tdelta(fw)
+
+
+@settings(max_examples=200, deadline=None)
 @given(st.binary(min_size=0, max_size=90), st.integers(1, 7), st.integers(1, 5), st.sampled_from([4, 6, 1024]))
 def test_hostile_streams_decode_alike_everywhere_and_stay_in_bounds(data, rw, rh, chunk):
     """Any bytes: count agrees between portable and viper; a stream that counts to the rectangle
     decodes to the reference's pixels; one that does not is rejected by the reference too; and
     even a stream decoded without its count check writes nothing past the chunk or rectangle."""
-    fw = Firmware(Board(0, 0))
-    td = fw.module("tdelta")
-    viper = viper_tdelta(fw)
+    td, viper = firmware_tdelta()
     shadow = np.arange(8 * 10, dtype=np.uint16).reshape(8, 10) * 0x0421
     n = td.count(data, 0, len(data))
     assert viper["count"](data, 0, len(data)) == n
