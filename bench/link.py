@@ -56,9 +56,9 @@ FRAME_END_BYTES = tglwire.OVERHEAD + 8
 BUDGET_FPS = 10                       # target frame rate for the byte-budget (lag) measurement
 # what firmware/device.py announces in INFO with a shadow frame (the encoder uses TDELTA in v2 only)
 DEVICE_ENCODINGS = (tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA
-                    | tglwire.ENCMASK_TDELTA)
+                    | tglwire.ENCMASK_TDELTA | tglwire.ENCMASK_HDELTA)
 ENC_NAMES = {tglwire.ENC_RAW: "RAW", tglwire.ENC_RLE: "RLE", tglwire.ENC_SOLID: "SOLID",
-             tglwire.ENC_DELTA: "DELTA", tglwire.ENC_TDELTA: "TDELTA"}
+             tglwire.ENC_DELTA: "DELTA", tglwire.ENC_TDELTA: "TDELTA", tglwire.ENC_HDELTA: "HDELTA"}
 
 
 # ---- the animations ----------------------------------------------------------------------------

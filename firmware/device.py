@@ -13,6 +13,7 @@ import sys
 import time
 
 import delta
+import hdelta
 import panels
 import rle
 import tdelta
@@ -24,7 +25,7 @@ from panel import pattern_fill
 FIRMWARE_VERSION = "tinygl-fw 0.1.0"
 CHUNK = 1024  # bytes of decoded pixels per SPI write for RLE and DELTA rectangles
 SHADOW_RESERVE = 16 * 1024  # contiguous heap the main loop keeps beside a shadow frame
-ENCODINGS = w.ENCMASK_RAW | w.ENCMASK_RLE | w.ENCMASK_SOLID | w.ENCMASK_DELTA
+ENCODINGS = w.ENCMASK_RAW | w.ENCMASK_RLE | w.ENCMASK_SOLID | w.ENCMASK_DELTA | w.ENCMASK_HDELTA
 OUT_SIZE = w.OVERHEAD + w.UPSTREAM_MAX_PAYLOAD  # upstream packets are built here
 
 
@@ -65,6 +66,8 @@ class Device:
         self._delta = delta.new_state()
         self._tdelta = tdelta.new_state()
         self._ttable = tdelta.new_table()
+        self._hdelta = hdelta.new_state()
+        self._htable = hdelta.new_table()
         self.panel.init()
         self.backlight = 255
         self.bus.set_backlight(self.backlight)
@@ -372,6 +375,12 @@ class Device:
                 return False
             delta.start(self._delta, d0, n)
             self._stream(x, y, rw, rh, p, delta.expand, self._delta)
+        elif enc == w.ENC_HDELTA:
+            if not (hdelta.start(self._hdelta, self._htable, p, d0, n, rw * rh)
+                    and hdelta.check(p, self._hdelta, self._htable)):
+                self._error(w.ERR_RLE, seq, "HDELTA does not decode to %dx%d pixels" % (rw, rh))
+                return False
+            self._stream(x, y, rw, rh, p, hdelta.expand, self._hdelta, self._htable)
         elif enc == w.ENC_TDELTA and self._sh is not None and self.version >= 2:
             if tdelta.count(p, d0, n) != rw * rh:
                 self._error(w.ERR_RLE, seq, "TDELTA does not decode to %dx%d pixels" % (rw, rh))

@@ -1,4 +1,4 @@
-"""Choosing a decoder's ``@micropython.viper`` fast path at import, shared by rle.py, delta.py and tdelta.py.
+"""Choosing a decoder's ``@micropython.viper`` fast path at import, shared by rle.py, delta.py, tdelta.py and hdelta.py.
 
 The fast module is used only on a real MicroPython (not where hostsim emulates viper) and only
 if it decodes a known stream exactly; otherwise the portable loops stay.
@@ -35,14 +35,24 @@ def selftest(count_fn, expand_fn, new_state, start, src, want, pixels, chunk, ex
     return bytes(got) == want
 
 
-def choose(count, expand, new_state, start, fast_name, src, want, pixels, chunk, extra=()):
-    """(count, expand, emitter name): the viper module ``fast_name``'s functions if they pass the
-    self-test here, else the portable ``count``/``expand``."""
+def fast_module(fast_name, passes):
+    """The viper module ``fast_name`` if this is a real MicroPython, it imports and ``passes(module)``
+    (its self-test) is true; else None (the portable loops stay)."""
     if sys.implementation.name == "micropython" and not emulated_viper():
         try:
             fast = __import__(fast_name)
-            if selftest(fast.count, fast.expand, new_state, start, src, want, pixels, chunk, extra):
-                return fast.count, fast.expand, "viper"
+            if passes(fast):
+                return fast
         except Exception:  # SyntaxError where viper is not compiled in, MemoryError, ...
             pass
+    return None
+
+
+def choose(count, expand, new_state, start, fast_name, src, want, pixels, chunk, extra=()):
+    """(count, expand, emitter name): the viper module ``fast_name``'s functions if they pass the
+    self-test here, else the portable ``count``/``expand``."""
+    fast = fast_module(fast_name, lambda m: selftest(m.count, m.expand, new_state, start, src, want, pixels,
+                                                     chunk, extra))
+    if fast is not None:
+        return fast.count, fast.expand, "viper"
     return count, expand, "portable"

@@ -63,6 +63,8 @@ ENCMASK_SOLID = const(4)
 ENCMASK_DELTA = const(8)
 ENC_TDELTA = const(4)  # v2 extension: only in v2 sessions with devices announcing ENCMASK_TDELTA
 ENCMASK_TDELTA = const(16)  # announced only by a device that keeps a shadow frame
+ENC_HDELTA = const(5)  # extension: only sent to devices announcing ENCMASK_HDELTA
+ENCMASK_HDELTA = const(32)
 RECT_HEADER_SIZE = const(9)  # <HHHHB x, y, w, h, encoding
 RECTS_ENTRY_SIZE = const(11)  # <HHHHBH x, y, w, h, encoding, data length: one rectangle of a RECTS
 
@@ -173,6 +175,20 @@ DELTA_ZERO = const(0x52)  # the 0rrgggbb code of no change (rr = 2, ggg = 4, bb 
 #   111nnnnn  n+1 bytes follow, each two pixels (high nibble first): s + TABLE[nibble], where
 #             nibble k in 1..t is the k-th table code and 0 (or above t) means unchanged
 TDELTA_MAX_TABLE = const(15)
+
+# --- HDELTA (encoding 5) --------------------------------------------------------------------
+# Each pixel predicted from the pixel ``lag`` (1 or 2) places before it in the rectangle's
+# row-major stream (0x0000 before the first), its step Huffman-coded: a lag byte, code-length
+# counts for lengths 1..HDELTA_MAX_LEN, the symbols in canonical order (0..127 a 0rrgggbb step,
+# HDELTA_ESCAPE a literal, HDELTA_RUN + k a run of 4 << k pixels equal to their predictor), then
+# the codes most significant bit first (an escape followed by the pixel's 16 bits), zero-padded
+# to a whole byte.
+HDELTA_MAX_LEN = const(8)
+HDELTA_ESCAPE = const(128)
+HDELTA_RUN = const(129)
+HDELTA_RUNS = const(6)  # runs of 4, 8, .., 128 pixels
+HDELTA_SYMBOLS = const(135)
+HDELTA_HEADER = const(9)  # lag byte + the counts
 
 
 def seq_diff(a, b):
@@ -707,6 +723,185 @@ def tdelta_decode(data, prev):
         o += 2 * k
     if o != 2 * npixels:
         raise ValueError("TDELTA decodes to %d pixels, expected %d" % (o // 2, npixels))
+    return out
+
+
+# --- HDELTA reference codec ----------------------------------------------------------------------
+def _huffman_depths(counts):
+    """Huffman code lengths of >= 2 weights sorted ascending (two queues: a leaf goes first on
+    equal weight; the host's fast encoder builds the same tree)."""
+    n = len(counts)
+    weight = list(counts) + [0] * (n - 1)
+    parent = [0] * (2 * n - 1)
+    li, ii = 0, n
+    for nxt in range(n, 2 * n - 1):
+        pair = []
+        for _ in range(2):
+            if li < n and (ii >= nxt or weight[li] <= weight[ii]):
+                pair.append(li)
+                li += 1
+            else:
+                pair.append(ii)
+                ii += 1
+        weight[nxt] = weight[pair[0]] + weight[pair[1]]
+        parent[pair[0]] = parent[pair[1]] = nxt
+    depth = [0] * (2 * n - 1)
+    for k in range(2 * n - 3, -1, -1):
+        depth[k] = depth[parent[k]] + 1
+    return depth[:n]
+
+
+def hdelta_lengths(hist):
+    """Code length per symbol (HDELTA_SYMBOLS counts -> lengths, 0 = unused): Huffman's over the
+    used symbols ordered by (count, symbol); while a code is longer than HDELTA_MAX_LEN the
+    counts are halved (rounding up, the order kept) and the tree rebuilt; one symbol gets 1 bit."""
+    used = sorted((hist[c], c) for c in range(HDELTA_SYMBOLS) if hist[c])
+    lengths = [0] * HDELTA_SYMBOLS
+    if len(used) == 1:
+        lengths[used[0][1]] = 1
+    elif used:
+        counts = [k for k, _ in used]
+        while True:
+            depth = _huffman_depths(counts)
+            if max(depth) <= HDELTA_MAX_LEN:
+                break
+            counts = [(k + 1) >> 1 for k in counts]
+        for (_, c), d in zip(used, depth):
+            lengths[c] = d
+    return lengths
+
+
+def _hdelta_symbols(v, lag):
+    """(symbol, first pixel) of each code: greedy, the longest run (of 4 << k) where >= 4 pixels
+    equal their predictor, else the pixel's step or an escape."""
+    out = []
+    n = len(v)
+    i = 0
+    while i < n:
+        r = 0
+        while i + r < n and r < 4 << (HDELTA_RUNS - 1) and v[i + r] == (v[i + r - lag] if i + r >= lag else 0):
+            r += 1
+        if r >= 4:
+            k = 0
+            while 8 << k <= r:
+                k += 1
+            out.append((HDELTA_RUN + k, i))
+            i += 4 << k
+            continue
+        c = delta_code(v[i - lag] if i >= lag else 0, v[i])
+        out.append((c if c >= 0 else HDELTA_ESCAPE, i))
+        i += 1
+    return out
+
+
+def hdelta_encode(px):
+    """Reference HDELTA of big-endian 16-bit pixels ``px`` -> bytearray: of lag 1 and lag 2 the
+    shorter stream (lag 1 on a tie), with hdelta_lengths' code of its steps, symbols listed by
+    (length, symbol). The host's fast encoder must produce these bytes."""
+    n = len(px) // 2
+    v = [(px[2 * i] << 8) | px[2 * i + 1] for i in range(n)]
+    best = None
+    for lag in (1, 2):
+        syms = _hdelta_symbols(v, lag)
+        hist = [0] * HDELTA_SYMBOLS
+        for c, _ in syms:
+            hist[c] += 1
+        lengths = hdelta_lengths(hist)
+        bits = sum(lengths[c] + (16 if c == HDELTA_ESCAPE else 0) for c, _ in syms)
+        size = HDELTA_HEADER + sum(1 for k in lengths if k) + (bits + 7) // 8
+        if best is None or size < best[0]:
+            best = (size, lag, syms, lengths)
+    _, lag, syms, lengths = best
+    order = sorted((lengths[c], c) for c in range(HDELTA_SYMBOLS) if lengths[c])
+    counts = [0] * (HDELTA_MAX_LEN + 1)
+    for k, _ in order:
+        counts[k] += 1
+    code = [0] * HDELTA_SYMBOLS
+    nxt, prev_len = 0, 1
+    for k, c in order:
+        nxt <<= k - prev_len
+        prev_len = k
+        code[c] = nxt
+        nxt += 1
+    out = bytearray([lag] + counts[1:] + [c for _, c in order])
+    acc, nbits = 0, 0
+    for c, i in syms:
+        acc = (acc << lengths[c]) | code[c]
+        nbits += lengths[c]
+        if c == HDELTA_ESCAPE:
+            acc = (acc << 16) | v[i]
+            nbits += 16
+        while nbits >= 8:
+            nbits -= 8
+            out.append((acc >> nbits) & 0xFF)
+        acc &= (1 << nbits) - 1
+    if nbits:
+        out.append((acc << (8 - nbits)) & 0xFF)
+    return out
+
+
+def hdelta_decode(data, npixels):
+    """Reference decoder: HDELTA bytes -> bytearray of ``npixels`` big-endian pixels. ValueError
+    if the lag, the counts (more codes than fit) or a symbol is bad, a code is unassigned, or the
+    codes of exactly npixels pixels do not end in the stream's last byte."""
+    end = len(data)
+    if end < HDELTA_HEADER or data[0] not in (1, 2):
+        raise ValueError("HDELTA header missing or lag not 1 or 2")
+    lag = data[0]
+    codes = {}
+    pos = HDELTA_HEADER
+    nxt = 0
+    for k in range(1, HDELTA_MAX_LEN + 1):
+        m = data[k]
+        if nxt + m > (1 << k) or pos + m > end:
+            raise ValueError("HDELTA code lengths overfull or symbols cut off")
+        for c in data[pos:pos + m]:
+            if c >= HDELTA_SYMBOLS:
+                raise ValueError("HDELTA symbol %d out of range" % c)
+            codes[(k, nxt)] = c
+            nxt += 1
+        pos += m
+        nxt <<= 1
+    bits = 8 * (end - pos)
+    start_bit = 8 * pos
+
+    def take(b, k):
+        if b + k > start_bit + bits:
+            raise ValueError("HDELTA codes run past the stream")
+        x = 0
+        for j in range(b, b + k):
+            x = (x << 1) | ((data[j >> 3] >> (7 - (j & 7))) & 1)
+        return x
+
+    out = bytearray(2 * npixels)
+    b = start_bit
+    i = 0
+    while i < npixels:
+        k, x = 0, 0
+        while True:
+            k += 1
+            if k > HDELTA_MAX_LEN:
+                raise ValueError("HDELTA code not assigned")
+            x = (x << 1) | take(b, 1)
+            b += 1
+            if (k, x) in codes:
+                break
+        c = codes[(k, x)]
+        run = 4 << (c - HDELTA_RUN) if c >= HDELTA_RUN else 1
+        if i + run > npixels:
+            raise ValueError("HDELTA run past the rectangle's %d pixels" % npixels)
+        for i in range(i, i + run):
+            if c == HDELTA_ESCAPE:
+                q = take(b, 16)
+                b += 16
+            else:
+                j = 2 * (i - lag)
+                q = (((out[j] << 8) | out[j + 1] if i >= lag else 0) + (DELTA_SINGLE[c] if c < HDELTA_ESCAPE else 0)) & 0xFFFF
+            out[2 * i] = q >> 8
+            out[2 * i + 1] = q & 0xFF
+        i += 1
+    if (b + 7) >> 3 != end:
+        raise ValueError("HDELTA stream has %d bytes after its last code" % (end - ((b + 7) >> 3)))
     return out
 
 

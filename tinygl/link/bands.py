@@ -1,4 +1,4 @@
-"""Rectangles -> RECT bands (numba): SOLID if uniform, else the smallest of RLE, DELTA and TDELTA, else RAW.
+"""Rectangles -> RECT bands (numba): SOLID if uniform, else the smallest of RLE, DELTA, TDELTA and HDELTA, else RAW.
 
 A band is a sub-rectangle of whole rows (and, on payloads narrower than a row, a column strip)
 whose encoded pixel data fits ``room`` bytes, so every band is one self-contained RECT packet.
@@ -9,12 +9,15 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from tinygl.link.codec import (delta_encode_into, delta_len, rle_encode_into, rle_len, step_histogram, table_of,
-                               tdelta_encode_into, tdelta_ops)
+from tinygl.link.codec import (delta_encode_into, delta_len, hdelta_histogram, hdelta_cost, hdelta_encode_into,
+                               hdelta_lengths, hdelta_next, rle_encode_into, rle_len, step_histogram, table_of,
+                               tdelta_encode_into, tdelta_ops, ESCAPE, SYMBOLS)
 
-ENC_RAW, ENC_RLE, ENC_SOLID, ENC_DELTA, ENC_TDELTA = 0, 1, 2, 3, 4  # tglwire.ENC_* (numba needs plain globals)
-CANDIDATES = (ENC_RLE, ENC_DELTA, ENC_TDELTA)  # the columns of the per-row size table
+ENC_RAW, ENC_RLE, ENC_SOLID, ENC_DELTA, ENC_TDELTA, ENC_HDELTA = 0, 1, 2, 3, 4, 5  # tglwire.ENC_* (plain globals for numba)
+CANDIDATES = (ENC_RLE, ENC_DELTA, ENC_TDELTA, ENC_HDELTA)  # the columns of the per-row size table
 TABLE_BYTES = 16  # a TDELTA band's table, at most (what the per-row sizes leave out)
+HDELTA_TABLE_BYTES = 40  # an HDELTA band's header and symbols, typically
+OUT_SLACK = 160  # ``out`` bytes beyond 3 * H * W: an HDELTA band may be tried there before it is refused
 
 
 @njit(cache=True)
@@ -54,17 +57,53 @@ def _encode(enc, px, sp, out):
         return rle_encode_into(px, out)
     if enc == ENC_DELTA:
         return delta_encode_into(px, out)
+    if enc == ENC_HDELTA:
+        return hdelta_encode_into(px, out)
     return tdelta_encode_into(px, sp, out)
 
 
 @njit(cache=True)
-def _row_size(enc, row, prow, nib_of, no_output):
-    """A row's encoded size; for TDELTA without a table, with the strip's table ``nib_of``."""
+def _hdelta_bits(row, lag, lengths):
+    """Bits of a row's HDELTA codes (predictor ``lag``) with the strip's code ``lengths``."""
+    bits = 0
+    i = 0
+    while i < row.shape[0]:
+        c, k = hdelta_next(row, lag, i)
+        bits += lengths[c] + (16 if c == ESCAPE else 0)
+        i += k
+    return bits
+
+
+@njit(cache=True)
+def _row_size(enc, row, prow, nib_of, no_output, lag, lengths):
+    """A row's encoded size; for TDELTA without a table, with the strip's table ``nib_of``; for
+    HDELTA without its header, with the strip's predictor ``lag`` and code ``lengths``."""
     if enc == ENC_RLE:
         return rle_len(row)
     if enc == ENC_DELTA:
         return delta_len(row)
+    if enc == ENC_HDELTA:
+        return (_hdelta_bits(row, lag, lengths) + 7) // 8
     return tdelta_ops(row, prow, nib_of, no_output, 0, False)
+
+
+@njit(cache=True)
+def _strip_code(frame, x, y, w, h, lengths):
+    """The HDELTA predictor and code lengths that price a strip's rows (each band gets its own
+    when encoded): of lag 1 and 2 the cheaper over the strip's rows."""
+    best_lag = 1
+    best = -1
+    trial = np.zeros(SYMBOLS, np.int64)
+    for lag in (1, 2):
+        hist = np.zeros(SYMBOLS, np.int64)
+        for r in range(h):
+            hdelta_histogram(frame[y + r, x:x + w], lag, hist)
+        hdelta_lengths(hist, trial)
+        size = hdelta_cost(hist, trial)
+        if best < 0 or size < best:
+            best, best_lag = size, lag
+            lengths[:] = trial
+    return best_lag
 
 
 @njit(cache=True)
@@ -81,13 +120,15 @@ def _strip_bands(frame, prev, x, y, w, h, room, allowed, out, o, tab, nb, sizes,
         for r in range(h):
             step_histogram(frame[y + r, x:x + w], prev[y + r, x:x + w], hist)
         table_of(hist, nib_of)
+    lengths = np.zeros(SYMBOLS, np.int64)
+    lag = _strip_code(frame, x, y, w, h, lengths) if allowed[3] else 1
     total = 0
     for r in range(h):
         row = frame[y + r, x:x + w]
         prow = prev[y + r, x:x + w]
         best = 2 * w
         for e in range(len(CANDIDATES)):
-            sizes[r, e] = _row_size(CANDIDATES[e], row, prow, nib_of, no_output) if allowed[e] else 4 * w + 16
+            sizes[r, e] = _row_size(CANDIDATES[e], row, prow, nib_of, no_output, lag, lengths) if allowed[e] else 4 * w + 16
             best = min(best, sizes[r, e])
         sizes[r, len(CANDIDATES)] = best
         total += best
@@ -96,7 +137,7 @@ def _strip_bands(frame, prev, x, y, w, h, room, allowed, out, o, tab, nb, sizes,
     r0 = 0
     while r0 < h:
         r1 = r0
-        acc = TABLE_BYTES if allowed[2] else 0
+        acc = max(TABLE_BYTES if allowed[2] else 0, HDELTA_TABLE_BYTES if allowed[3] else 0)
         while r1 < h and acc + sizes[r1, len(CANDIDATES)] <= room:
             acc += sizes[r1, len(CANDIDATES)]
             r1 += 1
@@ -150,18 +191,19 @@ def _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, s
 
 @njit(cache=True)
 def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=False, prev=None,
-                 use_tdelta=False):
+                 use_tdelta=False, use_hdelta=False):
     """Encode every rectangle (rows of ``rects``: x0, y0, x1, y1 inclusive) into bands.
 
-    ``out`` must hold 3 * H * W + 16 bytes and ``tab`` H * W + 1 rows. DELTA bands only with
-    ``use_delta`` (the device announced ENCMASK_DELTA), TDELTA bands only with ``use_tdelta`` and
+    ``out`` must hold 3 * H * W + OUT_SLACK bytes and ``tab`` H * W + 1 rows. DELTA bands only with
+    ``use_delta`` (the device announced ENCMASK_DELTA), HDELTA only with ``use_hdelta``
+    (ENCMASK_HDELTA), TDELTA bands only with ``use_tdelta`` and
     ``prev``, the image the panel shows (a v2 device announcing ENCMASK_TDELTA, whose shadow
     frame holds it). Returns (bands, bytes used).
     """
     h_all, w_all = frame.shape
     sizes = np.empty((h_all, len(CANDIDATES) + 1), np.int64)
     scratch = np.empty((2, h_all * w_all), np.uint16)
-    allowed = np.array([use_rle, use_delta, use_tdelta and prev is not None])
+    allowed = np.array([use_rle, use_delta, use_tdelta and prev is not None, use_hdelta])
     base = prev if prev is not None else frame
     nb = 0
     o = 0

@@ -1,6 +1,6 @@
-"""Fast host-side pixel codecs for RECT payloads: RAW big-endian RGB565, RLE, DELTA and TDELTA (numba kernels).
+"""Fast host-side pixel codecs for RECT payloads: RAW big-endian RGB565, RLE, DELTA, TDELTA and HDELTA (numba kernels).
 
-RLE, DELTA and TDELTA here are byte-for-byte the reference encoders of firmware/tglwire.py
+RLE, DELTA, TDELTA and HDELTA here are byte-for-byte the reference encoders of firmware/tglwire.py
 (greedy, canonical), compiled with numba so a 240x240 frame encodes in well under a millisecond.
 """
 from __future__ import annotations
@@ -302,6 +302,191 @@ def tdelta_len(px, sp):
     return _tdelta(px, sp, np.empty(0, np.uint8), False)
 
 
+ESCAPE = tglwire.HDELTA_ESCAPE
+SYMBOLS = tglwire.HDELTA_SYMBOLS
+MAX_LEN = tglwire.HDELTA_MAX_LEN
+HEADER = tglwire.HDELTA_HEADER
+
+
+@njit(cache=True)
+def hdelta_symbol(p, q):
+    """HDELTA's symbol stepping pixel p to q: its 0rrgggbb code, or ESCAPE."""
+    c = delta_code(p, q)
+    return c if c >= 0 else ESCAPE
+
+
+RUN = tglwire.HDELTA_RUN
+RUNS = tglwire.HDELTA_RUNS
+
+
+@njit(cache=True)
+def hdelta_next(px, lag, i):
+    """(symbol, pixels it covers) of HDELTA's code at pixel i (tglwire._hdelta_symbols' rule)."""
+    n = px.shape[0]
+    r = 0
+    while i + r < n and r < 4 << (RUNS - 1) and px[i + r] == (px[i + r - lag] if i + r >= lag else 0):
+        r += 1
+    if r >= 4:
+        k = 0
+        while 8 << k <= r:
+            k += 1
+        return RUN + k, 4 << k
+    return hdelta_symbol(px[i - lag] if i >= lag else 0, px[i]), 1
+
+
+@njit(cache=True)
+def hdelta_histogram(px, lag, hist):
+    """Adds to ``hist`` (SYMBOLS int64) the symbols of HDELTA's codes for ``px`` with predictor ``lag``."""
+    i = 0
+    while i < px.shape[0]:
+        c, k = hdelta_next(px, lag, i)
+        hist[c] += 1
+        i += k
+
+
+@njit(cache=True)
+def _huffman_depths(counts, n, depth):
+    """numba twin of tglwire._huffman_depths: lengths of the n >= 2 ascending counts into depth[:n]."""
+    weight = np.zeros(2 * n - 1, np.int64)
+    parent = np.zeros(2 * n - 1, np.int64)
+    weight[:n] = counts[:n]
+    li = 0
+    ii = n
+    for nxt in range(n, 2 * n - 1):
+        total = 0
+        for _ in range(2):
+            if li < n and (ii >= nxt or weight[li] <= weight[ii]):
+                parent[li] = nxt
+                total += weight[li]
+                li += 1
+            else:
+                parent[ii] = nxt
+                total += weight[ii]
+                ii += 1
+        weight[nxt] = total
+    d = np.zeros(2 * n - 1, np.int64)
+    for k in range(2 * n - 3, -1, -1):
+        d[k] = d[parent[k]] + 1
+    worst = 0
+    for k in range(n):
+        depth[k] = d[k]
+        worst = max(worst, d[k])
+    return worst
+
+
+@njit(cache=True)
+def hdelta_lengths(hist, lengths):
+    """numba twin of tglwire.hdelta_lengths: fills ``lengths`` (SYMBOLS int64) from ``hist``."""
+    order = np.argsort(hist * SYMBOLS + np.arange(SYMBOLS), kind="mergesort")
+    counts = np.zeros(SYMBOLS, np.int64)
+    syms = np.zeros(SYMBOLS, np.int64)
+    n = 0
+    for k in range(SYMBOLS):
+        c = order[k]
+        if hist[c] > 0:
+            counts[n] = hist[c]
+            syms[n] = c
+            n += 1
+    lengths[:] = 0
+    if n == 1:
+        lengths[syms[0]] = 1
+    elif n > 1:
+        depth = np.zeros(n, np.int64)
+        while _huffman_depths(counts, n, depth) > MAX_LEN:
+            for k in range(n):
+                counts[k] = (counts[k] + 1) >> 1
+        for k in range(n):
+            lengths[syms[k]] = depth[k]
+
+
+@njit(cache=True)
+def hdelta_cost(hist, lengths):
+    """Bytes of an HDELTA stream whose symbols have ``hist`` and code ``lengths`` (header included)."""
+    bits = 16 * hist[ESCAPE]
+    used = 0
+    for c in range(SYMBOLS):
+        bits += hist[c] * lengths[c]
+        if lengths[c]:
+            used += 1
+    return HEADER + used + (bits + 7) // 8
+
+
+@njit(cache=True)
+def hdelta_code(px, lengths):
+    """(lag, code lengths) the HDELTA encoder picks for ``px`` (tglwire.hdelta_encode's choice);
+    fills ``lengths`` and returns (lag, bytes)."""
+    best_lag = 0
+    best = 0
+    trial = np.zeros(SYMBOLS, np.int64)
+    for lag in (1, 2):
+        hist = np.zeros(SYMBOLS, np.int64)
+        hdelta_histogram(px, lag, hist)
+        hdelta_lengths(hist, trial)
+        size = hdelta_cost(hist, trial)
+        if best_lag == 0 or size < best:
+            best_lag = lag
+            best = size
+            lengths[:] = trial
+    return best_lag, best
+
+
+@njit(cache=True)
+def hdelta_encode_into(px, out):
+    """numba kernel: HDELTA of the 1-D uint16 pixels ``px`` into ``out`` (uint8; 3 * len + HEADER +
+    SYMBOLS bytes always suffice); returns the length, or len(out) + 1 if it does not fit."""
+    cap = out.shape[0]
+    if cap < HEADER + SYMBOLS:
+        return cap + 1
+    lengths = np.zeros(SYMBOLS, np.int64)
+    lag, _ = hdelta_code(px, lengths)
+    code = np.zeros(SYMBOLS, np.int64)
+    out[0] = lag
+    for k in range(1, MAX_LEN + 1):
+        out[k] = 0
+    o = HEADER
+    nxt = 0
+    for k in range(1, MAX_LEN + 1):   # canonical: by length, then symbol
+        for c in range(SYMBOLS):
+            if lengths[c] == k:
+                code[c] = nxt
+                nxt += 1
+                out[k] += 1
+                out[o] = c
+                o += 1
+        nxt <<= 1
+    acc = 0
+    nbits = 0
+    i = 0
+    while i < px.shape[0]:
+        c, k = hdelta_next(px, lag, i)
+        acc = (acc << lengths[c]) | code[c]
+        nbits += lengths[c]
+        if c == ESCAPE:
+            acc = (acc << 16) | px[i]
+            nbits += 16
+        if o + 4 > cap:
+            return cap + 1   # (only a caller's too small ``out``) never written past its end
+        while nbits >= 8:
+            nbits -= 8
+            out[o] = (acc >> nbits) & 0xFF
+            o += 1
+        acc &= (1 << nbits) - 1
+        i += k
+    if nbits:
+        out[o] = (acc << (8 - nbits)) & 0xFF
+        o += 1
+    return o
+
+
+def hdelta_encode(block: np.ndarray) -> bytes:
+    """HDELTA encoding of the pixels (row-major, the predictor runs across rows); equals
+    tglwire.hdelta_encode of raw_bytes."""
+    px = _flat(block)
+    out = np.empty(3 * px.size + HEADER + SYMBOLS, np.uint8)
+    n = hdelta_encode_into(px, out)
+    return out[:n].tobytes()
+
+
 def _flat(block: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(block, dtype=np.uint16).reshape(-1)
 
@@ -357,6 +542,8 @@ def decode(encoding: int, data: bytes, w: int, h: int, prev: np.ndarray | None =
         raw = bytes(tglwire.rle_decode(data, w * h))
     elif encoding == tglwire.ENC_DELTA:
         raw = bytes(tglwire.delta_decode(data, w * h))
+    elif encoding == tglwire.ENC_HDELTA:
+        raw = bytes(tglwire.hdelta_decode(data, w * h))
     elif encoding == tglwire.ENC_SOLID:
         if len(data) != 2:
             raise ValueError("SOLID data is %d bytes, expected 2" % len(data))

@@ -20,7 +20,7 @@ from tinygl.firmware import tglwire
 from tinygl.link import bands, tiles
 
 ALL_ENCODINGS = (tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA
-                 | tglwire.ENCMASK_TDELTA)
+                 | tglwire.ENCMASK_TDELTA | tglwire.ENCMASK_HDELTA)
 
 
 @dataclass(frozen=True)
@@ -146,6 +146,7 @@ class Encoder:
         self.use_rle = bool(encodings & tglwire.ENCMASK_RLE)
         self.use_solid = bool(encodings & tglwire.ENCMASK_SOLID)
         self.use_delta = bool(encodings & tglwire.ENCMASK_DELTA)
+        self.use_hdelta = bool(encodings & tglwire.ENCMASK_HDELTA)
         # TDELTA codes over the device's shadow frame: v2 sessions with a device announcing it
         self.use_tdelta = bool(encodings & tglwire.ENCMASK_TDELTA) and version >= 2
         self.tile_w, self.tile_h = tile
@@ -153,7 +154,7 @@ class Encoder:
         self.shadow = np.zeros((self.height, self.width), np.uint16)
         self.stale = np.ones((self.height, self.width), bool)  # panel content unknown here
         self.age = np.zeros((-(-self.height // self.tile_h), -(-self.width // self.tile_w)), np.int64)
-        self._out = np.empty(3 * self.width * self.height + 16, np.uint8)
+        self._out = np.empty(3 * self.width * self.height + bands.OUT_SLACK, np.uint8)
         self._tab = np.empty((self.width * self.height + 1, 7), np.int64)
 
     def set_max_payload(self, max_payload: int) -> None:
@@ -181,7 +182,7 @@ class Encoder:
         rects = np.array([[x, y, x + w - 1, y + h - 1] for x, y, w, h in boxes], np.int32).reshape(-1, 4)
         nb, used = bands.encode_rects(np.ascontiguousarray(frame), rects, max_payload - header,
                                       self.use_rle, self.use_solid, self._out, self._tab, self.use_delta,
-                                      self.shadow, False)
+                                      self.shadow, False, self.use_hdelta)
         table, data = self._tab[:nb].copy(), self._out[:used].tobytes()
         if ptype == tglwire.RECTS:
             return rects_payloads(table, data, max_payload)
@@ -216,7 +217,7 @@ class Encoder:
             rects = tiles.find_rects(self._changed(frame, dirty), frame, self.room, tiles.GAP, int(self.packet_cost),
                                      self.use_delta, self.shadow if tdelta else tiles.NO_PREV)
         nb, used = bands.encode_rects(frame, rects, self.room, self.use_rle, self.use_solid,
-                                      self._out, self._tab, self.use_delta, self.shadow, tdelta)
+                                      self._out, self._tab, self.use_delta, self.shadow, tdelta, self.use_hdelta)
         table = self._tab[:nb].copy()
         if budget is not None and nb:
             table = table[self._within_budget(table.tolist(), budget)]
