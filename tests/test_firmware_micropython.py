@@ -368,3 +368,31 @@ def test_micropython_every_board_boots_and_checks_a_frame(mp, tmp_path, board, s
     assert info["flags"] & w.INFO_CHECKS_CRC
     done = [w.unpack_frame_done(p) for t, p in up if t == w.FRAME_DONE]
     assert done == [(1, zlib.crc32(colour * (W * H)), w.DONE_MATCH)]
+
+
+def test_micropython_hdelta_decoders_match_the_host_reference(mp, tmp_path):
+    """HDELTA under MicroPython: 600 host-encoded streams and 600 damaged ones (test_hdelta's
+    cases) are accepted exactly when tglwire's reference decodes them and decode to its pixels
+    (CRCs from zlib), alike on the loops the self-test picked (viper on the unix port) and the
+    portable ones, in three chunk sizes."""
+    from test_hdelta import hostile, random_pixels
+    from tinygl.link import codec
+
+    rng = np.random.default_rng(22)
+    cases, want = bytearray(), []
+    for i in range(1200):
+        px = random_pixels(rng)
+        src = codec.hdelta_encode(px)
+        if i % 2:
+            src = hostile(rng, src)
+        try:
+            want.append((True, zlib.crc32(bytes(w.hdelta_decode(src, len(px))))))
+        except ValueError:
+            want.append((False, 0))
+        cases += np.array([len(px), len(src)], "<u2").tobytes() + src
+    res = mp.run_job(tmp_path, "job_hdelta.py", {"cases.bin": bytes(cases),
+                                                "config.json": json.dumps({"chunks": [4, 62, 1024]}).encode()})
+    assert res["emitter"] == emitter(mp)
+    assert res["mismatches"] == 0
+    assert sum(ok for ok, _ in want) > 600
+    assert list(zip(res["accepted"], res["crcs"])) == want
