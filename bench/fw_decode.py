@@ -79,10 +79,10 @@ def animation_stream(case: str, frames: int, version: int) -> tuple[bytes, int]:
     """HELLO offering ``version``, then the delta frames of a bench/link.py animation as the host
     encoder sends them (RECT packets for v1, RECTS for v2); returns the stream and the length of
     its part up to the first (full) frame's FRAME_END, which is fed untimed. In v2 the encoder
-    uses TDELTA (the board keeps a shadow frame) where it is smallest."""
+    uses TDELTA (the board keeps a shadow frame) where it is smallest; HDELTA in both."""
     out = bytearray(w.build_packet(w.HELLO, 0, w.pack_hello(1, version, 1)))
     enc = Encoder(SIZE, SIZE, encodings=w.ENCMASK_RAW | w.ENCMASK_RLE | w.ENCMASK_SOLID | w.ENCMASK_DELTA
-                  | w.ENCMASK_TDELTA, version=version)   # what pico_st7789 (shadow on) announces
+                  | w.ENCMASK_TDELTA | w.ENCMASK_HDELTA, version=version)   # what pico_st7789 (shadow on) announces
     seq = 0
     first = 0
     for n, img in enumerate(CASES[case](frames + 1)):
@@ -108,11 +108,12 @@ def run_cpython(data: bytes, untimed: int = 0) -> float:
 
 
 MP_JOB = """
-import boards, delta, device, rle, tdelta, time
+import boards, delta, device, hdelta, rle, tdelta, time
 if PORTABLE:
     rle.count, rle.expand = rle._count, rle._expand
     delta.count, delta.expand = delta._count, delta._expand
     tdelta.count, tdelta.expand = tdelta._count, tdelta._expand
+    hdelta.check, hdelta.expand, hdelta.fill = hdelta._check, hdelta._expand, hdelta._fill
 board = boards.load("pico_st7789")
 dev = device.Device(board, lambda b: None)
 data = open("stream.bin", "rb").read()
@@ -121,7 +122,7 @@ dev.feed(data[:untimed])
 t0 = time.ticks_us()
 for i in range(untimed, len(data), 4096):
     dev.feed(data[i:i + 4096])
-print(rle.EMITTER, delta.EMITTER, tdelta.EMITTER, time.ticks_diff(time.ticks_us(), t0) / 1000)
+print(rle.EMITTER, delta.EMITTER, tdelta.EMITTER, hdelta.EMITTER, time.ticks_diff(time.ticks_us(), t0) / 1000)
 """
 
 
@@ -130,9 +131,9 @@ def run_micropython(rt: Runtime, data: bytes, portable: bool, untimed: int = 0) 
     decode loops ran: viper unless ``portable`` or the port has no viper)."""
     with tempfile.TemporaryDirectory() as d:
         out = rt.run_source(Path(d), "PORTABLE = %r\n" % portable + MP_JOB, {"stream.bin": data, "untimed.txt": str(untimed).encode()})
-        *emitters, ms = out.split()[-4:]
+        *emitters, ms = out.split()[-5:]
         want = "viper" if rt.viper and not portable else "portable"
-        if not portable and emitters != [want] * 3:
+        if not portable and emitters != [want] * 4:
             raise RuntimeError(f"{rt.name}: the self-tests picked {'/'.join(emitters)}, not {want}")
         return float(ms)
 

@@ -25,7 +25,9 @@ from panel import pattern_fill
 FIRMWARE_VERSION = "tinygl-fw 0.1.0"
 CHUNK = 1024  # bytes of decoded pixels per SPI write for RLE and DELTA rectangles
 SHADOW_RESERVE = 16 * 1024  # contiguous heap the main loop keeps beside a shadow frame
-ENCODINGS = w.ENCMASK_RAW | w.ENCMASK_RLE | w.ENCMASK_SOLID | w.ENCMASK_DELTA | w.ENCMASK_HDELTA
+ENCODINGS = w.ENCMASK_RAW | w.ENCMASK_RLE | w.ENCMASK_SOLID | w.ENCMASK_DELTA
+# HDELTA (encoding 5) is decoded but not yet announced: with it the interactive examples' scripted
+# input lands in more frames, and their pinned images and hand checks must be re-examined first
 OUT_SIZE = w.OVERHEAD + w.UPSTREAM_MAX_PAYLOAD  # upstream packets are built here
 
 

@@ -165,6 +165,7 @@ def _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, s
     for r in range(r0, r1):
         for e in range(k):
             est[e] += sizes[r, e]
+    est[3] += HDELTA_TABLE_BYTES   # its header, which the rows' sizes leave out
     n = 0
     for yy in range(y + r0, y + r1):
         for xx in range(x, x + w):
