@@ -794,14 +794,15 @@ def _hdelta_symbols(v, lag):
     return out
 
 
-def hdelta_encode(px):
-    """Reference HDELTA of big-endian 16-bit pixels ``px`` -> bytearray: of lag 1 and lag 2 the
-    shorter stream (lag 1 on a tie), with hdelta_lengths' code of its steps, symbols listed by
-    (length, symbol). The host's fast encoder must produce these bytes."""
+def hdelta_encode(px, lag=0):
+    """Reference HDELTA of big-endian 16-bit pixels ``px`` with predictor ``lag`` -> bytearray
+    (lag 0: of lag 1 and lag 2 the shorter stream, lag 1 on a tie), with hdelta_lengths' code
+    of its steps, symbols listed by (length, symbol). The host's fast encoder must produce these
+    bytes."""
     n = len(px) // 2
     v = [(px[2 * i] << 8) | px[2 * i + 1] for i in range(n)]
     best = None
-    for lag in (1, 2):
+    for lag in (lag,) if lag else (1, 2):
         syms = _hdelta_symbols(v, lag)
         hist = [0] * HDELTA_SYMBOLS
         for c, _ in syms:

@@ -78,6 +78,8 @@ def test_numba_encoder_is_the_reference(pixels, rows):
     block = np.array(pixels[:len(pixels) // rows * rows], np.uint16).reshape(rows, -1)
     ref = bytes(w.hdelta_encode(codec.raw_bytes(block)))
     assert codec.hdelta_encode(block) == ref
+    for lag in (1, 2):
+        assert codec.hdelta_encode(block, lag) == bytes(w.hdelta_encode(codec.raw_bytes(block), lag))
     assert np.array_equal(codec.decode(w.ENC_HDELTA, ref, block.shape[1], block.shape[0]), block)
 
 

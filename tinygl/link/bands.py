@@ -17,6 +17,8 @@ ENC_RAW, ENC_RLE, ENC_SOLID, ENC_DELTA, ENC_TDELTA, ENC_HDELTA = 0, 1, 2, 3, 4, 
 CANDIDATES = (ENC_RLE, ENC_DELTA, ENC_TDELTA, ENC_HDELTA)  # the columns of the per-row size table
 TABLE_BYTES = 16  # a TDELTA band's table, at most (what the per-row sizes leave out)
 HDELTA_TABLE_BYTES = 40  # an HDELTA band's header and symbols, typically
+HDELTA_MIN_PIXELS = 256  # smaller strips are not tried with HDELTA (its header would eat the gain)
+HDELTA_MIN_BITS = 2  # nor strips the other encodings pack below this many bits a pixel (it seldom does better)
 OUT_SLACK = 160  # ``out`` bytes beyond 3 * H * W: an HDELTA band may be tried there before it is refused
 
 
@@ -51,14 +53,15 @@ def _raw_bands(frame, x, y, w, h, room, out, o, tab, nb):
 
 
 @njit(cache=True)
-def _encode(enc, px, sp, out):
-    """Encode px with RLE, DELTA or TDELTA (over the previous pixels sp) into out; returns the length."""
+def _encode(enc, px, sp, out, lag):
+    """Encode px with RLE, DELTA, TDELTA (over the previous pixels sp) or HDELTA (predictor ``lag``)
+    into out; returns the length."""
     if enc == ENC_RLE:
         return rle_encode_into(px, out)
     if enc == ENC_DELTA:
         return delta_encode_into(px, out)
     if enc == ENC_HDELTA:
-        return hdelta_encode_into(px, out)
+        return hdelta_encode_into(px, out, lag)
     return tdelta_encode_into(px, sp, out)
 
 
@@ -89,8 +92,8 @@ def _row_size(enc, row, prow, nib_of, no_output, lag, lengths):
 
 @njit(cache=True)
 def _strip_code(frame, x, y, w, h, lengths):
-    """The HDELTA predictor and code lengths that price a strip's rows (each band gets its own
-    when encoded): of lag 1 and 2 the cheaper over the strip's rows."""
+    """(lag, bytes): the HDELTA predictor of a strip's bands and the code lengths that price its
+    rows (each band gets its own code when encoded): of lag 1 and 2 the cheaper over the rows."""
     best_lag = 1
     best = -1
     trial = np.zeros(SYMBOLS, np.int64)
@@ -103,7 +106,7 @@ def _strip_code(frame, x, y, w, h, lengths):
         if best < 0 or size < best:
             best, best_lag = size, lag
             lengths[:] = trial
-    return best_lag
+    return best_lag, best
 
 
 @njit(cache=True)
@@ -113,38 +116,53 @@ def _strip_bands(frame, prev, x, y, w, h, room, allowed, out, o, tab, nb, sizes,
     encoded), RAW where none is smaller. TDELTA codes over ``prev``, the panel's pixels."""
     if not allowed.any():
         return _raw_bands(frame, x, y, w, h, room, out, o, tab, nb)
+    use = allowed.copy()
+    use[3] = allowed[3] and w * h >= HDELTA_MIN_PIXELS
     nib_of = np.empty(128, np.int64)
     no_output = np.empty(0, np.uint8)
-    if allowed[2]:   # the strip's TDELTA table prices its rows (each band gets its own when encoded)
+    if use[2]:   # the strip's TDELTA table prices its rows (each band gets its own when encoded)
         hist = np.zeros(128, np.int64)
         for r in range(h):
             step_histogram(frame[y + r, x:x + w], prev[y + r, x:x + w], hist)
         table_of(hist, nib_of)
     lengths = np.zeros(SYMBOLS, np.int64)
-    lag = _strip_code(frame, x, y, w, h, lengths) if allowed[3] else 1
+    k = len(CANDIDATES)
     total = 0
     for r in range(h):
         row = frame[y + r, x:x + w]
         prow = prev[y + r, x:x + w]
         best = 2 * w
-        for e in range(len(CANDIDATES)):
-            sizes[r, e] = _row_size(CANDIDATES[e], row, prow, nib_of, no_output, lag, lengths) if allowed[e] else 4 * w + 16
+        for e in range(k - 1):
+            sizes[r, e] = _row_size(CANDIDATES[e], row, prow, nib_of, no_output, 1, lengths) if use[e] else 4 * w + 16
             best = min(best, sizes[r, e])
-        sizes[r, len(CANDIDATES)] = best
+        sizes[r, k - 1] = 4 * w + 16
+        sizes[r, k] = best
         total += best
+    lag = 1
+    use[3] = use[3] and 8 * total > HDELTA_MIN_BITS * w * h
+    if use[3]:   # HDELTA's rows are priced only where its strip-wide size promises to beat the others
+        lag, size = _strip_code(frame, x, y, w, h, lengths)
+        use[3] = size < total
+    if use[3]:
+        total = 0
+        for r in range(h):
+            sizes[r, k - 1] = _row_size(ENC_HDELTA, frame[y + r, x:x + w], prev[y + r, x:x + w], nib_of, no_output,
+                                        lag, lengths)
+            sizes[r, k] = min(sizes[r, k], sizes[r, k - 1])
+            total += sizes[r, k]
     if total >= 2 * w * h:
         return _raw_bands(frame, x, y, w, h, room, out, o, tab, nb)
     r0 = 0
     while r0 < h:
         r1 = r0
-        acc = max(TABLE_BYTES if allowed[2] else 0, HDELTA_TABLE_BYTES if allowed[3] else 0)
+        acc = max(TABLE_BYTES if use[2] else 0, HDELTA_TABLE_BYTES if use[3] else 0)
         while r1 < h and acc + sizes[r1, len(CANDIDATES)] <= room:
             acc += sizes[r1, len(CANDIDATES)]
             r1 += 1
         if r1 == r0:
             r1 = r0 + 1
         while True:
-            nb, o, length = _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, scratch)
+            nb, o, length = _band(frame, prev, x, y, w, r0, r1, room, use, lag, out, o, tab, nb, sizes, scratch)
             if length <= room or r1 - r0 == 1 or length >= 2 * w * (r1 - r0):
                 break
             # the rows' sizes underestimated the band (the stream runs across rows): fewer rows
@@ -156,7 +174,7 @@ def _strip_bands(frame, prev, x, y, w, h, room, allowed, out, o, tab, nb, sizes,
 
 
 @njit(cache=True)
-def _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, scratch):
+def _band(frame, prev, x, y, w, r0, r1, room, allowed, lag, out, o, tab, nb, sizes, scratch):
     """Rows r0..r1-1 of the strip as one band of the allowed encodings, tried from the smallest
     by the rows' sizes until one fits ``room`` and beats RAW; appended if one does.
     Returns (nb, o, length: the band's, or the smallest of the encodings that did not fit)."""
@@ -181,7 +199,7 @@ def _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, s
         if e < 0:
             break
         est[e] = -1
-        length = _encode(CANDIDATES[e], scratch[0, :n], scratch[1, :n], out[o:])
+        length = _encode(CANDIDATES[e], scratch[0, :n], scratch[1, :n], out[o:], lag)
         if length <= room and length < 2 * n:
             nb = _put(tab, nb, x, y + r0, w, r1 - r0, CANDIDATES[e], o, length)
             return nb, o + length, length

@@ -335,13 +335,34 @@ def hdelta_next(px, lag, i):
 
 
 @njit(cache=True)
+def _count_stretch(hist, run):
+    """Adds the codes of ``run`` pixels equal to their predictor (hdelta_next's greedy runs of
+    4 << k, the rest no-change steps) to ``hist``."""
+    while run >= 4:
+        k = 0
+        while k < RUNS - 1 and 8 << k <= run:
+            k += 1
+        hist[RUN + k] += 1
+        run -= 4 << k
+    hist[ZERO_CODE] += run
+
+
+@njit(cache=True)
 def hdelta_histogram(px, lag, hist):
-    """Adds to ``hist`` (SYMBOLS int64) the symbols of HDELTA's codes for ``px`` with predictor ``lag``."""
-    i = 0
-    while i < px.shape[0]:
-        c, k = hdelta_next(px, lag, i)
-        hist[c] += 1
-        i += k
+    """Adds to ``hist`` (SYMBOLS int64) the symbols of HDELTA's codes for ``px`` with predictor
+    ``lag`` (what hdelta_next gives, in one pass: stretches of pixels equal to their predictor
+    become runs, the other pixels their step or an escape)."""
+    run = 0
+    for i in range(px.shape[0]):
+        p = px[i - lag] if i >= lag else 0
+        if px[i] == p:
+            run += 1
+            continue
+        if run:
+            _count_stretch(hist, run)
+            run = 0
+        hist[hdelta_symbol(p, px[i])] += 1
+    _count_stretch(hist, run)
 
 
 @njit(cache=True)
@@ -431,14 +452,20 @@ def hdelta_code(px, lengths):
 
 
 @njit(cache=True)
-def hdelta_encode_into(px, out):
-    """numba kernel: HDELTA of the 1-D uint16 pixels ``px`` into ``out`` (uint8; 3 * len + HEADER +
-    SYMBOLS bytes always suffice); returns the length, or len(out) + 1 if it does not fit."""
+def hdelta_encode_into(px, out, lag=0):
+    """numba kernel: HDELTA of the 1-D uint16 pixels ``px`` with predictor ``lag`` (0: the
+    shorter of 1 and 2) into ``out`` (uint8; 3 * len + HEADER + SYMBOLS bytes always suffice);
+    returns the length, or len(out) + 1 if it does not fit."""
     cap = out.shape[0]
     if cap < HEADER + SYMBOLS:
         return cap + 1
     lengths = np.zeros(SYMBOLS, np.int64)
-    lag, _ = hdelta_code(px, lengths)
+    if lag == 0:
+        lag, _ = hdelta_code(px, lengths)
+    else:
+        hist = np.zeros(SYMBOLS, np.int64)
+        hdelta_histogram(px, lag, hist)
+        hdelta_lengths(hist, lengths)
     code = np.zeros(SYMBOLS, np.int64)
     out[0] = lag
     for k in range(1, MAX_LEN + 1):
@@ -478,12 +505,12 @@ def hdelta_encode_into(px, out):
     return o
 
 
-def hdelta_encode(block: np.ndarray) -> bytes:
-    """HDELTA encoding of the pixels (row-major, the predictor runs across rows); equals
-    tglwire.hdelta_encode of raw_bytes."""
+def hdelta_encode(block: np.ndarray, lag: int = 0) -> bytes:
+    """HDELTA encoding of the pixels (row-major, the predictor runs across rows) with predictor
+    ``lag`` (0: the shorter of 1 and 2); equals tglwire.hdelta_encode of raw_bytes."""
     px = _flat(block)
     out = np.empty(3 * px.size + HEADER + SYMBOLS, np.uint8)
-    n = hdelta_encode_into(px, out)
+    n = hdelta_encode_into(px, out, lag)
     return out[:n].tobytes()
 
 
