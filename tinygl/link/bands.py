@@ -10,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from tinygl.link.codec import (delta_encode_into, delta_len, hdelta_histogram, hdelta_cost, hdelta_encode_into,
-                               hdelta_lengths, hdelta_next, rle_encode_into, rle_len, step_histogram, table_of,
+                               hdelta_lengths, rle_encode_into, rle_len, step_histogram, table_of,
                                tdelta_encode_into, tdelta_ops, ESCAPE, SYMBOLS)
 
 ENC_RAW, ENC_RLE, ENC_SOLID, ENC_DELTA, ENC_TDELTA, ENC_HDELTA = 0, 1, 2, 3, 4, 5  # tglwire.ENC_* (plain globals for numba)
@@ -68,12 +68,11 @@ def _encode(enc, px, sp, out, lag):
 @njit(cache=True)
 def _hdelta_bits(row, lag, lengths):
     """Bits of a row's HDELTA codes (predictor ``lag``) with the strip's code ``lengths``."""
-    bits = 0
-    i = 0
-    while i < row.shape[0]:
-        c, k = hdelta_next(row, lag, i)
-        bits += lengths[c] + (16 if c == ESCAPE else 0)
-        i += k
+    hist = np.zeros(SYMBOLS, np.int64)
+    hdelta_histogram(row, lag, hist)
+    bits = 16 * hist[ESCAPE]
+    for c in range(SYMBOLS):
+        bits += hist[c] * lengths[c]
     return bits
 
 

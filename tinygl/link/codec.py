@@ -320,24 +320,9 @@ RUNS = tglwire.HDELTA_RUNS
 
 
 @njit(cache=True)
-def hdelta_next(px, lag, i):
-    """(symbol, pixels it covers) of HDELTA's code at pixel i (tglwire._hdelta_symbols' rule)."""
-    n = px.shape[0]
-    r = 0
-    while i + r < n and r < 4 << (RUNS - 1) and px[i + r] == (px[i + r - lag] if i + r >= lag else 0):
-        r += 1
-    if r >= 4:
-        k = 0
-        while 8 << k <= r:
-            k += 1
-        return RUN + k, 4 << k
-    return hdelta_symbol(px[i - lag] if i >= lag else 0, px[i]), 1
-
-
-@njit(cache=True)
 def _count_stretch(hist, run):
-    """Adds the codes of ``run`` pixels equal to their predictor (hdelta_next's greedy runs of
-    4 << k, the rest no-change steps) to ``hist``."""
+    """Adds the codes of ``run`` pixels equal to their predictor (tglwire._hdelta_symbols'
+    greedy runs of 4 << k, the rest no-change steps) to ``hist``."""
     while run >= 4:
         k = 0
         while k < RUNS - 1 and 8 << k <= run:
@@ -350,7 +335,7 @@ def _count_stretch(hist, run):
 @njit(cache=True)
 def hdelta_histogram(px, lag, hist):
     """Adds to ``hist`` (SYMBOLS int64) the symbols of HDELTA's codes for ``px`` with predictor
-    ``lag`` (what hdelta_next gives, in one pass: stretches of pixels equal to their predictor
+    ``lag`` (tglwire._hdelta_symbols' codes, in one pass: stretches of pixels equal to their predictor
     become runs, the other pixels their step or an escape)."""
     run = 0
     for i in range(px.shape[0]):
@@ -452,6 +437,32 @@ def hdelta_code(px, lengths):
 
 
 @njit(cache=True)
+def _emit(out, o, acc, nbits, value, length):
+    """Appends ``length`` bits of ``value`` to the bit buffer (acc, nbits), whole bytes to out[o:]."""
+    acc = (acc << length) | value
+    nbits += length
+    while nbits >= 8:
+        nbits -= 8
+        out[o] = (acc >> nbits) & 0xFF
+        o += 1
+    return o, acc & ((1 << nbits) - 1), nbits
+
+
+@njit(cache=True)
+def _emit_stretch(out, o, acc, nbits, run, lengths, code):
+    """The codes of ``run`` pixels equal to their predictor (as _count_stretch counts them)."""
+    while run >= 4:
+        k = 0
+        while k < RUNS - 1 and 8 << k <= run:
+            k += 1
+        o, acc, nbits = _emit(out, o, acc, nbits, code[RUN + k], lengths[RUN + k])
+        run -= 4 << k
+    for _ in range(run):
+        o, acc, nbits = _emit(out, o, acc, nbits, code[ZERO_CODE], lengths[ZERO_CODE])
+    return o, acc, nbits
+
+
+@njit(cache=True)
 def hdelta_encode_into(px, out, lag=0):
     """numba kernel: HDELTA of the 1-D uint16 pixels ``px`` with predictor ``lag`` (0: the
     shorter of 1 and 2) into ``out`` (uint8; 3 * len + HEADER + SYMBOLS bytes always suffice);
@@ -483,22 +494,23 @@ def hdelta_encode_into(px, out, lag=0):
         nxt <<= 1
     acc = 0
     nbits = 0
-    i = 0
-    while i < px.shape[0]:
-        c, k = hdelta_next(px, lag, i)
-        acc = (acc << lengths[c]) | code[c]
-        nbits += lengths[c]
-        if c == ESCAPE:
-            acc = (acc << 16) | px[i]
-            nbits += 16
-        if o + 4 > cap:
+    run = 0
+    for i in range(px.shape[0]):
+        p = px[i - lag] if i >= lag else 0
+        if px[i] == p:
+            run += 1
+            continue
+        if o + run + 8 > cap:
             return cap + 1   # (only a caller's too small ``out``) never written past its end
-        while nbits >= 8:
-            nbits -= 8
-            out[o] = (acc >> nbits) & 0xFF
-            o += 1
-        acc &= (1 << nbits) - 1
-        i += k
+        o, acc, nbits = _emit_stretch(out, o, acc, nbits, run, lengths, code)
+        run = 0
+        c = hdelta_symbol(p, px[i])
+        o, acc, nbits = _emit(out, o, acc, nbits, code[c], lengths[c])
+        if c == ESCAPE:
+            o, acc, nbits = _emit(out, o, acc, nbits, px[i], 16)
+    if o + run + 8 > cap:
+        return cap + 1
+    o, acc, nbits = _emit_stretch(out, o, acc, nbits, run, lengths, code)
     if nbits:
         out[o] = (acc << (8 - nbits)) & 0xFF
         o += 1
