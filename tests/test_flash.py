@@ -33,7 +33,7 @@ def test_flash_copies_verifies_resets_and_reports_the_handshake(pico, capsys):
     board, port = pico
     assert main(["flash", "--board", "pico-st7789", "--port", port]) == 0
     out = capsys.readouterr().out
-    assert "copied and verified 21 files" in out   # 19 + tdelta.py, tdelta_fast.py
+    assert "copied and verified 23 files" in out   # 19 + tdelta.py, tdelta_fast.py, hdelta.py, hdelta_fast.py
     assert "firmware tinygl-fw" in out and "pico-st7789: st7789 240x240" in out and "inputs buttons" in out
     # the board's filesystem holds exactly what board_files chose, byte for byte
     on_board = {p.relative_to(board.board.fs_dir).as_posix(): p.read_bytes()
