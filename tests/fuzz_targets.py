@@ -5,7 +5,7 @@ input to one part of tinygl for about ``budget_s`` seconds and returns
 - ``host_session``: a hostile device (random, mutated and forged packets) against the host's
   LinkDisplay; only LinkError may come out, bookkeeping stays bounded, events stay in range.
 - ``firmware``: a hostile host (mutated HELLO/RECT/RECTS/FRAME_END/control streams, every
-  encoding including TDELTA over the device's shadow) against firmware/device.py; nothing escapes feed(), no internal exception is reported, no panel window
+  encoding including TDELTA over the device's shadow and HDELTA) against firmware/device.py; nothing escapes feed(), no internal exception is reported, no panel window
   leaves the controller's frame memory.
 - ``touch``: XPT2046, FT6x36 and CST816S drivers reading noise and out-of-range registers;
   every touch event is inside the panel, in a DOWN/MOVE/UP order.
@@ -165,7 +165,7 @@ def _host_stream(rng: random.Random, width: int, height: int) -> bytes:
         kind = rng.randrange(8)
         x, y = rng.choice((0, rng.randrange(width), rng.randrange(65536))), rng.choice((0, rng.randrange(height)))
         rw, rh = rng.choice((1, rng.randrange(1, 40), rng.randrange(65536))), rng.choice((1, rng.randrange(1, 20)))
-        enc = rng.choice((0, 1, 2, 3, 4, 4, rng.randrange(256)))
+        enc = rng.choice((0, 1, 2, 3, 4, 4, 5, rng.randrange(256)))
         data = bytes(rng.getrandbits(8) for _ in range(rng.randrange(0, 300)))
         if enc == 0 and rng.random() < 0.5:
             data = bytes(2 * rw * rh) if rw * rh < 3000 else data
@@ -175,6 +175,13 @@ def _host_stream(rng: random.Random, width: int, height: int) -> bytes:
             px = bytes(rng.getrandbits(8) for _ in range(2 * rw * rh))
             prev = bytes(rng.choice((0, 1, 0x42)) for _ in range(2 * rw * rh))
             data = bytearray(w.tdelta_encode(px, prev))
+            if rng.random() < 0.3:
+                data[rng.randrange(len(data))] = rng.getrandbits(8)
+            data = bytes(data[:rng.choice((len(data), rng.randrange(len(data) + 1)))])
+        if enc == w.ENC_HDELTA and rng.random() < 0.6 and rw * rh < 3000:
+            # a stream of the rectangle's size, or one mutated / cut from it
+            data = bytearray(w.hdelta_encode(bytes(rng.choice((0, 1, 0x42, rng.getrandbits(8)))
+                                                   for _ in range(2 * rw * rh))))
             if rng.random() < 0.3:
                 data[rng.randrange(len(data))] = rng.getrandbits(8)
             data = bytes(data[:rng.choice((len(data), rng.randrange(len(data) + 1)))])
