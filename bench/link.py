@@ -24,7 +24,9 @@ rate. Byte counts are deterministic; encode_ms is wall-clock time on this machin
   packets are the means per frame.
 - encodings: the RECT encodings the encoder used (DELTA only when the encoder is given a device
   mask with tglwire.ENCMASK_DELTA, as the firmware announces; TDELTA, over the device's shadow
-  frame, only in protocol 2 with ENCMASK_TDELTA, which the firmware announces with a shadow).
+  frame, only in protocol 2 with ENCMASK_TDELTA, which the firmware announces with a shadow;
+  HDELTA with ENCMASK_HDELTA, which the firmware decodes but does not announce yet, so sim_fps
+  runs without it).
 - ``*_nodither`` cases: the same animation with gl.disable(gl.DITHER) (the book's programs run
   with GL's default, dithering on, which turns smooth shading into pixel noise RLE cannot pack).
 
@@ -54,7 +56,8 @@ TURNAROUND_S = 0.002                  # FRAME_END -> FRAME_DONE round trip per f
 GRID = 4                              # luma.core diff_to_previous(num_segments=GRID**2)
 FRAME_END_BYTES = tglwire.OVERHEAD + 8
 BUDGET_FPS = 10                       # target frame rate for the byte-budget (lag) measurement
-# what firmware/device.py announces in INFO with a shadow frame (the encoder uses TDELTA in v2 only)
+# what firmware/device.py announces in INFO with a shadow frame (the encoder uses TDELTA in v2 only),
+# plus HDELTA, which it decodes but does not announce yet
 DEVICE_ENCODINGS = (tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA
                     | tglwire.ENCMASK_TDELTA | tglwire.ENCMASK_HDELTA)
 ENC_NAMES = {tglwire.ENC_RAW: "RAW", tglwire.ENC_RLE: "RLE", tglwire.ENC_SOLID: "SOLID",

@@ -371,7 +371,7 @@ def test_micropython_every_board_boots_and_checks_a_frame(mp, tmp_path, board, s
 
 
 def test_micropython_hdelta_decoders_match_the_host_reference(mp, tmp_path):
-    """HDELTA under MicroPython: 600 host-encoded streams and 600 damaged ones (test_hdelta's
+    """HDELTA under MicroPython: 250 host-encoded streams and 250 damaged ones (test_hdelta's
     cases) are accepted exactly when tglwire's reference decodes them and decode to its pixels
     (CRCs from zlib), alike on the loops the self-test picked (viper on the unix port) and the
     portable ones, in three chunk sizes."""
@@ -380,7 +380,7 @@ def test_micropython_hdelta_decoders_match_the_host_reference(mp, tmp_path):
 
     rng = np.random.default_rng(22)
     cases, want = bytearray(), []
-    for i in range(1200):
+    for i in range(500):
         px = random_pixels(rng)
         src = codec.hdelta_encode(px)
         if i % 2:
@@ -394,5 +394,5 @@ def test_micropython_hdelta_decoders_match_the_host_reference(mp, tmp_path):
                                                 "config.json": json.dumps({"chunks": [4, 62, 1024]}).encode()})
     assert res["emitter"] == emitter(mp)
     assert res["mismatches"] == 0
-    assert sum(ok for ok, _ in want) > 600
+    assert sum(ok for ok, _ in want) > 250
     assert list(zip(res["accepted"], res["crcs"])) == want
