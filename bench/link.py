@@ -19,7 +19,8 @@ rate. Byte counts are deterministic; encode_ms is wall-clock time on this machin
   when many small packets make the 4-packet window and the round trip the limit.
 - encode_ms (wall clock) and encode_cpu_ms (this thread's CPU time, which a loaded machine
   inflates less) per frame: Encoder.encode plus packing the bands into packets; with
-  loadavg_1min, since other work on the machine shows in both.
+  loadavg_1min, since other work on the machine shows in both, and raw_copy_cpu_ms_min, the
+  least CPU time of a frame's big-endian copy in the same run (a reference).
 - protocol: 1 (a RECT packet per band) or 2 (RECTS packets holding many bands); rects and
   packets are the means per frame.
 - encodings: the RECT encodings the encoder used (DELTA only when the encoder is given a device
@@ -237,8 +238,20 @@ def measure(frames: list[np.ndarray], version: int) -> dict:
             "full_bytes": SIZE * SIZE * 2, "grid_bytes": float(np.mean(grid)), "encode_ms": float(np.mean(ms)),
             "encode_ms_median": float(np.median(ms)), "encode_ms_max": float(max(ms)),
             "encode_cpu_ms_median": float(np.median(cpu)), "encode_cpu_ms_max": float(max(cpu)),
+            "encode_cpu_ms_min": float(min(cpu)), "raw_copy_cpu_ms_min": raw_copy_ms(frames),
             "encodings": sorted(ENC_NAMES[e] for e in used),
             "rects": float(np.mean(rects)), "packets": float(np.mean(packets))}
+
+
+def raw_copy_ms(frames: list[np.ndarray]) -> float:
+    """The in-run reference: least CPU ms of turning a frame into big-endian bytes (what a full
+    RAW refresh costs the host), over every frame."""
+    best = float("inf")
+    for fb in frames:
+        c0 = thread_time()
+        np.ascontiguousarray(fb, dtype=">u2").tobytes()
+        best = min(best, (thread_time() - c0) * 1e3)
+    return best
 
 
 def lag_frames(frames: list[np.ndarray], link_bps: int, version: int) -> int:
@@ -299,6 +312,8 @@ def report(case: str, frames: list[np.ndarray], version: int, links, with_sim: b
                           "encode_ms_max": round(m["encode_ms_max"], 3),
                           "encode_cpu_ms_median": round(m["encode_cpu_ms_median"], 3),
                           "encode_cpu_ms_max": round(m["encode_cpu_ms_max"], 3),
+                          "encode_cpu_ms_min": round(m["encode_cpu_ms_min"], 3),
+                          "raw_copy_cpu_ms_min": round(m["raw_copy_cpu_ms_min"], 4),
                           "loadavg_1min": round(os.getloadavg()[0], 2),
                           "rects": round(m["rects"], 1), "packets": round(m["packets"], 1),
                           "lag_frames": lag_frames(frames, bps, version),
