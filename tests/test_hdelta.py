@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from firmware_fakes import Board, Firmware
 from test_delta import pixel_walks, px_bytes
 from test_firmware_device import be
-from test_tdelta import GUARD, v2_rig
+from test_tdelta import GUARD, guarded_expand, v2_rig
 from tinygl.firmware import tglwire as w
 from tinygl.hostsim.micropython import ptr8, ptr16, ptr32
 from tinygl.link import bands, codec
@@ -118,10 +118,8 @@ def decode(hd, fns, data, npx, chunk):
     out = bytearray()
     overrun = 0
     while True:
-        for i in range(chunk, chunk + 8):
-            buf[i] = GUARD
-        k = expand(data, memoryview(buf)[:chunk], st_, table)
-        overrun += sum(1 for i in range(chunk, chunk + 8) if buf[i] != GUARD)
+        k, over = guarded_expand(expand, data, buf, chunk, st_, table)
+        overrun += over
         if not k:
             break
         out += buf[:k]

@@ -115,6 +115,15 @@ def viper_tdelta(fw):
 GUARD = 0xA5
 
 
+def guarded_expand(expand, data, buf, chunk, *state):
+    """One expand() call into the first ``chunk`` bytes of ``buf`` (8 guard bytes after them);
+    returns (bytes written, guard bytes it overwrote)."""
+    for i in range(chunk, chunk + 8):
+        buf[i] = GUARD
+    k = expand(data, memoryview(buf)[:chunk], *state)
+    return k, sum(1 for i in range(chunk, chunk + 8) if buf[i] != GUARD)
+
+
 def decode_into_shadow(td, expand, data, off, end, shadow_px, x, y, rw, rh, stride_px, chunk):
     """Decode data[off:end] for the rw x rh rectangle at (x, y) of a shadow frame (a big-endian
     bytearray of stride_px pixels a row) as device.py does: chunk by chunk, each chunk copied into
@@ -126,10 +135,8 @@ def decode_into_shadow(td, expand, data, off, end, shadow_px, x, y, rw, rh, stri
     out = bytearray()
     overrun = 0
     while True:
-        for i in range(chunk, chunk + 8):
-            buf[i] = GUARD
-        k = expand(data, memoryview(buf)[:chunk], st_, table, shadow_px)
-        overrun += sum(1 for i in range(chunk, chunk + 8) if buf[i] != GUARD)
+        k, over = guarded_expand(expand, data, buf, chunk, st_, table, shadow_px)
+        overrun += over
         if not k:
             break
         out += buf[:k]
