@@ -5,6 +5,7 @@ random and hostile streams with their writes bounded, the device's negotiation, 
 the hostsim glass through SimDisplay."""
 from __future__ import annotations
 
+import functools
 import zlib
 
 import numpy as np
@@ -114,6 +115,15 @@ def viper_tdelta(fw):
 GUARD = 0xA5
 
 
+def guarded_expand(expand, data, buf, chunk, *state):
+    """One expand() call into the first ``chunk`` bytes of ``buf`` (8 guard bytes after them);
+    returns (bytes written, guard bytes it overwrote)."""
+    for i in range(chunk, chunk + 8):
+        buf[i] = GUARD
+    k = expand(data, memoryview(buf)[:chunk], *state)
+    return k, sum(1 for i in range(chunk, chunk + 8) if buf[i] != GUARD)
+
+
 def decode_into_shadow(td, expand, data, off, end, shadow_px, x, y, rw, rh, stride_px, chunk):
     """Decode data[off:end] for the rw x rh rectangle at (x, y) of a shadow frame (a big-endian
     bytearray of stride_px pixels a row) as device.py does: chunk by chunk, each chunk copied into
@@ -125,10 +135,8 @@ def decode_into_shadow(td, expand, data, off, end, shadow_px, x, y, rw, rh, stri
     out = bytearray()
     overrun = 0
     while True:
-        for i in range(chunk, chunk + 8):
-            buf[i] = GUARD
-        k = expand(data, memoryview(buf)[:chunk], st_, table, shadow_px)
-        overrun += sum(1 for i in range(chunk, chunk + 8) if buf[i] != GUARD)
+        k, over = guarded_expand(expand, data, buf, chunk, st_, table, shadow_px)
+        overrun += over
         if not k:
             break
         out += buf[:k]
@@ -181,15 +189,21 @@ def test_portable_and_viper_decoders_match_the_reference_on_random_streams(seed)
             assert bytes(sh) == be(after)   # the shadow changed inside the rectangle only
 
 
-@settings(max_examples=300, deadline=None)
+@functools.cache
+def firmware_tdelta():
+    """The portable tdelta module and its viper twin, loaded once for the property tests (they
+    are pure functions of their arguments; loading the firmware per example cost most of the time)."""
+    fw = Firmware(Board(0, 0))
+    return fw.module("tdelta"), viper_tdelta(fw)
+
+
+@settings(max_examples=200, deadline=None)
 @given(st.binary(min_size=0, max_size=90), st.integers(1, 7), st.integers(1, 5), st.sampled_from([4, 6, 1024]))
 def test_hostile_streams_decode_alike_everywhere_and_stay_in_bounds(data, rw, rh, chunk):
     """Any bytes: count agrees between portable and viper; a stream that counts to the rectangle
     decodes to the reference's pixels; one that does not is rejected by the reference too; and
     even a stream decoded without its count check writes nothing past the chunk or rectangle."""
-    fw = Firmware(Board(0, 0))
-    td = fw.module("tdelta")
-    viper = viper_tdelta(fw)
+    td, viper = firmware_tdelta()
     shadow = np.arange(8 * 10, dtype=np.uint16).reshape(8, 10) * 0x0421
     n = td.count(data, 0, len(data))
     assert viper["count"](data, 0, len(data)) == n

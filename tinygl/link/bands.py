@@ -1,4 +1,4 @@
-"""Rectangles -> RECT bands (numba): SOLID if uniform, else the smallest of RLE, DELTA and TDELTA, else RAW.
+"""Rectangles -> RECT bands (numba): SOLID if uniform, else the smallest of RLE, DELTA, TDELTA and HDELTA, else RAW.
 
 A band is a sub-rectangle of whole rows (and, on payloads narrower than a row, a column strip)
 whose encoded pixel data fits ``room`` bytes, so every band is one self-contained RECT packet.
@@ -9,12 +9,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from tinygl.link.codec import (delta_encode_into, delta_len, rle_encode_into, rle_len, step_histogram, table_of,
-                               tdelta_encode_into, tdelta_ops)
+from tinygl.link.codec import (delta_encode_into, delta_len, hdelta_histogram, hdelta_cost, hdelta_encode_into,
+                               hdelta_lengths, rle_encode_into, rle_len, step_histogram, table_of,
+                               tdelta_encode_into, tdelta_ops, ESCAPE, SYMBOLS)
 
-ENC_RAW, ENC_RLE, ENC_SOLID, ENC_DELTA, ENC_TDELTA = 0, 1, 2, 3, 4  # tglwire.ENC_* (numba needs plain globals)
-CANDIDATES = (ENC_RLE, ENC_DELTA, ENC_TDELTA)  # the columns of the per-row size table
+ENC_RAW, ENC_RLE, ENC_SOLID, ENC_DELTA, ENC_TDELTA, ENC_HDELTA = 0, 1, 2, 3, 4, 5  # tglwire.ENC_* (plain globals for numba)
+CANDIDATES = (ENC_RLE, ENC_DELTA, ENC_TDELTA, ENC_HDELTA)  # the columns of the per-row size table
 TABLE_BYTES = 16  # a TDELTA band's table, at most (what the per-row sizes leave out)
+HDELTA_TABLE_BYTES = 40  # an HDELTA band's header and symbols, typically
+HDELTA_MIN_PIXELS = 256  # smaller strips are not tried with HDELTA (its header would eat the gain)
+HDELTA_MIN_BITS = 2  # nor strips the other encodings pack below this many bits a pixel (it seldom does better)
+OUT_SLACK = 160  # ``out`` bytes beyond 3 * H * W: an HDELTA band may be tried there before it is refused
 
 
 @njit(cache=True)
@@ -48,23 +53,59 @@ def _raw_bands(frame, x, y, w, h, room, out, o, tab, nb):
 
 
 @njit(cache=True)
-def _encode(enc, px, sp, out):
-    """Encode px with RLE, DELTA or TDELTA (over the previous pixels sp) into out; returns the length."""
+def _encode(enc, px, sp, out, lag):
+    """Encode px with RLE, DELTA, TDELTA (over the previous pixels sp) or HDELTA (predictor ``lag``)
+    into out; returns the length."""
     if enc == ENC_RLE:
         return rle_encode_into(px, out)
     if enc == ENC_DELTA:
         return delta_encode_into(px, out)
+    if enc == ENC_HDELTA:
+        return hdelta_encode_into(px, out, lag)
     return tdelta_encode_into(px, sp, out)
 
 
 @njit(cache=True)
-def _row_size(enc, row, prow, nib_of, no_output):
-    """A row's encoded size; for TDELTA without a table, with the strip's table ``nib_of``."""
+def _hdelta_bits(row, lag, lengths):
+    """Bits of a row's HDELTA codes (predictor ``lag``) with the strip's code ``lengths``."""
+    hist = np.zeros(SYMBOLS, np.int64)
+    hdelta_histogram(row, lag, hist)
+    bits = 16 * hist[ESCAPE]
+    for c in range(SYMBOLS):
+        bits += hist[c] * lengths[c]
+    return bits
+
+
+@njit(cache=True)
+def _row_size(enc, row, prow, nib_of, no_output, lag, lengths):
+    """A row's encoded size; for TDELTA without a table, with the strip's table ``nib_of``; for
+    HDELTA without its header, with the strip's predictor ``lag`` and code ``lengths``."""
     if enc == ENC_RLE:
         return rle_len(row)
     if enc == ENC_DELTA:
         return delta_len(row)
+    if enc == ENC_HDELTA:
+        return (_hdelta_bits(row, lag, lengths) + 7) // 8
     return tdelta_ops(row, prow, nib_of, no_output, 0, False)
+
+
+@njit(cache=True)
+def _strip_code(frame, x, y, w, h, lengths):
+    """(lag, bytes): the HDELTA predictor of a strip's bands and the code lengths that price its
+    rows (each band gets its own code when encoded): of lag 1 and 2 the cheaper over the rows."""
+    best_lag = 1
+    best = -1
+    trial = np.zeros(SYMBOLS, np.int64)
+    for lag in (1, 2):
+        hist = np.zeros(SYMBOLS, np.int64)
+        for r in range(h):
+            hdelta_histogram(frame[y + r, x:x + w], lag, hist)
+        hdelta_lengths(hist, trial)
+        size = hdelta_cost(hist, trial)
+        if best < 0 or size < best:
+            best, best_lag = size, lag
+            lengths[:] = trial
+    return best_lag, best
 
 
 @njit(cache=True)
@@ -74,36 +115,53 @@ def _strip_bands(frame, prev, x, y, w, h, room, allowed, out, o, tab, nb, sizes,
     encoded), RAW where none is smaller. TDELTA codes over ``prev``, the panel's pixels."""
     if not allowed.any():
         return _raw_bands(frame, x, y, w, h, room, out, o, tab, nb)
+    use = allowed.copy()
+    use[3] = allowed[3] and w * h >= HDELTA_MIN_PIXELS
     nib_of = np.empty(128, np.int64)
     no_output = np.empty(0, np.uint8)
-    if allowed[2]:   # the strip's TDELTA table prices its rows (each band gets its own when encoded)
+    if use[2]:   # the strip's TDELTA table prices its rows (each band gets its own when encoded)
         hist = np.zeros(128, np.int64)
         for r in range(h):
             step_histogram(frame[y + r, x:x + w], prev[y + r, x:x + w], hist)
         table_of(hist, nib_of)
+    lengths = np.zeros(SYMBOLS, np.int64)
+    k = len(CANDIDATES)
     total = 0
     for r in range(h):
         row = frame[y + r, x:x + w]
         prow = prev[y + r, x:x + w]
         best = 2 * w
-        for e in range(len(CANDIDATES)):
-            sizes[r, e] = _row_size(CANDIDATES[e], row, prow, nib_of, no_output) if allowed[e] else 4 * w + 16
+        for e in range(k - 1):
+            sizes[r, e] = _row_size(CANDIDATES[e], row, prow, nib_of, no_output, 1, lengths) if use[e] else 4 * w + 16
             best = min(best, sizes[r, e])
-        sizes[r, len(CANDIDATES)] = best
+        sizes[r, k - 1] = 4 * w + 16
+        sizes[r, k] = best
         total += best
+    lag = 1
+    use[3] = use[3] and 8 * total > HDELTA_MIN_BITS * w * h
+    if use[3]:   # HDELTA's rows are priced only where its strip-wide size promises to beat the others
+        lag, size = _strip_code(frame, x, y, w, h, lengths)
+        use[3] = size < total
+    if use[3]:
+        total = 0
+        for r in range(h):
+            sizes[r, k - 1] = _row_size(ENC_HDELTA, frame[y + r, x:x + w], prev[y + r, x:x + w], nib_of, no_output,
+                                        lag, lengths)
+            sizes[r, k] = min(sizes[r, k], sizes[r, k - 1])
+            total += sizes[r, k]
     if total >= 2 * w * h:
         return _raw_bands(frame, x, y, w, h, room, out, o, tab, nb)
     r0 = 0
     while r0 < h:
         r1 = r0
-        acc = TABLE_BYTES if allowed[2] else 0
+        acc = max(TABLE_BYTES if use[2] else 0, HDELTA_TABLE_BYTES if use[3] else 0)
         while r1 < h and acc + sizes[r1, len(CANDIDATES)] <= room:
             acc += sizes[r1, len(CANDIDATES)]
             r1 += 1
         if r1 == r0:
             r1 = r0 + 1
         while True:
-            nb, o, length = _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, scratch)
+            nb, o, length = _band(frame, prev, x, y, w, r0, r1, room, use, lag, out, o, tab, nb, sizes, scratch)
             if length <= room or r1 - r0 == 1 or length >= 2 * w * (r1 - r0):
                 break
             # the rows' sizes underestimated the band (the stream runs across rows): fewer rows
@@ -115,7 +173,7 @@ def _strip_bands(frame, prev, x, y, w, h, room, allowed, out, o, tab, nb, sizes,
 
 
 @njit(cache=True)
-def _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, scratch):
+def _band(frame, prev, x, y, w, r0, r1, room, allowed, lag, out, o, tab, nb, sizes, scratch):
     """Rows r0..r1-1 of the strip as one band of the allowed encodings, tried from the smallest
     by the rows' sizes until one fits ``room`` and beats RAW; appended if one does.
     Returns (nb, o, length: the band's, or the smallest of the encodings that did not fit)."""
@@ -124,6 +182,7 @@ def _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, s
     for r in range(r0, r1):
         for e in range(k):
             est[e] += sizes[r, e]
+    est[3] += HDELTA_TABLE_BYTES   # its header, which the rows' sizes leave out
     n = 0
     for yy in range(y + r0, y + r1):
         for xx in range(x, x + w):
@@ -139,7 +198,7 @@ def _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, s
         if e < 0:
             break
         est[e] = -1
-        length = _encode(CANDIDATES[e], scratch[0, :n], scratch[1, :n], out[o:])
+        length = _encode(CANDIDATES[e], scratch[0, :n], scratch[1, :n], out[o:], lag)
         if length <= room and length < 2 * n:
             nb = _put(tab, nb, x, y + r0, w, r1 - r0, CANDIDATES[e], o, length)
             return nb, o + length, length
@@ -150,18 +209,19 @@ def _band(frame, prev, x, y, w, r0, r1, room, allowed, out, o, tab, nb, sizes, s
 
 @njit(cache=True)
 def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=False, prev=None,
-                 use_tdelta=False):
+                 use_tdelta=False, use_hdelta=False):
     """Encode every rectangle (rows of ``rects``: x0, y0, x1, y1 inclusive) into bands.
 
-    ``out`` must hold 3 * H * W + 16 bytes and ``tab`` H * W + 1 rows. DELTA bands only with
-    ``use_delta`` (the device announced ENCMASK_DELTA), TDELTA bands only with ``use_tdelta`` and
+    ``out`` must hold 3 * H * W + OUT_SLACK bytes and ``tab`` H * W + 1 rows. DELTA bands only with
+    ``use_delta`` (the device announced ENCMASK_DELTA), HDELTA only with ``use_hdelta``
+    (ENCMASK_HDELTA), TDELTA bands only with ``use_tdelta`` and
     ``prev``, the image the panel shows (a v2 device announcing ENCMASK_TDELTA, whose shadow
     frame holds it). Returns (bands, bytes used).
     """
     h_all, w_all = frame.shape
     sizes = np.empty((h_all, len(CANDIDATES) + 1), np.int64)
     scratch = np.empty((2, h_all * w_all), np.uint16)
-    allowed = np.array([use_rle, use_delta, use_tdelta and prev is not None])
+    allowed = np.array([use_rle, use_delta, use_tdelta and prev is not None, use_hdelta])
     base = prev if prev is not None else frame
     nb = 0
     o = 0
