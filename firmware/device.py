@@ -13,7 +13,6 @@ import sys
 import time
 
 import delta
-import hdelta
 import panels
 import rle
 import shadowcrc
@@ -27,8 +26,8 @@ FIRMWARE_VERSION = "tinygl-fw 0.1.0"
 CHUNK = 1024  # bytes of decoded pixels per SPI write for RLE and DELTA rectangles
 SHADOW_RESERVE = 16 * 1024  # contiguous heap the main loop keeps beside a shadow frame
 ENCODINGS = w.ENCMASK_RAW | w.ENCMASK_RLE | w.ENCMASK_SOLID | w.ENCMASK_DELTA
-# HDELTA (encoding 5) is decoded but not yet announced: with it the interactive examples' scripted
-# input lands in more frames, and their pinned images and hand checks must be re-examined first
+# HDELTA (encoding 5) only where the board says "hdelta": True: its decoders and 256-entry code table
+# cost heap that a Pico with its 115 KB shadow frame does not have, and it decodes slower than DELTA
 OUT_SIZE = w.OVERHEAD + w.UPSTREAM_MAX_PAYLOAD  # upstream packets are built here
 
 
@@ -69,8 +68,12 @@ class Device:
         self._delta = delta.new_state()
         self._tdelta = tdelta.new_state()
         self._ttable = tdelta.new_table()
-        self._hdelta = hdelta.new_state()
-        self._htable = hdelta.new_table()
+        self._hd = None
+        if board.get("hdelta"):
+            import hdelta
+            self._hd = hdelta
+            self._hdelta = hdelta.new_state()
+            self._htable = hdelta.new_table()
         self.panel.init()
         self.backlight = 255
         self.bus.set_backlight(self.backlight)
@@ -130,12 +133,17 @@ class Device:
         p = self.panel
         payload = w.pack_info(flags, p.width, p.height, p.rotation, len(self.parser.buf),
                               self.max_payload, self.window,
-                              ENCODINGS | (w.ENCMASK_TDELTA if self.shadow is not None else 0), self.inputs.mask,
+                              self.encodings(), self.inputs.mask,
                               self.session if session is None else session, FIRMWARE_VERSION,
                               self.board.get("name", ""), p.controller, self.version,
                               versions=(w.MIN_VERSION, w.MAX_VERSION))
         self._out[10:10 + len(payload)] = payload
         self._send(w.INFO, len(payload))
+
+    def encodings(self):
+        """The RECT encodings this device announces (INFO's mask): TDELTA needs the shadow frame."""
+        return (ENCODINGS | (w.ENCMASK_TDELTA if self.shadow is not None else 0)
+                | (w.ENCMASK_HDELTA if self._hd is not None else 0))
 
     def _ack(self):
         self._send_u16_u8(w.ACK, self.expected, self.window)
@@ -384,12 +392,12 @@ class Device:
                 return False
             delta.start(self._delta, d0, n)
             self._stream(x, y, rw, rh, p, delta.expand, self._delta)
-        elif enc == w.ENC_HDELTA:
-            if not (hdelta.start(self._hdelta, self._htable, p, d0, n, rw * rh)
-                    and hdelta.check(p, self._hdelta, self._htable)):
+        elif enc == w.ENC_HDELTA and self._hd is not None:
+            hd = self._hd
+            if not (hd.start(self._hdelta, self._htable, p, d0, n, rw * rh) and hd.check(p, self._hdelta, self._htable)):
                 self._error(w.ERR_RLE, seq, "HDELTA does not decode to %dx%d pixels" % (rw, rh))
                 return False
-            self._stream(x, y, rw, rh, p, hdelta.expand, self._hdelta, self._htable)
+            self._stream(x, y, rw, rh, p, hd.expand, self._hdelta, self._htable)
         elif enc == w.ENC_TDELTA and self._sh is not None and self.version >= 2:
             if tdelta.count(p, d0, n) != rw * rh:
                 self._error(w.ERR_RLE, seq, "TDELTA does not decode to %dx%d pixels" % (rw, rh))

@@ -169,4 +169,6 @@ def test_tinygl_flash_onto_a_blank_emulated_pico_then_the_handshake():
     info = report.info
     assert (info["board"], info["panel"], info["width"], info["height"]) == ("pico-st7789", "st7789", 240, 240)
     assert info["firmware"].startswith("tinygl-fw") and info["encodings"] & w.ENCMASK_DELTA
+    # the firmware leaves the heap its 115 KB shadow frame needs: "match" is checked, TDELTA offered
+    assert info["flags"] & w.INFO_CHECKS_CRC and info["encodings"] & w.ENCMASK_TDELTA
     assert board.panel.display_on and board.panel.log.ignored == []

@@ -112,8 +112,8 @@ def test_frames_reach_the_panel_and_crcs_match(chunk):
     from tinygl.link.encoder import Encoder
 
     r = Rig()
-    r.hello()
-    enc = Encoder(240, 240)
+    info = [w.unpack_info(p) for t, s, p in r.hello() if t == w.INFO][-1]
+    enc = Encoder(240, 240, encodings=info["encodings"])   # what the device announced, as a session does
     stream = bytearray()
     crcs = []
     for n, img in enumerate(frames(), 1):
@@ -472,7 +472,7 @@ def test_on_hostsim_every_rotation_shows_the_frame_upright(name):
         W, H = b.infos[-1]["width"], b.infos[-1]["height"]
         img = (np.arange(W * H, dtype=np.uint32).reshape(H, W) * 7919 % 65536).astype(np.uint16)
         img[:H // 3] = 0x0F0F
-        ef = Encoder(W, H).encode(img)
+        ef = Encoder(W, H, encodings=b.infos[-1]["encodings"]).encode(img)
         for band in ef.bands:
             b.feed(w.build_packet(w.RECT, seq, band.payload()))
             seq += 1

@@ -194,10 +194,19 @@ def dithered(h: int, wd: int, phase: int = 0) -> np.ndarray:
     return ((r << 11) | (g << 5) | b).astype(np.uint16)
 
 
+def test_only_a_board_that_enables_hdelta_announces_and_decodes_it():
+    r, info = v2_rig()                                  # pico-st7789: no heap to spare
+    assert not info["encodings"] & w.ENCMASK_HDELTA and "hdelta" not in r.fw.modules   # not even imported
+    r.dev.feed(r.packet(w.RECT, w.pack_rect_header(3, 4, 4, 3, w.ENC_HDELTA) + HAND_STREAM))
+    assert [w.unpack_error(p)[0] for t, s, p in r.replies() if t == w.ERROR] == [w.ERR_ENCODING]
+    r, info = v2_rig(hdelta=True)
+    assert info["encodings"] & w.ENCMASK_HDELTA
+
+
 def test_device_draws_hdelta_frames_the_encoder_makes():
-    r, info = v2_rig()
+    r, info = v2_rig(hdelta=True)
     H, W = r.gram.shape
-    mask = (info["encodings"] | w.ENCMASK_HDELTA) & ~w.ENCMASK_TDELTA   # decoded, not announced yet
+    mask = info["encodings"] & ~w.ENCMASK_TDELTA
     enc = Encoder(W, H, info["max_payload"], mask, version=2)
     for k, img in enumerate((dithered(H, W), dithered(H, W, 7)), start=1):
         ef = enc.encode(img)
@@ -212,7 +221,7 @@ def test_device_draws_hdelta_frames_the_encoder_makes():
 
 
 def test_device_reports_a_bad_hdelta_stream_and_draws_nothing():
-    r, _ = v2_rig()
+    r, _ = v2_rig(hdelta=True)
     r.flush_bus()
     r.gram[:] = 0
     for data in (HAND_STREAM[:-1], b"\x05" + HAND_STREAM[1:], HAND_STREAM):

@@ -12,6 +12,7 @@ import tinygl
 from tinygl.app import load_example
 from tinygl.color import rgb565_to_rgb888
 from tinygl.display.sim import SimDisplay
+from tinygl.loop import Window
 from tinygl.hostsim import script
 
 DT = 1 / 30
@@ -123,11 +124,25 @@ def test_paint_strokes_in_two_colours():
     check_golden("input-paint", glass)
 
 
-def test_robot_arm_follows_the_stick_and_buttons():
+def loop_lags(monkeypatch) -> list:
+    """Record, after every turn of tinygl.loop, how far its fixed-step time is behind the display's clock (s)."""
+    lags, step = [], Window.step
+
+    def recording_step(window):
+        shown = step(window)
+        lags.append(window.display.clock() - window._t0 - window.now() / 1000.0)
+        return shown
+    monkeypatch.setattr(Window, "step", recording_step)
+    return lags
+
+
+def test_robot_arm_follows_the_stick_and_buttons(monkeypatch):
+    lags = loop_lags(monkeypatch)
     lines = ['{"t": 100, "stick": [1.0, 0.0]}', '{"t": 600, "stick": [0.0, -1.0]}', '{"t": 900, "stick": [0, 0]}',
              '{"t": 1000, "button": "A"}']
     theta, window, glass = drive("robotArm", lines, 1.4, board="esp32s3-st7789")
-    # base: at most 0.5 s at 90 deg/s; lower arm: at most 0.3 s up at 90 deg/s from 30 (the loop's fixed
-    # steps lag the simulated clock while frames take longer than a step); upper arm -60 + 10
-    assert 10 < theta[0] <= 45 and 35 < theta[1] < 90 and theta[2] == -50.0
+    # base: 90 deg/s for the turns that read the stick held: its 0.5 s of simulated time, plus what the
+    # loop's fixed steps make up when they lagged the clock (first frames slower than a step) and catch up,
+    # plus a step at each end; lower arm: at most 0.3 s up at 90 deg/s from 30; upper arm -60 + 10
+    assert 10 < theta[0] <= 90 * (0.5 + max(lags) + 2 * DT) and 35 < theta[1] < 90 and theta[2] == -50.0
     check_golden("input-robotArm", glass)

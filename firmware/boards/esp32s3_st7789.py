@@ -14,5 +14,6 @@ BOARD = {
     "joystick": {"x_adc": 1, "y_adc": 2},
     "buttons": {"A": 40, "B": 41},
     "shadow_framebuffer": True,
+    "hdelta": True,   # RAM to spare for HDELTA's decoders and code table (a Pico's heap has not)
     "max_payload": 2048, "window": 16,
 }
