@@ -221,6 +221,25 @@ def clip_triangles(position: np.ndarray, varyings: np.ndarray, tris: np.ndarray,
     return Clipped(np.concatenate([position, new_pos]), np.concatenate([varyings, new_var]), out)
 
 
+@njit(cache=True)
+def clip_project_triangles(position, varyings, tris, inside, win, inv_w, planes, view):
+    """clip_triangles and the projection of the vertices it creates (project(fused=False)) in one compiled call,
+    for the fused path: (win (N', 3), inv_w (N',), varyings (N', K), triangles (T', 3)) over the input vertices
+    followed by the new ones; the inputs themselves when every triangle is inside. ``win``, ``inv_w``: the input
+    vertices' projection; ``planes``: Viewport.clip_planes() as float32; ``view``: Viewport.kernel_params()."""
+    need = np.empty(tris.shape[0], np.bool_)
+    crossing = False
+    for t in range(tris.shape[0]):
+        need[t] = not (inside[tris[t, 0]] and inside[tris[t, 1]] and inside[tris[t, 2]])
+        crossing = crossing or need[t]
+    if not crossing:
+        return win, inv_w, varyings, tris
+    new_pos, new_var, out = _clip_triangles_kernel(position.astype(np.float32), varyings, tris, need, planes)
+    new_win, new_inv_w, _ = _project(new_pos.astype(np.float64), view, False)
+    return (np.concatenate((win, new_win)), np.concatenate((inv_w, new_inv_w)), np.concatenate((varyings, new_var)),
+            np.ascontiguousarray(out))
+
+
 def clip_lines(position: np.ndarray, varyings: np.ndarray, lines: np.ndarray, viewport: Viewport,
                inside: np.ndarray) -> Clipped:
     """Clip segments (L, 2) against the clip volume (Liang-Barsky as Mesa's do_clip_line does it).

@@ -22,6 +22,7 @@ from tinygl.pipeline.ops import ops_codes
 from tinygl.pipeline.raster import (Fragments, early_depth_plane, primitive_chunks, rasterize_lines,
                                    rasterize_points, rasterize_triangles)
 from tinygl.core.state import FrozenUniforms, RenderState
+from tinygl.core.targets import kernel_args
 from tinygl.pipeline.vertex import VertexCache, primitive_rows, run_vertex_stage
 
 if TYPE_CHECKING:
@@ -40,8 +41,8 @@ class DrawContext:
 
     vertex_cache: VertexCache = field(default_factory=VertexCache)
     stage_times: dict[str, float] | None = None
-    # The fused path's last (state, target, its shape) and the ops codes built for them: reused while an equal
-    # state draws into the same target (comparing two states costs a twentieth of building the codes).
+    # The fused path's last (state, target, its shape) and target_plan for them: reused while an equal state draws
+    # into the same target (comparing two states costs a twentieth of building the plan).
     last_ops: tuple | None = None
     # The last draw's (mode, read-only indices, N) and its (kind, prims): the same stream assembles once.
     last_assembly: tuple | None = None
@@ -49,7 +50,7 @@ class DrawContext:
     last_program: tuple | None = None
     # The last (frozen uniform table, layout) and its packed float64 array (compiled shaders).
     last_packed: tuple | None = None
-    # The last (viewport, depth range) and its clip.Viewport.
+    # The last (viewport, sample offset, depth range) and its (clip.Viewport, clip planes float32, kernel params).
     last_viewport: tuple | None = None
 
     def assemble(self, mode: int, indices: np.ndarray, n: int) -> tuple[str, np.ndarray]:
@@ -99,24 +100,35 @@ class DrawContext:
     def viewport(self, state: RenderState) -> Viewport:
         """clip.Viewport.from_state of the state's viewport moved by -sample_offset (an antialiased sample's pass)
         and its depth range, reused while all three are equal."""
+        return self._viewport_plan(state)[0]
+
+    def clip_inputs(self, state: RenderState) -> tuple[np.ndarray, tuple]:
+        """(the viewport's clip planes as float32, its kernel_params): what clipping in the fused call reads."""
+        return self._viewport_plan(state)[1:]
+
+    def _viewport_plan(self, state: RenderState) -> tuple[Viewport, np.ndarray, tuple]:
         key = (state.viewport, state.sample_offset, state.depth_range)
         last = self.last_viewport
         if last is not None and last[0] == key:
             return last[1]
         (vx, vy, vw, vh), (dx, dy) = state.viewport, state.sample_offset
         viewport = Viewport.from_state((vx - dx, vy - dy, vw, vh), state.depth_range)
-        self.last_viewport = (key, viewport)
-        return viewport
+        plan = (viewport, viewport.clip_planes().astype(np.float32), viewport.kernel_params())
+        self.last_viewport = (key, plan)
+        return plan
 
-    def ops_codes(self, state: RenderState, target: RenderTarget) -> np.ndarray:
-        """ops.ops_codes(state, target), reused from the previous draw when nothing it reads changed."""
-        shape = (target.width, target.height, target.has_depth, target.has_stencil, target.bits)
+    def target_plan(self, state: RenderState, target: RenderTarget) -> tuple:
+        """(ops.ops_codes(state, target), fused.triangle_params(state, target), core.targets.kernel_args(target)),
+        reused from the previous draw while an equal state draws into the same target with the same planes."""
+        planes = (target.color565, target.color8, target.depth, target.stencil)
+        shape = (target.width, target.height, target.has_depth, target.has_stencil, target.bits, target.flip_y)
         last = self.last_ops
-        if last is not None and last[1] is target and last[2] == shape and (last[0] is state or last[0] == state):
+        if (last is not None and last[1] is target and last[2] == shape and (last[0] is state or last[0] == state)
+                and all(a is b for a, b in zip(last[3][2], planes))):
             return last[3]
-        codes = ops_codes(state, target)
-        self.last_ops = (state, target, shape, codes)
-        return codes
+        plan = (ops_codes(state, target), fused.triangle_params(state, target), kernel_args(target))
+        self.last_ops = (state, target, shape, plan)
+        return plan
 
 
 def _pack_coerced(layout: dict, uniforms: FrozenUniforms) -> np.ndarray:
@@ -175,16 +187,26 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     prims = primitive_rows(verts, prims, context.vertex_cache)
     prims = A.drop_invalid(prims, verts.valid)
     lap("vertex")
-    geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport, verts.projected)
-    lap("clip")
-    if geo.prims.shape[0] == 0:
+    if prims.shape[0] == 0:
         return
     if compiled_fs and kind == A.TRIANGLES:
-        nan_colors = fused.draw_triangles(module, geo.win.take(geo.prims, axis=0), geo.inv_w.take(geo.prims),
-                                          geo.prims, geo.varyings, uarr, state, fb, context.ops_codes(state, fb))
+        projected = verts.projected
+        if projected is not None:   # the compiled vertex stage projected them: the fused call clips what needs it
+            clipping = (verts.position, projected.inside, projected.all_inside, *context.clip_inputs(state))
+            win, inv_w, varyings = projected.win, projected.inv_w, verts.varyings
+        else:
+            geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
+            clipping, win, inv_w, varyings, prims = None, geo.win, geo.inv_w, geo.varyings, geo.prims
+            lap("clip")
+        nan_colors = fused.draw_triangles(module, win, inv_w, np.ascontiguousarray(prims, np.int64), varyings, uarr,
+                                          context.target_plan(state, fb), clipping)
         lap("fused")
         if nan_colors:
             raise program.fragment.nan_error(nan_colors)
+        return
+    geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport, verts.projected)
+    lap("clip")
+    if geo.prims.shape[0] == 0:
         return
     hinted = _with_discard_hint(state, program)
     # Bounded memory: primitives in chunks of at most FRAGMENT_BUDGET estimated fragments, each rasterized,

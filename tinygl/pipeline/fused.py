@@ -29,11 +29,12 @@ import numba
 import numpy as np
 
 from tinygl.core import enums as E
-from tinygl.core.targets import kernel_args
+from tinygl.core.targets import INFO_WIDTH
 from tinygl.pipeline import fused_types
 from tinygl.pipeline import quad_lod as Q
 from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
-from tinygl.pipeline.raster import _clip_rect, _tri_setup
+from tinygl.pipeline.clip import VIEW_PLANES
+from tinygl.pipeline.raster import _clip_rect
 
 # Bump when the generated header's form changes.
 _HEADER_VERSION = 1
@@ -388,27 +389,33 @@ def shade_rows(module: Any, values: np.ndarray, coord: np.ndarray, front: np.nda
     return colors, discard
 
 
-def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.ndarray, varyings: np.ndarray,
-                   uarr: np.ndarray, state: Any, target: Any, codes: np.ndarray) -> int:
-    """Rasterize, shade and store triangles in one pass (win (T, 3, 3), inv_w (T, 3), prims (T, 3) rows of the
-    varying table; codes = ops.ops_codes(state, target)); returns how many kept fragments had a NaN colour."""
-    win = np.ascontiguousarray(win, np.float64)
-    inv_w = np.ascontiguousarray(inv_w, np.float64)
-    clip = _clip_rect(state, target.width, target.height)
+def triangle_params(state: Any, target: Any) -> tuple[np.ndarray, np.ndarray]:
+    """What the fused draw_triangles takes of the state besides the ops codes: int64 [clip rectangle x0, y0, x1, y1
+    (raster._clip_rect), cull front, cull back, front is CCW, lower-edge fill rule, polygon offset on] and float64
+    [polygon offset factor, units]."""
     cull = bool(state.cull_face)
-    cull_front = cull and state.cull_face_mode in (E.FRONT, E.FRONT_AND_BACK)
-    cull_back = cull and state.cull_face_mode in (E.BACK, E.FRONT_AND_BACK)
-    front_ccw = state.front_face == E.CCW
-    X, Y, live, _ = _tri_setup(win, inv_w, clip, cull_front, cull_back, front_ccw)
-    w = max(int(target.width), 1)
-    span = (np.empty(w, np.int32), np.empty(w, np.int32), np.empty(w, np.uint16), np.empty(w, np.bool_),
-            np.empty((w, 4), np.float64), np.ones(1, np.bool_), np.empty((5, w), np.float64), np.empty(w, np.int64))
-    kernel_uarr = kernel_uniforms(uarr, w // 2 + 1)
-    nan_colors = int(module.draw_triangles(X, Y, live, win, inv_w, np.ascontiguousarray(prims, np.int64),
-                                           np.ascontiguousarray(varyings, np.float64), clip, front_ccw,
-                                           INCLUDE_LOWER_HORIZONTAL_EDGES, bool(state.polygon_offset_fill),
-                                           float(state.polygon_offset_factor), float(state.polygon_offset_units),
-                                           kernel_args(target), codes, kernel_uarr, *span))
+    params = np.concatenate((_clip_rect(state, target.width, target.height), np.array([
+        cull and state.cull_face_mode in (E.FRONT, E.FRONT_AND_BACK), cull and state.cull_face_mode in (E.BACK, E.FRONT_AND_BACK),
+        state.front_face == E.CCW, INCLUDE_LOWER_HORIZONTAL_EDGES, bool(state.polygon_offset_fill)], np.int64)))
+    return params, np.array([state.polygon_offset_factor, state.polygon_offset_units], np.float64)
+
+
+# What draw_triangles gets for ``clipping`` when there is nothing to clip (the kernel reads none of it then).
+_NO_CLIPPING = (np.zeros((0, 4)), np.zeros(0, np.bool_), True, VIEW_PLANES.astype(np.float32), (0.0,) * 10)
+
+
+def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.ndarray, varyings: np.ndarray,
+                   uarr: np.ndarray | tuple, plan: tuple, clipping: tuple | None = None) -> int:
+    """Clip, rasterize, shade and store triangles in one compiled call: prims (T, 3) are rows of the vertex tables
+    win (N, 3), inv_w (N,) and varyings (N, K); plan = (ops codes, triangle_params, core.targets.kernel_args of
+    the target); clipping = (position (N, 4) holding float32 values, inside (N,), all inside?, the viewport's
+    clip planes as float32, its kernel_params), or None when the triangles are clipped already. Returns how many
+    kept fragments had a NaN colour."""
+    codes, (params, offsets), target = plan
+    position, inside, all_inside, planes, view = _NO_CLIPPING if clipping is None else clipping
+    kernel_uarr = kernel_uniforms(uarr, int(target[4][INFO_WIDTH]) // 2 + 1)
+    nan_colors = int(module.draw_triangles(position, win, inv_w, inside, all_inside, varyings, prims, planes, view,
+                                           params, offsets, codes, *target, kernel_uarr))
     if module.textured_fragment:
         _lookup_errors(module, kernel_uarr[2])
     return nan_colors

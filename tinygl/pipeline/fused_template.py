@@ -14,11 +14,12 @@ path's bit for bit; it then shades each fragment and stores it (ops.store_fragme
 import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
-from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT
-from tinygl.pipeline.fixed import DEPTH_MAX, DEPTH_RESOLUTION, FIXED_ONE, SUBPIXEL_BITS
+from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT, INFO_WIDTH
+from tinygl.pipeline.fixed import DEPTH_MAX
 from tinygl.pipeline.ops import (OP_DEPTH_FUNC, OP_DEPTH_MASK, OP_DEPTH_TEST, OP_DITHER, OP_STENCIL_TEST,
                                  color_mask_565, direct_565, store_fragments, unblended_565)
-from tinygl.pipeline.raster import _bbox, _covers_on_edge, _row_run, _steps_inverse, _weight_planes, depth_passes
+from tinygl.pipeline.clip import clip_project_triangles
+from tinygl.pipeline.raster import _row_run, _tri_prelude, _tri_setup, depth_passes
 
 
 @njit(cache=CACHE)
@@ -65,9 +66,39 @@ def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
         discard[m] = kill
 
 
+@njit(cache=CACHE)
+def draw_triangles(position, win, inv_w, inside, all_inside, table, prims, planes, view, params, offsets, ops,
+                   color565, color8, depth, stencil, info, uarr):
+    """One draw's triangles, from the vertex table to the stored pixels, in one call: clipping (unless
+    ``all_inside``; position (N, 4) float32 values and inside (N,) are only read for it: clip.clip_project_triangles),
+    each triangle's window coordinates gathered from win (N, 3) and inv_w (N,) by its vertex rows prims (T, 3),
+    raster._tri_setup, then triangle_loop. ``params`` (fused.triangle_params): int64 [clip rectangle (4), cull
+    front, cull back, front is CCW, lower-edge rule, polygon offset on]; ``offsets`` [factor, units]; the target's
+    planes as core.targets.kernel_args gives them. Returns how many kept fragments had a NaN colour."""
+    if not all_inside:
+        win, inv_w, table, prims = clip_project_triangles(position, table, prims, inside, win, inv_w, planes, view)
+    count = prims.shape[0]
+    tri_win = np.empty((count, 3, 3))
+    tri_inv_w = np.empty((count, 3))
+    for t in range(count):
+        for k in range(3):
+            v = prims[t, k]
+            tri_win[t, k, 0], tri_win[t, k, 1], tri_win[t, k, 2] = win[v, 0], win[v, 1], win[v, 2]
+            tri_inv_w[t, k] = inv_w[v]
+    clip = params[0:4]
+    front_ccw = params[6] != 0
+    X, Y, live, _ = _tri_setup(tri_win, tri_inv_w, clip, params[4] != 0, params[5] != 0, front_ccw)
+    w = max(info[INFO_WIDTH], 1)
+    return triangle_loop(X, Y, live, tri_win, tri_inv_w, prims, table, clip, front_ccw, params[7] != 0,
+                         params[8] != 0, offsets[0], offsets[1], (color565, color8, depth, stencil, info), ops, uarr,
+                         np.empty(w, np.int32), np.empty(w, np.int32), np.empty(w, np.uint16), np.empty(w, np.bool_),
+                         np.empty((w, 4), np.float64), np.ones(1, np.bool_), np.empty((5, w), np.float64),
+                         np.empty(w, np.int64))
+
+
 @njit(cache=CACHE)  # not _nrt=False: it passes arrays to store_fragments, which counts references
-def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, offset_on, factor, units, target, ops,
-                   uarr, sx, sy, sd, sf, srgba, skeep, wq, wd):
+def triangle_loop(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, offset_on, factor, units, target, ops,
+                  uarr, sx, sy, sd, sf, srgba, skeep, wq, wd):
     """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),
     IW (T, 3); prims (T, 3) rows of the vertex varying table); returns how many kept fragments had a NaN colour.
 
@@ -102,35 +133,12 @@ def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, of
     for t in range(X.shape[0]):
         if not live[t]:
             continue
-        x0, x1, x2 = X[t, 0], X[t, 1], X[t, 2]
-        y0, y1, y2 = Y[t, 0], Y[t, 1], Y[t, 2]
-        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
-        front = (area > 0) == front_ccw
-        ix0, ix1, iy0, iy1 = _bbox(min(x0, x1, x2), max(x0, x1, x2), min(y0, y1, y2), max(y0, y1, y2), clip)
-        s = 1 if area > 0 else -1
-        dx0, dy0 = (x2 - x1) * s, (y2 - y1) * s
-        dx1, dy1 = (x0 - x2) * s, (y0 - y2) * s
-        dx2, dy2 = (x1 - x0) * s, (y1 - y0) * s
-        c0 = _covers_on_edge(dx0, dy0, lower)
-        c1 = _covers_on_edge(dx1, dy1, lower)
-        c2 = _covers_on_edge(dx2, dy2, lower)
-        px = ix0 << SUBPIXEL_BITS
-        g = _weight_planes(win, t, x0, x1, x2, y0, y1, y2)
-        z0, z1, z2 = win[t, 0, 2], win[t, 1, 2], win[t, 2, 2]
-        w0, w1, w2 = IW[t, 0], IW[t, 1], IW[t, 2]
+        front, iy0, iy1, edges, g, z0, z1, z2, w0, w1, w2, offset = _tri_prelude(
+            X, Y, win, IW, t, clip, front_ccw, lower, offset_on, factor, units)
         v0, v1, v2 = prims[t, 0], prims[t, 1], prims[t, 2]
-        offset = 0.0
-        if offset_on:
-            dzdx = g[0] * z0 + g[3] * z1 + g[6] * z2
-            dzdy = g[1] * z0 + g[4] * z1 + g[7] * z2
-            offset = factor * max(abs(dzdx), abs(dzdy)) + units * DEPTH_RESOLUTION
-        sx0, sx1, sx2 = dy0 * FIXED_ONE, dy1 * FIXED_ONE, dy2 * FIXED_ONE
-        rs = _steps_inverse(sx0, sx1, sx2)
-        nx = ix1 - ix0
         g0, g3, g6 = g[0], g[3], g[6]
         for iy in range(iy0, iy1):
-            lo, hi = _row_run(iy, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2,
-                              c0, c1, c2, sx0, sx1, sx2, rs)
+            lo, hi = _row_run(iy, *edges)
             if lo >= hi:
                 continue
             r0 = g[1] * iy + g[2]

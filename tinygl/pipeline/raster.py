@@ -325,6 +325,40 @@ def _weight_planes(win, t, x0, x1, x2, y0, y1, y2):
             -(fy1 - fy0) * ia, (fx1 - fx0) * ia, ((fy1 - fy0) * fx0 - (fx1 - fx0) * fy0) * ia)
 
 
+@njit(cache=True, inline="always")   # once per triangle, in both loops; inlined so it costs what the code did inline
+def _tri_prelude(X, Y, win, IW, t, clip, front_ccw, lower, offset_on, factor, units):
+    """Triangle t's per-triangle set-up, shared by _tri_kernel and the fused loop (fused_template.py):
+    (front, iy0, iy1, edges, g, z0, z1, z2, w0, w1, w2, offset). Its rows are [iy0, iy1) of its bounding box
+    clipped to clip; ``edges`` are what _row_run takes after the row (``_row_run(iy, *edges)``); g its weight
+    planes (_weight_planes); z, 1/w of its vertices and its polygon offset (0.0 unless ``offset_on``)."""
+    x0, x1, x2 = X[t, 0], X[t, 1], X[t, 2]
+    y0, y1, y2 = Y[t, 0], Y[t, 1], Y[t, 2]
+    area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+    front = (area > 0) == front_ccw
+    ix0, ix1, iy0, iy1 = _bbox(min(x0, x1, x2), max(x0, x1, x2), min(y0, y1, y2), max(y0, y1, y2), clip)
+    s = 1 if area > 0 else -1
+    # Edge k is opposite vertex k, oriented so the interior is on its left: E_k(v_k) = |area|.
+    dx0, dy0 = (x2 - x1) * s, (y2 - y1) * s
+    dx1, dy1 = (x0 - x2) * s, (y0 - y2) * s
+    dx2, dy2 = (x1 - x0) * s, (y1 - y0) * s
+    # Coverage test E_k + c_k > 0, with c_k = 1 on edges whose centres belong to the triangle.
+    c0 = _covers_on_edge(dx0, dy0, lower)
+    c1 = _covers_on_edge(dx1, dy1, lower)
+    c2 = _covers_on_edge(dx2, dy2, lower)
+    g = _weight_planes(win, t, x0, x1, x2, y0, y1, y2)
+    z0, z1, z2 = win[t, 0, 2], win[t, 1, 2], win[t, 2, 2]
+    w0, w1, w2 = IW[t, 0], IW[t, 1], IW[t, 2]
+    offset = 0.0
+    if offset_on:
+        dzdx = g[0] * z0 + g[3] * z1 + g[6] * z2
+        dzdy = g[1] * z0 + g[4] * z1 + g[7] * z2
+        offset = factor * max(abs(dzdx), abs(dzdy)) + units * DEPTH_RESOLUTION
+    sx0, sx1, sx2 = dy0 * FIXED_ONE, dy1 * FIXED_ONE, dy2 * FIXED_ONE
+    edges = (iy0, iy1, ix0, ix1 - ix0, ix0 << SUBPIXEL_BITS, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2,
+             c0, c1, c2, sx0, sx1, sx2, _steps_inverse(sx0, sx1, sx2))
+    return front, iy0, iy1, edges, g, z0, z1, z2, w0, w1, w2, offset
+
+
 @njit(cache=True)
 def _tri_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, units, early, func, write, dbuf,
                 q, t0, n, ox, oy, od, op, ob, oz, ow, off, oh):
@@ -341,42 +375,16 @@ def _tri_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, 
     for t in range(t0, T):
         if not live[t]:
             continue
-        x0, x1, x2 = X[t, 0], X[t, 1], X[t, 2]
-        y0, y1, y2 = Y[t, 0], Y[t, 1], Y[t, 2]
-        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
-        front = (area > 0) == front_ccw
-        ix0, ix1, iy0, iy1 = _bbox(min(x0, x1, x2), max(x0, x1, x2), min(y0, y1, y2), max(y0, y1, y2), clip)
-        s = 1 if area > 0 else -1
-        # Edge k is opposite vertex k, oriented so the interior is on its left: E_k(v_k) = |area|.
-        dx0, dy0 = (x2 - x1) * s, (y2 - y1) * s
-        dx1, dy1 = (x0 - x2) * s, (y0 - y2) * s
-        dx2, dy2 = (x1 - x0) * s, (y1 - y0) * s
-        # Coverage test E_k + c_k > 0, with c_k = 1 on edges whose centres belong to the triangle.
-        c0 = _covers_on_edge(dx0, dy0, lower)
-        c1 = _covers_on_edge(dx1, dy1, lower)
-        c2 = _covers_on_edge(dx2, dy2, lower)
-        px = ix0 << SUBPIXEL_BITS
-        g = _weight_planes(win, t, x0, x1, x2, y0, y1, y2)
-        z0, z1, z2 = win[t, 0, 2], win[t, 1, 2], win[t, 2, 2]
-        w0, w1, w2 = IW[t, 0], IW[t, 1], IW[t, 2]
-        offset = 0.0
-        if offset_on:
-            dzdx = g[0] * z0 + g[3] * z1 + g[6] * z2
-            dzdy = g[1] * z0 + g[4] * z1 + g[7] * z2
-            offset = factor * max(abs(dzdx), abs(dzdy)) + units * DEPTH_RESOLUTION
-        sx0, sx1, sx2 = dy0 * FIXED_ONE, dy1 * FIXED_ONE, dy2 * FIXED_ONE
-        rs = _steps_inverse(sx0, sx1, sx2)
-        nx = ix1 - ix0
+        front, iy0, iy1, edges, g, z0, z1, z2, w0, w1, w2, offset = _tri_prelude(
+            X, Y, win, IW, t, clip, front_ccw, lower, offset_on, factor, units)
         n_start = n
         # Bands of q rows (q = 2: 2x2 quads at even window x, y; q = 1: single pixels). A block is emitted when
         # one of its covered pixels may pass the early depth test; its other pixels are helpers.
         for by in range(iy0 - (iy0 & (q - 1)), iy1, q):
-            lo0, hi0 = _row_run(by, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2,
-                                c0, c1, c2, sx0, sx1, sx2, rs)
+            lo0, hi0 = _row_run(by, *edges)
             lo1, hi1 = lo0, lo0
             if q == 2:
-                lo1, hi1 = _row_run(by + 1, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1,
-                                    x2, y2, c0, c1, c2, sx0, sx1, sx2, rs)
+                lo1, hi1 = _row_run(by + 1, *edges)
             if hi0 <= lo0:
                 lo, hi = lo1, hi1
             elif hi1 <= lo1:
