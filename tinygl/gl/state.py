@@ -7,7 +7,6 @@ mutated), so later calls never change a past draw and an unchanged state costs n
 """
 from __future__ import annotations
 
-import copy
 import math
 import struct
 from typing import Any
@@ -51,8 +50,11 @@ _PLAIN = (int, bool)  # equal values of these types are the same value (no signe
 
 
 def snapshot(state: RenderState) -> RenderState:
-    """A copy of the fixed-function state for one pipeline call."""
-    return copy.copy(state)  # every field is immutable (ints, tuples, frozen StencilFace)
+    """A copy of the fixed-function state for one pipeline call (every field is immutable: ints, tuples, frozen
+    StencilFace, so copying the field dict is a full copy; a third of copy.copy's cost)."""
+    copied = object.__new__(RenderState)
+    copied.__dict__.update(state.__dict__)
+    return copied
 
 
 def same_value(a: Any, b: Any) -> bool:

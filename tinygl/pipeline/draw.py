@@ -41,7 +41,7 @@ class DrawContext:
 
     vertex_cache: VertexCache = field(default_factory=VertexCache)
     stage_times: dict[str, float] | None = None
-    # The fused path's last (state, target, its shape) and target_plan for them: reused while an equal state draws
+    # The fused path's last (state, target, its size, row order and colour bits) and target_plan for them: reused while an equal state draws
     # into the same target (comparing two states costs a twentieth of building the plan).
     last_ops: tuple | None = None
     # The last draw's (mode, read-only indices, N) and its (kind, prims): the same stream assembles once.
@@ -119,15 +119,17 @@ class DrawContext:
 
     def target_plan(self, state: RenderState, target: RenderTarget) -> tuple:
         """(ops.ops_codes(state, target), fused.triangle_params(state, target), core.targets.kernel_args(target)),
-        reused from the previous draw while an equal state draws into the same target with the same planes."""
-        planes = (target.color565, target.color8, target.depth, target.stencil)
-        shape = (target.width, target.height, target.has_depth, target.has_stencil, target.bits, target.flip_y)
+        reused from the previous draw while an equal state draws into the same target, with the same planes
+        (the very arrays), size, row order and colour bits."""
         last = self.last_ops
-        if (last is not None and last[1] is target and last[2] == shape and (last[0] is state or last[0] == state)
-                and all(a is b for a, b in zip(last[3][2], planes))):
-            return last[3]
+        if (last is not None and last[1] is target and (last[0] is state or last[0] == state)
+                and last[2] == (target.width, target.height, target.flip_y, target.bits)):
+            kargs = last[3][2]
+            if (kargs[0] is target.color565 and kargs[1] is target.color8 and kargs[2] is target.depth
+                    and kargs[3] is target.stencil):
+                return last[3]
         plan = (ops_codes(state, target), fused.triangle_params(state, target), kernel_args(target))
-        self.last_ops = (state, target, shape, plan)
+        self.last_ops = (state, target, (target.width, target.height, target.flip_y, target.bits), plan)
         return plan
 
 
@@ -185,7 +187,8 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     verts = run_vertex_stage(program, attributes, uniforms, n, context.vertex_cache,
                              (module, uarr) if compiled_vs else None, viewport)
     prims = primitive_rows(verts, prims, context.vertex_cache)
-    prims = A.drop_invalid(prims, verts.valid)
+    if not verts.all_valid:
+        prims = A.drop_invalid(prims, verts.valid)
     lap("vertex")
     if prims.shape[0] == 0:
         return

@@ -10,9 +10,11 @@ shader must keep to that too: nothing may depend on a vertex's position in the a
 """
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Callable
 
+import numba
 import numpy as np
 from numba import njit
 
@@ -26,6 +28,11 @@ if TYPE_CHECKING:
 DEDUP_MIN_VERTICES = 256
 # Shade the distinct vertices only when they are at most this fraction of all vertices.
 DEDUP_MAX_FRACTION = 0.75
+
+# np.errstate(over="ignore", invalid="ignore") where numba's kernels run as Python (NUMBA_DISABLE_JIT=1), else a
+# context that costs nothing: compiled kernels raise no floating-point warnings.
+_QUIET_UNDER_PYTHON = ((lambda: np.errstate(over="ignore", invalid="ignore")) if numba.config.DISABLE_JIT
+                       else contextlib.nullcontext)
 
 # A vertex whose clip coordinates exceed float32's range would be infinite in a GL implementation
 # (WebGL computes in float32); treating it as infinite also keeps every later product finite.
@@ -43,6 +50,7 @@ class Vertices:
     row: np.ndarray | None = None   # vertex id -> row of the tables above, when repeats were shaded once
     # Window coordinates, when the compiled vertex stage projected its vertices (position is float32 then).
     projected: Projection | None = None
+    all_valid: bool | None = None   # valid.all(), when the stage counted it (None: not known)
 
 
 def pack_varyings(layout: list[tuple[str, int]], varyings: dict[str, np.ndarray], n: int) -> np.ndarray:
@@ -234,10 +242,11 @@ def _compiled_vertices(module: Any, table: np.ndarray, uarr: np.ndarray | tuple,
     position, varyings = np.empty((n, 4)), np.empty((n, width))
     win, inv_w = np.empty((n, 3)), np.empty(n)
     inside, valid = np.empty(n, np.bool_), np.empty(n, np.bool_)
-    with np.errstate(over="ignore", invalid="ignore"):   # only under NUMBA_DISABLE_JIT: invalid vertices, unused
-        outside = module.vertex_stage(table, fused.kernel_uniforms(uarr), viewport.kernel_params(), MAX_CLIP_COORD, position, varyings,
-                                     win, inv_w, inside, valid)
-    return Vertices(position, varyings, None, valid, projected=Projection(win, inv_w, inside, outside == 0))
+    with _QUIET_UNDER_PYTHON():   # only as plain Python (NUMBA_DISABLE_JIT) are there warnings: invalid vertices, unused
+        outside, invalid = module.vertex_stage(table, fused.kernel_uniforms(uarr), viewport.kernel_params(),
+                                               MAX_CLIP_COORD, position, varyings, win, inv_w, inside, valid)
+    return Vertices(position, varyings, None, valid, projected=Projection(win, inv_w, inside, outside == 0),
+                    all_valid=invalid == 0)
 
 
 def primitive_rows(verts: Vertices, prims: np.ndarray, cache: VertexCache) -> np.ndarray:
