@@ -12,9 +12,10 @@ the process (``tinygl_cpu_ms``, steadier on a shared machine). ``ratio`` is comp
 ``ratio_batch`` batch tinygl / llvmpipe. ``stages`` are the compiled run's median ms per pipeline stage
 (DrawContext.stage_times); "api" is the rest of the frame (state, buffer upload, clear, uniforms).
 
-``--model`` instead sweeps the culled lit sphere (subdivision 3-7 at 240x240 and 480x320) and fits
-ms = fixed + per_triangle * triangles + per_fragment * fragments (least squares over the fastest frame
-of each point) for tinygl (compiled Gouraud) and llvmpipe.
+``--model`` instead sweeps the culled lit sphere (subdivision levels MODEL_LEVELS on the panel sizes
+MODEL_SIZES, 16x16 to 480x320) and fits ms = fixed + per_triangle * triangles + per_fragment * fragments
+(least squares over the fastest frame of each point) for tinygl (compiled Gouraud) and llvmpipe, with each
+coefficient's standard error and the residuals: a large residual says the frame time is not that plane.
 """
 from __future__ import annotations
 
@@ -119,12 +120,37 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
             "loadavg_1min": round(os.getloadavg()[0], 2)}
 
 
+# --model's sweep: the culled lit sphere at these subdivision levels on these panel sizes. The small panels pin the
+# fixed cost (few fragments: the fit's intercept is not an extrapolation from 30,000 fragments and more).
+MODEL_LEVELS = (2, 3, 4, 5, 6)
+MODEL_SIZES = ((16, 16), (120, 120), (240, 240), (480, 320))
+
+
+def _least_squares(rows: list[tuple[int, int, float]]) -> dict:
+    """ms = fixed + per_triangle * triangles + per_fragment * fragments over (triangles, fragments, ms) rows: the
+    coefficients with their standard errors, and the residuals (what the plane does not explain)."""
+    design = np.array([[1.0, t, f] for t, f, _ in rows])
+    ms = np.array([m for _, _, m in rows])
+    coef, *_ = np.linalg.lstsq(design, ms, rcond=None)
+    residual = ms - design @ coef
+    dof = max(len(rows) - 3, 1)
+    stderr = np.sqrt(np.diag(float(residual @ residual) / dof * np.linalg.inv(design.T @ design)))
+    return {"fixed_ms": round(coef[0], 4), "fixed_stderr_ms": round(stderr[0], 4),
+            "per_triangle_us": round(coef[1] * 1000.0, 4), "per_triangle_stderr_us": round(stderr[1] * 1000.0, 4),
+            "per_fragment_us": round(coef[2] * 1000.0, 5), "per_fragment_stderr_us": round(stderr[2] * 1000.0, 5),
+            "residual_rms_ms": round(float(np.sqrt(np.mean(residual ** 2))), 4),
+            "residual_max_rel": round(float(np.max(np.abs(residual) / ms)), 3),
+            "sweep": [{"triangles": t, "fragments": f, "ms": round(m, 3), "residual_ms": round(float(e), 3)}
+                      for (t, f, m), e in zip(rows, residual)]}
+
+
 def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
-    """Sweep the culled lit sphere (levels 3-7, two panel sizes) and fit ms per frame, triangle and fragment."""
-    rows = []
+    """Sweep the culled lit sphere (MODEL_LEVELS x MODEL_SIZES) and fit ms per frame, triangle and fragment (least
+    squares over the fastest frame of each point, frames of the two renderers alternating)."""
+    rows: dict[str, list[tuple[int, int, float]]] = {"tinygl": [], "llvmpipe": []}
     tiny = S.TinyglRenderer()
-    for width, height in ((240, 240), (480, 320)):
-        for level in range(3, 8):
+    for width, height in MODEL_SIZES:
+        for level in MODEL_LEVELS:
             scenes = [C.compiled_twin(S.sphere_scene("model", width, height, level, 3.0 * i, cull=True))
                       for i in range(frames + WARMUP)]
             t_ms, r_ms = [], []
@@ -137,17 +163,11 @@ def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
                         r_ms.append(r * 1000.0)
             covered = int((tiny.render(scenes[-1]) != 0).sum())   # culled convex sphere: one fragment per pixel
             # fastest frames: on a shared machine the medians mostly measure the other jobs
-            rows.append((4 * 4 ** level, covered, min(t_ms), min(r_ms) if r_ms else None))
-    design = np.array([[1.0, t, f] for t, f, _, _ in rows])
-    out = []
-    for renderer, column in (("tinygl", 2), ("llvmpipe", 3)):
-        if rows[0][column] is None:
-            continue
-        coef, *_ = np.linalg.lstsq(design, np.array([r[column] for r in rows]), rcond=None)
-        out.append({"model": renderer, "fixed_ms": round(coef[0], 4), "per_triangle_us": round(coef[1] * 1000.0, 4),
-                    "per_fragment_us": round(coef[2] * 1000.0, 5),
-                    "sweep": [{"triangles": r[0], "fragments": r[1], "ms": round(r[column], 3)} for r in rows]})
-    return out
+            rows["tinygl"].append((4 * 4 ** level, covered, min(t_ms)))
+            if r_ms:
+                rows["llvmpipe"].append((4 * 4 ** level, covered, min(r_ms)))
+    return [{"model": renderer, **_least_squares(points), "frames_per_point": frames,
+             "loadavg_1min": round(os.getloadavg()[0], 2)} for renderer, points in rows.items() if points]
 
 
 def main(argv: list[str] | None = None) -> None:

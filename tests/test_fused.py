@@ -95,24 +95,18 @@ def test_batch_contract_calls_run_the_compiled_functions() -> None:
     assert varyings["fColor"][:, 3].tolist() == [1.0, 1.0] and (varyings["fColor"][:, :3] > 0.2).all()
 
 
-_SUBPROCESS = """
-import sys, zlib
-sys.path[:0] = ["tests"]
-from reference import scenes as S, compiled_scenes as C
-r = S.TinyglRenderer()
-crcs = [zlib.crc32(r.render(s).tobytes()) for s in (
-    S.sphere_scene("a", 32, 32, 1, 30.0, C.LIT_COMPILED, cull=True), S.sphere_scene("b", 32, 32, 1, 60.0, C.PHONG_COMPILED),
-    C.compiled_twin(S.discard_scene()))]
-print(crcs)
-"""
-
-
-def test_same_frames_with_numba_disabled() -> None:
-    def run(disable: str) -> str:
-        env = {**os.environ, "NUMBA_DISABLE_JIT": disable}
-        return subprocess.run([sys.executable, "-c", _SUBPROCESS], env=env, cwd=Path(__file__).resolve().parent.parent,
-                              capture_output=True, text=True, check=True).stdout
-    assert run("1") == run("0")
+def _frame_crcs() -> list[int]:
+    """CRC-32s of small frames through the fused loop: both lit spheres, culled and not, discard, and the cube at two
+    angles where its corners leave the clip volume (clipping inside the fused call)."""
+    import zlib
+    r = S.TinyglRenderer()
+    discard = S.Scene("discard", 40, 32, [S.Clear(S.BLACK), S.win_draw([(1.5, 0.75), (38.0, 5.5), (17.25, 31.5)],
+                                                                       (0.3, 0.9, 0.5, 1), shaders=S.DISCARD,
+                                                                       width=40, height=32)])
+    return [zlib.crc32(r.render(s).tobytes()) for s in (
+        S.sphere_scene("a", 32, 32, 1, 30.0, C.LIT_COMPILED, cull=True), S.sphere_scene("b", 32, 32, 1, 60.0, C.PHONG_COMPILED),
+        C.compiled_twin(discard), C.compiled_twin(S.cube_scene("c", 16, 16, 33.0)),
+        C.compiled_twin(S.cube_scene("d", 16, 16, 60.0)))]
 
 
 @compiled_vertex_shader(attributes={"vPosition": "vec4"})
@@ -125,7 +119,8 @@ def _gasket_fs(v, u, b):
     return (1.0, 0.0, 0.0, 1.0)
 
 
-def test_the_docs_compiled_gasket_draws_the_batch_gasket() -> None:
+def _gasket_frames() -> tuple[list, list]:
+    """The docs' compiled gasket and the batch one (book.uniform_color), as lists of pixel rows."""
     from tinygl.shaders import book
 
     def frame(vs, fs):
@@ -133,9 +128,8 @@ def test_the_docs_compiled_gasket_draws_the_batch_gasket() -> None:
         fb = Framebuffer(24, 20)
         D.draw(Program(vs, fs), {"vPosition": pos}, {"fColor": np.array([1.0, 0.0, 0.0, 1.0])}, E.TRIANGLE_STRIP,
                np.arange(4), RenderState(viewport=(0, 0, 24, 20)), fb)
-        return fb.color
-    batch = frame(book.uniform_color.vertex, book.uniform_color.fragment)
-    assert (batch == 0xF800).sum() > 100 and np.array_equal(frame(_gasket_vs, _gasket_fs), batch)
+        return fb.color.tolist()
+    return frame(_gasket_vs, _gasket_fs), frame(book.uniform_color.vertex, book.uniform_color.fragment)
 
 
 @compiled_vertex_shader(attributes={"vPosition": "vec4"}, varyings={"p": "vec2"})
@@ -148,23 +142,55 @@ def _slope_fs(v, u, b):
     return (b.dFdx.p[0] * 6.4, b.dFdy.p[1] * 3.2, abs(b.dFdx.p[1]) + abs(b.dFdy.p[0]), 1.0)
 
 
-def test_derivatives_are_the_quad_differences_of_the_varyings() -> None:
-    """NDC x across a 32-pixel viewport changes by 2/32 per pixel, y by 2/16 over 16 rows: r = g = 0.4."""
+def _derivative_frame() -> list:
+    """A triangle covering a 32x16 panel, coloured by the derivatives of NDC x, y (_slope_fs)."""
     fb = Framebuffer(32, 16)
     pos = np.array([[-1, -1, 0, 1], [3, -1, 0, 1], [-1, 3, 0, 1]], np.float64)   # covers the whole panel
     D.draw(Program(_ndc_vs, _slope_fs), {"vPosition": pos}, {}, E.TRIANGLES, np.arange(3),
            RenderState(viewport=(0, 0, 32, 16), dither=False), fb)
+    return fb.color.tolist()
+
+
+def _python_results() -> dict:
+    """What the checks below compute, as JSON (the subprocess's output)."""
+    return {"crcs": _frame_crcs(), "gasket": _gasket_frames(), "derivatives": _derivative_frame()}
+
+
+@pytest.fixture(scope="module")
+def as_python() -> dict:
+    """_python_results() with NUMBA_DISABLE_JIT=1: every kernel, the fused loop included, runs as plain Python.
+    One subprocess for the checks below; the docs' gasket and the derivative shader run only here (as Python their
+    frames cost no compilation; the NaN test compiles the same kind of program as the gasket, records without
+    fields, and the loop's derivative code is the one the compiled texture shaders use)."""
+    import json
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    script = "import json, sys; sys.path[:0] = ['tests']; import test_fused; print(json.dumps(test_fused._python_results()))"
+    out = subprocess.run([sys.executable, "-c", script], env=env, cwd=Path(__file__).resolve().parent.parent,
+                         capture_output=True, text=True, check=True).stdout
+    return json.loads(out.splitlines()[-1])
+
+
+def test_same_frames_with_numba_disabled(as_python: dict) -> None:
+    assert as_python["crcs"] == _frame_crcs()
+
+
+def test_the_docs_compiled_gasket_draws_the_batch_gasket(as_python: dict) -> None:
+    compiled, batch = (np.array(f) for f in as_python["gasket"])
+    assert (batch == 0xF800).sum() > 100 and np.array_equal(compiled, batch)
+
+
+def test_derivatives_are_the_quad_differences_of_the_varyings(as_python: dict) -> None:
+    """NDC x across a 32-pixel viewport changes by 2/32 per pixel, y by 2/16 over 16 rows: r = g = 0.4."""
     r8 = g8 = 102                                                  # round(0.4 * 255)
     expected = (((r8 * 31 + 127) // 255) << 11) | (((g8 * 63 + 127) // 255) << 5)
-    assert (fb.color == expected).all()
+    assert (np.array(as_python["derivatives"]) == expected).all()
 
 
 @pytest.mark.parametrize("mask", [(True, True, True, True), (True, False, True, True)])
 def test_direct_stores_dither_and_mask_as_the_batch_path(mask: tuple) -> None:
     """The fused loop's direct 565 stores (no stencil, no blending) with dithering and a colour mask, which the
-    conformance scenes leave off: the batch path's frame and depth plane bit for bit."""
-    from tinygl.shaders import book, book_compiled
-
+    conformance scenes leave off: the batch path's frame and depth plane bit for bit (with the colour twin the
+    conformance scenes compiled already)."""
     pos = np.array([[-0.9, -0.8, 0.2, 1], [0.85, -0.7, -0.3, 1], [-0.6, 0.9, 0.5, 1], [0.7, 0.8, 0.1, 1]], np.float64)
     col = np.array([[1.0, 0.2, 0.0, 1], [0.1, 0.9, 0.3, 1], [0.0, 0.4, 1.0, 1], [0.6, 0.6, 0.6, 1]], np.float64)
 
@@ -172,10 +198,10 @@ def test_direct_stores_dither_and_mask_as_the_batch_path(mask: tuple) -> None:
         fb = Framebuffer(27, 21)
         fb.color[...] = 0x39E7
         state = RenderState(viewport=(0, 0, 27, 21), dither=dither, depth_test=True, color_mask=mask)
-        D.draw(Program(pair.vertex, pair.fragment), {"vPosition": pos, "vColor": col}, {}, E.TRIANGLE_STRIP,
-               np.arange(4), state, fb)
+        D.draw(Program(pair.vertex, pair.fragment), {"vPosition": pos, "vColor": col},
+               {"mvp": np.eye(4), "pointSize": 1.0}, E.TRIANGLE_STRIP, np.arange(4), state, fb)
         return fb.color.copy(), fb.depth.copy()
-    batch = frame(book.color_passthrough, True)
-    assert np.array_equal(batch[0], frame(book_compiled.color_passthrough, True)[0])
-    assert np.array_equal(batch[1], frame(book_compiled.color_passthrough, True)[1])
-    assert not np.array_equal(batch[0], frame(book_compiled.color_passthrough, False)[0])  # dithering shows
+    batch = frame(S.COLOR, True)
+    compiled = frame(C.COLOR_COMPILED, True)
+    assert np.array_equal(batch[0], compiled[0]) and np.array_equal(batch[1], compiled[1])
+    assert not np.array_equal(batch[0], frame(C.COLOR_COMPILED, False)[0])  # dithering shows
