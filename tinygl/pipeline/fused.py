@@ -16,6 +16,7 @@ detail (the header then wraps the fragment shader in ``fragment_main``, which ru
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib.util
 import inspect
@@ -45,6 +46,10 @@ _VERTEX_TEMPLATE = Path(__file__).resolve().parent / "vertex_template.py"   # th
 _DEPENDENCIES = ("pipeline/raster.py", "pipeline/ops.py", "pipeline/fixed.py", "pipeline/clip.py", "core/targets.py",
                  "shaders/scalar.py", "shaders/libm.py", "pipeline/fused_types.py", "shaders/scalar_texture.py",
                  "pipeline/sampler.py", "pipeline/quad_lod.py")
+# np.errstate(over="ignore", invalid="ignore") where numba's kernels run as Python (NUMBA_DISABLE_JIT=1), else a
+# context that costs nothing: compiled kernels raise no floating-point warnings.
+quiet_under_python = ((lambda: np.errstate(over="ignore", invalid="ignore")) if numba.config.DISABLE_JIT
+                      else contextlib.nullcontext)
 # Components of the per-vertex types (attributes and varyings).
 _WIDTHS = {"float": 1, "vec2": 2, "vec3": 3, "vec4": 4}
 
@@ -414,8 +419,9 @@ def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.nd
     codes, (params, offsets), target = plan
     position, inside, all_inside, planes, view = _NO_CLIPPING if clipping is None else clipping
     kernel_uarr = kernel_uniforms(uarr, int(target[4][INFO_WIDTH]) // 2 + 1)
-    nan_colors = int(module.draw_triangles(position, win, inv_w, inside, all_inside, varyings, prims, planes, view,
-                                           params, offsets, codes, *target, kernel_uarr))
+    with quiet_under_python():   # clipping: float32 overflow drops a triangle, as in Mesa
+        nan_colors = int(module.draw_triangles(position, win, inv_w, inside, all_inside, varyings, prims, planes,
+                                               view, params, offsets, codes, *target, kernel_uarr))
     if module.textured_fragment:
         _lookup_errors(module, kernel_uarr[2])
     return nan_colors

@@ -10,11 +10,9 @@ shader must keep to that too: nothing may depend on a vertex's position in the a
 """
 from __future__ import annotations
 
-import contextlib
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Callable
 
-import numba
 import numpy as np
 from numba import njit
 
@@ -28,11 +26,6 @@ if TYPE_CHECKING:
 DEDUP_MIN_VERTICES = 256
 # Shade the distinct vertices only when they are at most this fraction of all vertices.
 DEDUP_MAX_FRACTION = 0.75
-
-# np.errstate(over="ignore", invalid="ignore") where numba's kernels run as Python (NUMBA_DISABLE_JIT=1), else a
-# context that costs nothing: compiled kernels raise no floating-point warnings.
-_QUIET_UNDER_PYTHON = ((lambda: np.errstate(over="ignore", invalid="ignore")) if numba.config.DISABLE_JIT
-                       else contextlib.nullcontext)
 
 # A vertex whose clip coordinates exceed float32's range would be infinite in a GL implementation
 # (WebGL computes in float32); treating it as infinite also keeps every later product finite.
@@ -242,7 +235,7 @@ def _compiled_vertices(module: Any, table: np.ndarray, uarr: np.ndarray | tuple,
     position, varyings = np.empty((n, 4)), np.empty((n, width))
     win, inv_w = np.empty((n, 3)), np.empty(n)
     inside, valid = np.empty(n, np.bool_), np.empty(n, np.bool_)
-    with _QUIET_UNDER_PYTHON():   # only as plain Python (NUMBA_DISABLE_JIT) are there warnings: invalid vertices, unused
+    with fused.quiet_under_python():   # invalid vertices overflow float32; they are unused
         outside, invalid = module.vertex_stage(table, fused.kernel_uniforms(uarr), viewport.kernel_params(),
                                                MAX_CLIP_COORD, position, varyings, win, inv_w, inside, valid)
     return Vertices(position, varyings, None, valid, projected=Projection(win, inv_w, inside, outside == 0),
