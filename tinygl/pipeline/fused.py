@@ -34,7 +34,7 @@ from tinygl.core.targets import INFO_WIDTH
 from tinygl.pipeline import fused_types
 from tinygl.pipeline import quad_lod as Q
 from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
-from tinygl.pipeline.clip import VIEW_PLANES
+from tinygl.pipeline.clip import clip_project_triangles
 from tinygl.pipeline.raster import _clip_rect
 
 # Bump when the generated header's form changes.
@@ -405,23 +405,31 @@ def triangle_params(state: Any, target: Any) -> tuple[np.ndarray, np.ndarray]:
     return params, np.array([state.polygon_offset_factor, state.polygon_offset_units], np.float64)
 
 
-# What draw_triangles gets for ``clipping`` when there is nothing to clip (the kernel reads none of it then).
-_NO_CLIPPING = (np.zeros((0, 4)), np.zeros(0, np.bool_), True, VIEW_PLANES.astype(np.float32), (0.0,) * 10)
+def _read_only(prims: np.ndarray) -> np.ndarray:
+    """A read-only view of prims: numba compiles a kernel once per writability of its arguments, and the draw's
+    primitives come either way (an assembled view of the context's read-only stream, or a new array)."""
+    view = prims.view()
+    view.flags.writeable = False
+    return view
 
 
 def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.ndarray, varyings: np.ndarray,
                    uarr: np.ndarray | tuple, plan: tuple, clipping: tuple | None = None) -> int:
-    """Clip, rasterize, shade and store triangles in one compiled call: prims (T, 3) are rows of the vertex tables
-    win (N, 3), inv_w (N,) and varyings (N, K); plan = (ops codes, triangle_params, core.targets.kernel_args of
-    the target); clipping = (position (N, 4) holding float32 values, inside (N,), all inside?, the viewport's
-    clip planes as float32, its kernel_params), or None when the triangles are clipped already. Returns how many
-    kept fragments had a NaN colour."""
+    """Clip, rasterize, shade and store triangles: prims (T, 3) are rows of the vertex tables win (N, 3), inv_w (N,)
+    and varyings (N, K); plan = (ops codes, triangle_params, core.targets.kernel_args of the target); clipping =
+    (position (N, 4) holding float32 values, inside (N,), all inside?, the viewport's clip planes as float32, its
+    kernel_params), or None when the triangles are clipped already. Clipping is clip.clip_project_triangles, compiled
+    once for every program (in the program's module it would cost each program seconds of compilation); the rest
+    is the module's draw_triangles, one call. Returns how many kept fragments had a NaN colour."""
     codes, (params, offsets), target = plan
-    position, inside, all_inside, planes, view = _NO_CLIPPING if clipping is None else clipping
     kernel_uarr = kernel_uniforms(uarr, int(target[4][INFO_WIDTH]) // 2 + 1)
     with quiet_under_python():   # clipping: float32 overflow drops a triangle, as in Mesa
-        nan_colors = int(module.draw_triangles(position, win, inv_w, inside, all_inside, varyings, prims, planes,
-                                               view, params, offsets, codes, *target, kernel_uarr))
+        if clipping is not None and not clipping[2]:
+            position, inside, _, planes, view = clipping
+            win, inv_w, varyings, prims = clip_project_triangles(position, varyings, _read_only(prims), inside, win,
+                                                                 inv_w, planes, view)
+        nan_colors = int(module.draw_triangles(win, inv_w, varyings, _read_only(prims), params, offsets, codes,
+                                               *target, kernel_uarr))
     if module.textured_fragment:
         _lookup_errors(module, kernel_uarr[2])
     return nan_colors

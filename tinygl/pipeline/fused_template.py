@@ -18,7 +18,6 @@ from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT, INFO_WIDTH
 from tinygl.pipeline.fixed import DEPTH_MAX
 from tinygl.pipeline.ops import (OP_DEPTH_FUNC, OP_DEPTH_MASK, OP_DEPTH_TEST, OP_DITHER, OP_STENCIL_TEST,
                                  color_mask_565, direct_565, store_fragments, unblended_565)
-from tinygl.pipeline.clip import clip_project_triangles
 from tinygl.pipeline.raster import _row_run, _tri_prelude, _tri_setup, depth_passes
 
 
@@ -67,16 +66,12 @@ def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
 
 
 @njit(cache=CACHE)
-def draw_triangles(position, win, inv_w, inside, all_inside, table, prims, planes, view, params, offsets, ops,
-                   color565, color8, depth, stencil, info, uarr):
-    """One draw's triangles, from the vertex table to the stored pixels, in one call: clipping (unless
-    ``all_inside``; position (N, 4) float32 values and inside (N,) are only read for it: clip.clip_project_triangles),
-    each triangle's window coordinates gathered from win (N, 3) and inv_w (N,) by its vertex rows prims (T, 3),
-    raster._tri_setup, then triangle_loop. ``params`` (fused.triangle_params): int64 [clip rectangle (4), cull
-    front, cull back, front is CCW, lower-edge rule, polygon offset on]; ``offsets`` [factor, units]; the target's
-    planes as core.targets.kernel_args gives them. Returns how many kept fragments had a NaN colour."""
-    if not all_inside:
-        win, inv_w, table, prims = clip_project_triangles(position, table, prims, inside, win, inv_w, planes, view)
+def draw_triangles(win, inv_w, table, prims, params, offsets, ops, color565, color8, depth, stencil, info, uarr):
+    """One draw's (clipped) triangles, from the vertex table to the stored pixels, in one call: each triangle's
+    window coordinates gathered from win (N, 3) and inv_w (N,) by its vertex rows prims (T, 3), raster._tri_setup,
+    then triangle_loop. ``params`` (fused.triangle_params): int64 [clip rectangle (4), cull front, cull back, front
+    is CCW, lower-edge rule, polygon offset on]; ``offsets`` [factor, units]; the target's planes as
+    core.targets.kernel_args gives them. Returns how many kept fragments had a NaN colour."""
     count = prims.shape[0]
     tri_win = np.empty((count, 3, 3))
     tri_inv_w = np.empty((count, 3))
