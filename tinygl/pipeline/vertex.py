@@ -43,6 +43,7 @@ class Vertices:
     row: np.ndarray | None = None   # vertex id -> row of the tables above, when repeats were shaded once
     # Window coordinates, when the compiled vertex stage projected its vertices (position is float32 then).
     projected: Projection | None = None
+    all_valid: bool | None = None   # valid.all(), when the stage counted it (None: not known)
 
 
 def pack_varyings(layout: list[tuple[str, int]], varyings: dict[str, np.ndarray], n: int) -> np.ndarray:
@@ -234,10 +235,11 @@ def _compiled_vertices(module: Any, table: np.ndarray, uarr: np.ndarray | tuple,
     position, varyings = np.empty((n, 4)), np.empty((n, width))
     win, inv_w = np.empty((n, 3)), np.empty(n)
     inside, valid = np.empty(n, np.bool_), np.empty(n, np.bool_)
-    with np.errstate(over="ignore", invalid="ignore"):   # only under NUMBA_DISABLE_JIT: invalid vertices, unused
-        outside = module.vertex_stage(table, fused.kernel_uniforms(uarr), viewport.kernel_params(), MAX_CLIP_COORD, position, varyings,
-                                     win, inv_w, inside, valid)
-    return Vertices(position, varyings, None, valid, projected=Projection(win, inv_w, inside, outside == 0))
+    with fused.quiet_under_python():   # invalid vertices overflow float32; they are unused
+        outside, invalid = module.vertex_stage(table, fused.kernel_uniforms(uarr), viewport.kernel_params(),
+                                               MAX_CLIP_COORD, position, varyings, win, inv_w, inside, valid)
+    return Vertices(position, varyings, None, valid, projected=Projection(win, inv_w, inside, outside == 0),
+                    all_valid=invalid == 0)
 
 
 def primitive_rows(verts: Vertices, prims: np.ndarray, cache: VertexCache) -> np.ndarray:
