@@ -28,7 +28,7 @@ from tinygl.pipeline import draw as D
 from tinygl.pipeline import sampler as SM
 from tinygl.shaders import glsl
 from tinygl.shaders.compiled import compiled_fragment_shader, compiled_vertex_shader
-from tinygl.shaders.scalar import mul, texture2D, texture2DLod
+from tinygl.shaders.scalar import mul, texture2D, texture2DLod, textureCube
 
 TWINS = {name: twin for name, twin in ((n, CT.compiled_twin(s)) for n, s in SCENES.items()) if twin is not None}
 
@@ -104,18 +104,18 @@ def test_vertex_shader_lookups_match_the_batch_form(ref: llvmpipe.Llvmpipe, tiny
 
 # -- misuse ---------------------------------------------------------------------------------------------------
 
-@compiled_fragment_shader(varyings={"fTex": "vec4"}, uniforms={"tex": "sampler2D"})
-def _dependent_fs(v, u, b):
-    c = texture2D(u.tex, (v.fTex[0], v.fTex[1]))
-    return texture2D(u.tex, (c[0] * 3.0 + v.fTex[0], c[1]))   # a coordinate from an earlier lookup
+@compiled_fragment_shader(varyings={"fTex": "vec4"}, uniforms={"tex": "sampler2D", "misuse": "int"})
+def _misuse_fs(v, u, b):
+    """One program for every misuse (a uniform picks it), so the tests below compile one fused loop, not three."""
+    if u.misuse == 0:   # a dependent read: a coordinate from an earlier lookup
+        c = texture2D(u.tex, (v.fTex[0], v.fTex[1]))
+        return texture2D(u.tex, (c[0] * 3.0 + v.fTex[0], c[1]))
+    if u.misuse == 1:   # texture2DLod, a vertex-shader function
+        return texture2DLod(u.tex, (v.fTex[0], v.fTex[1]), 0.0)
+    return textureCube(u.tex, (v.fTex[0], v.fTex[1], 1.0))   # a cube lookup on a sampler2D
 
 
-@compiled_fragment_shader(varyings={"fTex": "vec4"}, uniforms={"tex": "sampler2D"})
-def _lod_in_fragment_fs(v, u, b):
-    return texture2DLod(u.tex, (v.fTex[0], v.fTex[1]), 0.0)
-
-
-def _draw_floor(fragment) -> None:
+def _draw_floor(misuse: int) -> None:
     scene = SCENES["tex_min_linear_mipmap_linear"]
     draw = scene.steps[1]
     spec = draw.uniforms["tex"]
@@ -123,40 +123,38 @@ def _draw_floor(fragment) -> None:
                                      SM.REPEAT, SM.REPEAT)
     fb = Framebuffer(S.W, S.H)
     attrs = {k: np.asarray(v, np.float64) for k, v in draw.attributes.items()}
-    D.draw(Program(CT.tex_vs, fragment), attrs,
-           {"mvp": draw.uniforms["mvp"], "tex": SM.BoundTexture(0, False, texels, levels, params)}, E.TRIANGLES,
-           draw.indices.astype(np.int64), RenderState(viewport=(0, 0, S.W, S.H)), fb)
+    D.draw(Program(CT.tex_vs, _misuse_fs), attrs,
+           {"mvp": draw.uniforms["mvp"], "tex": SM.BoundTexture(0, False, texels, levels, params), "misuse": misuse},
+           E.TRIANGLES, draw.indices.astype(np.int64), RenderState(viewport=(0, 0, S.W, S.H)), fb)
 
 
 def test_a_dependent_read_is_a_clear_error() -> None:
     with pytest.raises(ValueError, match="depend on an earlier lookup"):
-        _draw_floor(_dependent_fs)
+        _draw_floor(0)
 
 
 def test_texture2d_lod_in_a_fragment_shader_is_an_error() -> None:
     with pytest.raises(ValueError, match="vertex-shader function"):
-        _draw_floor(_lod_in_fragment_fs)
+        _draw_floor(1)
 
 
 def test_a_cube_lookup_on_a_sampler2d_is_an_error() -> None:
-    from tinygl.shaders.scalar import textureCube
-
-    @compiled_fragment_shader(varyings={"fTex": "vec4"}, uniforms={"tex": "sampler2D"})
-    def wrong_fs(v, u, b):
-        return textureCube(u.tex, (v.fTex[0], v.fTex[1], 1.0))
     with pytest.raises(TypeError, match="samplerCube"):
-        _draw_floor(wrong_fs)
+        _draw_floor(2)
 
 
-_SUBPROCESS = """
+# The two scenes at a quarter of the panel's pixels: CPython runs the compiled loop per fragment there.
+_NO_JIT_SCENES, _NO_JIT_SIZE = ("tex_levels_linear_mipmap_linear", "cube_linear_mipmap_linear_spun"), (80, 64)
+_SUBPROCESS = f"""
 import sys, zlib
+from dataclasses import replace
 sys.path[:0] = ["tests"]
 from reference import scenes as S
 from reference import compiled_textures as CT
 import test_conformance_textures as T
 r = S.TinyglRenderer()
-print([zlib.crc32(r.render(CT.compiled_twin(T.SCENES[n])).tobytes()) for n in ("tex_levels_linear_mipmap_linear",
-                                                                               "cube_linear_mipmap_linear_spun")])
+print([zlib.crc32(r.render(replace(CT.compiled_twin(T.SCENES[n]), width={_NO_JIT_SIZE[0]}, height={_NO_JIT_SIZE[1]}))
+                  .tobytes()) for n in {_NO_JIT_SCENES!r}])
 """
 
 
@@ -164,9 +162,9 @@ def test_same_textured_frames_with_numba_disabled(tiny: S.TinyglRenderer) -> Non
     env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
     out = subprocess.run([sys.executable, "-c", _SUBPROCESS], env=env, cwd=Path(__file__).resolve().parent.parent,
                          capture_output=True, text=True, check=True).stdout
-    expected = [zlib.crc32(tiny.render(SCENES[n]).tobytes()) for n in ("tex_levels_linear_mipmap_linear",
-                                                                       "cube_linear_mipmap_linear_spun")]
-    assert out.strip() == str(expected)
+    frames = [tiny.render(replace(SCENES[n], width=_NO_JIT_SIZE[0], height=_NO_JIT_SIZE[1])) for n in _NO_JIT_SCENES]
+    assert all(len(np.unique(f)) > 20 for f in frames)   # the batch form's frames: textured, minified
+    assert out.strip() == str([zlib.crc32(f.tobytes()) for f in frames])
 
 
 # -- the book's textured pairs (tinygl.shaders.book / book_compiled): the 7.5 cube and the 7.8 reflection map --

@@ -361,20 +361,22 @@ print(hex(tinygl.frame_crc32(fb)), int((fb != 0xFFFF).sum()))
 
 
 def test_textured_frames_are_the_same_bits_with_numba_jit_disabled():
-    """Multitextured, mipmapped, two units: the sampler run by CPython gives the compiled sampler's frame."""
+    """Multitextured, mipmapped, two units: the sampler run by CPython gives the compiled sampler's frame (the
+    compiled one drawn here, the CPython one in a subprocess)."""
+    import contextlib
+    import io
     import os
     import subprocess
     import sys
 
-    out = []
-    for jit_off in ("0", "1"):
-        env = dict(os.environ, NUMBA_DISABLE_JIT=jit_off)
-        res = subprocess.run([sys.executable, "-c", TEXTURED_FRAME], env=env, capture_output=True, text=True,
-                             timeout=600)
-        assert res.returncode == 0, res.stderr
-        out.append(res.stdout.split())
-    assert out[0] == out[1]
-    assert int(out[0][1]) > 300  # the cube covers part of the panel
+    env = dict(os.environ, NUMBA_DISABLE_JIT="1")
+    res = subprocess.run([sys.executable, "-c", TEXTURED_FRAME], env=env, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    here = io.StringIO()
+    with contextlib.redirect_stdout(here):
+        exec(TEXTURED_FRAME, {})
+    assert res.stdout.split() == here.getvalue().split()
+    assert int(here.getvalue().split()[1]) > 300  # the cube covers part of the panel
 
 
 def test_vertex_shader_texture_fetch_through_a_draw(gl):

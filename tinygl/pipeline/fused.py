@@ -36,7 +36,7 @@ from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
 from tinygl.pipeline.raster import _clip_rect, _tri_setup
 
 # Bump when the generated header's form changes.
-_HEADER_VERSION = 1
+_HEADER_VERSION = 2
 _MODULES: dict[tuple, Any] = {}
 _TEMPLATE = Path(__file__).resolve().parent / "fused_template.py"
 _VERTEX_TEMPLATE = Path(__file__).resolve().parent / "vertex_template.py"   # the compiled vertex stage
@@ -136,21 +136,27 @@ def _tuple_class(name: str, fields: list[str]) -> str:
 
 
 def _uniform_unpacker(fn_name: str, cls: str, names: list[str], layout: dict[str, tuple[int, Any]],
-                      ctx: int = 2) -> str:
+                      ctx: int = 2, recording: bool = False) -> str:
     """``fn_name(uarr)``: the named tuple of a shader's uniforms; with samplers in the program, uarr is the tuple
-    of ``kernel_uniforms`` and each sampler a Sampler over its texture and the ctx at ``uarr[ctx]``."""
+    of ``kernel_uniforms`` and each sampler a Sampler over its texture and the ctx at ``uarr[ctx]``. With
+    ``recording`` (a fragment shader's), the pair (uniforms, the same with recording samplers: quad_lod)."""
     samplers = _samplers(layout)
     if not samplers:
         args = ", ".join(_uniform_expr(*layout[n]) for n in names)
         return f"@njit(cache=CACHE)\ndef {fn_name}(u):\n    return {cls}({args})\n\n"
-    exprs = []
-    for n in names:
-        offset, gtype = layout[n]
-        j = samplers.index(n) if n in samplers else -1
-        exprs.append(_uniform_expr(offset, gtype, f"Sampler(uarr[1][{j}][0], uarr[1][{j}][1], uarr[1][{j}][2], "
-                                                  f"{gtype.name == 'samplerCube'}, uarr[{ctx}], uarr[3])"))
-    return (f"@njit(cache=CACHE)\ndef {fn_name}(uarr):\n    u = uarr[0]\n"
-            f"    return {cls}({', '.join(exprs)})\n\n")
+
+    def unpacked(recorder: str) -> str:
+        exprs = []
+        for n in names:
+            offset, gtype = layout[n]
+            j = samplers.index(n) if n in samplers else -1
+            exprs.append(_uniform_expr(offset, gtype, f"Sampler(uarr[1][{j}][0], uarr[1][{j}][1], uarr[1][{j}][2], "
+                                                      f"{gtype.name == 'samplerCube'}, uarr[{ctx}], uarr[3], "
+                                                      f"{recorder})"))
+        return f"{cls}({', '.join(exprs)})"
+    value = f"({unpacked('None')}, {unpacked('0')})" if recording else unpacked("None")
+    deco = "@njit(cache=CACHE, _nrt=False)" if recording else "@njit(cache=CACHE)"   # see KERNEL_NRT
+    return f"{deco}\ndef {fn_name}(uarr):\n    u = uarr[0]\n    return {value}\n\n"
 
 
 def _vector(width: int, element) -> str:
@@ -191,11 +197,16 @@ def _header(vs: Any, fs: Any, varyings: list[tuple[str, int]], layout: dict[str,
             else:
                 body += [f"    out[i, {c + j}] = vo[{k}][{j}]\n" for j in range(w)]
         src.append("@njit(cache=CACHE, _nrt=False)\ndef store_varyings(out, i, vo):\n" + ("".join(body) or "    pass\n") + "\n")
+    textured = fs is not None and any(n in fs.uniforms for n in _samplers(layout))
+    # A textured fragment shader's per-fragment values hold arrays (the samplers'), which numba would count
+    # references of at every fragment (atomic increments and decrements: most of a lookup's cost); its kernels and
+    # the helpers handing them arrays are compiled without reference counting (they allocate nothing).
+    src.append(f"KERNEL_NRT = {not textured}\n")
     if fs is not None:
         names = list(fs.varyings)
         src.append(_tuple_class("FsVaryings", names))
         src.append(_tuple_class("FsUniforms", list(fs.uniforms)))
-        src.append(_uniform_unpacker("fs_uniforms", "FsUniforms", list(fs.uniforms), layout))
+        src.append(_uniform_unpacker("fs_uniforms", "FsUniforms", list(fs.uniforms), layout, recording=textured))
         rows = [_vector(columns[n][1], lambda k, c=columns[n][0]: f"vals[m, {c + k}]") for n in names]
         src.append(f"@njit(cache=CACHE, _nrt=False)\ndef fs_varyings_row(vals, m):\n    return FsVaryings({', '.join(rows)})\n\n")
         tri = [_vector(columns[n][1], lambda k, c=columns[n][0]:
@@ -221,9 +232,10 @@ def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],
     samplers = [n for n in _samplers(layout) if n in fs.uniforms]
     fields = ["FragCoord", "FrontFacing", "PointCoord"] + (["dFdx", "dFdy"] if derivatives else [])
     quad_tri = quad_row = ""
-    tri_deco = "@njit(cache=CACHE, _nrt=False)"
+    tri_deco, row_deco = "@njit(cache=CACHE, _nrt=False)", "@njit(cache=CACHE)"
     if samplers:
-        tri_deco = "@njit(cache=CACHE)"   # it returns the vertex table inside ``quad``: references must be counted
+        # they return the vertex table inside ``quad`` to kernels that count no references (KERNEL_NRT)
+        row_deco = tri_deco
         fields.append("quad")
         quad_tri = ", (t, i0, i1, i2, g, w0, w1, w2, ix, iy)"
         quad_row = ", (_NO_TABLE, 0, 0, 0, _NO_PLANES, 0.0, 0.0, 0.0, 0, 0)"
@@ -231,7 +243,7 @@ def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],
     if not derivatives:
         src += (f"{tri_deco}\ndef fs_builtins_tri(fc, ff, t, i0, i1, i2, g, w0, w1, w2, ix, iy):\n"
                 f"    return Builtins(fc, ff, (0.0, 0.0){quad_tri})\n\n"
-                f"@njit(cache=CACHE)\ndef fs_builtins_row(fc, ff, pc):\n    return Builtins(fc, ff, pc{quad_row})\n\n")
+                f"{row_deco}\ndef fs_builtins_row(fc, ff, pc):\n    return Builtins(fc, ff, pc{quad_row})\n\n")
     else:
         diffs = [_vector(columns[n][1], lambda k, n=n: f"a.{n}[{k}] - b.{n}[{k}]") if columns[n][1] > 1
                  else f"a.{n} - b.{n}" for n in names]
@@ -246,7 +258,7 @@ def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],
                 "    dx = fs_diff(fs_varyings_tri(t, i0, i1, i2, b0, b1, b2), tl)\n"
                 "    dy = fs_diff(fs_varyings_tri(t, i0, i1, i2, c0, c1, c2), tl)\n"
                 f"    return Builtins(fc, ff, (0.0, 0.0), dx, dy{quad_tri})\n\n"
-                f"@njit(cache=CACHE)\ndef fs_builtins_row(fc, ff, pc):\n"
+                f"{row_deco}\ndef fs_builtins_row(fc, ff, pc):\n"
                 f"    zero = FsVaryings({', '.join(zeros)})\n    return Builtins(fc, ff, pc, zero, zero{quad_row})\n\n")
     if samplers:
         src += _quad_wrapper(samplers[0], derivatives)
@@ -256,7 +268,8 @@ def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],
 def _quad_wrapper(sampler: str, derivatives: bool) -> str:
     """``fragment_main``: the program's fragment shader (``shader_fragment``) preceded, at the first of a quad's
     pixels the loop shades, by the recording runs at its TL, TR and BL pixels (tinygl.pipeline.quad_lod), with
-    the varyings, gl_FragCoord x, y, w and gl_FrontFacing those pixels have (gl_FragCoord.z: this fragment's)."""
+    the varyings, gl_FragCoord x, y, w and gl_FrontFacing those pixels have (gl_FragCoord.z: this fragment's).
+    ``uu`` is fs_uniforms' pair: the uniforms, and the same with the recording runs' samplers."""
     rest = "b.FrontFacing, b.PointCoord" + (", b.dFdx, b.dFdy" if derivatives else "") + ", b.quad"
     return ("_NO_TABLE = np.zeros((1, 1))\n_NO_PLANES = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)\n\n"
             "@njit(cache=CACHE)\ndef quad_pixel(g, w0, w1, w2, x, y):\n"
@@ -265,9 +278,11 @@ def _quad_wrapper(sampler: str, derivatives: bool) -> str:
             "    b2 = g[6] * x + (g[7] * y + g[8])\n    p0, p1, p2 = b0 * w0, b1 * w1, b2 * w2\n"
             "    sw = p0 + p1 + p2\n    if sw > 0.0 and sw < np.inf:\n        r = 1.0 / sw\n"
             "        return p0 * r, p1 * r, p2 * r, sw\n    return b0, b1, b2, sw\n\n"
-            "@njit(cache=CACHE, inline=\"always\")\ndef fragment_main(v, u, b):\n"
+            "@njit(cache=CACHE, inline=\"always\")\ndef fragment_main(v, uu, b):\n"
+            "    u, recording = uu\n"
             f"    ctx = u.{sampler}.ctx\n"
-            "    if ctx[Q.C_STAGE] == Q.STAGE_ROWS:\n        Q.begin_row(ctx)\n"
+            "    if ctx[Q.C_STAGE] == Q.STAGE_ROWS:\n"
+            "        if Q.begin_row(ctx):\n            return shader_fragment(v, recording, b)\n"
             "        return shader_fragment(v, u, b)\n"
             "    t, i0, i1, i2, g, w0, w1, w2, ix, iy = b.quad\n"
             "    qx, qy = ix - (ix & 1), iy - (iy & 1)\n    column = qx >> 1\n"
@@ -275,8 +290,8 @@ def _quad_wrapper(sampler: str, derivatives: bool) -> str:
             "        for p in range(3):\n"
             "            x, y = qx + (p & 1), qy + (p >> 1)\n"
             "            a0, a1, a2, sw = quad_pixel(g, w0, w1, w2, x, y)\n"
-            "            Q.begin_run(ctx, Q.MODE_RECORD, 3 * column + p)\n"
-            "            shader_fragment(fs_varyings_tri(t, i0, i1, i2, a0, a1, a2), u,\n"
+            "            Q.begin_record(ctx, Q.SLOTS * column + p)\n"
+            "            shader_fragment(fs_varyings_tri(t, i0, i1, i2, a0, a1, a2), recording,\n"
             f"                            Builtins((x + 0.5, y + 0.5, b.FragCoord[2], sw), {rest}))\n"
             "    Q.begin_final(ctx, column, (ix & 1) + 2 * (iy & 1))\n"
             "    return shader_fragment(v, u, b)\n\n")

@@ -50,7 +50,7 @@ def run_vertices(table, uarr, position, varyings):
         store_varyings(varyings, i, out)
 
 
-@njit(cache=CACHE)
+@njit(cache=CACHE, _nrt=KERNEL_NRT)
 def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
     """The fragment shader over rows of packed varyings (M, K) and built-ins: colours (M, 4) and discard (M,)."""
     u = fs_uniforms(uarr)
@@ -65,7 +65,9 @@ def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
         discard[m] = kill
 
 
-@njit(cache=CACHE)  # not _nrt=False: it passes arrays to store_fragments, which counts references
+# KERNEL_NRT (header): False for a textured fragment shader, whose per-fragment values hold arrays; the loop
+# allocates nothing, and store_fragments counts the references it takes itself
+@njit(cache=CACHE, _nrt=KERNEL_NRT)
 def draw_triangles(X, Y, live, win, IW, prims, table, clip, front_ccw, lower, offset_on, factor, units, target, ops,
                    uarr, sx, sy, sd, sf, srgba, skeep, wq, wd):
     """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),

@@ -16,13 +16,16 @@ Every function here is a leaf over arrays that allocates nothing, so it runs wit
 (``_nrt=False``: numba's per-call counting of array arguments would cost more than the lookup). All the state
 lives in two arrays a sampler value carries (``context``): ``ctx`` float64 (header below, then
 one COLUMN block per quad column: the quad's key and the three recorded lookup counts) and ``rec``
-(MAX_LOOKUPS, slots, 3) float64, slot 3 * column + pixel (0 TL, 1 TR, 2 BL): lookup-major, so a row of quads'
-first lookups share a few kilobytes of cache.
+(MAX_LOOKUPS, slots, 3) float64, slot 4 * column + pixel (0 TL, 1 TR, 2 BL) holding the recorded coordinates and
+slot 4 * column + 3 a 2D lookup's LOD for the whole quad (LOD, base width, base height; LOD NaN: not known), which
+BL's recording run computes once: lookup-major, so a row of quads' first lookups share a few kilobytes of cache.
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
+
+from tinygl.pipeline.sampler import lod_2d
 
 # ctx header
 C_MODE, C_CALL, C_SLOT, C_BASE, C_ROLE, C_MISMATCH, C_OVERFLOW, C_ROW, C_STAGE, C_PASS = range(10)
@@ -31,10 +34,13 @@ HEADER = 10
 COLUMN = 20
 KEY_SIZE = 16
 COUNTS = 16
-# C_MODE values: vertex shader (LOD 0, nothing recorded), recording run, final run
+# C_MODE values: vertex shader (LOD 0, nothing recorded) or fragment shader; C_PASS values of the row form: its
+# recording pass or its final one
 MODE_VERTEX, MODE_RECORD, MODE_FINAL = 0.0, 1.0, 2.0
 # C_STAGE values: the fused triangle loop (quads found from the pixel), or rows that come as whole quads
 STAGE_TRIANGLES, STAGE_ROWS = 0.0, 1.0
+# rec slots per quad column: TL, TR, BL and the quad's 2D LOD
+SLOTS = 4
 # Lookups recorded per shader run; a shader making more fails with a clear error (C_OVERFLOW).
 MAX_LOOKUPS = 32
 # Rows of the row form (points, lines, the batch contract) handled per recording + final pass.
@@ -47,7 +53,7 @@ def new_context(columns: int, stage: float, mode: float = MODE_FINAL) -> tuple[n
     ctx[:HEADER] = 0.0
     ctx[C_MODE] = mode
     ctx[C_STAGE] = stage
-    return ctx, np.zeros((MAX_LOOKUPS, columns * 3, 3))
+    return ctx, np.zeros((MAX_LOOKUPS, columns * SLOTS, 3))
 
 
 def vertex_context() -> tuple[np.ndarray, np.ndarray]:
@@ -56,22 +62,50 @@ def vertex_context() -> tuple[np.ndarray, np.ndarray]:
 
 
 @njit(cache=True, _nrt=False, inline="always")
-def begin_lookup(ctx, rec, c0: float, c1: float, c2: float):
-    """Number this run's next lookup k and, in a recording run, store its coordinate; returns (k, recording)."""
+def record_lookup(ctx, rec, c0: float, c1: float, c2: float) -> int:
+    """In a recording run, store the coordinate of this run's next lookup k in slot k of the run's pixel; returns
+    the rec slot of the quad's LOD when the pixel is BL and k is recorded (it is reset there), else -1."""
     k = int(ctx[C_CALL])
     ctx[C_CALL] = k + 1
-    if ctx[C_MODE] != MODE_RECORD:
-        return k, False
     slot = int(ctx[C_SLOT])
-    if slot >= 0:
-        if k < rec.shape[0]:
-            rec[k, slot, 0] = c0
-            rec[k, slot, 1] = c1
-            rec[k, slot, 2] = c2
-            ctx[HEADER + (slot // 3) * COLUMN + COUNTS + slot % 3] = k + 1
-        else:
-            ctx[C_OVERFLOW] = 1.0
-    return k, True
+    if slot < 0:
+        return -1
+    if k >= rec.shape[0]:
+        ctx[C_OVERFLOW] = 1.0
+        return -1
+    rec[k, slot, 0] = c0
+    rec[k, slot, 1] = c1
+    rec[k, slot, 2] = c2
+    ctx[HEADER + (slot // SLOTS) * COLUMN + COUNTS + slot % SLOTS] = k + 1
+    if slot % SLOTS != 2:
+        return -1
+    rec[k, slot + 1, 0] = np.nan
+    return slot + 1
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def record_lookup_2d(ctx, rec, levels, s: float, t: float) -> None:
+    """record_lookup of a 2D lookup; at BL, with TL's and TR's k-th lookups recorded, also the quad's LOD (the
+    value every pixel's quad_coordinates + sampler.lod_2d gives then) with the base level's size it holds for."""
+    lod_slot = record_lookup(ctx, rec, s, t, 0.0)
+    if lod_slot < 0:
+        return
+    k = int(ctx[C_CALL]) - 1
+    counts = HEADER + (lod_slot // SLOTS) * COLUMN + COUNTS
+    if k < ctx[counts] and k < ctx[counts + 1]:
+        tl, tr = lod_slot - 3, lod_slot - 2
+        s0, t0 = rec[k, tl, 0], rec[k, tl, 1]
+        rec[k, lod_slot, 0] = lod_2d(levels, rec[k, tr, 0] - s0, rec[k, tr, 1] - t0, s - s0, t - t0)
+        rec[k, lod_slot, 1] = levels[0, 1]
+        rec[k, lod_slot, 2] = levels[0, 2]
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def next_lookup(ctx) -> int:
+    """In a final run, the number k of this run's next lookup."""
+    k = int(ctx[C_CALL])
+    ctx[C_CALL] = k + 1
+    return k
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -86,7 +120,7 @@ def quad_coordinates(ctx, rec, k: int, c0: float, c1: float, c2: float):
     recording."""
     base = int(ctx[C_BASE])
     role = int(ctx[C_ROLE])
-    counts = HEADER + (base // 3) * COLUMN + COUNTS
+    counts = HEADER + (base // SLOTS) * COLUMN + COUNTS
     if k >= rec.shape[0]:
         ctx[C_OVERFLOW] = 1.0
         return c0, c1, c2, c0, c1, c2, c0, c1, c2
@@ -110,22 +144,37 @@ def quad_coordinates(ctx, rec, k: int, c0: float, c1: float, c2: float):
 
 
 @njit(cache=True, _nrt=False)
-def begin_run(ctx, mode: float, slot: int) -> None:
-    """Start a shader run: recording into ``slot`` (its count reset; -1: record nothing) or final."""
-    ctx[C_MODE] = mode
+def quad_lod_2d(ctx, rec, levels, k: int, s: float, t: float) -> float:
+    """In a final run, 2D lookup k's LOD: the quad's, as BL's recording run computed it when it could (the
+    mismatch check of quad_coordinates included), else from quad_coordinates."""
+    base = int(ctx[C_BASE])
+    counts = HEADER + (base // SLOTS) * COLUMN + COUNTS
+    if k < rec.shape[0] and k < ctx[counts + 2]:
+        lod = rec[k, base + 3, 0]
+        if lod == lod and rec[k, base + 3, 1] == levels[0, 1] and rec[k, base + 3, 2] == levels[0, 2]:
+            role = int(ctx[C_ROLE])
+            if role < 3 and not (k < ctx[counts + role] and _same(rec[k, base + role, 0], s)
+                                 and _same(rec[k, base + role, 1], t) and rec[k, base + role, 2] == 0.0):
+                ctx[C_MISMATCH] += 1.0
+            return lod
+    s0, t0, _, s1, t1, _, s2, t2, _ = quad_coordinates(ctx, rec, k, s, t, 0.0)
+    return lod_2d(levels, s1 - s0, t1 - t0, s2 - s0, t2 - t0)
+
+
+@njit(cache=True, _nrt=False)
+def begin_record(ctx, slot: int) -> None:
+    """Start a recording run into ``slot`` (its count reset; -1: record nothing)."""
     ctx[C_CALL] = 0.0
-    if mode == MODE_RECORD:
-        ctx[C_SLOT] = slot
-        if slot >= 0:
-            ctx[HEADER + (slot // 3) * COLUMN + COUNTS + slot % 3] = 0.0
+    ctx[C_SLOT] = slot
+    if slot >= 0:
+        ctx[HEADER + (slot // SLOTS) * COLUMN + COUNTS + slot % SLOTS] = 0.0
 
 
 @njit(cache=True, _nrt=False)
 def begin_final(ctx, column: int, role: int) -> None:
     """Start the final run of pixel ``role`` (0 TL, 1 TR, 2 BL, 3 BR) of the quad in ``column``."""
-    ctx[C_MODE] = MODE_FINAL
     ctx[C_CALL] = 0.0
-    ctx[C_BASE] = 3 * column
+    ctx[C_BASE] = SLOTS * column
     ctx[C_ROLE] = role
 
 
@@ -153,12 +202,14 @@ def quad_is_recorded(ctx, column: int, qy: int, i0: int, i1: int, i2: int, g, w0
 
 
 @njit(cache=True, _nrt=False)
-def begin_row(ctx) -> None:
-    """In the row form, start the run of the next row (rows come as whole quads, TL TR BL BR)."""
+def begin_row(ctx) -> bool:
+    """In the row form, start the run of the next row (rows come as whole quads, TL TR BL BR); True when the pass
+    records."""
     m = int(ctx[C_ROW])
     ctx[C_ROW] = m + 1
     role = m & 3
     if ctx[C_PASS] == MODE_RECORD:
-        begin_run(ctx, MODE_RECORD, 3 * (m >> 2) + role if role < 3 else -1)
-    else:
-        begin_final(ctx, m >> 2, role)
+        begin_record(ctx, SLOTS * (m >> 2) + role if role < 3 else -1)
+        return True
+    begin_final(ctx, m >> 2, role)
+    return False

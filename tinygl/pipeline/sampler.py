@@ -101,9 +101,16 @@ INCOMPLETE_PARAMS = np.zeros(PARAMS_SIZE, np.int64)
 
 @njit(cache=True, _nrt=False)
 def fast_log2(x: float) -> float:
-    """llvmpipe's lp_build_fast_log2: floor(log2 x) - 1 + x / 2**floor(log2 x) (exact at powers of two)."""
-    m, e = math.frexp(x)  # x = m 2^e, 0.5 <= m < 1
-    return (e - 2) + 2.0 * m
+    """llvmpipe's lp_build_fast_log2: floor(log2 x) - 1 + x / 2**floor(log2 x) (exact at powers of two), for
+    x > 0 finite. A normal x is read from its bits (the same two operands as frexp's m 2^e gives, without its
+    call); a subnormal one through frexp."""
+    bits = np.float64(x).view(np.int64)
+    biased = (bits >> 52) & 0x7FF
+    if biased == 0:
+        m, e = math.frexp(x)  # x = m 2^e, 0.5 <= m < 1
+        return (e - 2) + 2.0 * m
+    mantissa = np.int64((bits & 0xFFFFFFFFFFFFF) | 0x3FF0000000000000).view(np.float64)   # 2m, in [1, 2)
+    return (biased - 1024) + mantissa
 
 
 @njit(cache=True, _nrt=False)

@@ -32,15 +32,11 @@ def _quotient(a: float, b: float) -> float:
 
 @njit(cache=True, _nrt=False)
 def _implicit_2d(texels, levels, params, ctx, rec, s: float, t: float, use_bias: bool, bias: float):
-    """A 2D lookup at (s, t) with the quad's LOD (quad_lods_2d's formula) + bias; (0, 0, 0, 1) in a recording run,
+    """A 2D lookup at (s, t) with the quad's LOD (quad_lods_2d's formula) + bias in a fragment shader's final run,
     LOD 0 in a vertex shader."""
     lod = 0.0
     if ctx[Q.C_MODE] != Q.MODE_VERTEX:
-        k, recording = Q.begin_lookup(ctx, rec, s, t, 0.0)
-        if recording:
-            return 0.0, 0.0, 0.0, 1.0
-        s0, t0, _, s1, t1, _, s2, t2, _ = Q.quad_coordinates(ctx, rec, k, s, t, 0.0)
-        lod = S.lod_2d(levels, s1 - s0, t1 - t0, s2 - s0, t2 - t0)
+        lod = Q.quad_lod_2d(ctx, rec, levels, Q.next_lookup(ctx), s, t)
     if use_bias:
         lod = lod + bias
     return S.sample_2d(texels, levels, params, s, t, lod)
@@ -51,20 +47,33 @@ def _implicit_cube(texels, levels, params, ctx, rec, x: float, y: float, z: floa
     """A cube lookup with its own pixel's LOD from the quad's coarse derivatives (pixel_lods_cube's formula)."""
     lod = 0.0
     if ctx[Q.C_MODE] != Q.MODE_VERTEX:
-        k, recording = Q.begin_lookup(ctx, rec, x, y, z)
-        if recording:
-            return 0.0, 0.0, 0.0, 1.0
-        x0, y0, z0, x1, y1, z1, x2, y2, z2 = Q.quad_coordinates(ctx, rec, k, x, y, z)
+        x0, y0, z0, x1, y1, z1, x2, y2, z2 = Q.quad_coordinates(ctx, rec, Q.next_lookup(ctx), x, y, z)
         lod = S.lod_cube(levels, x, y, z, x1 - x0, y1 - y0, z1 - z0, x2 - x0, y2 - y0, z2 - z0)
     if use_bias:
         lod = lod + bias
     return S.sample_cube(texels, levels, params, x, y, z, lod)
 
 
+@njit(cache=True, _nrt=False)
+def _record_2d(ctx, rec, levels, s: float, t: float):
+    """A 2D lookup in a recording run: its coordinate noted (quad_lod), (0, 0, 0, 1) returned without sampling."""
+    Q.record_lookup_2d(ctx, rec, levels, s, t)
+    return 0.0, 0.0, 0.0, 1.0
+
+
+@njit(cache=True, _nrt=False)
+def _record_cube(ctx, rec, x: float, y: float, z: float):
+    """A cube lookup in a recording run (its LOD is each pixel's own: nothing to compute per quad)."""
+    Q.record_lookup(ctx, rec, x, y, z)
+    return 0.0, 0.0, 0.0, 1.0
+
+
 @njit(cache=True, inline="always")
 def _lookup_2d(sampler, s: float, t: float, bias):
     if sampler.cube:
         raise TypeError("texture2D needs a sampler2D uniform")
+    if sampler.recorder is not None:   # known when compiling: the run's other work is dead code there
+        return _record_2d(sampler.ctx, sampler.rec, sampler.levels, s, t)
     if bias is None:
         return _implicit_2d(sampler.texels, sampler.levels, sampler.params, sampler.ctx, sampler.rec, s, t, False, 0.0)
     if sampler.ctx[Q.C_MODE] == Q.MODE_VERTEX:
@@ -114,6 +123,8 @@ def textureCube(sampler, direction, bias=None):
     if not sampler.cube:
         raise TypeError("textureCube needs a samplerCube uniform")
     x, y, z = direction[0], direction[1], direction[2]
+    if sampler.recorder is not None:
+        return _record_cube(sampler.ctx, sampler.rec, x, y, z)
     if bias is None:
         return _implicit_cube(sampler.texels, sampler.levels, sampler.params, sampler.ctx, sampler.rec, x, y, z,
                               False, 0.0)
