@@ -5,7 +5,9 @@ the quad's TL, TR and BL pixels (sampler.quad_lods_2d; cube maps: sampler.pixel_
 runs one fragment at a time, so the fused loop first runs it once at each of those three pixels in a
 *recording* run (each lookup stores its coordinate, the k-th lookup in slot k, and returns (0, 0, 0, 1)
 without sampling), once per quad, then runs it for the fragment itself (the *final* run), whose k-th lookup
-computes its LOD from the recorded k-th coordinates with the batch form's formulas: the same bits.
+computes its LOD from the recorded k-th coordinates with the batch form's formulas: the same bits. A recording
+run is the shader compiled a second time, with samplers whose ``recorder`` field is not None
+(tinygl.shaders.scalar_texture), so what in it does not feed a lookup's coordinate is dead code there.
 
 This is exact when a lookup's coordinate does not depend on an earlier lookup's result and every pixel of a
 quad makes the same lookups in the same order. A final run at TL, TR or BL checks that its coordinates equal
