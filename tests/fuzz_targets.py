@@ -209,16 +209,18 @@ def _host_stream(rng: random.Random, width: int, height: int) -> bytes:
     return bytes(out)
 
 
-def firmware(seed: int, budget_s: float, board_name: str = "pico_st7789") -> dict:
+def firmware(seed: int, budget_s: float, board_name: str = "esp32s3_st7789") -> dict:
+    """Hostile host bytes against firmware/device.py; the default board decodes every encoding (TDELTA over
+    its shadow frame, and HDELTA)."""
     fw = Firmware(Board(0, 0))
     board = dict(fw.module("boards").load(board_name))
     fw.board.panel_cs, fw.board.panel_dc = board["panel"]["cs"], board["panel"]["dc"]
     device_mod = fw.module("device")
     mem = max(fw.module("panels").find(board["panel"]["driver"], board["panel"]["width"],
                                        board["panel"]["height"], board["panel"].get("variant"))["memory"])
-    end, n, findings = _deadline(budget_s), 0, []
     sent: list[bytes] = []
     dev = device_mod.Device(board, sent.append)  # one device: each case starts with a HELLO
+    end, n, findings = _deadline(budget_s), 0, []   # the budget is for inputs, not for building the device
     while time.monotonic() < end:
         case = seed * 100_003 + n
         rng = random.Random(case)

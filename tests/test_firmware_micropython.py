@@ -145,7 +145,7 @@ def test_micropython_decodes_v2_rects_packets(mp, tmp_path):
     """Protocol v2 under MicroPython: a HELLO offering v1..v2 gets v2, RECTS packets (the host
     encoder's, several rectangles each, every encoding) draw exactly the windows the host meant,
     and a RECTS whose second entry overruns the payload draws its first and reports an ERROR."""
-    from tinygl.link.encoder import Encoder
+    from tinygl.link.encoder import ALL_ENCODINGS, Encoder
 
     W = H = 240
     rng = np.random.default_rng(3)
@@ -157,7 +157,7 @@ def test_micropython_decodes_v2_rects_packets(mp, tmp_path):
     img2 = img1.copy()
     for k in range(12):  # scattered small changes: many rectangles per RECTS packet
         img2[8 + 19 * k:12 + 19 * k, 11 * k:11 * k + 7] = 0xF81F + k
-    enc = Encoder(W, H, 2048, version=2)
+    enc = Encoder(W, H, 2048, version=2, encodings=ALL_ENCODINGS & ~w.ENCMASK_HDELTA)  # what pico_st7789 announces
     stream = bytearray(w.build_packet(w.HELLO, 0, w.pack_hello(1, 2, 77)))
     seq, expect_windows, crcs, encodings, per_packet = 0, [], [], set(), []
     for n, img in enumerate((img1, img2), start=1):
