@@ -61,7 +61,7 @@ def stream(img: np.ndarray, frames: int, use_delta: bool) -> tuple[bytes, int]:
     tab = np.empty((SIZE * SIZE + 1, 7), np.int64)
     whole = np.array([[0, 0, SIZE - 1, SIZE - 1]], np.int32)
     nb, _ = bands.encode_rects(img, whole, w.DEFAULT_MAX_PAYLOAD - w.RECT_HEADER_SIZE, True, True,
-                               buf, tab, use_delta)
+                               buf, tab, use_delta, bands.NO_PREV, False, False)
     packets = [w.pack_rect_header(x, y, bw, bh, enc) + buf[off:off + n].tobytes()
                for x, y, bw, bh, enc, off, n in tab[:nb].tolist()]
     seq = 0

@@ -136,7 +136,7 @@ def encode_bands(frame, room, use_rle=True, use_delta=True):
     out = np.empty(3 * h * wd + 16, np.uint8)
     tab = np.empty((h * wd + 1, 7), np.int64)
     rects = np.array([[0, 0, wd - 1, h - 1]], np.int32)
-    nb, used = bands.encode_rects(frame, rects, room, use_rle, True, out, tab, use_delta)
+    nb, used = bands.encode_rects(frame, rects, room, use_rle, True, out, tab, use_delta, bands.NO_PREV, False, False)
     return tab[:nb].copy(), out[:used].tobytes()
 
 

@@ -114,7 +114,8 @@ def test_micropython_decodes_delta_rects(mp, tmp_path):
     seq = 0
     expect_windows, crcs, encodings = [], [], set()
     for n, (img, rect) in enumerate(((img1, [0, 0, W - 1, H - 1]), (img2, [13, 37, 189, 100])), 1):
-        nb, _ = bands.encode_rects(img, np.array([rect], np.int32), 2039, True, True, out, tab, True)
+        nb, _ = bands.encode_rects(img, np.array([rect], np.int32), 2039, True, True, out, tab, True, bands.NO_PREV,
+                                    False, False)
         for bx, by, bw, bh, enc, off, ln in tab[:nb].tolist():
             payload = w.pack_rect_header(bx, by, bw, bh, enc) + out[off:off + ln].tobytes()
             stream += w.build_packet(w.RECT, seq, payload)

@@ -240,7 +240,7 @@ def test_bands_pick_hdelta_for_a_dithered_gradient_and_reconstruct():
     rects = np.array([[0, 0, wd - 1, h - 1]], np.int32)
     sizes = {}
     for use_hdelta in (False, True):
-        nb, used = bands.encode_rects(frame, rects, 2039, True, True, out, tab, True, None, False, use_hdelta)
+        nb, used = bands.encode_rects(frame, rects, 2039, True, True, out, tab, True, bands.NO_PREV, False, use_hdelta)
         got = np.zeros_like(frame)
         for x, y, bw, bh, enc, off, n in tab[:nb].tolist():
             got[y:y + bh, x:x + bw] = codec.decode(enc, out[off:off + n].tobytes(), bw, bh)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from tinygl.link.codec import (delta_encode_into, delta_len, hdelta_histogram, hdelta_cost, hdelta_encode_into,
+from tinygl.link.codec import (NO_PREV, delta_encode_into, delta_len, hdelta_histogram, hdelta_cost, hdelta_encode_into,
                                hdelta_lengths, rle_encode_into, rle_len, step_histogram, table_of,
                                tdelta_encode_into, tdelta_ops, ESCAPE, SYMBOLS)
 
@@ -208,7 +208,7 @@ def _band(frame, prev, x, y, w, r0, r1, room, allowed, lag, out, o, tab, nb, siz
 
 
 @njit(cache=True)
-def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=False, prev=None,
+def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=False, prev=NO_PREV,
                  use_tdelta=False, use_hdelta=False):
     """Encode every rectangle (rows of ``rects``: x0, y0, x1, y1 inclusive) into bands.
 
@@ -216,13 +216,15 @@ def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=Fal
     ``use_delta`` (the device announced ENCMASK_DELTA), HDELTA only with ``use_hdelta``
     (ENCMASK_HDELTA), TDELTA bands only with ``use_tdelta`` and
     ``prev``, the image the panel shows (a v2 device announcing ENCMASK_TDELTA, whose shadow
-    frame holds it). Returns (bands, bytes used).
+    frame holds it; codec.NO_PREV when there is none). Returns (bands, bytes used). Callers pass every
+    argument with these types, so the kernel compiles once.
     """
     h_all, w_all = frame.shape
     sizes = np.empty((h_all, len(CANDIDATES) + 1), np.int64)
     scratch = np.empty((2, h_all * w_all), np.uint16)
-    allowed = np.array([use_rle, use_delta, use_tdelta and prev is not None, use_hdelta])
-    base = prev if prev is not None else frame
+    has_prev = prev.shape[0] != 0
+    allowed = np.array([use_rle, use_delta, use_tdelta and has_prev, use_hdelta])
+    base = prev if has_prev else frame
     nb = 0
     o = 0
     for k in range(rects.shape[0]):

@@ -69,6 +69,7 @@ def rle_len(px):
     return o
 
 
+NO_PREV = np.zeros((0, 0), np.uint16)  # "no previous frame" (TDELTA not used): one array type for the kernels
 _NIB_OF_CODE = np.array(tglwire.DELTA_NIB_OF_CODE, np.int64)
 MAX_REPEAT = tglwire.DELTA_MAX_REPEAT
 MAX_LITERAL = tglwire.DELTA_MAX_LITERAL

@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 from tinygl.firmware import tglwire
-from tinygl.link.codec import delta_code, nibble_code
+from tinygl.link.codec import NO_PREV, delta_code, nibble_code
 
 BLOCK = 16
 SPLITS = (1, 2, 4, 8)          # bands per block tried
@@ -81,7 +81,6 @@ def delta_quarters(frame):
 TQ_SAME, TQ_STEP, TQ_LITERAL = 1, 2, 9
 TQ_TABLE = 16  # quarters of a band's table (about 4 bytes on average)
 NO_TQ = np.zeros((0, 1), np.int32)          # rect_cost without TDELTA
-NO_PREV = np.zeros((0, 0), np.uint16)       # find_rects without TDELTA
 
 
 @njit(cache=True)
