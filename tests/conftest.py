@@ -24,6 +24,19 @@ def strict_panels(monkeypatch):
     monkeypatch.setattr(panels, "STRICT_DEFAULT", True)
 
 
+# Test files that compile the same fused programs (the compiled conformance scenes and their batch twins):
+# one xdist group, so one worker compiles each program and the other loads it from the cache.
+SHARED_PROGRAMS = {"test_conformance.py": "compiled-scenes", "test_fused.py": "compiled-scenes"}
+
+
+def pytest_collection_modifyitems(config, items) -> None:
+    """Group tests by file for xdist's loadgroup (as loadfile would), files in SHARED_PROGRAMS together: the two
+    workers never compile the same numba kernels at once on a cold cache."""
+    for item in items:
+        name = item.path.name
+        item.add_marker(pytest.mark.xdist_group(SHARED_PROGRAMS.get(name, name)))
+
+
 def pytest_report_header(config) -> str:
     """Name the Mesa llvmpipe the conformance tests compare against (or why there is none)."""
     from reference import llvmpipe
