@@ -31,6 +31,18 @@ ENCODINGS = w.ENCMASK_RAW | w.ENCMASK_RLE | w.ENCMASK_SOLID | w.ENCMASK_DELTA
 OUT_SIZE = w.OVERHEAD + w.UPSTREAM_MAX_PAYLOAD  # upstream packets are built here
 
 
+def heap_block_free(n):
+    """True if n contiguous heap bytes can be allocated now (tried, then collected again)."""
+    gc.collect()
+    try:
+        spare = bytearray(n)
+    except MemoryError:
+        return False
+    del spare
+    gc.collect()
+    return True
+
+
 def make_panel(panel_cfg, bus):
     """The driver object for a board's "panel" entry."""
     name = panel_cfg["driver"]
@@ -53,6 +65,8 @@ class Device:
         self.board = board
         self._write = write
         pcfg = board["panel"]
+        # the shadow first, while the heap's largest free block is whole (see _alloc_shadow)
+        self.shadow = self._alloc_shadow(pcfg) if board.get("shadow_framebuffer") else None
         self.bus = bus if bus is not None else PanelBus.from_config(pcfg)
         self.panel = make_panel(pcfg, self.bus)
         if sys.implementation.name == "micropython":   # one panel per device: free the other variants
@@ -78,10 +92,12 @@ class Device:
         self.backlight = 255
         self.bus.set_backlight(self.backlight)
         self.inputs = Inputs(board, self.panel)
-        self.shadow = self._alloc_shadow(pcfg) if board.get("shadow_framebuffer") else None
-        self._sh = memoryview(self.shadow) if self.shadow is not None else None
         if self.shadow is not None:
             self._crc = shadowcrc.BandCrc(max(pcfg["width"], pcfg["height"]))
+            if not heap_block_free(SHADOW_RESERVE):  # the main loop needs it more than the checks
+                self.shadow = self._crc = None
+        self._sh = memoryview(self.shadow) if self.shadow is not None else None
+        if self.shadow is not None:
             self._crc.reset(self.shadow, self.panel.width * 2, self.panel.height)
         self.handshaken = False
         self.session = 0
@@ -99,19 +115,16 @@ class Device:
 
     @staticmethod
     def _alloc_shadow(pcfg):
-        """The shadow frame, allocated after every other buffer, if the heap can then still
-        give the main loop SHADOW_RESERVE contiguous bytes; else None (frames go "unchecked").
-        Measured on the emulated Pico: the 320x240 shadow allocated first left 37 KB free but
-        no 8 KB block, and the receive buffer then failed."""
+        """The shadow frame, allocated before every other buffer if the heap then still has
+        SHADOW_RESERVE contiguous bytes (which the other buffers fit in); else None (frames go
+        "unchecked"). Allocated after them, it lost its block on a flashed Pico: the buffers split
+        the heap's largest free block (measured in bench/README.md's Pico section)."""
         gc.collect()
         try:
             shadow = bytearray(pcfg["width"] * pcfg["height"] * 2)  # any rotation: same size
-            spare = bytearray(SHADOW_RESERVE)
-            del spare
         except MemoryError:
-            shadow = None
-        gc.collect()
-        return shadow
+            return None
+        return shadow if heap_block_free(SHADOW_RESERVE) else None
 
     # ---- upstream ------------------------------------------------------------------------
     def _send(self, ptype, n, seq=0):
