@@ -94,11 +94,11 @@ class Device:
         self.inputs = Inputs(board, self.panel)
         if self.shadow is not None:
             self._crc = shadowcrc.BandCrc(max(pcfg["width"], pcfg["height"]))
-            if not heap_block_free(SHADOW_RESERVE):  # the main loop needs it more than the checks
+            if heap_block_free(SHADOW_RESERVE):
+                self._crc.reset(self.shadow, self.panel.width * 2, self.panel.height)
+            else:  # the main loop needs the 16 KB more than the frame checks
                 self.shadow = self._crc = None
         self._sh = memoryview(self.shadow) if self.shadow is not None else None
-        if self.shadow is not None:
-            self._crc.reset(self.shadow, self.panel.width * 2, self.panel.height)
         self.handshaken = False
         self.session = 0
         self.version = w.MIN_VERSION  # until a HELLO negotiates more: v1 hosts must understand BOOT

@@ -95,6 +95,31 @@ def test_boot_info_then_hello_echoes_session():
     assert info[0]["session"] == 0xDEADBEEF and info[0]["flags"] == w.INFO_CHECKS_CRC
 
 
+
+@pytest.mark.parametrize("fails_at", [1, 2, None])
+def test_shadow_dropped_when_the_heap_cannot_keep_16_kb_beside_it(fails_at):
+    """The shadow is allocated first; without SHADOW_RESERVE contiguous right after it (check 1) or
+    once the other buffers exist (check 2), the device runs unchecked and offers no TDELTA."""
+    fw = Firmware(Board(0, 0))
+    board = dict(fw.module("boards").load("pico_st7789"))
+    fw.board.panel_cs, fw.board.panel_dc = board["panel"]["cs"], board["panel"]["dc"]
+    device = fw.module("device")
+    calls = []
+
+    def heap_block_free(n):
+        calls.append(n)
+        return len(calls) != fails_at
+
+    device.heap_block_free = heap_block_free
+    sent = []
+    dev = device.Device(board, sent.append)
+    assert calls == [device.SHADOW_RESERVE] * (fails_at or 2)
+    info = w.unpack_info(next(w.Parser().packets(sent[0]))[3])
+    kept = fails_at is None
+    assert (dev.shadow is not None) == kept and (dev._sh is not None) == kept
+    assert info["flags"] == w.INFO_BOOT | (w.INFO_CHECKS_CRC if kept else 0)
+    assert bool(info["encodings"] & w.ENCMASK_TDELTA) == kept
+
 def frames():
     rng = np.random.default_rng(3)
     a = np.full((240, 240), 0x07E0, np.uint16)
