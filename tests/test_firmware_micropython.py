@@ -157,7 +157,8 @@ def test_micropython_decodes_v2_rects_packets(mp, tmp_path):
     img2 = img1.copy()
     for k in range(12):  # scattered small changes: many rectangles per RECTS packet
         img2[8 + 19 * k:12 + 19 * k, 11 * k:11 * k + 7] = 0xF81F + k
-    enc = Encoder(W, H, 2048, version=2)
+    announced = w.ENCMASK_RAW | w.ENCMASK_RLE | w.ENCMASK_SOLID | w.ENCMASK_DELTA | w.ENCMASK_TDELTA
+    enc = Encoder(W, H, 2048, encodings=announced, version=2)  # what pico_st7789 offers: no HDELTA
     stream = bytearray(w.build_packet(w.HELLO, 0, w.pack_hello(1, 2, 77)))
     seq, expect_windows, crcs, encodings, per_packet = 0, [], [], set(), []
     for n, img in enumerate((img1, img2), start=1):
@@ -185,6 +186,7 @@ def test_micropython_decodes_v2_rects_packets(mp, tmp_path):
     up = [(t, bytes.fromhex(p)) for t, _, s, p in res["up"]]
     info = [w.unpack_info(p) for t, p in up if t == w.INFO]
     assert info[-1]["version"] == 2 and (info[-1]["min_version"], info[-1]["max_version"]) == (1, 2)
+    assert info[-1]["encodings"] == announced
     done = [w.unpack_frame_done(p) for t, p in up if t == w.FRAME_DONE]
     assert done == [(1, crcs[0], w.DONE_MATCH), (2, crcs[1], w.DONE_MATCH)]
     errors = [w.unpack_error(p) for t, p in up if t == w.ERROR]
