@@ -19,16 +19,23 @@ def send(pi, cmd, data=b""):
 
 
 def hurried_wake(strict):
-    """SWRESET, then SLPOUT and DISPON at once (no 5 ms / 120 ms waits), as luma's st7735 does."""
-    pi = SimPi("st7735_128x160_green", dc=24, rst=None, strict=strict).install()
-    try:
-        time.sleep(0.01)                        # past the power-on reset's 5 ms (the model runs on wall time)
-        send(pi, 0x01)
-        send(pi, 0x11)
-        send(pi, 0x29)
-        return pi.panel
-    finally:
-        pi.uninstall()
+    """SWRESET, then SLPOUT and DISPON at once (no 5 ms / 120 ms waits), as luma's st7735 does.
+
+    The model runs on wall time, so on a loaded machine the three commands may happen to take longer than
+    the 5 ms wait they are meant to break: such an attempt is repeated (a few times at most)."""
+    for _attempt in range(10):
+        pi = SimPi("st7735_128x160_green", dc=24, rst=None, strict=strict).install()
+        try:
+            time.sleep(0.01)                    # past the power-on reset's 5 ms
+            t0 = time.monotonic()
+            send(pi, 0x01)
+            send(pi, 0x11)
+            send(pi, 0x29)
+            if time.monotonic() - t0 < 0.004:
+                return pi.panel
+        finally:
+            pi.uninstall()
+    raise AssertionError("could not send SWRESET, SLPOUT and DISPON within 4 ms in 10 attempts")
 
 
 def test_lenient_default_runs_commands_sent_inside_a_wait_and_lists_them():
