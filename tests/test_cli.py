@@ -1,6 +1,7 @@
 """The command line: one line and a hint for a user's mistakes (exit 2), --debug for the traceback,
 whole descriptions in `tinygl list`, and the first-run compile notice."""
 import io
+import re
 import socket
 from pathlib import Path
 
@@ -25,7 +26,9 @@ def free_port() -> int:
 ])
 def test_user_errors_print_one_line_and_a_hint(argv, needle, hint, capsys):
     assert main(argv) == 2
-    err = capsys.readouterr().err.splitlines()
+    # without the compile notice a first run on a cold numba cache prints before the error
+    err = [line for line in capsys.readouterr().err.splitlines()
+           if not re.match(r"tinygl: compil|\s+\[\d+\] ", line)]
     assert len(err) == 2 and err[0].startswith("tinygl: ") and needle in err[0]
     assert err[1].strip().startswith("hint: ") and hint in err[1] and "--debug" in err[1]
     assert "Traceback" not in "\n".join(err)
