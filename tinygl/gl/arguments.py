@@ -14,10 +14,16 @@ import numpy as np
 F32_ROUNDS_TO_INF = 3.4028235677973366e38  # float32 max + half an ulp: from here on, float32 rounding gives inf
 INT32_MIN, INT32_MAX = -(1 << 31), (1 << 31) - 1
 _F32 = struct.Struct("<f")  # packing rounds to nearest float32 as a C cast does, 5x cheaper than numpy's scalar
+_PACK_F32, _UNPACK_F32 = _F32.pack, _F32.unpack
 
 
 def as_glfloat(x: Any) -> float:
     """A GLfloat argument: the float32 nearest x, as WebGL's bindings convert it; a non-number is a TypeError."""
+    if type(x) is float:  # the common case: packing raises OverflowError exactly where the cast gives +-inf
+        try:
+            return _UNPACK_F32(_PACK_F32(x))[0]
+        except OverflowError:
+            return math.copysign(math.inf, x)
     try:
         v = float(x)
     except OverflowError:  # an int beyond double range
@@ -56,6 +62,8 @@ def as_float_array(values: Any) -> np.ndarray:
 def as_glclampf(x: Any) -> float:
     """A GLclampf argument: float32, clamped to [0, 1] (OpenGL ES 2.0 section 2.3); NaN, which GL
     leaves undefined, becomes 0 so frames stay deterministic."""
+    if type(x) is float and 0.0 <= x <= 1.0:  # in range (so no NaN): the float32 nearest x is in range too
+        return _UNPACK_F32(_PACK_F32(x))[0]
     return clamp01(as_glfloat(x))
 
 

@@ -47,6 +47,11 @@ _ALPHA_PAIRS = frozenset(_RGB_PAIRS)
 
 
 _PLAIN = (int, bool)  # equal values of these types are the same value (no signed zero)
+_DEPTH_FUNC_SET = frozenset(DEPTH_FUNCS)
+_BLEND_EQUATION_SET = frozenset(BLEND_EQUATIONS)
+_CULL_MODES = frozenset((E.FRONT, E.BACK, E.FRONT_AND_BACK))
+_WINDINGS = frozenset((E.CW, E.CCW))
+_DOUBLES = {n: struct.Struct(f"<{n}d") for n in (2, 4)}  # the float tuples of the state: depth range, blend colour
 
 
 def snapshot(state: RenderState) -> RenderState:
@@ -65,7 +70,8 @@ def same_value(a: Any, b: Any) -> bool:
     if kind is float:
         return a != 0.0 or math.copysign(1.0, a) == math.copysign(1.0, b)
     if kind is tuple and 0.0 in a and type(a[0]) is float:  # depth range, blend colour with a zero: by the bits
-        return struct.pack(f"<{len(a)}d", *a) == struct.pack(f"<{len(b)}d", *b)
+        doubles = _DOUBLES.get(len(a)) or struct.Struct(f"<{len(a)}d")
+        return doubles.pack(*a) == doubles.pack(*b)
     return True
 
 
@@ -86,11 +92,11 @@ class FixedFunctionState(ErrorState):
 
     def _set(self, name: str, value: Any) -> None:
         """Update one field of the live state; only a real change bumps the version and drops the snapshot."""
-        state = self._state
-        old = getattr(state, name)
+        fields = self._state.__dict__
+        old = fields[name]
         if old == value and (type(value) in _PLAIN or same_value(old, value)):
             return
-        setattr(state, name, value)
+        fields[name] = value
         self._state_changed()
 
     def _state_changed(self) -> None:
@@ -107,19 +113,23 @@ class FixedFunctionState(ErrorState):
 
     def enable(self, cap: int) -> None:
         """Turn a capability on (DEPTH_TEST, CULL_FACE, BLEND, SCISSOR_TEST, DITHER, POLYGON_OFFSET_FILL, ...)."""
-        self._set_cap(cap, True)
-
-    def disable(self, cap: int) -> None:
-        """Turn a capability off."""
-        self._set_cap(cap, False)
-
-    def _set_cap(self, cap: int, on: bool) -> None:
-        """enable / disable: a RenderState capability, or INVALID_ENUM."""
         name = CAP_FIELDS.get(cap if type(cap) is int else as_glint(cap))
         if name is None:
             return self._record(E.INVALID_ENUM)
-        if getattr(self._state, name) != on:
-            setattr(self._state, name, on)
+        fields = self._state.__dict__
+        if fields[name] is not True:
+            fields[name] = True
+            self._state_changed()
+        return None
+
+    def disable(self, cap: int) -> None:
+        """Turn a capability off."""
+        name = CAP_FIELDS.get(cap if type(cap) is int else as_glint(cap))
+        if name is None:
+            return self._record(E.INVALID_ENUM)
+        fields = self._state.__dict__
+        if fields[name] is not False:
+            fields[name] = False
             self._state_changed()
         return None
 
@@ -146,6 +156,10 @@ class FixedFunctionState(ErrorState):
 
     def viewport(self, x: int, y: int, width: int, height: int) -> None:
         """Map NDC to window rectangle (x, y, width, height); sizes clamp to MAX_VIEWPORT_DIMS, x/y to the bounds range."""
+        lo, hi = VIEWPORT_BOUNDS
+        if (type(x) is int and type(y) is int and type(width) is int and type(height) is int
+                and lo <= x <= hi and lo <= y <= hi and 0 <= width <= MAX_VIEWPORT and 0 <= height <= MAX_VIEWPORT):
+            return self._set_rect("viewport", (x, y, width, height))  # nothing to convert or clamp
         rect = self._rect(x, y, width, height)
         if rect is not None:
             lo, hi = VIEWPORT_BOUNDS
@@ -156,20 +170,45 @@ class FixedFunctionState(ErrorState):
 
     def scissor(self, x: int, y: int, width: int, height: int) -> None:
         """Set the scissor box (used while SCISSOR_TEST is enabled)."""
+        if (type(x) is int and type(y) is int and type(width) is int and type(height) is int
+                and INT32_MIN <= x <= INT32_MAX and INT32_MIN <= y <= INT32_MAX
+                and 0 <= width <= INT32_MAX and 0 <= height <= INT32_MAX):
+            return self._set_rect("scissor_box", (x, y, width, height))  # nothing to convert or clamp
         rect = self._rect(x, y, width, height)
         if rect is not None:
             self._set("scissor_box", rect)
+        return None
+
+    def _set_rect(self, name: str, rect: tuple[int, int, int, int]) -> None:
+        """Set a window rectangle of ints (equal ints are the same value: a plain comparison decides)."""
+        fields = self._state.__dict__
+        if fields[name] != rect:
+            fields[name] = rect
+            self._state_changed()
 
     def depthFunc(self, func: int) -> None:
         """The depth test's comparison (all eight: NEVER, LESS, EQUAL, LEQUAL, GREATER, NOTEQUAL, GEQUAL, ALWAYS)."""
-        func = as_glint(func)
-        if func not in DEPTH_FUNCS:
+        return self._set_enum("depth_func", func, _DEPTH_FUNC_SET)
+
+    def _set_enum(self, name: str, value: int, allowed: frozenset[int]) -> None:
+        """Set an enum-valued field to value (a GLenum argument), or record INVALID_ENUM if it is not allowed."""
+        if type(value) is not int:
+            value = as_glint(value)
+        if value not in allowed:
             return self._record(E.INVALID_ENUM)
-        return self._set("depth_func", func)
+        fields = self._state.__dict__
+        if fields[name] != value:
+            fields[name] = value
+            self._state_changed()
+        return None
 
     def depthMask(self, flag: bool) -> None:
         """Whether fragments write depth."""
-        self._set("depth_mask", as_glboolean(flag))
+        flag = flag if type(flag) is bool else as_glboolean(flag)
+        fields = self._state.__dict__
+        if fields["depth_mask"] is not flag:
+            fields["depth_mask"] = flag
+            self._state_changed()
 
     def depthRange(self, z_near: float, z_far: float) -> None:
         """Window depth range, each end clamped to [0, 1]; near > far is INVALID_OPERATION (WebGL 1.0 section 6.12)."""
@@ -180,21 +219,21 @@ class FixedFunctionState(ErrorState):
 
     def colorMask(self, r: bool, g: bool, b: bool, a: bool) -> None:
         """Which colour channels fragments and clear() write."""
-        self._set("color_mask", (as_glboolean(r), as_glboolean(g), as_glboolean(b), as_glboolean(a)))
+        mask = (r, g, b, a)
+        if not (type(r) is bool and type(g) is bool and type(b) is bool and type(a) is bool):
+            mask = (as_glboolean(r), as_glboolean(g), as_glboolean(b), as_glboolean(a))
+        fields = self._state.__dict__
+        if fields["color_mask"] != mask:
+            fields["color_mask"] = mask
+            self._state_changed()
 
     def cullFace(self, mode: int) -> None:
         """Which faces CULL_FACE removes: FRONT, BACK or FRONT_AND_BACK."""
-        mode = as_glint(mode)
-        if mode not in (E.FRONT, E.BACK, E.FRONT_AND_BACK):
-            return self._record(E.INVALID_ENUM)
-        return self._set("cull_face_mode", mode)
+        return self._set_enum("cull_face_mode", mode, _CULL_MODES)
 
     def frontFace(self, mode: int) -> None:
         """Which winding is front-facing: CCW (default) or CW."""
-        mode = as_glint(mode)
-        if mode not in (E.CW, E.CCW):
-            return self._record(E.INVALID_ENUM)
-        return self._set("front_face", mode)
+        return self._set_enum("front_face", mode, _WINDINGS)
 
     def lineWidth(self, width: float) -> None:
         """Stored as given (positive); lines rasterize at width 1 (ALIASED_LINE_WIDTH_RANGE is [1, 1])."""
@@ -215,8 +254,10 @@ class FixedFunctionState(ErrorState):
 
     def blendFuncSeparate(self, src_rgb: int, dst_rgb: int, src_alpha: int, dst_alpha: int) -> None:
         """Blend factors, RGB and alpha separately (ES 2.0 section 4.1.6 plus WebGL 1.0 section 6.13's constant rule)."""
-        rgb = (as_glint(src_rgb), as_glint(dst_rgb))
-        alpha = (as_glint(src_alpha), as_glint(dst_alpha))
+        rgb, alpha = (src_rgb, dst_rgb), (src_alpha, dst_alpha)
+        if not (type(src_rgb) is int and type(dst_rgb) is int and type(src_alpha) is int and type(dst_alpha) is int):
+            rgb = (as_glint(src_rgb), as_glint(dst_rgb))
+            alpha = (as_glint(src_alpha), as_glint(dst_alpha))
         error = _RGB_PAIRS.get(rgb, E.INVALID_ENUM)
         if error == E.INVALID_ENUM or alpha not in _ALPHA_PAIRS:
             return self._record(E.INVALID_ENUM)
@@ -235,11 +276,14 @@ class FixedFunctionState(ErrorState):
 
     def blendEquationSeparate(self, mode_rgb: int, mode_alpha: int) -> None:
         """Blend equations, RGB and alpha separately."""
-        mode_rgb, mode_alpha = as_glint(mode_rgb), as_glint(mode_alpha)
-        if mode_rgb not in BLEND_EQUATIONS or mode_alpha not in BLEND_EQUATIONS:
+        if not (type(mode_rgb) is int and type(mode_alpha) is int):
+            mode_rgb, mode_alpha = as_glint(mode_rgb), as_glint(mode_alpha)
+        if mode_rgb not in _BLEND_EQUATION_SET or mode_alpha not in _BLEND_EQUATION_SET:
             return self._record(E.INVALID_ENUM)
-        self._set("blend_equation_rgb", mode_rgb)
-        self._set("blend_equation_alpha", mode_alpha)
+        fields = self._state.__dict__
+        if fields["blend_equation_rgb"] != mode_rgb or fields["blend_equation_alpha"] != mode_alpha:
+            fields["blend_equation_rgb"], fields["blend_equation_alpha"] = mode_rgb, mode_alpha
+            self._state_changed()
         return None
 
     def blendColor(self, r: float, g: float, b: float, a: float) -> None:

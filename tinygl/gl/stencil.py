@@ -16,6 +16,7 @@ from tinygl.gl.errors import ErrorState
 
 STENCIL_FUNCS = (E.NEVER, E.LESS, E.EQUAL, E.LEQUAL, E.GREATER, E.NOTEQUAL, E.GEQUAL, E.ALWAYS)
 STENCIL_OPS = (E.KEEP, E.ZERO, E.REPLACE, E.INCR, E.DECR, E.INVERT, E.INCR_WRAP, E.DECR_WRAP)
+_FUNC_SET, _OP_SET = frozenset(STENCIL_FUNCS), frozenset(STENCIL_OPS)
 FACES = {E.FRONT: ("stencil_front",), E.BACK: ("stencil_back",), E.FRONT_AND_BACK: ("stencil_front", "stencil_back")}
 GLUINT_MASK = 0xFFFFFFFF
 # What each setter writes, read back as a tuple in its keyword order (to skip a face that would not change).
@@ -42,12 +43,13 @@ class StencilCalls(ErrorState):
         names = FACES.get(face)
         if names is None:
             return self._record(E.INVALID_ENUM)
-        state = self._state
+        state_fields = self._state.__dict__
+        read = _FIELD_READERS[fields]
         for name in names:
-            old = getattr(state, name)
-            current = _FIELD_READERS[fields](old)
+            old = state_fields[name]
+            current = read(old)
             if (current if len(fields) > 1 else (current,)) != values:  # one field: attrgetter gives it bare
-                setattr(state, name, replace(old, **dict(zip(fields, values))))
+                state_fields[name] = replace(old, **dict(zip(fields, values)))
                 self._state_changed()  # state.FixedFunctionState
         return None
 
@@ -57,8 +59,9 @@ class StencilCalls(ErrorState):
 
     def stencilFuncSeparate(self, face: int, func: int, ref: int, mask: int) -> None:
         """The stencil test of one face (FRONT, BACK or FRONT_AND_BACK); ref is clamped to the stencil range at use."""
-        face, func, ref, mask = as_glint(face), as_glint(func), as_glint(ref), as_glint(mask)
-        if func not in STENCIL_FUNCS:
+        if not (type(face) is int and type(func) is int and type(ref) is int and type(mask) is int):
+            face, func, ref, mask = as_glint(face), as_glint(func), as_glint(ref), as_glint(mask)
+        if func not in _FUNC_SET:
             return self._record(E.INVALID_ENUM)
         return self._set_faces(face, _TEST_FIELDS, (func, ref, mask & GLUINT_MASK))
 
@@ -68,8 +71,10 @@ class StencilCalls(ErrorState):
 
     def stencilOpSeparate(self, face: int, fail: int, zfail: int, zpass: int) -> None:
         """Stencil ops of one face: KEEP, ZERO, REPLACE, INCR, DECR, INVERT, INCR_WRAP, DECR_WRAP."""
-        face, ops = as_glint(face), (as_glint(fail), as_glint(zfail), as_glint(zpass))
-        if ops[0] not in STENCIL_OPS or ops[1] not in STENCIL_OPS or ops[2] not in STENCIL_OPS:
+        ops = (fail, zfail, zpass)
+        if not (type(face) is int and type(fail) is int and type(zfail) is int and type(zpass) is int):
+            face, ops = as_glint(face), (as_glint(fail), as_glint(zfail), as_glint(zpass))
+        if ops[0] not in _OP_SET or ops[1] not in _OP_SET or ops[2] not in _OP_SET:
             return self._record(E.INVALID_ENUM)
         return self._set_faces(face, _OP_FIELDS, ops)
 
@@ -79,7 +84,9 @@ class StencilCalls(ErrorState):
 
     def stencilMaskSeparate(self, face: int, mask: int) -> None:
         """The stencil write mask of one face."""
-        return self._set_faces(as_glint(face), _MASK_FIELDS, (as_glint(mask) & GLUINT_MASK,))
+        if not (type(face) is int and type(mask) is int):
+            face, mask = as_glint(face), as_glint(mask)
+        return self._set_faces(face, _MASK_FIELDS, (mask & GLUINT_MASK,))
 
     def clearStencil(self, s: int) -> None:
         """The value clear(STENCIL_BUFFER_BIT) writes (its low 8 bits reach the STENCIL_INDEX8 plane)."""
