@@ -235,3 +235,36 @@ def test_div255_is_exact_floor_division_over_its_range():
     n = np.concatenate([n, np.arange(0, 2 * 255 * 255 + 255), [(1 << 24) - 1]])
     assert all(div255(int(v)) == int(v) // 255 for v in n[::97]) and len(n) > 100000
     assert (((n * 16843010) >> 32) == n // 255).all()
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_clear_fills_equal_the_clear_kernels(seed):
+    """clear fills without dither through the full masks (the colour word, depth, stencil) with numpy; the kernels
+    they stand for (_clear_565, _clear_plane) write the same bits, scissored or not."""
+    from tinygl.pipeline.ops import _clear_565, _clear_plane
+
+    rng = np.random.default_rng(seed)
+    for _ in range(20):
+        box = tuple(int(v) for v in rng.integers(-3, 10, 4))
+        s = st(scissor_test=bool(rng.integers(2)), scissor_box=box, dither=False)
+        rgba = tuple(float(v) for v in rng.choice([-0.5, 0.0, 0.05, 0.3, 0.5, 0.99, 1.0, 2.0], 4))
+        depth, stencil = float(rng.choice([0.0, 0.25, 0.7, 1.0])), int(rng.integers(0, 300))
+        fast = Framebuffer(W, H, stencil=True)
+        kernel = Framebuffer(W, H, stencil=True)
+        for fb in (fast, kernel):
+            fb.color[:] = rng.integers(0, 1 << 16, (H, W)).astype(np.uint16) if fb is fast else fast.color
+            fb.depth[:] = 1234
+            fb.stencil[:] = 77
+        clear(fast, s, rgba, depth, stencil)
+        x0, y0 = (max(box[0], 0), max(box[1], 0)) if s.scissor_test else (0, 0)
+        x1 = min(W, box[0] + max(box[2], 0)) if s.scissor_test else W
+        y1 = min(H, box[1] + max(box[3], 0)) if s.scissor_test else H
+        clip = np.array([x0, y0, max(x1, x0), max(y1, y0)], np.int64)
+        rgb8 = np.array([int(min(max(c, 0.0), 1.0) * 255.0 + 0.5) for c in rgba], np.int64)
+        _clear_565(kernel.color, clip, rgb8, False, 0xFFFF)
+        _clear_plane(kernel.depth, True, clip, int(np.floor(depth * 65535 + 0.5)), 0xFFFF)
+        _clear_plane(kernel.stencil, True, clip, stencil & 0xFF, 0xFF)
+        np.testing.assert_array_equal(fast.color, kernel.color)
+        np.testing.assert_array_equal(fast.depth, kernel.depth)
+        np.testing.assert_array_equal(fast.stencil, kernel.stencil)
+        assert clip[2] <= clip[0] or clip[3] <= clip[1] or (fast.depth != 1234).any()  # the case wrote something

@@ -116,6 +116,14 @@ class UniformCalls(ErrorState):
     def _set_matrix(self, location: UniformLocation | None, n: int, transpose: bool, values: Any) -> None:
         """uniformMatrix{n}fv: column-major data (what mv.flatten gives) -> the mathematical (n, n) matrix; into a
         matrix array (``mat4[4]``) several matrices one after the other, from the location's element on."""
+        if (type(values) is np.ndarray and values.dtype == np.float32 and values.shape == (n * n,)
+                and transpose is False):   # one float32 matrix (what mv.flatten gives): nothing to round
+            target = self._uniform_target(location)
+            if target is None:
+                return None
+            gtype = target.type
+            if gtype.kind == "mat" and gtype.setter_size == n and not gtype.length:
+                return self._store(target, np.array(values.reshape(n, n).T, np.float64, order="C"))
         if values is None or isinstance(values, (str, bytes)):
             raise TypeError(f"uniformMatrix{n}fv expects an array of numbers, got {type(values).__name__}")
         try:

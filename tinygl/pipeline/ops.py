@@ -14,6 +14,9 @@ dithering is on and a channel keeps fewer than 8 bits, else rounded; 8-bit chann
 """
 from __future__ import annotations
 
+import math
+from functools import lru_cache
+
 import numpy as np
 from numba import njit
 
@@ -307,11 +310,6 @@ def _scissor_bounds(state: RenderState, width: int, height: int) -> list[int]:
     return [x0, y0, max(x1, x0), max(y1, y0)]
 
 
-def scissor_rect(state: RenderState, width: int, height: int) -> np.ndarray:
-    """_scissor_bounds as the int64 array the clear kernels take."""
-    return np.array(_scissor_bounds(state, width, height), np.int64)
-
-
 def _to8_exact(c: float) -> int:
     """A float RGBA component (blend constant, clear colour) clamped and rounded to 8 bits."""
     c = min(max(float(c), 0.0), 1.0) if c == c else 0.0
@@ -321,6 +319,28 @@ def _to8_exact(c: float) -> int:
 def _const8(rgba) -> np.ndarray:
     """A float RGBA colour clamped and rounded to 8 bits per channel, as an int64 array."""
     return np.array([_to8_exact(c) for c in rgba], np.int64)
+
+
+# What a clear derives from its colour and rectangle, kept for the few values a program clears with (a frame's
+# clear repeats them, and each small numpy array costs a microsecond or two to make). Only kernels read them.
+_const8_of = lru_cache(maxsize=64)(_const8)
+_clip_of = lru_cache(maxsize=64)(lambda bounds: np.array(bounds, np.int64))
+
+
+@lru_cache(maxsize=64)
+def _solid565(rgba: tuple) -> int:
+    """The RGB565 word _clear_565 writes to every pixel for this colour without dither, through the full mask."""
+    r8, g8, b8, _a8 = (_to8_exact(c) for c in rgba)
+    return int(_pack565(r8, g8, b8, ROUND_THRESHOLD))
+
+
+def _fill(plane: np.ndarray, flip_y: bool, bounds: tuple[int, ...], value: int) -> None:
+    """Set every pixel of the window rectangle bounds (x0, y0, x1, y1, inside the plane) to value."""
+    x0, y0, x1, y1 = bounds
+    if flip_y:
+        height = plane.shape[0]
+        y0, y1 = height - y1, height - y0
+    plane[y0:y1, x0:x1] = value
 
 
 def _stencil_codes(face: StencilFace) -> list[int]:
@@ -430,19 +450,27 @@ def clear(target: RenderTarget, state: RenderState, color: tuple | None, depth: 
     Honours the scissor test, the colour mask, dithering, the depth mask and the front stencil write mask,
     as ES 2.0 section 4.2.3 says; a plane the target lacks is left alone.
     """
-    clip = scissor_rect(state, target.width, target.height)
+    bounds = tuple(_scissor_bounds(state, target.width, target.height))
+    if bounds[0] == bounds[2] or bounds[1] == bounds[3]:
+        return  # an empty rectangle: nothing to write
+    color = None if color is None else tuple(color)
     if color is not None and target.color565.size:
         r, g, b, _a = state.color_mask
         mask = (_MASK_R if r else 0) | (_MASK_G if g else 0) | (_MASK_B if b else 0)
-        if mask:
-            _clear_565(target.color565, clip, _const8(color), bool(state.dither), mask)
+        if mask == 0xFFFF and not state.dither:  # one word everywhere (_clear_565 would write the same)
+            _fill(target.color565, True, bounds, _solid565(color))
+        elif mask:
+            _clear_565(target.color565, _clip_of(bounds), _const8_of(color), bool(state.dither), mask)
     elif color is not None and target.color8.size:
-        _clear_image(target.color8, np.array(target.bits, np.int64), target.flip_y, clip, _const8(color),
-                     bool(state.dither), np.array(state.color_mask, np.bool_))
+        _clear_image(target.color8, np.array(target.bits, np.int64), target.flip_y, _clip_of(bounds),
+                     _const8_of(color), bool(state.dither), np.array(state.color_mask, np.bool_))
     if depth is not None and state.depth_mask and target.has_depth:
         d = float(depth)
         d = 0.0 if not d > 0.0 else min(d, 1.0)
-        _clear_plane(target.depth, target.flip_y, clip, int(np.floor(d * DEPTH_MAX + 0.5)), 0xFFFF)
+        _fill(target.depth, target.flip_y, bounds, math.floor(d * DEPTH_MAX + 0.5))  # every bit of the word
     if stencil is not None and target.has_stencil:
-        _clear_plane(target.stencil, target.flip_y, clip, int(stencil) & STENCIL_MAX,
-                     int(state.stencil_front.write_mask) & STENCIL_MAX)
+        write_mask = int(state.stencil_front.write_mask) & STENCIL_MAX
+        if write_mask == STENCIL_MAX:
+            _fill(target.stencil, target.flip_y, bounds, int(stencil) & STENCIL_MAX)
+        else:
+            _clear_plane(target.stencil, target.flip_y, _clip_of(bounds), int(stencil) & STENCIL_MAX, write_mask)
