@@ -263,3 +263,92 @@ def test_packing_a_context_table_equals_pack_uniforms() -> None:
     assert expected.shape == (1 + 3 + 16 + 1 + 2 + 1 + 9 + 4 + 4,)
     np.testing.assert_array_equal(_pack_coerced(layout, FrozenUniforms(values)).view(np.int64),
                                   expected.view(np.int64))
+
+
+@pytest.mark.parametrize("form", ["batch", "compiled"])
+@pytest.mark.parametrize("name", [n for n in CHANGES if not CHANGES[n][2] and n not in (
+    "relink (uniforms back to zero)", "deleteBuffer", "bindFramebuffer", "bindVertexArrayOES", "useProgram")])
+def test_a_change_and_back_draws_like_a_fresh_context(form: str, name: str) -> None:
+    """A frame drawn after a change, and the frame after undoing it (the context's recent snapshots and plans
+    come back into use), each equal a fresh context's frame with that state."""
+    before, change, _ = CHANGES[name]
+    drawn = setup(form)
+    before(drawn)
+    start = frame(drawn, False)
+    change(drawn)
+    changed = frame(drawn, False)
+    _undo(drawn, name)
+    back = frame(drawn, False)
+    fresh = setup(form)
+    before(fresh)
+    np.testing.assert_array_equal(back, frame(fresh, False))
+    np.testing.assert_array_equal(back, start)
+    assert not np.array_equal(changed, start), f"{name}: the change does not show"
+    assert drawn.gl.getError() == E.NO_ERROR
+
+
+def _undo(sc: Scene, name: str) -> None:
+    """Set back what CHANGES[name]'s change set, by the same calls with the values setup() and ``before`` gave."""
+    gl = sc.gl
+    undo = {
+        "uniformMatrix4fv": lambda: set_mvp(sc, sc.program, 35.0),
+        "blend": lambda: (gl.disable(E.BLEND), gl.blendFunc(E.ONE, E.ZERO), gl.blendColor(0.0, 0.0, 0.0, 0.0)),
+        "blendColor": lambda: gl.blendColor(0.0, 0.0, 0.0, 0.0),
+        "blendEquation": lambda: gl.blendEquation(E.FUNC_ADD),
+        "cullFace": lambda: gl.cullFace(E.BACK),
+        "frontFace": lambda: gl.frontFace(E.CCW),
+        "disable CULL_FACE": lambda: gl.enable(E.CULL_FACE),
+        "depthFunc": lambda: gl.depthFunc(E.LESS),
+        "depthMask": lambda: gl.depthMask(True),
+        "depthRange": lambda: gl.depthRange(0.0, 1.0),
+        "polygonOffset": lambda: gl.polygonOffset(0.0, 0.0),
+        "viewport": lambda: gl.viewport(0, 0, W, H),
+        "scissor": lambda: gl.scissor(0, 0, W, H),
+        "colorMask": lambda: gl.colorMask(True, True, True, True),
+        "dither": lambda: gl.enable(E.DITHER),
+        "stencilFunc": lambda: gl.stencilFunc(E.ALWAYS, 0, 0xFFFFFFFF),
+        "stencilOp and ref": lambda: (gl.stencilOp(E.KEEP, E.KEEP, E.KEEP), gl.enable(E.CULL_FACE),
+                                      gl.depthFunc(E.LESS), gl.stencilFunc(E.ALWAYS, 1, 0xFF)),
+        "bufferData": lambda: (gl.bindBuffer(E.ARRAY_BUFFER, sc.pos_buffer),
+                               gl.bufferData(E.ARRAY_BUFFER, POS, E.STATIC_DRAW)),
+        "bufferSubData": lambda: (gl.bindBuffer(E.ARRAY_BUFFER, sc.col_buffer),
+                                  gl.bufferSubData(E.ARRAY_BUFFER, 16, COL[1:])),
+        "vertexAttribPointer": lambda: (gl.bindBuffer(E.ARRAY_BUFFER, sc.col_buffer),
+                                        gl.vertexAttribPointer(sc.col, 4, E.FLOAT, False, 0, 0)),
+        "disableVertexAttribArray": lambda: gl.enableVertexAttribArray(sc.col),
+        "vertexAttrib4f (disabled array)": lambda: gl.vertexAttrib4f(sc.col, 0.9, 0.1, 0.1, 1.0),
+        "enableVertexAttribArray": lambda: gl.disableVertexAttribArray(sc.col),
+    }
+    undo[name]()
+
+
+def test_a_state_that_comes_back_gets_its_snapshot_again_but_not_one_with_another_zero() -> None:
+    """The context hands out a recent snapshot again when every field is equal; a float field that differs only in
+    the sign of a zero (== would call them equal) gets a snapshot of its own, which the pipeline then sees."""
+    gl = tinygl.create_context(4, 4)
+    first = gl._render_state()
+    gl.enable(E.DEPTH_TEST)
+    depth = gl._render_state()
+    gl.disable(E.DEPTH_TEST)
+    assert gl._render_state() is first and depth is not first
+    for set_zero, unset, read in (
+            (lambda: gl.depthRange(-0.0, 1.0), lambda: gl.depthRange(0.0, 1.0), lambda s: s.depth_range[0]),
+            (lambda: gl.blendColor(-0.0, 0.0, 0.0, 0.0), lambda: gl.blendColor(0.0, 0.0, 0.0, 0.0),
+             lambda s: s.blend_color[0]),
+            (lambda: gl.polygonOffset(-0.0, 0.0), lambda: gl.polygonOffset(0.0, 0.0),
+             lambda s: s.polygon_offset_factor),
+            (lambda: gl.polygonOffset(0.0, -0.0), lambda: gl.polygonOffset(0.0, 0.0),
+             lambda s: s.polygon_offset_units),
+            (lambda: gl.sampleCoverage(-0.0, False), lambda: gl.sampleCoverage(1.0, False),
+             lambda s: s.sample_coverage_value)):
+        set_zero()
+        negative = gl._render_state()
+        assert negative is not first and np.copysign(1.0, read(negative)) == -1.0
+        unset()
+        if read(first) == 0.0:
+            assert gl._render_state() is first
+        gl.getError()
+    fields = {f for f, v in vars(first).items() if isinstance(v, float) or (
+        isinstance(v, tuple) and v and all(isinstance(x, float) for x in v))}
+    assert fields == {"depth_range", "blend_color", "polygon_offset_factor", "polygon_offset_units", "line_width",
+                      "sample_coverage_value", "sample_offset"}  # every float field is compared by its bits

@@ -52,6 +52,15 @@ _BLEND_EQUATION_SET = frozenset(BLEND_EQUATIONS)
 _CULL_MODES = frozenset((E.FRONT, E.BACK, E.FRONT_AND_BACK))
 _WINDINGS = frozenset((E.CW, E.CCW))
 _DOUBLES = {n: struct.Struct(f"<{n}d") for n in (2, 4)}  # the float tuples of the state: depth range, blend colour
+RECENT_SNAPSHOTS = 4  # snapshots a context keeps to hand out again when its state returns to one of them
+_FLOAT_BITS = struct.Struct("<12d")  # every float of a RenderState, packed: equal bytes are the same values
+
+
+def _float_bits(fields: dict[str, Any]) -> bytes:
+    """The bits of a RenderState's floats (two states whose fields are == may still differ in a zero's sign)."""
+    (n, f), (r, g, b, a), (sx, sy) = fields["depth_range"], fields["blend_color"], fields["sample_offset"]
+    return _FLOAT_BITS.pack(n, f, r, g, b, a, sx, sy, fields["polygon_offset_factor"],
+                            fields["polygon_offset_units"], fields["line_width"], fields["sample_coverage_value"])
 
 
 def snapshot(state: RenderState) -> RenderState:
@@ -89,6 +98,7 @@ class FixedFunctionState(ErrorState):
         self._hint = E.DONT_CARE
         self.state_version = 0
         self._snapshot = None
+        self._recent: list[RenderState] = []
 
     def _set(self, name: str, value: Any) -> None:
         """Update one field of the live state; only a real change bumps the version and drops the snapshot."""
@@ -105,10 +115,23 @@ class FixedFunctionState(ErrorState):
         self._snapshot = None
 
     def _render_state(self) -> RenderState:
-        """The snapshot draws and clears hand the pipeline: made once per change of the state, never mutated."""
+        """The snapshot draws and clears hand the pipeline: made once per change of the state, never mutated. A
+        state equal to one of the RECENT_SNAPSHOTS last used (every field, floats by their bits) gets that snapshot
+        again, so what the pipeline keeps per snapshot survives a frame that switches between a few states."""
         snap = self._snapshot
         if snap is None:
-            snap = self._snapshot = snapshot(self._state)
+            fields = self._state.__dict__
+            bits = None
+            for known in self._recent:
+                if known.__dict__ == fields:
+                    bits = _float_bits(fields) if bits is None else bits
+                    if _float_bits(known.__dict__) == bits:
+                        snap = known
+                        break
+            if snap is None:
+                snap = snapshot(self._state)
+            self._recent = [snap, *(known for known in self._recent if known is not snap)][:RECENT_SNAPSHOTS]
+            self._snapshot = snap
         return snap
 
     def enable(self, cap: int) -> None:

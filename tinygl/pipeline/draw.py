@@ -127,6 +127,8 @@ class DrawContext:
             kargs = last[3][2]
             if (kargs[0] is target.color565 and kargs[1] is target.color8 and kargs[2] is target.depth
                     and kargs[3] is target.stencil):
+                if last[0] is not state:  # an equal snapshot: the next draw of it is found by identity
+                    self.last_ops = (state, *last[1:])
                 return last[3]
         plan = (ops_codes(state, target), fused.triangle_params(state, target), kernel_args(target))
         self.last_ops = (state, target, (target.width, target.height, target.flip_y, target.bits), plan)
