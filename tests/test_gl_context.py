@@ -383,3 +383,41 @@ def test_real_draw_discard_and_frag_coord():
     assert gl.getError() == gl.NO_ERROR
     fb = tinygl.framebuffer(gl)
     assert (fb[:, 4:] == 0x07E0).all() and (fb[:, :4] == 0).all()
+
+
+def test_float_state_arguments_round_to_float32_as_numpy_does():
+    """blendColor / clearColor (clamped), depthRange and polygonOffset store what numpy's float32 cast of each
+    argument gives (the setters convert several at once), signs of zero and infinities included; NaN offsets -> 0."""
+    rng = np.random.default_rng(3)
+    pool = [0.0, -0.0, 1.0, 0.5, 1 / 3, 0.1, -0.25, 2.0, 1e39, -1e39, float("inf"), float("-inf"), float("nan"),
+            3.4028235677973366e38, 3.4028235e38, 1e-46, -1e-46, 0, 1, 2, True, np.float64(0.7), "0.25"]
+
+    def f32(x):
+        with np.errstate(over="ignore"):
+            return float(np.float32(float(x)))
+
+    def clamp(v):
+        return 1.0 if v > 1.0 else (v if v >= 0.0 else 0.0)
+
+    def bits(values):
+        return np.array(values, dtype=np.float64).view(np.uint64).tolist()
+
+    gl = tinygl.create_context(4, 4)
+    for _ in range(300):
+        c = [pool[i] for i in rng.integers(0, len(pool), 4)]
+        gl.blendColor(*c)
+        gl.clearColor(*c)
+        expected = [clamp(f32(x)) for x in c]
+        assert bits(gl._state.blend_color) == bits(gl._clear_color) == bits(expected), c
+        near, far = pool[rng.integers(0, len(pool))], pool[rng.integers(0, len(pool))]
+        before = gl._state.depth_range
+        gl.depthRange(near, far)
+        n, f = f32(near), f32(far)
+        if n > f:
+            assert gl.getError() == E.INVALID_OPERATION and gl._state.depth_range == before
+        else:
+            assert bits(gl._state.depth_range) == bits([clamp(n), clamp(f)]), (near, far)
+        gl.polygonOffset(near, far)
+        assert bits([gl._state.polygon_offset_factor, gl._state.polygon_offset_units]) == bits(
+            [v if v == v else 0.0 for v in (n, f)]), (near, far)
+    assert gl.getError() == E.NO_ERROR

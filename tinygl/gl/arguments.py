@@ -15,6 +15,7 @@ F32_ROUNDS_TO_INF = 3.4028235677973366e38  # float32 max + half an ulp: from her
 INT32_MIN, INT32_MAX = -(1 << 31), (1 << 31) - 1
 _F32 = struct.Struct("<f")  # packing rounds to nearest float32 as a C cast does, 5x cheaper than numpy's scalar
 _PACK_F32, _UNPACK_F32 = _F32.pack, _F32.unpack
+_F32_PAIR, _F32_QUAD = struct.Struct("<2f"), struct.Struct("<4f")
 
 
 def as_glfloat(x: Any) -> float:
@@ -33,6 +34,25 @@ def as_glfloat(x: Any) -> float:
     if abs(v) >= F32_ROUNDS_TO_INF:
         return math.copysign(math.inf, v)
     return _F32.unpack(_F32.pack(v))[0]
+
+
+def as_glfloat_pair(a: Any, b: Any) -> tuple[float, float]:
+    """(as_glfloat(a), as_glfloat(b)) in one struct call when both are numbers it packs within float32's range."""
+    try:
+        return _F32_PAIR.unpack(_F32_PAIR.pack(a, b))  # type: ignore[return-value]
+    except (OverflowError, struct.error):  # beyond float32 (+-inf then), or not a plain number
+        return as_glfloat(a), as_glfloat(b)
+
+
+def as_glclampf_quad(r: Any, g: Any, b: Any, a: Any) -> tuple[float, float, float, float]:
+    """(as_glclampf(r), ..., as_glclampf(a)): an RGBA colour argument, in one struct call for plain numbers."""
+    try:
+        r, g, b, a = _F32_QUAD.unpack(_F32_QUAD.pack(r, g, b, a))
+    except (OverflowError, struct.error):
+        return as_glclampf(r), as_glclampf(g), as_glclampf(b), as_glclampf(a)
+    if 0.0 <= r <= 1.0 and 0.0 <= g <= 1.0 and 0.0 <= b <= 1.0 and 0.0 <= a <= 1.0:
+        return r, g, b, a
+    return clamp01(r), clamp01(g), clamp01(b), clamp01(a)
 
 
 def round_to_glfloat(values: np.ndarray) -> np.ndarray:
@@ -72,12 +92,6 @@ def clamp01(v: float) -> float:
     if v > 1.0:
         return 1.0
     return v if v >= 0.0 else 0.0
-
-
-def as_finite_glfloat(x: Any) -> float:
-    """A GLfloat state value the pipeline computes with: float32, NaN taken as 0 (GL leaves it undefined)."""
-    v = as_glfloat(x)
-    return v if v == v else 0.0
 
 
 def as_glint(x: Any) -> int:

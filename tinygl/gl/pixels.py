@@ -10,7 +10,7 @@ from typing import Any, Callable
 import numpy as np
 
 from tinygl.core import enums as E
-from tinygl.gl.arguments import as_glboolean, as_glclampf, as_glint
+from tinygl.gl.arguments import as_glboolean, as_glclampf, as_glclampf_quad, as_glint
 from tinygl.gl.errors import ErrorState
 from tinygl.core.targets import RenderTarget
 from tinygl.gl.limits import MAX_READ_PIXELS
@@ -40,7 +40,7 @@ class PixelCalls(ErrorState):
 
     def clearColor(self, r: float, g: float, b: float, a: float) -> None:
         """The colour clear() writes, each component clamped to [0, 1]."""
-        self._clear_color = (as_glclampf(r), as_glclampf(g), as_glclampf(b), as_glclampf(a))
+        self._clear_color = as_glclampf_quad(r, g, b, a)
 
     def clearDepth(self, depth: float) -> None:
         """The depth clear() writes, clamped to [0, 1]."""

@@ -12,8 +12,8 @@ import struct
 from typing import Any
 
 from tinygl.core import enums as E
-from tinygl.gl.arguments import (INT32_MAX, INT32_MIN, as_finite_glfloat, as_glboolean, as_glclampf, as_glfloat,
-                                 as_glint, clamp01)
+from tinygl.gl.arguments import (INT32_MAX, INT32_MIN, as_glboolean, as_glclampf, as_glclampf_quad, as_glfloat,
+                                 as_glfloat_pair, as_glint, clamp01)
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import MAX_VIEWPORT, VIEWPORT_BOUNDS
 from tinygl.core.state import RenderState
@@ -235,7 +235,7 @@ class FixedFunctionState(ErrorState):
 
     def depthRange(self, z_near: float, z_far: float) -> None:
         """Window depth range, each end clamped to [0, 1]; near > far is INVALID_OPERATION (WebGL 1.0 section 6.12)."""
-        near, far = as_glfloat(z_near), as_glfloat(z_far)
+        near, far = as_glfloat_pair(z_near, z_far)
         if near > far:
             return self._record(E.INVALID_OPERATION)
         return self._set("depth_range", (clamp01(near), clamp01(far)))
@@ -267,9 +267,9 @@ class FixedFunctionState(ErrorState):
 
     def polygonOffset(self, factor: float, units: float) -> None:
         """Depth offset factor * max slope + units * r for filled triangles when POLYGON_OFFSET_FILL is on (NaN -> 0)."""
-        factor, units = as_finite_glfloat(factor), as_finite_glfloat(units)
-        self._set("polygon_offset_factor", factor)
-        self._set("polygon_offset_units", units)
+        factor, units = as_glfloat_pair(factor, units)
+        self._set("polygon_offset_factor", factor if factor == factor else 0.0)  # NaN -> 0: GL leaves it undefined
+        self._set("polygon_offset_units", units if units == units else 0.0)
 
     def blendFunc(self, sfactor: int, dfactor: int) -> None:
         """Source and destination factors for RGB and alpha."""
@@ -311,7 +311,7 @@ class FixedFunctionState(ErrorState):
 
     def blendColor(self, r: float, g: float, b: float, a: float) -> None:
         """The constant colour of the CONSTANT_* blend factors, clamped to [0, 1]."""
-        self._set("blend_color", (as_glclampf(r), as_glclampf(g), as_glclampf(b), as_glclampf(a)))
+        self._set("blend_color", as_glclampf_quad(r, g, b, a))
 
     def hint(self, target: int, mode: int) -> None:
         """GENERATE_MIPMAP_HINT (DONT_CARE, FASTEST, NICEST): remembered for getParameter, no effect."""
