@@ -41,11 +41,12 @@ class BufferObjects(ErrorState):
 
     def bindBuffer(self, target: int, buffer: B.Buffer | None) -> None:
         """Bind buffer (or None) to ARRAY_BUFFER / ELEMENT_ARRAY_BUFFER; a buffer keeps its first target for life."""
-        target = as_glint(target)
+        target = target if type(target) is int else as_glint(target)
         if target not in B.TARGETS:
             return self._record(E.INVALID_ENUM)
         if buffer is not None:
-            if not self._owned(buffer, B.Buffer, "WebGLBuffer"):
+            if not (type(buffer) is B.Buffer and buffer.context is self and not buffer.deleted) and not self._owned(
+                    buffer, B.Buffer, "WebGLBuffer"):
                 return None
             if buffer.target not in (None, target):
                 return self._record(E.INVALID_OPERATION)

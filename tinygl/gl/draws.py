@@ -30,6 +30,7 @@ from tinygl.core.state import FrozenUniforms, RenderState
 from tinygl.core.targets import RenderTarget
 
 MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_STRIP, E.TRIANGLE_FAN)
+_MODE_SET = frozenset(MODES)
 
 
 class DrawCalls(ErrorState):
@@ -63,8 +64,9 @@ class DrawCalls(ErrorState):
 
     def _draw_arrays(self, mode: int, first: int, count: int, instances: int | None) -> None:
         """drawArrays, or with ``instances`` (ANGLE_instanced_arrays' primcount) drawArraysInstancedANGLE."""
-        mode, first, count = as_glint(mode), as_glint(first), as_glint(count)
-        if mode not in MODES:
+        if not (type(mode) is int and type(first) is int and type(count) is int):
+            mode, first, count = as_glint(mode), as_glint(first), as_glint(count)
+        if mode not in _MODE_SET:
             return self._record(E.INVALID_ENUM)
         if first < 0 or count < 0 or (instances is not None and instances < 0):
             return self._record(E.INVALID_VALUE)
@@ -190,10 +192,14 @@ class DrawCalls(ErrorState):
         """The program's uniform values as the pipeline gets them, a frozen copy (read-only arrays: GLSL uniforms
         are read-only) remade only after a uniform set or a relink, and whether any of them is a sampler."""
         key = (program, program.generation, self.uniform_version)
-        if self._uniform_plan is not None and self._uniform_plan[0] == key:
-            return self._uniform_plan[1]
+        plan = self._uniform_plan
+        if plan is not None and plan[0] == key:
+            return plan[1]
         table = FrozenUniforms({name: _read_only(v) for name, v in program.uniform_values.items()})
-        samplers = any(t.kind == "sampler" for t in program.uniform_types.values())
+        if plan is not None and plan[0][:2] == key[:2]:
+            samplers = plan[1][1]  # the same link: the same uniform types
+        else:
+            samplers = any(t.kind == "sampler" for t in program.uniform_types.values())
         self._uniform_plan = (key, (table, samplers))
         return table, samplers
 

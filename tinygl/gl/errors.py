@@ -41,6 +41,9 @@ class ErrorState:
 
     def _linked(self, program: Program) -> bool:
         """A program argument that must be this context's and linked (INVALID_OPERATION if it is not linked)."""
+        if type(program) is Program and program.linked and not program.deleted and (
+                program.context is self or program.context is None):
+            return True  # the usual case, decided without the general checks below
         if not self._owned(program, Program, "WebGLProgram"):
             return False
         if not program.linked:

@@ -136,9 +136,9 @@ class ProgramObjects(ErrorState):
         uniform, "name" and "name[0]" name its first element, "name[i]" element i."""
         if not self._linked(program):
             return None
-        name = str(name)
+        name = name if type(name) is str else str(name)
         base, index = name, 0
-        match = _ELEMENT.match(name)
+        match = _ELEMENT.match(name) if "[" in name else None
         if match is not None:  # "lights[2]": element 2 of an array uniform (WebGL 1.0 5.14.10)
             base, index = match.group(1), int(match.group(2))
         gtype = program.uniform_types.get(base)

@@ -16,6 +16,7 @@ from tinygl.gl.arguments import as_float_array, as_glboolean, as_glfloat, as_gli
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.program import MAX_VERTEX_ATTRIBS
 
+_type_of = type  # vertexAttribPointer's argument named ``type`` (WebGL's name) hides the builtin there
 VERTEX_ATTRIB_ARRAY_DIVISOR_ANGLE = 0x88FE  # ANGLE_instanced_arrays' pname, answered once it is enabled
 
 
@@ -70,10 +71,16 @@ class VertexArrays(ErrorState):
         (INVALID_OPERATION), stride at most 255 (INVALID_VALUE); with no ARRAY_BUFFER bound,
         a non-zero offset is INVALID_OPERATION.
         """
-        size, gl_type, stride, offset = as_glint(size), as_glint(type), as_glint(stride), as_glint(offset)
-        attrib = self._attrib(index)
-        if attrib is None:
-            return None
+        if not (_type_of(size) is int and _type_of(type) is int and _type_of(stride) is int
+                and _type_of(offset) is int):
+            size, type, stride, offset = as_glint(size), as_glint(type), as_glint(stride), as_glint(offset)
+        gl_type = type
+        if _type_of(index) is int and 0 <= index < MAX_VERTEX_ATTRIBS:
+            attrib = self._attribs[index]
+        else:
+            attrib = self._attrib(index)
+            if attrib is None:
+                return None
         if gl_type not in B.ATTRIB_DTYPES:
             return self._record(E.INVALID_ENUM)
         if not 1 <= size <= 4 or not 0 <= stride <= 255 or offset < 0:
@@ -84,7 +91,8 @@ class VertexArrays(ErrorState):
         buffer = self._bindings[E.ARRAY_BUFFER]
         if buffer is None and offset != 0:
             return self._record(E.INVALID_OPERATION)
-        pointer = (buffer, size, gl_type, as_glboolean(normalized), stride, offset)
+        pointer = (buffer, size, gl_type, normalized if _type_of(normalized) is bool else as_glboolean(normalized),
+                   stride, offset)
         if pointer != (attrib.buffer, attrib.size, attrib.type, attrib.normalized, attrib.stride, attrib.offset):
             attrib.buffer, attrib.size, attrib.type, attrib.normalized, attrib.stride, attrib.offset = pointer
             self._vertices_changed()
