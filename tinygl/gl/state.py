@@ -98,7 +98,7 @@ class FixedFunctionState(ErrorState):
         self._hint = E.DONT_CARE
         self.state_version = 0
         self._snapshot = None
-        self._recent: list[RenderState] = []
+        self._recent: list[tuple[RenderState, bytes]] = []  # (snapshot, _float_bits of it)
 
     def _set(self, name: str, value: Any) -> None:
         """Update one field of the live state; only a real change bumps the version and drops the snapshot."""
@@ -121,16 +121,17 @@ class FixedFunctionState(ErrorState):
         snap = self._snapshot
         if snap is None:
             fields = self._state.__dict__
-            bits = None
-            for known in self._recent:
-                if known.__dict__ == fields:
-                    bits = _float_bits(fields) if bits is None else bits
-                    if _float_bits(known.__dict__) == bits:
-                        snap = known
-                        break
+            bits = _float_bits(fields)
+            recent = self._recent
+            for i, (known, known_bits) in enumerate(recent):
+                if known_bits == bits and known.__dict__ == fields:
+                    snap = known
+                    del recent[i]
+                    break
             if snap is None:
                 snap = snapshot(self._state)
-            self._recent = [snap, *(known for known in self._recent if known is not snap)][:RECENT_SNAPSHOTS]
+                del recent[RECENT_SNAPSHOTS - 1:]
+            recent.insert(0, (snap, bits))  # most recently used first
             self._snapshot = snap
         return snap
 
