@@ -352,3 +352,35 @@ def test_a_state_that_comes_back_gets_its_snapshot_again_but_not_one_with_anothe
         isinstance(v, tuple) and v and all(isinstance(x, float) for x in v))}
     assert fields == {"depth_range", "blend_color", "polygon_offset_factor", "polygon_offset_units", "line_width",
                       "sample_coverage_value", "sample_offset"}  # every float field is compared by its bits
+
+
+def test_a_new_table_packs_like_a_fresh_packing() -> None:
+    """DrawContext.packed_uniforms packs a new table of the same layout by writing only its new values into a
+    copy of the last packing: after every change (one value, several, back to an earlier object) it equals
+    fused.pack_uniforms of that table, bit for bit."""
+    from tinygl.core.state import FrozenUniforms
+    from tinygl.gl.program import glsl_type
+    from tinygl.pipeline import fused
+    from tinygl.pipeline.draw import DrawContext
+
+    types = {n: glsl_type(t) for n, t in dict(a="float", b="vec3", c="mat4", d="int", e="bvec2").items()}
+    layout = fused.uniform_layout(types)
+    rng = np.random.default_rng(4)
+
+    def value(name: str) -> Any:
+        t = types[name]
+        return t.coerce(rng.integers(0, 2, t.components) if t.kind == "bool" else rng.standard_normal(t.components))
+
+    context = DrawContext()
+    values = {n: value(n) for n in types}
+    first = dict(values)
+    for step in range(12):
+        changed = [list(types)[step % 5]] if step < 8 else list(types)[:step - 6]
+        values.update({n: value(n) for n in changed})
+        if step == 10:
+            values["c"] = first["c"]  # an object of an earlier table again
+        table = FrozenUniforms(values)
+        packed = context.packed_uniforms(layout, table)
+        expected = fused.pack_uniforms(layout, dict(values))
+        np.testing.assert_array_equal(packed.view(np.int64), expected.view(np.int64))
+        assert context.packed_uniforms(layout, table) is packed

@@ -86,14 +86,19 @@ class DrawContext:
         return info
 
     def packed_uniforms(self, layout: dict, uniforms: dict) -> np.ndarray:
-        """fused.pack_uniforms(layout, uniforms), reused while the same FrozenUniforms table comes back."""
+        """fused.pack_uniforms(layout, uniforms), reused while the same FrozenUniforms table comes back; a new table
+        of the same layout starts from the previous packing and writes only the values that are new objects."""
         last = self.last_packed
         if last is not None and last[0] is uniforms and last[1] is layout:
             return last[2]
-        if (type(uniforms) is not FrozenUniforms or not uniforms.keys() >= layout.keys()
-                or any(gtype.kind == "sampler" for _, gtype in layout.values())):   # samplers: their textures
+        if type(uniforms) is not FrozenUniforms or not uniforms.keys() >= layout.keys():
             return fused.pack_uniforms(layout, uniforms)
-        packed = _pack_coerced(layout, uniforms)
+        if last is not None and last[1] is layout:  # packed before, so it has no samplers
+            packed = _pack_coerced(layout, uniforms, (last[0], last[2]))
+        elif any(gtype.kind == "sampler" for _, gtype in layout.values()):   # samplers: their textures
+            return fused.pack_uniforms(layout, uniforms)
+        else:
+            packed = _pack_coerced(layout, uniforms)
         self.last_packed = (uniforms, layout, packed)
         return packed
 
@@ -135,12 +140,20 @@ class DrawContext:
         return plan
 
 
-def _pack_coerced(layout: dict, uniforms: FrozenUniforms) -> np.ndarray:
+def _pack_coerced(layout: dict, uniforms: FrozenUniforms,
+                  previous: tuple[FrozenUniforms, np.ndarray] | None = None) -> np.ndarray:
     """fused.pack_uniforms for a table the context made: its values are already in the form GLSLType.coerce
-    gives (floats, ints, bools, arrays of the uniform's shape), so they go in without coercing again."""
-    out = np.zeros(max(sum(gtype.components for _, gtype in layout.values()), 1), np.float64)
+    gives (floats, ints, bools, arrays of the uniform's shape), so they go in without coercing again. With
+    ``previous`` (an earlier table of this layout and its packing), a copy of that packing with only the values
+    that are not the very objects of the earlier table written (the context's tables never change)."""
+    if previous is None:
+        out = np.zeros(max(sum(gtype.components for _, gtype in layout.values()), 1), np.float64)
+    else:
+        out = previous[1].copy()
     for name, (offset, gtype) in layout.items():
         value = uniforms[name]
+        if previous is not None and previous[0].get(name, out) is value:
+            continue
         if gtype.components == 1 and not isinstance(value, np.ndarray):
             out[offset] = value
         else:
