@@ -30,7 +30,6 @@ from tinygl.core.state import FrozenUniforms, RenderState
 from tinygl.core.targets import RenderTarget
 
 MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_STRIP, E.TRIANGLE_FAN)
-_MODE_SET = frozenset(MODES)
 
 
 class DrawCalls(ErrorState):
@@ -66,7 +65,7 @@ class DrawCalls(ErrorState):
         """drawArrays, or with ``instances`` (ANGLE_instanced_arrays' primcount) drawArraysInstancedANGLE."""
         if not (type(mode) is int and type(first) is int and type(count) is int):
             mode, first, count = as_glint(mode), as_glint(first), as_glint(count)
-        if mode not in _MODE_SET:
+        if mode not in MODES:
             return self._record(E.INVALID_ENUM)
         if first < 0 or count < 0 or (instances is not None and instances < 0):
             return self._record(E.INVALID_VALUE)

@@ -47,10 +47,6 @@ _ALPHA_PAIRS = frozenset(_RGB_PAIRS)
 
 
 _PLAIN = (int, bool)  # equal values of these types are the same value (no signed zero)
-_DEPTH_FUNC_SET = frozenset(DEPTH_FUNCS)
-_BLEND_EQUATION_SET = frozenset(BLEND_EQUATIONS)
-_CULL_MODES = frozenset((E.FRONT, E.BACK, E.FRONT_AND_BACK))
-_WINDINGS = frozenset((E.CW, E.CCW))
 _DOUBLES = {n: struct.Struct(f"<{n}d") for n in (2, 4)}  # the float tuples of the state: depth range, blend colour
 RECENT_SNAPSHOTS = 4  # snapshots a context keeps to hand out again when its state returns to one of them
 _FLOAT_BITS = struct.Struct("<12d")  # every float of a RenderState, packed: equal bytes are the same values
@@ -183,7 +179,7 @@ class FixedFunctionState(ErrorState):
         lo, hi = VIEWPORT_BOUNDS
         if (type(x) is int and type(y) is int and type(width) is int and type(height) is int
                 and lo <= x <= hi and lo <= y <= hi and 0 <= width <= MAX_VIEWPORT and 0 <= height <= MAX_VIEWPORT):
-            return self._set_rect("viewport", (x, y, width, height))  # nothing to convert or clamp
+            return self._set_int("viewport", (x, y, width, height))  # nothing to convert or clamp
         rect = self._rect(x, y, width, height)
         if rect is not None:
             lo, hi = VIEWPORT_BOUNDS
@@ -197,29 +193,21 @@ class FixedFunctionState(ErrorState):
         if (type(x) is int and type(y) is int and type(width) is int and type(height) is int
                 and INT32_MIN <= x <= INT32_MAX and INT32_MIN <= y <= INT32_MAX
                 and 0 <= width <= INT32_MAX and 0 <= height <= INT32_MAX):
-            return self._set_rect("scissor_box", (x, y, width, height))  # nothing to convert or clamp
+            return self._set_int("scissor_box", (x, y, width, height))  # nothing to convert or clamp
         rect = self._rect(x, y, width, height)
         if rect is not None:
             self._set("scissor_box", rect)
         return None
 
-    def _set_rect(self, name: str, rect: tuple[int, int, int, int]) -> None:
-        """Set a window rectangle of ints (equal ints are the same value: a plain comparison decides)."""
-        fields = self._state.__dict__
-        if fields[name] != rect:
-            fields[name] = rect
-            self._state_changed()
-
     def depthFunc(self, func: int) -> None:
         """The depth test's comparison (all eight: NEVER, LESS, EQUAL, LEQUAL, GREATER, NOTEQUAL, GEQUAL, ALWAYS)."""
-        return self._set_enum("depth_func", func, _DEPTH_FUNC_SET)
-
-    def _set_enum(self, name: str, value: int, allowed: frozenset[int]) -> None:
-        """Set an enum-valued field to value (a GLenum argument), or record INVALID_ENUM if it is not allowed."""
-        if type(value) is not int:
-            value = as_glint(value)
-        if value not in allowed:
+        func = func if type(func) is int else as_glint(func)
+        if func not in DEPTH_FUNCS:
             return self._record(E.INVALID_ENUM)
+        return self._set_int("depth_func", func)
+
+    def _set_int(self, name: str, value: int | tuple[int, ...]) -> None:
+        """Set a field of an int or a tuple of ints (equal ints are the same value: a plain comparison decides)."""
         fields = self._state.__dict__
         if fields[name] != value:
             fields[name] = value
@@ -253,11 +241,17 @@ class FixedFunctionState(ErrorState):
 
     def cullFace(self, mode: int) -> None:
         """Which faces CULL_FACE removes: FRONT, BACK or FRONT_AND_BACK."""
-        return self._set_enum("cull_face_mode", mode, _CULL_MODES)
+        mode = mode if type(mode) is int else as_glint(mode)
+        if mode not in (E.FRONT, E.BACK, E.FRONT_AND_BACK):
+            return self._record(E.INVALID_ENUM)
+        return self._set_int("cull_face_mode", mode)
 
     def frontFace(self, mode: int) -> None:
         """Which winding is front-facing: CCW (default) or CW."""
-        return self._set_enum("front_face", mode, _WINDINGS)
+        mode = mode if type(mode) is int else as_glint(mode)
+        if mode not in (E.CW, E.CCW):
+            return self._record(E.INVALID_ENUM)
+        return self._set_int("front_face", mode)
 
     def lineWidth(self, width: float) -> None:
         """Stored as given (positive); lines rasterize at width 1 (ALIASED_LINE_WIDTH_RANGE is [1, 1])."""
@@ -302,7 +296,7 @@ class FixedFunctionState(ErrorState):
         """Blend equations, RGB and alpha separately."""
         if not (type(mode_rgb) is int and type(mode_alpha) is int):
             mode_rgb, mode_alpha = as_glint(mode_rgb), as_glint(mode_alpha)
-        if mode_rgb not in _BLEND_EQUATION_SET or mode_alpha not in _BLEND_EQUATION_SET:
+        if mode_rgb not in BLEND_EQUATIONS or mode_alpha not in BLEND_EQUATIONS:
             return self._record(E.INVALID_ENUM)
         fields = self._state.__dict__
         if fields["blend_equation_rgb"] != mode_rgb or fields["blend_equation_alpha"] != mode_alpha:

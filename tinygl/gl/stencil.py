@@ -16,7 +16,6 @@ from tinygl.gl.errors import ErrorState
 
 STENCIL_FUNCS = (E.NEVER, E.LESS, E.EQUAL, E.LEQUAL, E.GREATER, E.NOTEQUAL, E.GEQUAL, E.ALWAYS)
 STENCIL_OPS = (E.KEEP, E.ZERO, E.REPLACE, E.INCR, E.DECR, E.INVERT, E.INCR_WRAP, E.DECR_WRAP)
-_FUNC_SET, _OP_SET = frozenset(STENCIL_FUNCS), frozenset(STENCIL_OPS)
 FACES = {E.FRONT: ("stencil_front",), E.BACK: ("stencil_back",), E.FRONT_AND_BACK: ("stencil_front", "stencil_back")}
 GLUINT_MASK = 0xFFFFFFFF
 # What each setter writes, read back as a tuple in its keyword order (to skip a face that would not change).
@@ -61,7 +60,7 @@ class StencilCalls(ErrorState):
         """The stencil test of one face (FRONT, BACK or FRONT_AND_BACK); ref is clamped to the stencil range at use."""
         if not (type(face) is int and type(func) is int and type(ref) is int and type(mask) is int):
             face, func, ref, mask = as_glint(face), as_glint(func), as_glint(ref), as_glint(mask)
-        if func not in _FUNC_SET:
+        if func not in STENCIL_FUNCS:
             return self._record(E.INVALID_ENUM)
         return self._set_faces(face, _TEST_FIELDS, (func, ref, mask & GLUINT_MASK))
 
@@ -74,7 +73,7 @@ class StencilCalls(ErrorState):
         ops = (fail, zfail, zpass)
         if not (type(face) is int and type(fail) is int and type(zfail) is int and type(zpass) is int):
             face, ops = as_glint(face), (as_glint(fail), as_glint(zfail), as_glint(zpass))
-        if ops[0] not in _OP_SET or ops[1] not in _OP_SET or ops[2] not in _OP_SET:
+        if ops[0] not in STENCIL_OPS or ops[1] not in STENCIL_OPS or ops[2] not in STENCIL_OPS:
             return self._record(E.INVALID_ENUM)
         return self._set_faces(face, _OP_FIELDS, ops)
 

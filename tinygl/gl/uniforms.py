@@ -155,6 +155,13 @@ class UniformCalls(ErrorState):
 
     def uniform1f(self, location: UniformLocation | None, x: float) -> None:
         """Set a float (or bool) uniform."""
+        if type(x) is float and type(location) is UniformLocation:  # a float into a float of the current link
+            program, gtype = self._program, location.type
+            if (location.program is program and location.generation == program.generation and gtype.kind == "float"
+                    and gtype.components == 1 and not gtype.length):
+                program.uniform_values[location.name] = as_glfloat(x)
+                self.uniform_version += 1
+                return
         self._set_uniform(location, "f", 1, (x,))
 
     def uniform2f(self, location: UniformLocation | None, x: float, y: float) -> None:
