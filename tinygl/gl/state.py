@@ -133,23 +133,20 @@ class FixedFunctionState(ErrorState):
 
     def enable(self, cap: int) -> None:
         """Turn a capability on (DEPTH_TEST, CULL_FACE, BLEND, SCISSOR_TEST, DITHER, POLYGON_OFFSET_FILL, ...)."""
-        name = CAP_FIELDS.get(cap if type(cap) is int else as_glint(cap))
-        if name is None:
-            return self._record(E.INVALID_ENUM)
-        fields = self._state.__dict__
-        if fields[name] is not True:
-            fields[name] = True
-            self._state_changed()
-        return None
+        self._set_cap(cap, True)
 
     def disable(self, cap: int) -> None:
         """Turn a capability off."""
+        self._set_cap(cap, False)
+
+    def _set_cap(self, cap: int, on: bool) -> None:
+        """enable / disable: a RenderState capability, or INVALID_ENUM."""
         name = CAP_FIELDS.get(cap if type(cap) is int else as_glint(cap))
         if name is None:
             return self._record(E.INVALID_ENUM)
         fields = self._state.__dict__
-        if fields[name] is not False:
-            fields[name] = False
+        if fields[name] is not on:
+            fields[name] = on
             self._state_changed()
         return None
 
