@@ -4,6 +4,10 @@ The setters validate as WebGL 1.0 does (against precomputed tables) and write a 
 (tinygl.core.state). A setter that changes a value bumps ``state_version`` and drops the cached
 snapshot; draws and clears hand the pipeline that snapshot (a copy made once per change, never
 mutated), so later calls never change a past draw and an unchanged state costs nothing to hand over.
+A state that comes back to one of the few last used gets that snapshot again (a frame that sets up its
+clear's state and then its draw's finds the pipeline's plans for both). Arguments already of the WebGL
+type (ints, bools, floats) skip the general conversions: a setter that changes nothing costs about a
+microsecond.
 """
 from __future__ import annotations
 
