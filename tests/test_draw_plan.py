@@ -384,3 +384,56 @@ def test_a_new_table_packs_like_a_fresh_packing() -> None:
         expected = fused.pack_uniforms(layout, dict(values))
         np.testing.assert_array_equal(packed.view(np.int64), expected.view(np.int64))
         assert context.packed_uniforms(layout, table) is packed
+
+
+# Calls a random frame sequence picks from: (name, function of (scene, random generator)); every value drawn from a
+# few, so states come back (the context's recent snapshots and the pipeline's plans are reused), -0.0 included.
+RANDOM_CALLS: list[tuple[str, Callable[[Scene, np.random.Generator], None]]] = [
+    ("depth test", lambda sc, r: (sc.gl.enable if r.integers(2) else sc.gl.disable)(E.DEPTH_TEST)),
+    ("cull", lambda sc, r: (sc.gl.enable if r.integers(2) else sc.gl.disable)(E.CULL_FACE)),
+    ("cull face", lambda sc, r: sc.gl.cullFace([E.BACK, E.FRONT][r.integers(2)])),
+    ("depth func", lambda sc, r: sc.gl.depthFunc([E.LESS, E.GREATER, E.ALWAYS][r.integers(3)])),
+    ("depth range", lambda sc, r: sc.gl.depthRange([0.0, -0.0, 0.25][r.integers(3)], 1.0)),
+    ("blend", lambda sc, r: (sc.gl.enable if r.integers(2) else sc.gl.disable)(E.BLEND)),
+    ("blend func", lambda sc, r: sc.gl.blendFunc(E.CONSTANT_COLOR, [E.ONE, E.ZERO][r.integers(2)])),
+    ("blend colour", lambda sc, r: sc.gl.blendColor([0.0, -0.0, 0.5][r.integers(3)], 0.25, 0.0, 1.0)),
+    ("colour mask", lambda sc, r: sc.gl.colorMask(bool(r.integers(2)), True, True, True)),
+    ("dither", lambda sc, r: (sc.gl.enable if r.integers(2) else sc.gl.disable)(E.DITHER)),
+    ("viewport", lambda sc, r: sc.gl.viewport(*[(0, 0, W, H), (2, 3, 12, 14)][r.integers(2)])),
+    ("polygon offset", lambda sc, r: (sc.gl.enable(E.POLYGON_OFFSET_FILL),
+                                      sc.gl.polygonOffset(0.0, [0.0, 1e5, -0.0][r.integers(3)]))),
+    ("stencil", lambda sc, r: (sc.gl.enable(E.STENCIL_TEST), sc.gl.stencilFunc(E.ALWAYS, 1, 0xFF),
+                               sc.gl.stencilOp(E.KEEP, E.KEEP, [E.KEEP, E.REPLACE][r.integers(2)]))),
+    ("mvp", lambda sc, r: set_mvp(sc, sc.program, [35.0, 65.0][r.integers(2)])),
+    ("colour array", lambda sc, r: (sc.gl.disableVertexAttribArray if r.integers(2)
+                                    else sc.gl.enableVertexAttribArray)(sc.col)),
+    ("current colour", lambda sc, r: sc.gl.vertexAttrib4f(sc.col, [0.9, 0.1][r.integers(2)], 0.5, 0.1, 1.0)),
+    ("colour buffer", lambda sc, r: (sc.gl.bindBuffer(E.ARRAY_BUFFER, sc.col_buffer), sc.gl.bufferData(
+        E.ARRAY_BUFFER, [COL, S.f32(COL[::-1].copy())][r.integers(2)], E.STATIC_DRAW))),
+]
+
+
+@pytest.mark.parametrize("form", ["batch", "compiled"])
+@pytest.mark.parametrize("seed", range(2))
+def test_random_frame_sequences_draw_like_fresh_contexts(form: str, seed: int) -> None:
+    """Sixteen frames, each after a few random calls of RANDOM_CALLS, equal what a fresh context draws after the
+    same calls from the start, so no plan, snapshot or packing survives a change it depends on."""
+    rng = np.random.default_rng(seed)
+    drawn = setup(form)
+    history: list[tuple[int, int]] = []
+    changed = 0
+    previous = frame(drawn, False)
+    for _ in range(16):
+        for _ in range(int(rng.integers(2, 5))):
+            pick, value_seed = int(rng.integers(len(RANDOM_CALLS))), int(rng.integers(1 << 30))
+            RANDOM_CALLS[pick][1](drawn, np.random.default_rng(value_seed))
+            history.append((pick, value_seed))
+        got = frame(drawn, False)
+        fresh = setup(form)
+        for pick, value_seed in history:
+            RANDOM_CALLS[pick][1](fresh, np.random.default_rng(value_seed))
+        np.testing.assert_array_equal(got, frame(fresh, False), err_msg=str([RANDOM_CALLS[p][0] for p, _ in history]))
+        assert drawn.gl.getError() == fresh.gl.getError() == E.NO_ERROR
+        changed += not np.array_equal(got, previous)
+        previous = got
+    assert changed >= 5  # the calls changed what was drawn, or the sequence would prove little
