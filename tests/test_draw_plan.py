@@ -437,3 +437,38 @@ def test_random_frame_sequences_draw_like_fresh_contexts(form: str, seed: int) -
         changed += not np.array_equal(got, previous)
         previous = got
     assert changed >= 5  # the calls changed what was drawn, or the sequence would prove little
+
+
+def test_arrays_disabled_and_enabled_again_keep_the_plan() -> None:
+    """A frame that disables its arrays after drawing and enables them before the next draw (what the reference
+    harness does) hands the pipeline the very same attribute table; a real change in between (another pointer)
+    does not."""
+    from tinygl.pipeline import draw as D
+
+    calls = []
+    sc = setup("batch")
+    real = D.draw
+
+    def spy(*args: Any, **kwargs: Any) -> None:
+        calls.append(args[1])
+        real(*args, **kwargs)
+
+    D.draw = spy
+    try:
+        frame(sc, False)
+        for loc in (sc.pos, sc.col):
+            sc.gl.disableVertexAttribArray(loc)
+        for loc in (sc.pos, sc.col):
+            sc.gl.enableVertexAttribArray(loc)
+        frame(sc, False)
+        sc.gl.disableVertexAttribArray(sc.col)
+        frame(sc, False)
+        sc.gl.enableVertexAttribArray(sc.col)
+        sc.gl.bindBuffer(E.ARRAY_BUFFER, sc.pos_buffer)
+        sc.gl.vertexAttribPointer(sc.col, 3, E.FLOAT, False, 0, 0)
+        frame(sc, False)
+    finally:
+        D.draw = real
+    first, again, disabled, repointed = calls
+    assert again is first and disabled is not first and repointed is not first
+    assert not np.array_equal(repointed["vColor"], first["vColor"])

@@ -6,12 +6,12 @@ latest decode of each attribute is kept and reused while its buffer and pointer 
 calls ``tinygl.pipeline.draw.draw`` with relative indices and a snapshot of the fixed-function state.
 
 What a draw derives from the context's state is kept in a draw plan and reused while the version
-counters it was made under are unchanged: the validated attribute arrays (vertex_version: pointers,
-current values, buffer stores, the bound VAO), the uniform table (the program, its link generation and
-uniform_version), the state snapshot (state_version), the primitive stream (the element buffer's
-version) and the stencil rule's verdict. Every mutation bumps its counter, so a plan is never stale;
-the checks that depend on something unversioned (an incomplete framebuffer object, textures bound to
-samplers) run on every draw.
+counters it was made under are unchanged: the validated attribute arrays (vertex_key: the version of
+the pointers, current values, buffer stores and the bound VAO, and which arrays are enabled), the
+uniform table (the program, its link generation and uniform_version), the state snapshot (one per
+recent state: tinygl.gl.state), the primitive stream (the element buffer's version) and the stencil
+rule's verdict. Every mutation bumps its counter, so a plan is never stale; the checks that depend on
+something unversioned (an incomplete framebuffer object, textures bound to samplers) run on every draw.
 """
 from __future__ import annotations
 
@@ -38,15 +38,15 @@ class DrawCalls(ErrorState):
     _bindings: dict[int, B.Buffer | None]  # buffer_objects.BufferObjects: the ELEMENT_ARRAY_BUFFER
     _attribs: list[VertexAttrib]  # vertex_arrays.VertexArrays
     _program: Program | None  # program_objects.ProgramObjects
-    vertex_version: int  # vertex_arrays.VertexArrays
+    vertex_key: Callable[[], tuple[int, int]]  # vertex_arrays.VertexArrays: pointers' version, enabled arrays
     uniform_version: int  # uniforms.UniformCalls
     _render_state: Callable[[], RenderState]  # state.FixedFunctionState: the snapshot of the live state
     _bound_target: Callable[[], RenderTarget | None]  # framebuffer_objects.FramebufferObjects
     # This context's tinygl.pipeline.draw.DrawContext (vertex reuse cache, stage timing), made on the first draw.
     pipeline = None
     # The draw plan's parts: each (key, value), reused while its key (the versions it was made under) matches.
-    _covered: tuple | None = None  # (program, generation, vertex_version, vertices, instances) of the last valid check
-    _rows: tuple | None = None  # (program, generation, vertex_version, first, count) -> per-vertex attribute arrays
+    _covered: tuple | None = None  # (program, generation, vertex_key, vertices, instances) of the last valid check
+    _rows: tuple | None = None  # (program, generation, vertex_key, first, count) -> per-vertex attribute arrays
     _uniform_plan: tuple | None = None  # (program, generation, uniform_version) -> (frozen uniform table, samplers?)
     _stencil_plan: tuple | None = None  # (state snapshot, stencil bits) whose faces agree
     _sequence: np.ndarray | None = None  # 0..n-1 read-only: drawArrays' primitive stream
@@ -139,7 +139,7 @@ class DrawCalls(ErrorState):
         INVALID_OPERATION (never an out-of-bounds read). An instanced draw also needs one enabled array the
         program reads with divisor 0 (ANGLE_instanced_arrays in WebGL). A success is remembered for the same
         program, vertex state and counts."""
-        key = (program, program.generation, self.vertex_version, vertices, instances)
+        key = (program, program.generation, self.vertex_key(), vertices, instances)
         if self._covered == key:
             return True
         used = set(program.attrib_locations.values())
@@ -176,7 +176,7 @@ class DrawCalls(ErrorState):
     def _vertex_rows(self, program: Program, first: int, count: int) -> dict[str, np.ndarray]:
         """Vertices first..first+count-1 of every attribute the program reads per vertex (divisor 0, or a
         disabled array's current value), remade only when the vertex state or the range changed."""
-        key = (program, program.generation, self.vertex_version, first, count)
+        key = (program, program.generation, self.vertex_key(), first, count)
         if self._rows is not None and self._rows[0] == key:
             return self._rows[1]
         assert program.vertex is not None

@@ -43,17 +43,34 @@ class VertexArrays(ErrorState):
     _attribs: list[VertexAttrib]
     _bindings: dict[int, B.Buffer | None]  # buffer_objects.BufferObjects: the ARRAY_BUFFER a pointer captures
 
-    vertex_version: int  # bumped by every change of what draws read as vertices (pointers, values, buffers, VAO)
+    vertex_version: int  # bumped by every change of what draws read as vertices (pointers, values, buffers, VAO, enabling)
+    pointer_version: int  # the same, except enabling and disabling arrays (vertex_key adds which are enabled)
 
     def _init_vertex_arrays(self) -> None:
         """MAX_VERTEX_ATTRIBS attributes, all disabled, with current value (0, 0, 0, 1)."""
         self._attribs = [VertexAttrib() for _ in range(MAX_VERTEX_ATTRIBS)]
-        self.vertex_version = 0
+        self.vertex_version = self.pointer_version = 0
+        self._vertex_key: tuple[int, tuple[int, int]] = (-1, (0, 0))  # (vertex_version, vertex_key then)
 
     def _vertices_changed(self) -> None:
         """An attribute pointer, current value, divisor, buffer store or the bound VAO changed: draw plans
         made before are stale."""
         self.vertex_version += 1
+        self.pointer_version += 1
+
+    def vertex_key(self) -> tuple[int, int]:
+        """(pointer_version, the enabled arrays as a bit mask): what draws read as vertices. An array disabled and
+        enabled again (a frame that turns its arrays off after drawing) gives the key it had, so what draws
+        derived from it (tinygl.gl.draws: the checks, the attribute rows) is used again."""
+        version, key = self._vertex_key
+        if version != self.vertex_version:
+            mask = 0
+            for index, attrib in enumerate(self._attribs):
+                if attrib.enabled:
+                    mask |= 1 << index
+            key = (self.pointer_version, mask)
+            self._vertex_key = (self.vertex_version, key)
+        return key
 
     def _attrib(self, index: int) -> VertexAttrib | None:
         """Attribute index, or INVALID_VALUE and None past MAX_VERTEX_ATTRIBS."""
@@ -103,14 +120,14 @@ class VertexArrays(ErrorState):
         attrib = self._attrib(index)
         if attrib is not None and not attrib.enabled:
             attrib.enabled = True
-            self._vertices_changed()
+            self.vertex_version += 1  # the pointer stays: vertex_key tells this state by its enabled arrays
 
     def disableVertexAttribArray(self, index: int) -> None:
         """Read attribute index's current value (vertexAttrib*) in draws."""
         attrib = self._attrib(index)
         if attrib is not None and attrib.enabled:
             attrib.enabled = False
-            self._vertices_changed()
+            self.vertex_version += 1
 
     def _set_current(self, index: int, values: Sequence[float]) -> None:
         """Attribute index's current value: values as GLfloats, the missing components from (0, 0, 0, 1)."""
