@@ -263,3 +263,212 @@ def test_packing_a_context_table_equals_pack_uniforms() -> None:
     assert expected.shape == (1 + 3 + 16 + 1 + 2 + 1 + 9 + 4 + 4,)
     np.testing.assert_array_equal(_pack_coerced(layout, FrozenUniforms(values)).view(np.int64),
                                   expected.view(np.int64))
+
+
+@pytest.mark.parametrize("form", ["batch", "compiled"])
+@pytest.mark.parametrize("name", [n for n in CHANGES if not CHANGES[n][2] and n not in (
+    "relink (uniforms back to zero)", "deleteBuffer", "bindFramebuffer", "bindVertexArrayOES", "useProgram")])
+def test_a_change_and_back_draws_like_a_fresh_context(form: str, name: str) -> None:
+    """A frame drawn after a change, and the frame after undoing it (the context's recent snapshots and plans
+    come back into use), each equal a fresh context's frame with that state."""
+    before, change, _ = CHANGES[name]
+    drawn = setup(form)
+    before(drawn)
+    start = frame(drawn, False)
+    change(drawn)
+    changed = frame(drawn, False)
+    _undo(drawn, name)
+    back = frame(drawn, False)
+    fresh = setup(form)
+    before(fresh)
+    np.testing.assert_array_equal(back, frame(fresh, False))
+    np.testing.assert_array_equal(back, start)
+    assert not np.array_equal(changed, start), f"{name}: the change does not show"
+    assert drawn.gl.getError() == E.NO_ERROR
+
+
+def _undo(sc: Scene, name: str) -> None:
+    """Set back what CHANGES[name]'s change set, by the same calls with the values setup() and ``before`` gave."""
+    gl = sc.gl
+    undo = {
+        "uniformMatrix4fv": lambda: set_mvp(sc, sc.program, 35.0),
+        "blend": lambda: (gl.disable(E.BLEND), gl.blendFunc(E.ONE, E.ZERO), gl.blendColor(0.0, 0.0, 0.0, 0.0)),
+        "blendColor": lambda: gl.blendColor(0.0, 0.0, 0.0, 0.0),
+        "blendEquation": lambda: gl.blendEquation(E.FUNC_ADD),
+        "cullFace": lambda: gl.cullFace(E.BACK),
+        "frontFace": lambda: gl.frontFace(E.CCW),
+        "disable CULL_FACE": lambda: gl.enable(E.CULL_FACE),
+        "depthFunc": lambda: gl.depthFunc(E.LESS),
+        "depthMask": lambda: gl.depthMask(True),
+        "depthRange": lambda: gl.depthRange(0.0, 1.0),
+        "polygonOffset": lambda: gl.polygonOffset(0.0, 0.0),
+        "viewport": lambda: gl.viewport(0, 0, W, H),
+        "scissor": lambda: gl.scissor(0, 0, W, H),
+        "colorMask": lambda: gl.colorMask(True, True, True, True),
+        "dither": lambda: gl.enable(E.DITHER),
+        "stencilFunc": lambda: gl.stencilFunc(E.ALWAYS, 0, 0xFFFFFFFF),
+        "stencilOp and ref": lambda: (gl.stencilOp(E.KEEP, E.KEEP, E.KEEP), gl.enable(E.CULL_FACE),
+                                      gl.depthFunc(E.LESS), gl.stencilFunc(E.ALWAYS, 1, 0xFF)),
+        "bufferData": lambda: (gl.bindBuffer(E.ARRAY_BUFFER, sc.pos_buffer),
+                               gl.bufferData(E.ARRAY_BUFFER, POS, E.STATIC_DRAW)),
+        "bufferSubData": lambda: (gl.bindBuffer(E.ARRAY_BUFFER, sc.col_buffer),
+                                  gl.bufferSubData(E.ARRAY_BUFFER, 16, COL[1:])),
+        "vertexAttribPointer": lambda: (gl.bindBuffer(E.ARRAY_BUFFER, sc.col_buffer),
+                                        gl.vertexAttribPointer(sc.col, 4, E.FLOAT, False, 0, 0)),
+        "disableVertexAttribArray": lambda: gl.enableVertexAttribArray(sc.col),
+        "vertexAttrib4f (disabled array)": lambda: gl.vertexAttrib4f(sc.col, 0.9, 0.1, 0.1, 1.0),
+        "enableVertexAttribArray": lambda: gl.disableVertexAttribArray(sc.col),
+    }
+    undo[name]()
+
+
+def test_a_state_that_comes_back_gets_its_snapshot_again_but_not_one_with_another_zero() -> None:
+    """The context hands out a recent snapshot again when every field is equal; a float field that differs only in
+    the sign of a zero (== would call them equal) gets a snapshot of its own, which the pipeline then sees."""
+    gl = tinygl.create_context(4, 4)
+    first = gl._render_state()
+    gl.enable(E.DEPTH_TEST)
+    depth = gl._render_state()
+    gl.disable(E.DEPTH_TEST)
+    assert gl._render_state() is first and depth is not first
+    for set_zero, unset, read in (
+            (lambda: gl.depthRange(-0.0, 1.0), lambda: gl.depthRange(0.0, 1.0), lambda s: s.depth_range[0]),
+            (lambda: gl.blendColor(-0.0, 0.0, 0.0, 0.0), lambda: gl.blendColor(0.0, 0.0, 0.0, 0.0),
+             lambda s: s.blend_color[0]),
+            (lambda: gl.polygonOffset(-0.0, 0.0), lambda: gl.polygonOffset(0.0, 0.0),
+             lambda s: s.polygon_offset_factor),
+            (lambda: gl.polygonOffset(0.0, -0.0), lambda: gl.polygonOffset(0.0, 0.0),
+             lambda s: s.polygon_offset_units),
+            (lambda: gl.sampleCoverage(-0.0, False), lambda: gl.sampleCoverage(1.0, False),
+             lambda s: s.sample_coverage_value)):
+        set_zero()
+        negative = gl._render_state()
+        assert negative is not first and np.copysign(1.0, read(negative)) == -1.0
+        unset()
+        if read(first) == 0.0:
+            assert gl._render_state() is first
+        gl.getError()
+    fields = {f for f, v in vars(first).items() if isinstance(v, float) or (
+        isinstance(v, tuple) and v and all(isinstance(x, float) for x in v))}
+    assert fields == {"depth_range", "blend_color", "polygon_offset_factor", "polygon_offset_units", "line_width",
+                      "sample_coverage_value", "sample_offset"}  # every float field is compared by its bits
+
+
+def test_a_new_table_packs_like_a_fresh_packing() -> None:
+    """DrawContext.packed_uniforms packs a new table of the same layout by writing only its new values into a
+    copy of the last packing: after every change (one value, several, back to an earlier object) it equals
+    fused.pack_uniforms of that table, bit for bit."""
+    from tinygl.core.state import FrozenUniforms
+    from tinygl.gl.program import glsl_type
+    from tinygl.pipeline import fused
+    from tinygl.pipeline.draw import DrawContext
+
+    types = {n: glsl_type(t) for n, t in dict(a="float", b="vec3", c="mat4", d="int", e="bvec2").items()}
+    layout = fused.uniform_layout(types)
+    rng = np.random.default_rng(4)
+
+    def value(name: str) -> Any:
+        t = types[name]
+        return t.coerce(rng.integers(0, 2, t.components) if t.kind == "bool" else rng.standard_normal(t.components))
+
+    context = DrawContext()
+    values = {n: value(n) for n in types}
+    first = dict(values)
+    for step in range(12):
+        changed = [list(types)[step % 5]] if step < 8 else list(types)[:step - 6]
+        values.update({n: value(n) for n in changed})
+        if step == 10:
+            values["c"] = first["c"]  # an object of an earlier table again
+        table = FrozenUniforms(values)
+        packed = context.packed_uniforms(layout, table)
+        expected = fused.pack_uniforms(layout, dict(values))
+        np.testing.assert_array_equal(packed.view(np.int64), expected.view(np.int64))
+        assert context.packed_uniforms(layout, table) is packed
+
+
+# Calls a random frame sequence picks from: (name, function of (scene, random generator)); every value drawn from a
+# few, so states come back (the context's recent snapshots and the pipeline's plans are reused), -0.0 included.
+RANDOM_CALLS: list[tuple[str, Callable[[Scene, np.random.Generator], None]]] = [
+    ("depth test", lambda sc, r: (sc.gl.enable if r.integers(2) else sc.gl.disable)(E.DEPTH_TEST)),
+    ("cull", lambda sc, r: (sc.gl.enable if r.integers(2) else sc.gl.disable)(E.CULL_FACE)),
+    ("cull face", lambda sc, r: sc.gl.cullFace([E.BACK, E.FRONT][r.integers(2)])),
+    ("depth func", lambda sc, r: sc.gl.depthFunc([E.LESS, E.GREATER, E.ALWAYS][r.integers(3)])),
+    ("depth range", lambda sc, r: sc.gl.depthRange([0.0, -0.0, 0.25][r.integers(3)], 1.0)),
+    ("blend", lambda sc, r: (sc.gl.enable if r.integers(2) else sc.gl.disable)(E.BLEND)),
+    ("blend func", lambda sc, r: sc.gl.blendFunc(E.CONSTANT_COLOR, [E.ONE, E.ZERO][r.integers(2)])),
+    ("blend colour", lambda sc, r: sc.gl.blendColor([0.0, -0.0, 0.5][r.integers(3)], 0.25, 0.0, 1.0)),
+    ("colour mask", lambda sc, r: sc.gl.colorMask(bool(r.integers(2)), True, True, True)),
+    ("dither", lambda sc, r: (sc.gl.enable if r.integers(2) else sc.gl.disable)(E.DITHER)),
+    ("viewport", lambda sc, r: sc.gl.viewport(*[(0, 0, W, H), (2, 3, 12, 14)][r.integers(2)])),
+    ("polygon offset", lambda sc, r: (sc.gl.enable(E.POLYGON_OFFSET_FILL),
+                                      sc.gl.polygonOffset(0.0, [0.0, 1e5, -0.0][r.integers(3)]))),
+    ("stencil", lambda sc, r: (sc.gl.enable(E.STENCIL_TEST), sc.gl.stencilFunc(E.ALWAYS, 1, 0xFF),
+                               sc.gl.stencilOp(E.KEEP, E.KEEP, [E.KEEP, E.REPLACE][r.integers(2)]))),
+    ("mvp", lambda sc, r: set_mvp(sc, sc.program, [35.0, 65.0][r.integers(2)])),
+    ("colour array", lambda sc, r: (sc.gl.disableVertexAttribArray if r.integers(2)
+                                    else sc.gl.enableVertexAttribArray)(sc.col)),
+    ("current colour", lambda sc, r: sc.gl.vertexAttrib4f(sc.col, [0.9, 0.1][r.integers(2)], 0.5, 0.1, 1.0)),
+    ("colour buffer", lambda sc, r: (sc.gl.bindBuffer(E.ARRAY_BUFFER, sc.col_buffer), sc.gl.bufferData(
+        E.ARRAY_BUFFER, [COL, S.f32(COL[::-1].copy())][r.integers(2)], E.STATIC_DRAW))),
+]
+
+
+@pytest.mark.parametrize("form", ["batch", "compiled"])
+@pytest.mark.parametrize("seed", range(2))
+def test_random_frame_sequences_draw_like_fresh_contexts(form: str, seed: int) -> None:
+    """Sixteen frames, each after a few random calls of RANDOM_CALLS, equal what a fresh context draws after the
+    same calls from the start, so no plan, snapshot or packing survives a change it depends on."""
+    rng = np.random.default_rng(seed)
+    drawn = setup(form)
+    history: list[tuple[int, int]] = []
+    changed = 0
+    previous = frame(drawn, False)
+    for _ in range(16):
+        for _ in range(int(rng.integers(2, 5))):
+            pick, value_seed = int(rng.integers(len(RANDOM_CALLS))), int(rng.integers(1 << 30))
+            RANDOM_CALLS[pick][1](drawn, np.random.default_rng(value_seed))
+            history.append((pick, value_seed))
+        got = frame(drawn, False)
+        fresh = setup(form)
+        for pick, value_seed in history:
+            RANDOM_CALLS[pick][1](fresh, np.random.default_rng(value_seed))
+        np.testing.assert_array_equal(got, frame(fresh, False), err_msg=str([RANDOM_CALLS[p][0] for p, _ in history]))
+        assert drawn.gl.getError() == fresh.gl.getError() == E.NO_ERROR
+        changed += not np.array_equal(got, previous)
+        previous = got
+    assert changed >= 5  # the calls changed what was drawn, or the sequence would prove little
+
+
+def test_arrays_disabled_and_enabled_again_keep_the_plan() -> None:
+    """A frame that disables its arrays after drawing and enables them before the next draw (what the reference
+    harness does) hands the pipeline the very same attribute table; a real change in between (another pointer)
+    does not."""
+    from tinygl.pipeline import draw as D
+
+    calls = []
+    sc = setup("batch")
+    real = D.draw
+
+    def spy(*args: Any, **kwargs: Any) -> None:
+        calls.append(args[1])
+        real(*args, **kwargs)
+
+    D.draw = spy
+    try:
+        frame(sc, False)
+        for loc in (sc.pos, sc.col):
+            sc.gl.disableVertexAttribArray(loc)
+        for loc in (sc.pos, sc.col):
+            sc.gl.enableVertexAttribArray(loc)
+        frame(sc, False)
+        sc.gl.disableVertexAttribArray(sc.col)
+        frame(sc, False)
+        sc.gl.enableVertexAttribArray(sc.col)
+        sc.gl.bindBuffer(E.ARRAY_BUFFER, sc.pos_buffer)
+        sc.gl.vertexAttribPointer(sc.col, 3, E.FLOAT, False, 0, 0)
+        frame(sc, False)
+    finally:
+        D.draw = real
+    first, again, disabled, repointed = calls
+    assert again is first and disabled is not first and repointed is not first
+    assert not np.array_equal(repointed["vColor"], first["vColor"])

@@ -14,10 +14,17 @@ import numpy as np
 F32_ROUNDS_TO_INF = 3.4028235677973366e38  # float32 max + half an ulp: from here on, float32 rounding gives inf
 INT32_MIN, INT32_MAX = -(1 << 31), (1 << 31) - 1
 _F32 = struct.Struct("<f")  # packing rounds to nearest float32 as a C cast does, 5x cheaper than numpy's scalar
+_PACK_F32, _UNPACK_F32 = _F32.pack, _F32.unpack
+_F32_PAIR, _F32_QUAD = struct.Struct("<2f"), struct.Struct("<4f")
 
 
 def as_glfloat(x: Any) -> float:
     """A GLfloat argument: the float32 nearest x, as WebGL's bindings convert it; a non-number is a TypeError."""
+    if type(x) is float:  # the common case: packing raises OverflowError exactly where the cast gives +-inf
+        try:
+            return _UNPACK_F32(_PACK_F32(x))[0]
+        except OverflowError:
+            return math.copysign(math.inf, x)
     try:
         v = float(x)
     except OverflowError:  # an int beyond double range
@@ -27,6 +34,25 @@ def as_glfloat(x: Any) -> float:
     if abs(v) >= F32_ROUNDS_TO_INF:
         return math.copysign(math.inf, v)
     return _F32.unpack(_F32.pack(v))[0]
+
+
+def as_glfloat_pair(a: Any, b: Any) -> tuple[float, float]:
+    """(as_glfloat(a), as_glfloat(b)) in one struct call when both are numbers it packs within float32's range."""
+    try:
+        return _F32_PAIR.unpack(_F32_PAIR.pack(a, b))  # type: ignore[return-value]
+    except (OverflowError, struct.error):  # beyond float32 (+-inf then), or not a plain number
+        return as_glfloat(a), as_glfloat(b)
+
+
+def as_glclampf_quad(r: Any, g: Any, b: Any, a: Any) -> tuple[float, float, float, float]:
+    """(as_glclampf(r), ..., as_glclampf(a)): an RGBA colour argument, in one struct call for plain numbers."""
+    try:
+        r, g, b, a = _F32_QUAD.unpack(_F32_QUAD.pack(r, g, b, a))
+    except (OverflowError, struct.error):
+        return as_glclampf(r), as_glclampf(g), as_glclampf(b), as_glclampf(a)
+    if 0.0 <= r <= 1.0 and 0.0 <= g <= 1.0 and 0.0 <= b <= 1.0 and 0.0 <= a <= 1.0:
+        return r, g, b, a
+    return clamp01(r), clamp01(g), clamp01(b), clamp01(a)
 
 
 def round_to_glfloat(values: np.ndarray) -> np.ndarray:
@@ -56,6 +82,8 @@ def as_float_array(values: Any) -> np.ndarray:
 def as_glclampf(x: Any) -> float:
     """A GLclampf argument: float32, clamped to [0, 1] (OpenGL ES 2.0 section 2.3); NaN, which GL
     leaves undefined, becomes 0 so frames stay deterministic."""
+    if type(x) is float and 0.0 <= x <= 1.0:  # in range (so no NaN): the float32 nearest x is in range too
+        return _UNPACK_F32(_PACK_F32(x))[0]
     return clamp01(as_glfloat(x))
 
 
@@ -64,12 +92,6 @@ def clamp01(v: float) -> float:
     if v > 1.0:
         return 1.0
     return v if v >= 0.0 else 0.0
-
-
-def as_finite_glfloat(x: Any) -> float:
-    """A GLfloat state value the pipeline computes with: float32, NaN taken as 0 (GL leaves it undefined)."""
-    v = as_glfloat(x)
-    return v if v == v else 0.0
 
 
 def as_glint(x: Any) -> int:

@@ -4,6 +4,10 @@ The setters validate as WebGL 1.0 does (against precomputed tables) and write a 
 (tinygl.core.state). A setter that changes a value bumps ``state_version`` and drops the cached
 snapshot; draws and clears hand the pipeline that snapshot (a copy made once per change, never
 mutated), so later calls never change a past draw and an unchanged state costs nothing to hand over.
+A state that comes back to one of the few last used gets that snapshot again (a frame that sets up its
+clear's state and then its draw's finds the pipeline's plans for both). Arguments already of the WebGL
+type (ints, bools, floats) skip the general conversions: a setter that changes nothing costs about a
+microsecond.
 """
 from __future__ import annotations
 
@@ -12,8 +16,8 @@ import struct
 from typing import Any
 
 from tinygl.core import enums as E
-from tinygl.gl.arguments import (INT32_MAX, INT32_MIN, as_finite_glfloat, as_glboolean, as_glclampf, as_glfloat,
-                                 as_glint, clamp01)
+from tinygl.gl.arguments import (INT32_MAX, INT32_MIN, as_glboolean, as_glclampf, as_glclampf_quad, as_glfloat,
+                                 as_glfloat_pair, as_glint, clamp01)
 from tinygl.gl.errors import ErrorState
 from tinygl.gl.limits import MAX_VIEWPORT, VIEWPORT_BOUNDS
 from tinygl.core.state import RenderState
@@ -47,6 +51,16 @@ _ALPHA_PAIRS = frozenset(_RGB_PAIRS)
 
 
 _PLAIN = (int, bool)  # equal values of these types are the same value (no signed zero)
+_DOUBLES = {n: struct.Struct(f"<{n}d") for n in (2, 4)}  # the float tuples of the state: depth range, blend colour
+RECENT_SNAPSHOTS = 4  # snapshots a context keeps to hand out again when its state returns to one of them
+_FLOAT_BITS = struct.Struct("<12d")  # every float of a RenderState, packed: equal bytes are the same values
+
+
+def _float_bits(fields: dict[str, Any]) -> bytes:
+    """The bits of a RenderState's floats (two states whose fields are == may still differ in a zero's sign)."""
+    (n, f), (r, g, b, a), (sx, sy) = fields["depth_range"], fields["blend_color"], fields["sample_offset"]
+    return _FLOAT_BITS.pack(n, f, r, g, b, a, sx, sy, fields["polygon_offset_factor"],
+                            fields["polygon_offset_units"], fields["line_width"], fields["sample_coverage_value"])
 
 
 def snapshot(state: RenderState) -> RenderState:
@@ -65,7 +79,8 @@ def same_value(a: Any, b: Any) -> bool:
     if kind is float:
         return a != 0.0 or math.copysign(1.0, a) == math.copysign(1.0, b)
     if kind is tuple and 0.0 in a and type(a[0]) is float:  # depth range, blend colour with a zero: by the bits
-        return struct.pack(f"<{len(a)}d", *a) == struct.pack(f"<{len(b)}d", *b)
+        doubles = _DOUBLES.get(len(a)) or struct.Struct(f"<{len(a)}d")
+        return doubles.pack(*a) == doubles.pack(*b)
     return True
 
 
@@ -83,14 +98,15 @@ class FixedFunctionState(ErrorState):
         self._hint = E.DONT_CARE
         self.state_version = 0
         self._snapshot = None
+        self._recent: list[tuple[RenderState, bytes]] = []  # (snapshot, _float_bits of it)
 
     def _set(self, name: str, value: Any) -> None:
         """Update one field of the live state; only a real change bumps the version and drops the snapshot."""
-        state = self._state
-        old = getattr(state, name)
+        fields = self._state.__dict__
+        old = fields[name]
         if old == value and (type(value) in _PLAIN or same_value(old, value)):
             return
-        setattr(state, name, value)
+        fields[name] = value
         self._state_changed()
 
     def _state_changed(self) -> None:
@@ -99,10 +115,24 @@ class FixedFunctionState(ErrorState):
         self._snapshot = None
 
     def _render_state(self) -> RenderState:
-        """The snapshot draws and clears hand the pipeline: made once per change of the state, never mutated."""
+        """The snapshot draws and clears hand the pipeline: made once per change of the state, never mutated. A
+        state equal to one of the RECENT_SNAPSHOTS last used (every field, floats by their bits) gets that snapshot
+        again, so what the pipeline keeps per snapshot survives a frame that switches between a few states."""
         snap = self._snapshot
         if snap is None:
-            snap = self._snapshot = snapshot(self._state)
+            fields = self._state.__dict__
+            bits = _float_bits(fields)
+            recent = self._recent
+            for i, (known, known_bits) in enumerate(recent):
+                if known_bits == bits and known.__dict__ == fields:
+                    snap = known
+                    del recent[i]
+                    break
+            if snap is None:
+                snap = snapshot(self._state)
+                del recent[RECENT_SNAPSHOTS - 1:]
+            recent.insert(0, (snap, bits))  # most recently used first
+            self._snapshot = snap
         return snap
 
     def enable(self, cap: int) -> None:
@@ -118,8 +148,9 @@ class FixedFunctionState(ErrorState):
         name = CAP_FIELDS.get(cap if type(cap) is int else as_glint(cap))
         if name is None:
             return self._record(E.INVALID_ENUM)
-        if getattr(self._state, name) != on:
-            setattr(self._state, name, on)
+        fields = self._state.__dict__
+        if fields[name] is not on:
+            fields[name] = on
             self._state_changed()
         return None
 
@@ -146,6 +177,10 @@ class FixedFunctionState(ErrorState):
 
     def viewport(self, x: int, y: int, width: int, height: int) -> None:
         """Map NDC to window rectangle (x, y, width, height); sizes clamp to MAX_VIEWPORT_DIMS, x/y to the bounds range."""
+        lo, hi = VIEWPORT_BOUNDS
+        if (type(x) is int and type(y) is int and type(width) is int and type(height) is int
+                and lo <= x <= hi and lo <= y <= hi and 0 <= width <= MAX_VIEWPORT and 0 <= height <= MAX_VIEWPORT):
+            return self._set_int("viewport", (x, y, width, height))  # nothing to convert or clamp
         rect = self._rect(x, y, width, height)
         if rect is not None:
             lo, hi = VIEWPORT_BOUNDS
@@ -156,45 +191,68 @@ class FixedFunctionState(ErrorState):
 
     def scissor(self, x: int, y: int, width: int, height: int) -> None:
         """Set the scissor box (used while SCISSOR_TEST is enabled)."""
+        if (type(x) is int and type(y) is int and type(width) is int and type(height) is int
+                and INT32_MIN <= x <= INT32_MAX and INT32_MIN <= y <= INT32_MAX
+                and 0 <= width <= INT32_MAX and 0 <= height <= INT32_MAX):
+            return self._set_int("scissor_box", (x, y, width, height))  # nothing to convert or clamp
         rect = self._rect(x, y, width, height)
         if rect is not None:
             self._set("scissor_box", rect)
+        return None
 
     def depthFunc(self, func: int) -> None:
         """The depth test's comparison (all eight: NEVER, LESS, EQUAL, LEQUAL, GREATER, NOTEQUAL, GEQUAL, ALWAYS)."""
-        func = as_glint(func)
+        func = func if type(func) is int else as_glint(func)
         if func not in DEPTH_FUNCS:
             return self._record(E.INVALID_ENUM)
-        return self._set("depth_func", func)
+        return self._set_int("depth_func", func)
+
+    def _set_int(self, name: str, value: int | tuple[int, ...]) -> None:
+        """Set a field of an int or a tuple of ints (equal ints are the same value: a plain comparison decides)."""
+        fields = self._state.__dict__
+        if fields[name] != value:
+            fields[name] = value
+            self._state_changed()
+        return None
 
     def depthMask(self, flag: bool) -> None:
         """Whether fragments write depth."""
-        self._set("depth_mask", as_glboolean(flag))
+        flag = flag if type(flag) is bool else as_glboolean(flag)
+        fields = self._state.__dict__
+        if fields["depth_mask"] is not flag:
+            fields["depth_mask"] = flag
+            self._state_changed()
 
     def depthRange(self, z_near: float, z_far: float) -> None:
         """Window depth range, each end clamped to [0, 1]; near > far is INVALID_OPERATION (WebGL 1.0 section 6.12)."""
-        near, far = as_glfloat(z_near), as_glfloat(z_far)
+        near, far = as_glfloat_pair(z_near, z_far)
         if near > far:
             return self._record(E.INVALID_OPERATION)
         return self._set("depth_range", (clamp01(near), clamp01(far)))
 
     def colorMask(self, r: bool, g: bool, b: bool, a: bool) -> None:
         """Which colour channels fragments and clear() write."""
-        self._set("color_mask", (as_glboolean(r), as_glboolean(g), as_glboolean(b), as_glboolean(a)))
+        mask = (r, g, b, a)
+        if not (type(r) is bool and type(g) is bool and type(b) is bool and type(a) is bool):
+            mask = (as_glboolean(r), as_glboolean(g), as_glboolean(b), as_glboolean(a))
+        fields = self._state.__dict__
+        if fields["color_mask"] != mask:
+            fields["color_mask"] = mask
+            self._state_changed()
 
     def cullFace(self, mode: int) -> None:
         """Which faces CULL_FACE removes: FRONT, BACK or FRONT_AND_BACK."""
-        mode = as_glint(mode)
+        mode = mode if type(mode) is int else as_glint(mode)
         if mode not in (E.FRONT, E.BACK, E.FRONT_AND_BACK):
             return self._record(E.INVALID_ENUM)
-        return self._set("cull_face_mode", mode)
+        return self._set_int("cull_face_mode", mode)
 
     def frontFace(self, mode: int) -> None:
         """Which winding is front-facing: CCW (default) or CW."""
-        mode = as_glint(mode)
+        mode = mode if type(mode) is int else as_glint(mode)
         if mode not in (E.CW, E.CCW):
             return self._record(E.INVALID_ENUM)
-        return self._set("front_face", mode)
+        return self._set_int("front_face", mode)
 
     def lineWidth(self, width: float) -> None:
         """Stored as given (positive); lines rasterize at width 1 (ALIASED_LINE_WIDTH_RANGE is [1, 1])."""
@@ -205,9 +263,9 @@ class FixedFunctionState(ErrorState):
 
     def polygonOffset(self, factor: float, units: float) -> None:
         """Depth offset factor * max slope + units * r for filled triangles when POLYGON_OFFSET_FILL is on (NaN -> 0)."""
-        factor, units = as_finite_glfloat(factor), as_finite_glfloat(units)
-        self._set("polygon_offset_factor", factor)
-        self._set("polygon_offset_units", units)
+        factor, units = as_glfloat_pair(factor, units)
+        self._set("polygon_offset_factor", factor if factor == factor else 0.0)  # NaN -> 0: GL leaves it undefined
+        self._set("polygon_offset_units", units if units == units else 0.0)
 
     def blendFunc(self, sfactor: int, dfactor: int) -> None:
         """Source and destination factors for RGB and alpha."""
@@ -215,8 +273,10 @@ class FixedFunctionState(ErrorState):
 
     def blendFuncSeparate(self, src_rgb: int, dst_rgb: int, src_alpha: int, dst_alpha: int) -> None:
         """Blend factors, RGB and alpha separately (ES 2.0 section 4.1.6 plus WebGL 1.0 section 6.13's constant rule)."""
-        rgb = (as_glint(src_rgb), as_glint(dst_rgb))
-        alpha = (as_glint(src_alpha), as_glint(dst_alpha))
+        rgb, alpha = (src_rgb, dst_rgb), (src_alpha, dst_alpha)
+        if not (type(src_rgb) is int and type(dst_rgb) is int and type(src_alpha) is int and type(dst_alpha) is int):
+            rgb = (as_glint(src_rgb), as_glint(dst_rgb))
+            alpha = (as_glint(src_alpha), as_glint(dst_alpha))
         error = _RGB_PAIRS.get(rgb, E.INVALID_ENUM)
         if error == E.INVALID_ENUM or alpha not in _ALPHA_PAIRS:
             return self._record(E.INVALID_ENUM)
@@ -235,16 +295,19 @@ class FixedFunctionState(ErrorState):
 
     def blendEquationSeparate(self, mode_rgb: int, mode_alpha: int) -> None:
         """Blend equations, RGB and alpha separately."""
-        mode_rgb, mode_alpha = as_glint(mode_rgb), as_glint(mode_alpha)
+        if not (type(mode_rgb) is int and type(mode_alpha) is int):
+            mode_rgb, mode_alpha = as_glint(mode_rgb), as_glint(mode_alpha)
         if mode_rgb not in BLEND_EQUATIONS or mode_alpha not in BLEND_EQUATIONS:
             return self._record(E.INVALID_ENUM)
-        self._set("blend_equation_rgb", mode_rgb)
-        self._set("blend_equation_alpha", mode_alpha)
+        fields = self._state.__dict__
+        if fields["blend_equation_rgb"] != mode_rgb or fields["blend_equation_alpha"] != mode_alpha:
+            fields["blend_equation_rgb"], fields["blend_equation_alpha"] = mode_rgb, mode_alpha
+            self._state_changed()
         return None
 
     def blendColor(self, r: float, g: float, b: float, a: float) -> None:
         """The constant colour of the CONSTANT_* blend factors, clamped to [0, 1]."""
-        self._set("blend_color", (as_glclampf(r), as_glclampf(g), as_glclampf(b), as_glclampf(a)))
+        self._set("blend_color", as_glclampf_quad(r, g, b, a))
 
     def hint(self, target: int, mode: int) -> None:
         """GENERATE_MIPMAP_HINT (DONT_CARE, FASTEST, NICEST): remembered for getParameter, no effect."""

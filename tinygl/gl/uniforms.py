@@ -116,6 +116,14 @@ class UniformCalls(ErrorState):
     def _set_matrix(self, location: UniformLocation | None, n: int, transpose: bool, values: Any) -> None:
         """uniformMatrix{n}fv: column-major data (what mv.flatten gives) -> the mathematical (n, n) matrix; into a
         matrix array (``mat4[4]``) several matrices one after the other, from the location's element on."""
+        if (type(values) is np.ndarray and values.dtype == np.float32 and values.shape == (n * n,)
+                and transpose is False):   # one float32 matrix (what mv.flatten gives): nothing to round
+            target = self._uniform_target(location)
+            if target is None:
+                return None
+            gtype = target.type
+            if gtype.kind == "mat" and gtype.setter_size == n and not gtype.length:
+                return self._store(target, np.array(values.reshape(n, n).T, np.float64, order="C"))
         if values is None or isinstance(values, (str, bytes)):
             raise TypeError(f"uniformMatrix{n}fv expects an array of numbers, got {type(values).__name__}")
         try:
@@ -147,6 +155,13 @@ class UniformCalls(ErrorState):
 
     def uniform1f(self, location: UniformLocation | None, x: float) -> None:
         """Set a float (or bool) uniform."""
+        if type(x) is float and type(location) is UniformLocation:  # a float into a float of the current link
+            program, gtype = self._program, location.type
+            if (location.program is program and location.generation == program.generation and gtype.kind == "float"
+                    and gtype.components == 1 and not gtype.length):
+                program.uniform_values[location.name] = as_glfloat(x)
+                self.uniform_version += 1
+                return
         self._set_uniform(location, "f", 1, (x,))
 
     def uniform2f(self, location: UniformLocation | None, x: float, y: float) -> None:
