@@ -50,7 +50,7 @@ BOARDS = ("pico-st7789", "pico-ili9341")
 
 DEVICE_LOOP = """
 import gc, io, json, micropython, sys, time
-import boards, config, delta, linkio, rle
+import boards, config, delta, linkio, rle, tdelta
 from device import Device
 if PORTABLE:
     rle.count, rle.expand = rle._count, rle._expand
@@ -80,12 +80,14 @@ if PROFILE:
     tglwire.crc32 = timed("packet_crc", tglwire.crc32)
     rle.count, rle.expand = timed("rle_count", rle.count), timed("rle_expand", rle.expand)
     delta.count, delta.expand = timed("delta_count", delta.count), timed("delta_expand", delta.expand)
+    tdelta.count, tdelta.expand = timed("tdelta_count", tdelta.count), timed("tdelta_expand", tdelta.expand)
     p = dev.panel
     p.write, p.blit, p.fill = timed("spi_write", p.write), timed("spi_blit", p.blit), timed("spi_fill", p.fill)
     dev._shadow_put, dev._shadow_fill = timed("shadow_put", dev._shadow_put), timed("shadow_fill", dev._shadow_fill)
     dev.parser.feed = timed("parser_feed", dev.parser.feed)
     dev.parser.next_packet = timed("next_packet", dev.parser.next_packet)
     p.set_window = timed("set_window", p.set_window)
+    dev._stream = timed("stream", dev._stream)   # a decoded rectangle: decode, SPI writes, shadow copies
     dev._handle = timed("handle_all", dev._handle)   # every packet's handling: holds the parts above
 prof_frames = []
 gc.collect()

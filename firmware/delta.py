@@ -21,8 +21,8 @@ PAIRS = 4  # bytes (two pixels each) of the current nibble run still to decode
 PIX = 5  # the predictor: the last pixel decoded
 STATE_LEN = 6
 
-SINGLE = array.array("H", tglwire.DELTA_SINGLE)  # 0rrgggbb byte -> addend (mod 2^16)
-NIBBLE = array.array("H", tglwire.DELTA_NIBBLE)  # nibble -> addend (mod 2^16)
+SINGLE = tglwire.DELTA_SINGLE  # 0rrgggbb byte -> addend (mod 2^16), array of u16 (shared, not copied)
+NIBBLE = tglwire.DELTA_NIBBLE  # nibble -> addend (mod 2^16)
 
 
 def new_state():

@@ -3,13 +3,12 @@
 Importing this raises SyntaxError on ports without the viper emitter (the WebAssembly port);
 delta.py then keeps its portable loops. delta.py also self-tests these before using them.
 """
-import array
 
 import micropython
 import tglwire
 
-_SINGLE = array.array("H", tglwire.DELTA_SINGLE)
-_NIBBLE = array.array("H", tglwire.DELTA_NIBBLE)
+_SINGLE = tglwire.DELTA_SINGLE  # arrays of u16 (ptr16), the objects the portable loops use
+_NIBBLE = tglwire.DELTA_NIBBLE
 
 
 @micropython.viper

@@ -13,6 +13,7 @@ import sys
 import time
 
 import delta
+import fastpath
 import panels
 import rle
 import shadowcrc
@@ -69,8 +70,15 @@ class Device:
         self.shadow = self._alloc_shadow(pcfg) if board.get("shadow_framebuffer") else None
         self.bus = bus if bus is not None else PanelBus.from_config(pcfg)
         self.panel = make_panel(pcfg, self.bus)
-        if sys.implementation.name == "micropython":   # one panel per device: free the other variants
-            panels.keep_only(self.panel.variant)
+        self._hd = None
+        if board.get("hdelta"):
+            import hdelta
+            self._hd = hdelta
+        if sys.implementation.name == "micropython":   # heap a Pico needs: the other panels' tables,
+            panels.keep_only(self.panel.variant)       # the decoders' self-tests and unused loops
+            for m in (rle, delta, tdelta, shadowcrc, self._hd):
+                if m is not None:
+                    fastpath.release(m)
         self.max_payload = board.get("max_payload", w.DEFAULT_MAX_PAYLOAD)
         self.window = board.get("window", w.DEFAULT_WINDOW)
         self.parser = w.Parser(self.max_payload, board.get("rx_buffer", w.DEFAULT_RX_BUFFER))
@@ -82,12 +90,9 @@ class Device:
         self._delta = delta.new_state()
         self._tdelta = tdelta.new_state()
         self._ttable = tdelta.new_table()
-        self._hd = None
-        if board.get("hdelta"):
-            import hdelta
-            self._hd = hdelta
-            self._hdelta = hdelta.new_state()
-            self._htable = hdelta.new_table()
+        if self._hd is not None:
+            self._hdelta = self._hd.new_state()
+            self._htable = self._hd.new_table()
         self.panel.init()
         self.backlight = 255
         self.bus.set_backlight(self.backlight)

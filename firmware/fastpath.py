@@ -48,6 +48,22 @@ def fast_module(fast_name, passes):
     return None
 
 
+PORTABLE_OF = ("count", "expand", "fold", "check", "fill")  # a decoder's chosen NAME; _NAME is its portable loop
+
+
+def release(module):
+    """Delete from a decoder module what a running device no longer needs: its self-test data and
+    functions, and each portable loop ``_NAME`` whose ``NAME`` is another function (the viper code
+    that passed). The Device does this once built, on MicroPython only: on a Pico it is heap (about
+    2.5 KB over the decoders, bench/README.md)."""
+    for name in [k for k in dir(module) if k.lstrip("_").lower().startswith("selftest")]:
+        delattr(module, name)
+    for name in PORTABLE_OF:
+        fn = getattr(module, "_" + name, None)
+        if fn is not None and getattr(module, name, fn) is not fn:
+            delattr(module, "_" + name)
+
+
 def choose(count, expand, new_state, start, fast_name, src, want, pixels, chunk, extra=()):
     """(count, expand, emitter name): the viper module ``fast_name``'s functions if they pass the
     self-test here, else the portable ``count``/``expand``."""

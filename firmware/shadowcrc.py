@@ -12,7 +12,6 @@ passes a self-test against binascii.crc32; portable elsewhere.
 """
 import array
 import binascii
-import sys
 
 import fastpath
 
@@ -52,18 +51,9 @@ def _selftest(fold):
     return fold(crcs, 3, op) & MASK == binascii.crc32(data) & MASK
 
 
-def _choose():
-    if sys.implementation.name == "micropython" and not fastpath.emulated_viper():
-        try:
-            import shadowcrc_fast
-            if _selftest(shadowcrc_fast.fold):
-                return shadowcrc_fast.fold, "viper"
-        except Exception:  # SyntaxError where viper is not compiled in, MemoryError, ...
-            pass
-    return _fold, "portable"
-
-
-fold, EMITTER = _choose()
+_fast = fastpath.fast_module("shadowcrc_fast", lambda m: _selftest(m.fold))
+fold, EMITTER = (_fast.fold, "viper") if _fast is not None else (_fold, "portable")
+del _fast
 
 
 class BandCrc:

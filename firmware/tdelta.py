@@ -27,7 +27,7 @@ SKIP = 8  # shadow bytes from the end of one rectangle row to the start of the n
 LEFT = 9  # pixels of the rectangle still to decode
 STATE_LEN = 10
 
-SINGLE = array.array("H", tglwire.DELTA_SINGLE)  # 0rrgggbb byte -> addend (mod 2^16)
+SINGLE = tglwire.DELTA_SINGLE  # 0rrgggbb byte -> addend (mod 2^16), array of u16 (shared)
 
 
 def new_state():
@@ -60,10 +60,11 @@ def start(st, table, src, off, end, soff, rw, rh, stride):
 
 def _count(src, off, end):
     """Pixels the stream src[off:end] decodes to, or -1 if its table or an operation is cut off
-    (the operations are DELTA's, only their meaning differs)."""
+    (the operations are DELTA's, only their meaning differs: delta.count counts them, the loop
+    delta chose, since a running device drops the other, see fastpath.release)."""
     if off >= end or src[off] > tglwire.TDELTA_MAX_TABLE:
         return -1
-    return delta._count(src, off + 1 + src[off], end)
+    return delta.count(src, off + 1 + src[off], end)
 
 
 def _expand(src, dst, st, table, sh):
@@ -171,10 +172,10 @@ SELFTEST_WANT = (b"\x02\x03\x04\x05\x06\x27" + b"\x0a\x0c\x04\x0d\xff\xff"
 
 
 def _selftest_start(st, off, end):
-    start(st, _TABLE, SELFTEST_SRC, off, end, 2, 3, 3, 8)
+    start(st, _SELFTEST_TABLE, SELFTEST_SRC, off, end, 2, 3, 3, 8)
 
 
-_TABLE = new_table()
+_SELFTEST_TABLE = new_table()
 count, expand, EMITTER = fastpath.choose(_count, _expand, new_state, _selftest_start, "tdelta_fast",
                                          SELFTEST_SRC, SELFTEST_WANT, 9, 6,
-                                         (_TABLE, SELFTEST_SHADOW))
+                                         (_SELFTEST_TABLE, SELFTEST_SHADOW))

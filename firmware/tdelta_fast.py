@@ -3,13 +3,12 @@
 Importing this raises SyntaxError on ports without the viper emitter (the WebAssembly port);
 tdelta.py then keeps its portable loops. tdelta.py also self-tests these before using them.
 """
-import array
 
 import delta_fast
 import micropython
 import tglwire
 
-_SINGLE = array.array("H", tglwire.DELTA_SINGLE)
+_SINGLE = tglwire.DELTA_SINGLE  # array of u16 (ptr16), shared with the portable loops
 
 
 def count(src, off, end):

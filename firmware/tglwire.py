@@ -5,6 +5,7 @@ One module for both ends of the link: it runs unchanged on CPython (host, import
 host and board cannot drift apart. No numpy, no dataclasses, no annotations. The byte layouts
 are documented in docs/protocol.md.
 """
+import array
 import struct
 
 try:
@@ -151,19 +152,28 @@ def _packed(dr, dg, db):
 
 
 def _delta_tables():
-    single = [0] * 128  # control byte 0rrgggbb -> what it adds to the pixel (mod 2^16)
-    nib_of = [-1] * 128  # control byte -> nibble with the same delta, or -1
+    """(single, nibble): what a 0rrgggbb control byte and each nibble add to the pixel (mod 2^16),
+    as arrays of u16, so the device's decoders (viper ``ptr16`` included) share these two objects."""
+    single = array.array("H", bytes(256))
     for c in range(128):
         single[c] = _packed((c >> 5) - 2, ((c >> 2) & 7) - 4, (c & 3) - 2)
-    nibble = [0] * 16
+    nibble = array.array("H", bytes(32))
+    for k in range(16):
+        nibble[k] = _packed(*DELTA_NIBBLES[k])
+    return single, nibble
+
+
+def _nib_of_code():
+    """Control byte 0rrgggbb -> the nibble with the same delta, or -1 (the encoders' table)."""
+    nib_of = [-1] * 128
     for k in range(16):
         dr, dg, db = DELTA_NIBBLES[k]
-        nibble[k] = _packed(dr, dg, db)
         nib_of[((dr + 2) << 5) | ((dg + 4) << 2) | (db + 2)] = k
-    return single, nibble, nib_of
+    return nib_of
 
 
-DELTA_SINGLE, DELTA_NIBBLE, DELTA_NIB_OF_CODE = _delta_tables()
+DELTA_SINGLE, DELTA_NIBBLE = _delta_tables()
+DELTA_NIB_OF_CODE = _nib_of_code()
 DELTA_ZERO = const(0x52)  # the 0rrgggbb code of no change (rr = 2, ggg = 4, bb = 2)
 
 # --- TDELTA (encoding 4) --------------------------------------------------------------------

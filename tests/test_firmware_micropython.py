@@ -81,6 +81,9 @@ def test_micropython_protocol_decoder_and_frame_crc(mp, tmp_path):
     assert res["emitter"] == emitter(mp)  # the WebAssembly port: the fallback; the unix port: viper
     assert res["crc_emitter"] == emitter(mp)  # the frame CRC's fold of row CRCs (shadowcrc.py)
     assert res["windows"] == expect_windows
+    # a running device drops the self-tests, and the portable loops where viper replaced them
+    loops = [f"{m}._{f}" for m in ("delta", "rle", "tdelta") for f in ("count", "expand")] + ["shadowcrc._fold"]
+    assert res["left"] == ([] if mp.viper else sorted(loops))
     assert res["crc_errors"] == 0 and res["header_errors"] == 0
     up = [(t, s, bytes.fromhex(p)) for t, _, s, p in res["up"]]
     info = [w.unpack_info(p) for t, s, p in up if t == w.INFO]

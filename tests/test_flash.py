@@ -176,6 +176,11 @@ def test_device_wire_module_has_only_what_the_device_runs():
     for name in ("Parser", "build_packet", "check_header", "pack_info", "pack_event", "pack_error",
                  "unpack_frame_end", "seq_diff"):
         assert name in defined
+    # the encoders' tables are not built on the device; the decoders' are
+    assigned = {t.id for n in ast.parse(src).body if isinstance(n, ast.Assign)
+                for e in n.targets for t in (e.elts if isinstance(e, ast.Tuple) else [e])}
+    assert not {"DELTA_NIB_OF_CODE", "SEQUENCED_TYPES"} & assigned
+    assert {"DELTA_SINGLE", "DELTA_NIBBLE"} <= assigned
     full = (FIRMWARE_DIR / "tglwire.py").read_text()
     assert len(src) < 0.7 * len(full)
     # no driver the board does not have, and its own is there

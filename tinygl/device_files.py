@@ -96,29 +96,50 @@ def _private_consts(source: str, keep: set[str]) -> str:
     return tokenize.untokenize(out)
 
 
+def _assigned_names(node: ast.AST) -> list[str]:
+    """The names a top-level ``NAME = ...`` / ``A, B = ...`` binds that the device copy may drop
+    when nothing reaches them (not ``const()``: those are inlined, see _private_consts)."""
+    if not isinstance(node, ast.Assign) or (isinstance(node.value, ast.Call) and isinstance(node.value.func, ast.Name)
+                                            and node.value.func.id == "const"):
+        return []
+    names = []
+    for t in node.targets:
+        elts = t.elts if isinstance(t, ast.Tuple) else [t]
+        if not all(isinstance(e, ast.Name) for e in elts):
+            return []
+        names += [e.id for e in elts]
+    return names
+
+
 def device_wire_source(modules: list[str]) -> str:
-    """firmware/tglwire.py without the top-level defs that nothing on the device reaches, and its
-    constants that no other device module names made private (see _private_consts)."""
+    """firmware/tglwire.py without the top-level defs and tables that nothing on the device
+    reaches (the encoders and their tables), and its constants that no other device module names
+    made private (see _private_consts)."""
     source = (FIRMWARE_DIR / f"{WIRE}.py").read_text()
     tree = ast.parse(source)
-    defs = {n.name: n for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    droppable = {}                             # name -> the top-level def or assignment binding it
+    for node in tree.body:
+        names = [node.name] if isinstance(node, (ast.FunctionDef, ast.ClassDef)) else _assigned_names(node)
+        droppable.update((n, node) for n in names)
 
     def names_in(node: ast.AST) -> set[str]:
         return {n.id for n in ast.walk(node) if isinstance(n, ast.Name)}
 
     reached = set(_wire_names_used(modules))
-    for node in tree.body:                   # constants and tables stay; what they call stays too
-        if not isinstance(node, (ast.FunctionDef, ast.ClassDef)):
+    for node in tree.body:                   # constants and imports stay; what they name stays too
+        if node not in droppable.values():
             reached |= names_in(node)
-    todo = [n for n in reached if n in defs]
+    todo = [n for n in reached if n in droppable]
     while todo:
-        for name in names_in(defs[todo.pop()]):
-            if name in defs and name not in reached:
+        for name in names_in(droppable[todo.pop()]):
+            if name in droppable and name not in reached:
                 reached.add(name)
                 todo.append(name)
+    kept = {id(droppable[n]) for n in reached if n in droppable}
     lines = source.splitlines(keepends=True)
-    for node in sorted((d for n, d in defs.items() if n not in reached), key=lambda d: -d.lineno):
-        first = min([node.lineno] + [d.lineno for d in node.decorator_list]) - 1
+    unreached = {id(d): d for d in droppable.values() if id(d) not in kept}.values()
+    for node in sorted(unreached, key=lambda d: -d.lineno):
+        first = min([node.lineno] + [d.lineno for d in getattr(node, "decorator_list", [])]) - 1
         end = node.end_lineno
         while end < len(lines) and not lines[end].strip():   # and the blank lines after it
             end += 1

@@ -7,6 +7,7 @@ import device
 import machine
 import rle
 import shadowcrc
+import tdelta
 import tglwire as w
 
 cfg = json.loads(open("config.json").read())
@@ -34,4 +35,6 @@ for d in out:
 
 print(json.dumps({"emitter": rle.EMITTER, "delta_emitter": delta.EMITTER, "crc_emitter": shadowcrc.EMITTER, "boot_windows": boot_windows, "boot_cmds": [[c, p.hex()] for c, p in boot_cmds],
                   "windows": windows, "cmds": [[c, p.hex()] for c, p in cmds], "up": up,
-                  "crc_errors": dev.parser.crc_errors, "header_errors": dev.parser.header_errors}))
+                  "crc_errors": dev.parser.crc_errors,
+                  "left": sorted(m.__name__ + "." + k for m in (rle, delta, tdelta, shadowcrc) for k in dir(m)
+                                 if k.startswith("_") and k[1:] in ("count", "expand", "fold") or "SELFTEST" in k.upper()), "header_errors": dev.parser.header_errors}))
