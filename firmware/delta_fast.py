@@ -51,43 +51,55 @@ def expand(src, dst, st) -> int:
     cap = int(len(dst))
     n = 0
     while n < cap:
-        if rep > 0:
-            hi = p >> 8
-            lo = p & 0xFF
-            while rep > 0 and n < cap:
-                d[n] = hi
-                d[n + 1] = lo
-                n += 2
-                rep -= 1
-        elif lit > 0:
-            while lit > 0 and n < cap:
-                d[n] = s[pos]
-                d[n + 1] = s[pos + 1]
-                n += 2
-                pos += 2
-                lit -= 1
-            p = (d[n - 2] << 8) | d[n - 1]
-        elif pairs > 0:
-            while pairs > 0 and n + 4 <= cap:
+        if pairs > 0:
+            k = (cap - n) >> 2          # whole bytes (two pixels each) that fit the chunk
+            if pairs < k:
+                k = pairs
+            if k == 0:
+                break  # no room for two more pixels: the caller sends this chunk, then resumes
+            e = pos + k
+            while pos < e:
                 b = s[pos]
                 pos += 1
                 p = (p + nib[b >> 4]) & 0xFFFF
                 d[n] = p >> 8
-                d[n + 1] = p & 0xFF
+                d[n + 1] = p
                 p = (p + nib[b & 15]) & 0xFFFF
                 d[n + 2] = p >> 8
-                d[n + 3] = p & 0xFF
+                d[n + 3] = p
                 n += 4
-                pairs -= 1
-            if pairs > 0:
-                break  # no room for two more pixels: the caller sends this chunk, then resumes
+            pairs -= k
+        elif rep > 0:
+            k = (cap - n) >> 1          # repeated pixels that fit the chunk (>= 1)
+            if rep < k:
+                k = rep
+            hi = p >> 8
+            e = n + 2 * k
+            while n < e:
+                d[n] = hi
+                d[n + 1] = p             # a ptr8 store keeps the low byte
+                n += 2
+            rep -= k
+        elif lit > 0:
+            k = (cap - n) >> 1
+            if lit < k:
+                k = lit
+            o = pos - n
+            e = n + 2 * k
+            while n < e:
+                d[n] = s[n + o]
+                d[n + 1] = s[n + o + 1]
+                n += 2
+            pos += 2 * k
+            lit -= k
+            p = (d[n - 2] << 8) | d[n - 1]
         elif pos < end:
             c = s[pos]
             pos += 1
             if c < 0x80:
                 p = (p + single[c]) & 0xFFFF
                 d[n] = p >> 8
-                d[n + 1] = p & 0xFF
+                d[n + 1] = p
                 n += 2
             elif c < 0xC0:
                 rep = (c & 63) + 1

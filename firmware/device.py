@@ -422,7 +422,7 @@ class Device:
                 return False
             stride = self.panel.width * 2
             tdelta.start(self._tdelta, self._ttable, p, d0, n, y * stride + 2 * x, rw, rh, stride)
-            self._stream(x, y, rw, rh, p, tdelta.expand, self._tdelta, self._ttable, self._sh)
+            self._stream(x, y, rw, rh, p, tdelta.expand, self._tdelta, self._ttable, self._sh)  # writes the shadow
         elif enc == w.ENC_SOLID:
             if n - d0 < 2:
                 self._error(w.ERR_BAD_PAYLOAD, seq, "SOLID needs a 2-byte colour")
@@ -437,12 +437,14 @@ class Device:
         return True
 
     def _stream(self, x, y, rw, rh, p, expand, st, *extra):
-        """Decode a validated RLE/DELTA/TDELTA stream chunk by chunk into the panel window (and
-        shadow); ``extra``: TDELTA's table and shadow (read before each chunk is copied in)."""
+        """Decode a validated RLE/DELTA/HDELTA/TDELTA stream chunk by chunk into the panel window
+        (and shadow); ``extra``: HDELTA's table, or TDELTA's table and the shadow, which TDELTA's
+        expand itself updates pixel by pixel (nothing to copy)."""
         panel = self.panel
         panel.set_window(x, y, rw, rh)
         chunk = self._chunk_mv
-        if self._sh is not None:
+        copy = self._sh is not None and len(extra) < 2
+        if copy:
             self._shadow_start(x, y, rw)
         while True:
             k = expand(p, chunk, st, *extra)
@@ -450,7 +452,7 @@ class Device:
                 break
             part = chunk if k == CHUNK else chunk[:k]
             panel.write(part)
-            if self._sh is not None:
+            if copy:
                 self._shadow_put(part, k)
 
     def _shadow_start(self, x, y, rw):

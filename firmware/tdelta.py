@@ -3,9 +3,10 @@
 Same shape as delta.py: ``count`` validates a stream (pixels it decodes to) before anything is
 drawn; ``start`` reads the stream's nibble table and points the state at the rectangle's first
 pixel in the shadow frame; ``expand`` decodes into a preallocated chunk (even length, at least
-4 bytes), reading each pixel's prediction from the shadow, resuming from the state, and never
-decodes more than the rectangle's pixels. The caller copies each chunk into the shadow only after
-it is decoded, so every prediction is the previous frame's pixel. Viper versions
+4 bytes), reading each pixel's prediction from the shadow and writing the new pixel in its place
+(so the caller copies nothing into the shadow: each position is read once, before it is written,
+and every prediction is the previous frame's pixel), resuming from the state, and never decodes
+more than the rectangle's pixels. Viper versions
 (tdelta_fast.py) are chosen at import where the emitter exists and pass a self-test.
 """
 import array
@@ -68,7 +69,8 @@ def _count(src, off, end):
 
 
 def _expand(src, dst, st, table, sh):
-    """Decode from state st into memoryview dst, predicting from the shadow sh; bytes written (0 = done)."""
+    """Decode from state st into memoryview dst, predicting from the shadow sh (a writable
+    memoryview or bytearray) and storing each new pixel there; bytes written (0 = done)."""
     pos = st[POS]
     end = st[END]
     rep = st[REP]
@@ -106,6 +108,7 @@ def _expand(src, dst, st, table, sh):
             if 2 * left < k:
                 k = 2 * left
             dst[n:n + k] = src[pos:pos + k]
+            memoryview(sh)[soff:soff + k][:] = src[pos:pos + k]  # an exact view (device._shadow_put)
             pos += k
             n += k
             soff += k
@@ -120,8 +123,8 @@ def _expand(src, dst, st, table, sh):
             pairs -= 1
             for a in (table[b >> 4], table[b & 15]):
                 q = (((sh[soff] << 8) | sh[soff + 1]) + a) & 0xFFFF
-                dst[n] = q >> 8
-                dst[n + 1] = q & 0xFF
+                dst[n] = sh[soff] = q >> 8
+                dst[n + 1] = sh[soff + 1] = q & 0xFF
                 n += 2
                 soff += 2
                 col += 2
@@ -135,8 +138,8 @@ def _expand(src, dst, st, table, sh):
             pos += 1
             if c < 0x80:
                 q = (((sh[soff] << 8) | sh[soff + 1]) + single[c]) & 0xFFFF
-                dst[n] = q >> 8
-                dst[n + 1] = q & 0xFF
+                dst[n] = sh[soff] = q >> 8
+                dst[n + 1] = sh[soff + 1] = q & 0xFF
                 n += 2
                 soff += 2
                 col += 2
@@ -165,13 +168,14 @@ def _expand(src, dst, st, table, sh):
 # The self-test: a 3x3 rectangle at (1, 0) of a 4-pixel-wide shadow, its table [+1 blue, -1 red]:
 # unchanged x2, single +1 green, a nibble pair (table 1, table 2), a literal 0xffff, nibble pair
 # (0: unchanged, 1), a literal (its last byte cut off, the stream is short)
-SELFTEST_SHADOW = bytes(range(32))
+SELFTEST_SHADOW = bytearray(32)  # bytes(range(32)) again at each self-test's start (expand writes it)
 SELFTEST_SRC = b"\x02\x53\x32\x81\x56\xe0\x12\xc0\xff\xff\xe0\x01\xc0\x16\x17"
 SELFTEST_WANT = (b"\x02\x03\x04\x05\x06\x27" + b"\x0a\x0c\x04\x0d\xff\xff"
                  + b"\x12\x13\x14\x16\x16\x17")
 
 
 def _selftest_start(st, off, end):
+    SELFTEST_SHADOW[:] = bytes(range(32))
     start(st, _SELFTEST_TABLE, SELFTEST_SRC, off, end, 2, 3, 3, 8)
 
 

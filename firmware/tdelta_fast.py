@@ -21,6 +21,10 @@ def count(src, off, end):
 
 @micropython.viper
 def expand(src, dst, st, table, shadow) -> int:
+    """The portable loop's output and shadow writes, faster on a Cortex-M0+: each run (nibble
+    pairs, unchanged, literal) is cut at the chunk's, the row's and the rectangle's end first, so
+    its inner loop carries one index and no per-pixel checks (viper keeps most locals on the
+    stack there)."""
     s = ptr8(src)
     d = ptr8(dst)
     t = ptr32(st)
@@ -40,51 +44,64 @@ def expand(src, dst, st, table, shadow) -> int:
     cap = int(len(dst))
     n = 0
     while n < cap and left > 0:
-        if rep > 0:
-            while rep > 0 and n < cap and left > 0:
-                d[n] = sh[soff]
-                d[n + 1] = sh[soff + 1]
-                n += 2
-                soff += 2
-                col += 2
-                rep -= 1
-                left -= 1
+        if pairs > 0:
+            k = (cap - n) >> 2          # whole bytes (two pixels each) that fit chunk, row, rectangle, stream
+            if (wb - col) >> 2 < k:
+                k = (wb - col) >> 2
+            if pairs < k:
+                k = pairs
+            if left >> 1 < k:
+                k = left >> 1
+            if end - pos < k:
+                k = end - pos
+            if k > 0:
+                o = soff - n            # shadow index = chunk index + o along this row
+                e = pos + k
+                while pos < e:
+                    b = s[pos]
+                    pos += 1
+                    j = n + o
+                    q = ((sh[j] << 8) | sh[j + 1]) + tab[b >> 4]
+                    d[n] = q >> 8       # a ptr8 store keeps the low byte: q mod 2^16 split
+                    d[n + 1] = q
+                    sh[j] = q >> 8      # the new pixel replaces its prediction in the shadow
+                    sh[j + 1] = q
+                    q = ((sh[j + 2] << 8) | sh[j + 3]) + tab[b & 15]
+                    d[n + 2] = q >> 8
+                    d[n + 3] = q
+                    sh[j + 2] = q >> 8
+                    sh[j + 3] = q
+                    n += 4
+                pairs -= k
+                left -= 2 * k
+                soff += 4 * k
+                col += 4 * k
                 if col == wb:
                     col = 0
                     soff += skip
-        elif lit > 0:
-            while lit > 0 and n < cap and left > 0 and pos + 1 < end:
-                d[n] = s[pos]
-                d[n + 1] = s[pos + 1]
-                n += 2
-                pos += 2
-                soff += 2
-                col += 2
-                lit -= 1
-                left -= 1
-                if col == wb:
-                    col = 0
-                    soff += skip
-            if lit > 0 and pos + 1 >= end:
-                break  # cut off (count rejects such streams): stop
-        elif pairs > 0:
+                continue
+            # one byte whose two pixels straddle a row's end, or no room for two more pixels
             if n + 4 > cap or left < 2 or pos >= end:
-                break  # no room for two more pixels: the caller sends this chunk, then resumes
+                break  # no room: the caller sends this chunk, then resumes
             b = s[pos]
             pos += 1
             pairs -= 1
-            q = (((sh[soff] << 8) | sh[soff + 1]) + tab[b >> 4]) & 0xFFFF
+            q = ((sh[soff] << 8) | sh[soff + 1]) + tab[b >> 4]
             d[n] = q >> 8
-            d[n + 1] = q & 0xFF
+            d[n + 1] = q
+            sh[soff] = q >> 8
+            sh[soff + 1] = q
             n += 2
             soff += 2
             col += 2
             if col == wb:
                 col = 0
                 soff += skip
-            q = (((sh[soff] << 8) | sh[soff + 1]) + tab[b & 15]) & 0xFFFF
+            q = ((sh[soff] << 8) | sh[soff + 1]) + tab[b & 15]
             d[n] = q >> 8
-            d[n + 1] = q & 0xFF
+            d[n + 1] = q
+            sh[soff] = q >> 8
+            sh[soff + 1] = q
             n += 2
             soff += 2
             col += 2
@@ -92,13 +109,65 @@ def expand(src, dst, st, table, shadow) -> int:
             if col == wb:
                 col = 0
                 soff += skip
+        elif rep > 0:
+            k = (cap - n) >> 1          # unchanged pixels that fit chunk, row and rectangle (>= 1)
+            if (wb - col) >> 1 < k:
+                k = (wb - col) >> 1
+            if rep < k:
+                k = rep
+            if left < k:
+                k = left
+            o = soff - n
+            e = n + 2 * k
+            while n < e:
+                d[n] = sh[n + o]
+                d[n + 1] = sh[n + o + 1]
+                n += 2
+            rep -= k
+            left -= k
+            soff += 2 * k
+            col += 2 * k
+            if col == wb:
+                col = 0
+                soff += skip
+        elif lit > 0:
+            k = (cap - n) >> 1          # literal pixels that fit chunk, row, rectangle and stream
+            if (wb - col) >> 1 < k:
+                k = (wb - col) >> 1
+            if lit < k:
+                k = lit
+            if left < k:
+                k = left
+            if (end - pos) >> 1 < k:
+                k = (end - pos) >> 1
+            if k <= 0:
+                break  # cut off (count rejects such streams): stop
+            e = n + 2 * k
+            o = pos - n
+            j = soff - n
+            while n < e:
+                d[n] = s[n + o]
+                d[n + 1] = s[n + o + 1]
+                sh[n + j] = s[n + o]
+                sh[n + j + 1] = s[n + o + 1]
+                n += 2
+            pos += 2 * k
+            lit -= k
+            left -= k
+            soff += 2 * k
+            col += 2 * k
+            if col == wb:
+                col = 0
+                soff += skip
         elif pos < end:
             c = s[pos]
             pos += 1
             if c < 0x80:
-                q = (((sh[soff] << 8) | sh[soff + 1]) + single[c]) & 0xFFFF
+                q = ((sh[soff] << 8) | sh[soff + 1]) + single[c]
                 d[n] = q >> 8
-                d[n + 1] = q & 0xFF
+                d[n + 1] = q
+                sh[soff] = q >> 8
+                sh[soff + 1] = q
                 n += 2
                 soff += 2
                 col += 2

@@ -1,6 +1,6 @@
 # MicroPython job: every TDELTA case of cases.bin (a shadow frame, a rectangle, a stream) decoded
-# by the selected (viper where it exists) and the portable loops of tdelta.py, chunk by chunk, each
-# chunk copied into the shadow as device.py does; prints counts, CRCs of the decoded pixels and of
+# by the selected (viper where it exists) and the portable loops of tdelta.py, chunk by chunk, as
+# device.py does (expand itself writes the new pixels into the shadow); prints counts, CRCs of the decoded pixels and of
 # the whole shadow after, and how many cases the two paths disagreed on.
 import binascii
 import json
@@ -17,7 +17,7 @@ def u16(b, i):
 
 
 def decode(count_fn, expand_fn, src, shadow, x, y, rw, rh, sw, chunk):
-    """(count, CRC of the decoded bytes, CRC of the shadow after) as device._stream/_shadow_put."""
+    """(count, CRC of the decoded bytes, CRC of the shadow after) as device._stream decodes TDELTA."""
     n = count_fn(src, 0, len(src))
     if n != rw * rh:
         return n, 0, binascii.crc32(shadow)
@@ -28,24 +28,11 @@ def decode(count_fn, expand_fn, src, shadow, x, y, rw, rh, sw, chunk):
     out = bytearray(chunk)
     mv = memoryview(out)
     crc = 0
-    row = y * stride + 2 * x
-    col = 0
-    while True:
+    while True:   # no copy into the shadow: expand writes each new pixel there itself
         k = expand_fn(src, mv, st, table, shadow)
         if not k:
             break
         crc = binascii.crc32(mv[:k], crc)
-        i = 0
-        while i < k:
-            m = 2 * rw - col
-            if m > k - i:
-                m = k - i
-            shadow[row + col:row + col + m] = mv[i:i + m]
-            i += m
-            col += m
-            if col == 2 * rw:
-                col = 0
-                row += stride
     return n, crc, binascii.crc32(shadow)
 
 
