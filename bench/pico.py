@@ -11,7 +11,7 @@ rate of bench/link.py to the real MicroPython rp2 firmware, which runs the proje
 animation and decoder (viper: what the firmware's self-test picks; portable: the fallback loops
 forced), means over the frames after the first (a full refresh):
 
-- device_ms: emulated time inside Device.feed for the frame's packets (parse, CRC, decode,
+- device_ms: emulated time inside Device.received for the frame's packets (parse, CRC, decode,
   SPI writes, shadow copy); spi_ms: the frame's panel bytes at the SCK the SPI dividers give
   (the SPI writes wait for them); cpu_ms = device_ms - spi_ms;
 - link_ms: the frame's wire bytes at the link rate; fps: frames per second the whole stack
@@ -24,8 +24,10 @@ forced), means over the frames after the first (a full refresh):
   USB reads (not understood yet); shadow: frames were CRC-checked on the device;
 - loop_errors / first_error: exceptions the loop survived, as main.py's does, and the first one;
 - profile_ms (``--profile``): ms per frame inside ticks_us wrappers around the device's parts
-  (decode, validate, SPI writes, windows, shadow copies and fills, frame and packet CRCs, parser
-  copy, packet framing, and ``handle_all``, every packet's handling, which holds most of them).
+  (decode and validate per encoding, ``stream``: a decoded rectangle with its SPI writes and
+  shadow copies, SPI writes, windows, shadow copies and fills, frame and packet CRCs, packet
+  framing, and ``handle_all``, every packet's handling, which holds most of them; the bytes are
+  read into the parser's buffer, no copy).
 A case that fails prints one line with ``error`` and the device's last console bytes.
 """
 from __future__ import annotations
@@ -84,7 +86,6 @@ if PROFILE:
     p = dev.panel
     p.write, p.blit, p.fill = timed("spi_write", p.write), timed("spi_blit", p.blit), timed("spi_fill", p.fill)
     dev._shadow_put, dev._shadow_fill = timed("shadow_put", dev._shadow_put), timed("shadow_fill", dev._shadow_fill)
-    dev.parser.feed = timed("parser_feed", dev.parser.feed)
     dev.parser.next_packet = timed("next_packet", dev.parser.next_packet)
     p.set_window = timed("set_window", p.set_window)
     dev._stream = timed("stream", dev._stream)   # a decoded rectangle: decode, SPI writes, shadow copies
@@ -94,17 +95,17 @@ gc.collect()
 start_alloc, start_free = gc.mem_alloc(), gc.mem_free()
 print("READY")  # Ctrl-C is off now (the link's kbd_intr(-1)): the host may send
 busy, frames, per = 0, 0, []
-read, feed, tick, wanted = link.read, dev.feed, dev.tick, dev.bytes_wanted
+readinto, to_fill, received, tick = link.readinto, dev.to_fill, dev.received, dev.tick
 ticks_us, ticks_diff = time.ticks_us, time.ticks_diff
 errors, first = 0, None
 last = time.ticks_ms()
 while not (frames and time.ticks_diff(time.ticks_ms(), last) > IDLE_END_MS):  # the host is done
     try:
-        data = read(wanted())
-        if data:
+        n = readinto(to_fill())            # as Device.receive, with its handling timed alone
+        if n:
             last = time.ticks_ms()
             t0 = ticks_us()
-            feed(data)
+            received(n)
             busy += ticks_diff(ticks_us(), t0)
             if dev.frames != frames:
                 per.append(busy)

@@ -1,7 +1,8 @@
 """The device's protocol engine (docs/protocol.md): packets in, panel writes and replies out.
 
 ``Device(board, write)`` builds the panel and inputs from a board dict (firmware/boards/), then
-``feed(data)`` consumes received bytes, ``tick()`` polls inputs and re-sends unacknowledged
+``feed(data)`` consumes received bytes (``receive(readinto)`` reads them into the parser's
+buffer itself), ``tick()`` polls inputs and re-sends unacknowledged
 events, ``bytes_wanted()`` says how many bytes complete the packet in progress. Every packet's
 CRC is checked (tglwire.Parser) before it can draw; RAW, RLE, DELTA and SOLID rectangles go
 straight to the panel through preallocated buffers, mirrored into a shadow frame (when the board
@@ -235,22 +236,50 @@ class Device:
         while True:
             if off < total:
                 off += ps.feed(mv[off:])
-            got = False
-            while True:
-                pkt = ps.next_packet()
-                if pkt is None:
-                    break
-                got = True
-                self._handle(pkt[0], pkt[1], pkt[2], pkt[3])
-            errs = ps.errors()
-            if errs != self._errors_seen:
-                self._errors_seen = errs
-                if self.handshaken:
-                    self._nak(w.NAK_CORRUPT)
+            got = self._handle_buffered()
             if off >= total:
                 return
             if not got and ps.buffered() >= len(ps.buf):
                 ps.reset()  # cannot happen with a sane buffer size: never spin on a full buffer
+
+    def receive(self, readinto):
+        """Read with ``readinto(memoryview)`` (bytes read) into ``to_fill()`` and handle what the
+        bytes complete: ``feed`` without a bytes object per read. Returns the bytes read."""
+        n = readinto(self.to_fill())
+        if n:
+            self.received(n)
+        return n
+
+    def to_fill(self):
+        """A view of the parser's buffer for exactly the bytes that complete the header or
+        packet in progress (``bytes_wanted``): read into it, then call ``received``."""
+        space = self.parser.space()
+        want = self.bytes_wanted()
+        return space[:want] if want < len(space) else space
+
+    def received(self, n):
+        """Handle the n bytes just read into ``to_fill()``."""
+        ps = self.parser
+        ps.commit(n)
+        if not self._handle_buffered() and ps.buffered() >= len(ps.buf):
+            ps.reset()  # as in feed
+
+    def _handle_buffered(self):
+        """Handle every complete packet the parser holds (NAK once for new corruption); True if any."""
+        ps = self.parser
+        got = False
+        while True:
+            pkt = ps.next_packet()
+            if pkt is None:
+                break
+            got = True
+            self._handle(pkt[0], pkt[1], pkt[2], pkt[3])
+        errs = ps.errors()
+        if errs != self._errors_seen:
+            self._errors_seen = errs
+            if self.handshaken:
+                self._nak(w.NAK_CORRUPT)
+        return got
 
     def _handle(self, ptype, flags, seq, p):
         if ptype == w.HELLO:

@@ -3,6 +3,8 @@
 USB: ``micropython.kbd_intr(-1)`` so a 0x03 byte in binary data is not Ctrl-C, ``select.poll``
 to learn that bytes are waiting, then a read of exactly the bytes the parser wants (on rp2
 ``sys.stdin.buffer`` has no non-blocking partial read: asking for more could wait forever).
+``readinto`` reads them straight into the parser's buffer (Device.receive): no bytes object per
+packet, so no copy and less garbage to collect beside a shadow frame.
 Nothing else in the firmware may print: stdout *is* the link.
 """
 import select
@@ -29,6 +31,13 @@ class UsbLink:
             return b""
         return self.inp.read(want) or b""
 
+    def readinto(self, mv):
+        """Fill the memoryview mv if any bytes are waiting (the rest follow in the same packet),
+        else 0 after at most IDLE_WAIT_MS: read without allocating the bytes."""
+        if not self.poll.poll(IDLE_WAIT_MS):
+            return 0
+        return self.inp.readinto(mv) or 0
+
     def write(self, data):
         self.out.write(data)
 
@@ -46,6 +55,13 @@ class UartLink:
         if not n:
             return b""
         return self.uart.read(n) or b""
+
+    def readinto(self, mv):
+        """Whatever the UART has buffered, up to len(mv), into mv (never blocks)."""
+        n = self.uart.any()
+        if not n:
+            return 0
+        return self.uart.readinto(mv if n >= len(mv) else mv[:n]) or 0
 
     def write(self, data):
         self.uart.write(data)

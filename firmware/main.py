@@ -50,15 +50,12 @@ def run():
     dev = Device(board, link.write)
     first_run_calibration(dev)
     gc.collect()
-    read = link.read
-    feed = dev.feed
+    readinto = link.readinto
+    receive = dev.receive
     tick = dev.tick
-    wanted = dev.bytes_wanted
     while True:
         try:
-            data = read(wanted())
-            if data:
-                feed(data)
+            receive(readinto)
             tick()
         except Exception:  # stdout is the link: no traceback; count it and keep serving
             dev.loop_errors += 1

@@ -21,10 +21,9 @@ def count(src, off, end):
 
 @micropython.viper
 def expand(src, dst, st, table, shadow) -> int:
-    """The portable loop's output and shadow writes, faster on a Cortex-M0+: each run (nibble
-    pairs, unchanged, literal) is cut at the chunk's, the row's and the rectangle's end first, so
-    its inner loop carries one index and no per-pixel checks (viper keeps most locals on the
-    stack there)."""
+    """The portable loop's output and shadow writes. A nibble run (most of a shaded frame's
+    pixels) is cut at the chunk's, the row's and the rectangle's end first, so its inner loop has
+    no per-pixel checks or dispatch (on a Cortex-M0+ viper keeps most locals on the stack)."""
     s = ptr8(src)
     d = ptr8(dst)
     t = ptr32(st)
@@ -110,55 +109,36 @@ def expand(src, dst, st, table, shadow) -> int:
                 col = 0
                 soff += skip
         elif rep > 0:
-            k = (cap - n) >> 1          # unchanged pixels that fit chunk, row and rectangle (>= 1)
-            if (wb - col) >> 1 < k:
-                k = (wb - col) >> 1
-            if rep < k:
-                k = rep
-            if left < k:
-                k = left
-            o = soff - n
-            e = n + 2 * k
-            while n < e:
-                d[n] = sh[n + o]
-                d[n + 1] = sh[n + o + 1]
+            while rep > 0 and n < cap and left > 0:
+                d[n] = sh[soff]
+                d[n + 1] = sh[soff + 1]
                 n += 2
-            rep -= k
-            left -= k
-            soff += 2 * k
-            col += 2 * k
-            if col == wb:
-                col = 0
-                soff += skip
+                soff += 2
+                col += 2
+                rep -= 1
+                left -= 1
+                if col == wb:
+                    col = 0
+                    soff += skip
         elif lit > 0:
-            k = (cap - n) >> 1          # literal pixels that fit chunk, row, rectangle and stream
-            if (wb - col) >> 1 < k:
-                k = (wb - col) >> 1
-            if lit < k:
-                k = lit
-            if left < k:
-                k = left
-            if (end - pos) >> 1 < k:
-                k = (end - pos) >> 1
-            if k <= 0:
-                break  # cut off (count rejects such streams): stop
-            e = n + 2 * k
-            o = pos - n
-            j = soff - n
-            while n < e:
-                d[n] = s[n + o]
-                d[n + 1] = s[n + o + 1]
-                sh[n + j] = s[n + o]
-                sh[n + j + 1] = s[n + o + 1]
+            while lit > 0 and n < cap and left > 0 and pos + 1 < end:
+                c = s[pos]
+                d[n] = c
+                sh[soff] = c
+                c = s[pos + 1]
+                d[n + 1] = c
+                sh[soff + 1] = c
                 n += 2
-            pos += 2 * k
-            lit -= k
-            left -= k
-            soff += 2 * k
-            col += 2 * k
-            if col == wb:
-                col = 0
-                soff += skip
+                pos += 2
+                soff += 2
+                col += 2
+                lit -= 1
+                left -= 1
+                if col == wb:
+                    col = 0
+                    soff += skip
+            if lit > 0 and pos + 1 >= end:
+                break  # cut off (count rejects such streams): stop
         elif pos < end:
             c = s[pos]
             pos += 1

@@ -456,13 +456,16 @@ def test_main_loop_runs_board_from_config():
         pass
 
     class Link:
-        def read(self, want):
+        def readinto(self, mv):   # as linkio: exactly len(mv) bytes of what the host sent
             if not inbox:
                 raise Stop
             item = inbox.pop(0)
             if isinstance(item, Exception):
                 raise item  # a failing read is survived
-            return item
+            mv[:] = item[:len(mv)]
+            if len(item) > len(mv):
+                inbox.insert(0, item[len(mv):])
+            return len(mv)
 
         write = out.append
 
