@@ -2,7 +2,7 @@
 
     TINYGL_RP2040=... python bench/pico.py [--frames 4] [--case cube_gouraud] [--board pico-st7789]
                                            [--decoders viper,portable] [--portable-cases cube_gouraud,ui_slider]
-                                           [--profile]
+                                           [--profile] [--heap]
 
 For each animation of bench/link.py (240x240 frames; on the 320x240 board drawn at column 40 of a
 dark frame) the host sends the frames through tinygl's LinkDisplay over a SimLink at the USB CDC
@@ -29,6 +29,9 @@ forced), means over the frames after the first (a full refresh):
   framing, and ``handle_all``, every packet's handling, which holds most of them; the bytes are
   read into the parser's buffer, no copy).
 A case that fails prints one line with ``error`` and the device's last console bytes.
+``--heap`` instead prints one line per board from a raw-REPL probe: gc.mem_free at start, what
+each module's import holds (with the modules it imports first), free with every module, the
+Device's cost and the free heap and largest free block beside it.
 """
 from __future__ import annotations
 
@@ -132,6 +135,56 @@ print("\\nSTATS" + json.dumps({"emitter": rle.EMITTER, "forced": FORCED, "busy_u
 """
 
 
+HEAP_PROBE = """
+import gc, sys
+def largest():
+    lo, hi = 0, gc.mem_free()
+    while lo < hi:                      # the largest bytearray that can be allocated now
+        mid = (lo + hi + 1) // 2
+        try:
+            b = bytearray(mid)
+            del b
+            lo = mid
+        except MemoryError:
+            hi = mid - 1
+        gc.collect()
+    return lo
+gc.collect()
+out = {"start": gc.mem_free(), "modules": []}
+for m in MODULES:
+    gc.collect()
+    a = gc.mem_free()
+    __import__(m)
+    gc.collect()
+    out["modules"].append([m, a - gc.mem_free()])
+out["with_modules"] = gc.mem_free()
+import boards, config
+from device import Device
+board = boards.load(config.BOARD)
+gc.collect()
+a = gc.mem_free()
+dev = Device(board, lambda data: None)
+gc.collect()
+out.update(device=a - gc.mem_free(), with_device=gc.mem_free(), shadow=dev.shadow is not None,
+           largest_block=largest(), rx_buffer=len(dev.parser.buf))
+print("HEAP" + repr(out).replace("'", '"').replace("True", "true").replace("False", "false"))
+"""
+# the modules main.py imports for a Pico board, each with what it imports first (its cost includes those)
+HEAP_MODULES = ("tglwire", "fastpath", "panels", "rle", "delta", "tdelta", "shadowcrc", "bus", "panel",
+                "inputs", "device", "boards", "config", "linkio")
+
+
+def heap_probe(board: EmuPicoBoard) -> dict:
+    """Heap facts from the raw REPL (a fresh interpreter): free at start, what each module's import
+    holds, free with the modules, the Device's cost (its buffers, after it dropped what it does not
+    use) and the free heap and largest free block beside it."""
+    board.reset()
+    board.enter_raw_repl()
+    out = board.exec_raw("MODULES = %r\n" % (HEAP_MODULES,) + HEAP_PROBE)
+    board.console = None
+    return {"board": board.name, "heap": json.loads(out.split(b"HEAP")[-1].decode())}
+
+
 def frames_for(case: str, n: int, width: int, height: int) -> list[np.ndarray]:
     out = []
     for f in CASES[case](n):
@@ -207,6 +260,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="comma-separated cases also run with the portable decoders ('all' for every one)")
     ap.add_argument("--profile", action="store_true",
                     help="also time the device's parts (decode, SPI, shadow, CRCs) with ticks_us wrappers")
+    ap.add_argument("--heap", action="store_true",
+                    help="only the heap probe: each module's import, the Device, the largest free block")
     ap.add_argument("--decoders", default="viper,portable",
                     help="viper, portable or both (comma-separated): every viper case runs before any portable one")
     args = ap.parse_args(argv)
@@ -220,6 +275,9 @@ def main(argv: list[str] | None = None) -> int:
         board = EmuPicoBoard(name, calibration=cal, boot=False)
         try:
             board.power_on()
+            if args.heap:
+                print(json.dumps(heap_probe(board)), flush=True)
+                continue
             for port, pass_cases in passes:
                 for case in pass_cases:
                     try:

@@ -85,29 +85,23 @@ def expand(src, dst, st, table, shadow) -> int:
             b = s[pos]
             pos += 1
             pairs -= 1
-            q = ((sh[soff] << 8) | sh[soff + 1]) + tab[b >> 4]
-            d[n] = q >> 8
-            d[n + 1] = q
-            sh[soff] = q >> 8
-            sh[soff + 1] = q
-            n += 2
-            soff += 2
-            col += 2
-            if col == wb:
-                col = 0
-                soff += skip
-            q = ((sh[soff] << 8) | sh[soff + 1]) + tab[b & 15]
-            d[n] = q >> 8
-            d[n + 1] = q
-            sh[soff] = q >> 8
-            sh[soff + 1] = q
-            n += 2
-            soff += 2
-            col += 2
+            h = b >> 4
+            i = 0
+            while i < 2:                # its two pixels, high nibble first, the row wrapping between
+                q = ((sh[soff] << 8) | sh[soff + 1]) + tab[h]
+                d[n] = q >> 8
+                d[n + 1] = q
+                sh[soff] = q >> 8
+                sh[soff + 1] = q
+                n += 2
+                soff += 2
+                col += 2
+                if col == wb:
+                    col = 0
+                    soff += skip
+                h = b & 15
+                i += 1
             left -= 2
-            if col == wb:
-                col = 0
-                soff += skip
         elif rep > 0:
             while rep > 0 and n < cap and left > 0:
                 d[n] = sh[soff]
