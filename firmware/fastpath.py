@@ -55,7 +55,7 @@ def release(module):
     """Delete from a decoder module what a running device no longer needs: its self-test data and
     functions, and each portable loop ``_NAME`` whose ``NAME`` is another function (the viper code
     that passed). The Device does this once built, on MicroPython only: on a Pico it is heap (about
-    2.5 KB over the decoders, bench/README.md)."""
+    2.6 KB over the decoders, measured in bench/README.md)."""
     for name in [k for k in dir(module) if k.lstrip("_").lower().startswith("selftest")]:
         delattr(module, name)
     for name in PORTABLE_OF:
