@@ -2,7 +2,7 @@
 
     TINYGL_RP2040=... python bench/pico.py [--frames 4] [--case cube_gouraud] [--board pico-st7789]
                                            [--decoders viper,portable] [--portable-cases cube_gouraud,ui_slider]
-                                           [--profile]
+                                           [--profile] [--heap]
 
 For each animation of bench/link.py (240x240 frames; on the 320x240 board drawn at column 40 of a
 dark frame) the host sends the frames through tinygl's LinkDisplay over a SimLink at the USB CDC
@@ -11,7 +11,7 @@ rate of bench/link.py to the real MicroPython rp2 firmware, which runs the proje
 animation and decoder (viper: what the firmware's self-test picks; portable: the fallback loops
 forced), means over the frames after the first (a full refresh):
 
-- device_ms: emulated time inside Device.feed for the frame's packets (parse, CRC, decode,
+- device_ms: emulated time inside Device.received for the frame's packets (parse, CRC, decode,
   SPI writes, shadow copy); spi_ms: the frame's panel bytes at the SCK the SPI dividers give
   (the SPI writes wait for them); cpu_ms = device_ms - spi_ms;
 - link_ms: the frame's wire bytes at the link rate; fps: frames per second the whole stack
@@ -24,9 +24,14 @@ forced), means over the frames after the first (a full refresh):
   USB reads (not understood yet); shadow: frames were CRC-checked on the device;
 - loop_errors / first_error: exceptions the loop survived, as main.py's does, and the first one;
 - profile_ms (``--profile``): ms per frame inside ticks_us wrappers around the device's parts
-  (decode, validate, SPI writes, windows, shadow copies and fills, frame and packet CRCs, parser
-  copy, packet framing, and ``handle_all``, every packet's handling, which holds most of them).
+  (decode and validate per encoding, ``stream``: a decoded rectangle with its SPI writes and
+  shadow copies, SPI writes, windows, shadow copies and fills, frame and packet CRCs, packet
+  framing, and ``handle_all``, every packet's handling, which holds most of them; the bytes are
+  read into the parser's buffer, no copy).
 A case that fails prints one line with ``error`` and the device's last console bytes.
+``--heap`` instead prints one line per board from a raw-REPL probe: gc.mem_free at start, what
+each module's import holds (with the modules it imports first), free with every module, the
+Device's cost and the free heap and largest free block beside it.
 """
 from __future__ import annotations
 
@@ -50,7 +55,7 @@ BOARDS = ("pico-st7789", "pico-ili9341")
 
 DEVICE_LOOP = """
 import gc, io, json, micropython, sys, time
-import boards, config, delta, linkio, rle
+import boards, config, delta, linkio, rle, tdelta
 from device import Device
 if PORTABLE:
     rle.count, rle.expand = rle._count, rle._expand
@@ -80,29 +85,30 @@ if PROFILE:
     tglwire.crc32 = timed("packet_crc", tglwire.crc32)
     rle.count, rle.expand = timed("rle_count", rle.count), timed("rle_expand", rle.expand)
     delta.count, delta.expand = timed("delta_count", delta.count), timed("delta_expand", delta.expand)
+    tdelta.count, tdelta.expand = timed("tdelta_count", tdelta.count), timed("tdelta_expand", tdelta.expand)
     p = dev.panel
     p.write, p.blit, p.fill = timed("spi_write", p.write), timed("spi_blit", p.blit), timed("spi_fill", p.fill)
     dev._shadow_put, dev._shadow_fill = timed("shadow_put", dev._shadow_put), timed("shadow_fill", dev._shadow_fill)
-    dev.parser.feed = timed("parser_feed", dev.parser.feed)
     dev.parser.next_packet = timed("next_packet", dev.parser.next_packet)
     p.set_window = timed("set_window", p.set_window)
+    dev._stream = timed("stream", dev._stream)   # a decoded rectangle: decode, SPI writes, shadow copies
     dev._handle = timed("handle_all", dev._handle)   # every packet's handling: holds the parts above
 prof_frames = []
 gc.collect()
 start_alloc, start_free = gc.mem_alloc(), gc.mem_free()
 print("READY")  # Ctrl-C is off now (the link's kbd_intr(-1)): the host may send
 busy, frames, per = 0, 0, []
-read, feed, tick, wanted = link.read, dev.feed, dev.tick, dev.bytes_wanted
+readinto, to_fill, received, tick = link.readinto, dev.to_fill, dev.received, dev.tick
 ticks_us, ticks_diff = time.ticks_us, time.ticks_diff
 errors, first = 0, None
 last = time.ticks_ms()
 while not (frames and time.ticks_diff(time.ticks_ms(), last) > IDLE_END_MS):  # the host is done
     try:
-        data = read(wanted())
-        if data:
+        n = readinto(to_fill())            # as Device.receive, with its handling timed alone
+        if n:
             last = time.ticks_ms()
             t0 = ticks_us()
-            feed(data)
+            received(n)
             busy += ticks_diff(ticks_us(), t0)
             if dev.frames != frames:
                 per.append(busy)
@@ -127,6 +133,56 @@ print("\\nSTATS" + json.dumps({"emitter": rle.EMITTER, "forced": FORCED, "busy_u
                                "shadow": dev.shadow is not None, "errors": errors, "first_error": first,
                                "profile_us": prof_frames}))
 """
+
+
+HEAP_PROBE = """
+import gc, sys
+def largest():
+    lo, hi = 0, gc.mem_free()
+    while lo < hi:                      # the largest bytearray that can be allocated now
+        mid = (lo + hi + 1) // 2
+        try:
+            b = bytearray(mid)
+            del b
+            lo = mid
+        except MemoryError:
+            hi = mid - 1
+        gc.collect()
+    return lo
+gc.collect()
+out = {"start": gc.mem_free(), "modules": []}
+for m in MODULES:
+    gc.collect()
+    a = gc.mem_free()
+    __import__(m)
+    gc.collect()
+    out["modules"].append([m, a - gc.mem_free()])
+out["with_modules"] = gc.mem_free()
+import boards, config
+from device import Device
+board = boards.load(config.BOARD)
+gc.collect()
+a = gc.mem_free()
+dev = Device(board, lambda data: None)
+gc.collect()
+out.update(device=a - gc.mem_free(), with_device=gc.mem_free(), shadow=dev.shadow is not None,
+           largest_block=largest(), rx_buffer=len(dev.parser.buf))
+print("HEAP" + repr(out).replace("'", '"').replace("True", "true").replace("False", "false"))
+"""
+# the modules main.py imports for a Pico board, each with what it imports first (its cost includes those)
+HEAP_MODULES = ("tglwire", "fastpath", "panels", "rle", "delta", "tdelta", "shadowcrc", "bus", "panel",
+                "inputs", "device", "boards", "config", "linkio")
+
+
+def heap_probe(board: EmuPicoBoard) -> dict:
+    """Heap facts from the raw REPL (a fresh interpreter): free at start, what each module's import
+    holds, free with the modules, the Device's cost (its buffers, after it dropped what it does not
+    use) and the free heap and largest free block beside it."""
+    board.reset()
+    board.enter_raw_repl()
+    out = board.exec_raw("MODULES = %r\n" % (HEAP_MODULES,) + HEAP_PROBE)
+    board.console = None
+    return {"board": board.name, "heap": json.loads(out.split(b"HEAP")[-1].decode())}
 
 
 def frames_for(case: str, n: int, width: int, height: int) -> list[np.ndarray]:
@@ -204,6 +260,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="comma-separated cases also run with the portable decoders ('all' for every one)")
     ap.add_argument("--profile", action="store_true",
                     help="also time the device's parts (decode, SPI, shadow, CRCs) with ticks_us wrappers")
+    ap.add_argument("--heap", action="store_true",
+                    help="only the heap probe: each module's import, the Device, the largest free block")
     ap.add_argument("--decoders", default="viper,portable",
                     help="viper, portable or both (comma-separated): every viper case runs before any portable one")
     args = ap.parse_args(argv)
@@ -217,6 +275,9 @@ def main(argv: list[str] | None = None) -> int:
         board = EmuPicoBoard(name, calibration=cal, boot=False)
         try:
             board.power_on()
+            if args.heap:
+                print(json.dumps(heap_probe(board)), flush=True)
+                continue
             for port, pass_cases in passes:
                 for case in pass_cases:
                     try:

@@ -1,7 +1,8 @@
 """The device's protocol engine (docs/protocol.md): packets in, panel writes and replies out.
 
 ``Device(board, write)`` builds the panel and inputs from a board dict (firmware/boards/), then
-``feed(data)`` consumes received bytes, ``tick()`` polls inputs and re-sends unacknowledged
+``feed(data)`` consumes received bytes (``receive(readinto)`` reads them into the parser's
+buffer itself), ``tick()`` polls inputs and re-sends unacknowledged
 events, ``bytes_wanted()`` says how many bytes complete the packet in progress. Every packet's
 CRC is checked (tglwire.Parser) before it can draw; RAW, RLE, DELTA and SOLID rectangles go
 straight to the panel through preallocated buffers, mirrored into a shadow frame (when the board
@@ -13,6 +14,7 @@ import sys
 import time
 
 import delta
+import fastpath
 import panels
 import rle
 import shadowcrc
@@ -69,8 +71,15 @@ class Device:
         self.shadow = self._alloc_shadow(pcfg) if board.get("shadow_framebuffer") else None
         self.bus = bus if bus is not None else PanelBus.from_config(pcfg)
         self.panel = make_panel(pcfg, self.bus)
-        if sys.implementation.name == "micropython":   # one panel per device: free the other variants
-            panels.keep_only(self.panel.variant)
+        self._hd = None
+        if board.get("hdelta"):
+            import hdelta
+            self._hd = hdelta
+        if sys.implementation.name == "micropython":   # heap a Pico needs: the other panels' tables,
+            panels.keep_only(self.panel.variant)       # the decoders' self-tests and unused loops
+            for m in (rle, delta, tdelta, shadowcrc, self._hd):
+                if m is not None:
+                    fastpath.release(m)
         self.max_payload = board.get("max_payload", w.DEFAULT_MAX_PAYLOAD)
         self.window = board.get("window", w.DEFAULT_WINDOW)
         self.parser = w.Parser(self.max_payload, board.get("rx_buffer", w.DEFAULT_RX_BUFFER))
@@ -82,12 +91,9 @@ class Device:
         self._delta = delta.new_state()
         self._tdelta = tdelta.new_state()
         self._ttable = tdelta.new_table()
-        self._hd = None
-        if board.get("hdelta"):
-            import hdelta
-            self._hd = hdelta
-            self._hdelta = hdelta.new_state()
-            self._htable = hdelta.new_table()
+        if self._hd is not None:
+            self._hdelta = self._hd.new_state()
+            self._htable = self._hd.new_table()
         self.panel.init()
         self.backlight = 255
         self.bus.set_backlight(self.backlight)
@@ -230,22 +236,50 @@ class Device:
         while True:
             if off < total:
                 off += ps.feed(mv[off:])
-            got = False
-            while True:
-                pkt = ps.next_packet()
-                if pkt is None:
-                    break
-                got = True
-                self._handle(pkt[0], pkt[1], pkt[2], pkt[3])
-            errs = ps.errors()
-            if errs != self._errors_seen:
-                self._errors_seen = errs
-                if self.handshaken:
-                    self._nak(w.NAK_CORRUPT)
+            got = self._handle_buffered()
             if off >= total:
                 return
             if not got and ps.buffered() >= len(ps.buf):
                 ps.reset()  # cannot happen with a sane buffer size: never spin on a full buffer
+
+    def receive(self, readinto):
+        """Read with ``readinto(memoryview)`` (bytes read) into ``to_fill()`` and handle what the
+        bytes complete: ``feed`` without a bytes object per read. Returns the bytes read."""
+        n = readinto(self.to_fill())
+        if n:
+            self.received(n)
+        return n
+
+    def to_fill(self):
+        """A view of the parser's buffer for exactly the bytes that complete the header or
+        packet in progress (``bytes_wanted``): read into it, then call ``received``."""
+        space = self.parser.space()
+        want = self.bytes_wanted()
+        return space[:want] if want < len(space) else space
+
+    def received(self, n):
+        """Handle the n bytes just read into ``to_fill()``."""
+        ps = self.parser
+        ps.commit(n)
+        if not self._handle_buffered() and ps.buffered() >= len(ps.buf):
+            ps.reset()  # as in feed
+
+    def _handle_buffered(self):
+        """Handle every complete packet the parser holds (NAK once for new corruption); True if any."""
+        ps = self.parser
+        got = False
+        while True:
+            pkt = ps.next_packet()
+            if pkt is None:
+                break
+            got = True
+            self._handle(pkt[0], pkt[1], pkt[2], pkt[3])
+        errs = ps.errors()
+        if errs != self._errors_seen:
+            self._errors_seen = errs
+            if self.handshaken:
+                self._nak(w.NAK_CORRUPT)
+        return got
 
     def _handle(self, ptype, flags, seq, p):
         if ptype == w.HELLO:
@@ -417,7 +451,7 @@ class Device:
                 return False
             stride = self.panel.width * 2
             tdelta.start(self._tdelta, self._ttable, p, d0, n, y * stride + 2 * x, rw, rh, stride)
-            self._stream(x, y, rw, rh, p, tdelta.expand, self._tdelta, self._ttable, self._sh)
+            self._stream(x, y, rw, rh, p, tdelta.expand, self._tdelta, self._ttable, self._sh)  # writes the shadow
         elif enc == w.ENC_SOLID:
             if n - d0 < 2:
                 self._error(w.ERR_BAD_PAYLOAD, seq, "SOLID needs a 2-byte colour")
@@ -432,12 +466,14 @@ class Device:
         return True
 
     def _stream(self, x, y, rw, rh, p, expand, st, *extra):
-        """Decode a validated RLE/DELTA/TDELTA stream chunk by chunk into the panel window (and
-        shadow); ``extra``: TDELTA's table and shadow (read before each chunk is copied in)."""
+        """Decode a validated RLE/DELTA/HDELTA/TDELTA stream chunk by chunk into the panel window
+        (and shadow); ``extra``: HDELTA's table, or TDELTA's table and the shadow, which TDELTA's
+        expand itself updates pixel by pixel (nothing to copy)."""
         panel = self.panel
         panel.set_window(x, y, rw, rh)
         chunk = self._chunk_mv
-        if self._sh is not None:
+        copy = self._sh is not None and len(extra) < 2
+        if copy:
             self._shadow_start(x, y, rw)
         while True:
             k = expand(p, chunk, st, *extra)
@@ -445,7 +481,7 @@ class Device:
                 break
             part = chunk if k == CHUNK else chunk[:k]
             panel.write(part)
-            if self._sh is not None:
+            if copy:
                 self._shadow_put(part, k)
 
     def _shadow_start(self, x, y, rw):

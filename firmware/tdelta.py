@@ -3,9 +3,10 @@
 Same shape as delta.py: ``count`` validates a stream (pixels it decodes to) before anything is
 drawn; ``start`` reads the stream's nibble table and points the state at the rectangle's first
 pixel in the shadow frame; ``expand`` decodes into a preallocated chunk (even length, at least
-4 bytes), reading each pixel's prediction from the shadow, resuming from the state, and never
-decodes more than the rectangle's pixels. The caller copies each chunk into the shadow only after
-it is decoded, so every prediction is the previous frame's pixel. Viper versions
+4 bytes), reading each pixel's prediction from the shadow and writing the new pixel in its place
+(so the caller copies nothing into the shadow: each position is read once, before it is written,
+and every prediction is the previous frame's pixel), resuming from the state, and never decodes
+more than the rectangle's pixels. Viper versions
 (tdelta_fast.py) are chosen at import where the emitter exists and pass a self-test.
 """
 import array
@@ -27,7 +28,7 @@ SKIP = 8  # shadow bytes from the end of one rectangle row to the start of the n
 LEFT = 9  # pixels of the rectangle still to decode
 STATE_LEN = 10
 
-SINGLE = array.array("H", tglwire.DELTA_SINGLE)  # 0rrgggbb byte -> addend (mod 2^16)
+SINGLE = tglwire.DELTA_SINGLE  # 0rrgggbb byte -> addend (mod 2^16), array of u16 (shared)
 
 
 def new_state():
@@ -60,14 +61,16 @@ def start(st, table, src, off, end, soff, rw, rh, stride):
 
 def _count(src, off, end):
     """Pixels the stream src[off:end] decodes to, or -1 if its table or an operation is cut off
-    (the operations are DELTA's, only their meaning differs)."""
+    (the operations are DELTA's, only their meaning differs: delta.count counts them, the loop
+    delta chose, since a running device drops the other, see fastpath.release)."""
     if off >= end or src[off] > tglwire.TDELTA_MAX_TABLE:
         return -1
-    return delta._count(src, off + 1 + src[off], end)
+    return delta.count(src, off + 1 + src[off], end)
 
 
 def _expand(src, dst, st, table, sh):
-    """Decode from state st into memoryview dst, predicting from the shadow sh; bytes written (0 = done)."""
+    """Decode from state st into memoryview dst, predicting from the shadow sh (a writable
+    memoryview or bytearray) and storing each new pixel there; bytes written (0 = done)."""
     pos = st[POS]
     end = st[END]
     rep = st[REP]
@@ -105,6 +108,7 @@ def _expand(src, dst, st, table, sh):
             if 2 * left < k:
                 k = 2 * left
             dst[n:n + k] = src[pos:pos + k]
+            memoryview(sh)[soff:soff + k][:] = src[pos:pos + k]  # an exact view (device._shadow_put)
             pos += k
             n += k
             soff += k
@@ -119,8 +123,8 @@ def _expand(src, dst, st, table, sh):
             pairs -= 1
             for a in (table[b >> 4], table[b & 15]):
                 q = (((sh[soff] << 8) | sh[soff + 1]) + a) & 0xFFFF
-                dst[n] = q >> 8
-                dst[n + 1] = q & 0xFF
+                dst[n] = sh[soff] = q >> 8
+                dst[n + 1] = sh[soff + 1] = q & 0xFF
                 n += 2
                 soff += 2
                 col += 2
@@ -134,8 +138,8 @@ def _expand(src, dst, st, table, sh):
             pos += 1
             if c < 0x80:
                 q = (((sh[soff] << 8) | sh[soff + 1]) + single[c]) & 0xFFFF
-                dst[n] = q >> 8
-                dst[n + 1] = q & 0xFF
+                dst[n] = sh[soff] = q >> 8
+                dst[n + 1] = sh[soff + 1] = q & 0xFF
                 n += 2
                 soff += 2
                 col += 2
@@ -164,17 +168,18 @@ def _expand(src, dst, st, table, sh):
 # The self-test: a 3x3 rectangle at (1, 0) of a 4-pixel-wide shadow, its table [+1 blue, -1 red]:
 # unchanged x2, single +1 green, a nibble pair (table 1, table 2), a literal 0xffff, nibble pair
 # (0: unchanged, 1), a literal (its last byte cut off, the stream is short)
-SELFTEST_SHADOW = bytes(range(32))
+SELFTEST_SHADOW = bytearray(32)  # bytes(range(32)) again at each self-test's start (expand writes it)
 SELFTEST_SRC = b"\x02\x53\x32\x81\x56\xe0\x12\xc0\xff\xff\xe0\x01\xc0\x16\x17"
 SELFTEST_WANT = (b"\x02\x03\x04\x05\x06\x27" + b"\x0a\x0c\x04\x0d\xff\xff"
                  + b"\x12\x13\x14\x16\x16\x17")
 
 
 def _selftest_start(st, off, end):
-    start(st, _TABLE, SELFTEST_SRC, off, end, 2, 3, 3, 8)
+    SELFTEST_SHADOW[:] = bytes(range(32))
+    start(st, _SELFTEST_TABLE, SELFTEST_SRC, off, end, 2, 3, 3, 8)
 
 
-_TABLE = new_table()
+_SELFTEST_TABLE = new_table()
 count, expand, EMITTER = fastpath.choose(_count, _expand, new_state, _selftest_start, "tdelta_fast",
                                          SELFTEST_SRC, SELFTEST_WANT, 9, 6,
-                                         (_TABLE, SELFTEST_SHADOW))
+                                         (_SELFTEST_TABLE, SELFTEST_SHADOW))
