@@ -27,14 +27,24 @@ def strict_panels(monkeypatch):
 # Test files that compile the same fused programs (the compiled conformance scenes and their batch twins):
 # one xdist group, so one worker compiles each program and the other loads it from the cache.
 SHARED_PROGRAMS = {"test_conformance.py": "compiled-scenes", "test_fused.py": "compiled-scenes"}
+# The groups that take longest on a cold numba cache (compiling programs, booting the emulated Pico), handed to the
+# workers first: pytest runs with --no-loadscope-reorder, so the groups go out in the order of the items, and a
+# long group left to the end would keep one worker busy while the other idles.
+SLOW_GROUPS_FIRST = ("compiled-scenes", "test_conformance_compiled_textures.py", "test_emupico.py",
+                     "test_session.py", "test_firmware_micropython.py", "test_examples.py")
 
 
 def pytest_collection_modifyitems(config, items) -> None:
     """Group tests by file for xdist's loadgroup (as loadfile would), files in SHARED_PROGRAMS together: the two
-    workers never compile the same numba kernels at once on a cold cache."""
-    for item in items:
+    workers never compile the same numba kernels at once on a cold cache; the SLOW_GROUPS_FIRST come first."""
+    rank = {group: i for i, group in enumerate(SLOW_GROUPS_FIRST)}
+    keyed = []
+    for index, item in enumerate(items):
         name = item.path.name
-        item.add_marker(pytest.mark.xdist_group(SHARED_PROGRAMS.get(name, name)))
+        group = SHARED_PROGRAMS.get(name, name)
+        item.add_marker(pytest.mark.xdist_group(group))
+        keyed.append((rank.get(group, len(rank)), index, item))
+    items[:] = [item for _, _, item in sorted(keyed, key=lambda k: k[:2])]
 
 
 def pytest_report_header(config) -> str:
