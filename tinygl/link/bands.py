@@ -1,4 +1,4 @@
-"""Rectangles -> RECT bands (numba): SOLID if uniform, else the smallest of RLE, DELTA, TDELTA and HDELTA, else RAW.
+"""Rectangles -> RECT bands (numba): SOLID if uniform, else the cheapest of RLE, DELTA, TDELTA and HDELTA by price, else RAW.
 
 A band is a sub-rectangle of whole rows (and, on payloads narrower than a row, a column strip)
 whose encoded pixel data fits ``room`` bytes, so every band is one self-contained RECT packet.
@@ -9,17 +9,13 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from tinygl.link.codec import (NO_PREV, delta_encode_into, delta_len, hdelta_histogram, hdelta_cost, hdelta_encode_into,
-                               hdelta_lengths, rle_encode_into, rle_len, step_histogram, table_of,
-                               tdelta_encode_into, tdelta_ops, ESCAPE, SYMBOLS)
+from tinygl.link.codec import (NO_PREV, SYMBOLS, delta_encode_into, hdelta_encode_into, rle_encode_into,
+                               tdelta_encode_into)
+from tinygl.link.prices import (P_DELTA, P_HD1, P_HD2, P_RLE, P_TDELTA, PLANES, SCALE_ONE, band_header_bits, is_solid,
+                                price_planes, rect_ranges, row_bits)
 
 ENC_RAW, ENC_RLE, ENC_SOLID, ENC_DELTA, ENC_TDELTA, ENC_HDELTA = 0, 1, 2, 3, 4, 5  # tglwire.ENC_* (plain globals for numba)
-CANDIDATES = (ENC_RLE, ENC_DELTA, ENC_TDELTA, ENC_HDELTA)  # the columns of the per-row size table
-TABLE_BYTES = 16  # a TDELTA band's table, at most (what the per-row sizes leave out)
-HDELTA_TABLE_BYTES = 40  # an HDELTA band's header and symbols, typically
-HDELTA_MIN_PIXELS = 256  # smaller strips are not tried with HDELTA (its header would eat the gain)
-HDELTA_MIN_BITS = 2  # nor strips the other encodings pack below this many bits a pixel (it seldom does better)
-OUT_SLACK = 160  # ``out`` bytes beyond 3 * H * W: an HDELTA band may be tried there before it is refused
+OUT_SLACK = 160  # ``out`` bytes the encoder keeps beyond 3 * H * W
 
 
 @njit(cache=True)
@@ -53,118 +49,60 @@ def _raw_bands(frame, x, y, w, h, room, out, o, tab, nb):
 
 
 @njit(cache=True)
-def _encode(enc, px, sp, out, lag):
-    """Encode px with RLE, DELTA, TDELTA (over the previous pixels sp) or HDELTA (predictor ``lag``)
-    into out; returns the length."""
-    if enc == ENC_RLE:
-        return rle_encode_into(px, out)
-    if enc == ENC_DELTA:
-        return delta_encode_into(px, out)
-    if enc == ENC_HDELTA:
-        return hdelta_encode_into(px, out, lag)
-    return tdelta_encode_into(px, sp, out)
+def _encode(k, px, sp, out):
+    """Encode px with the encoding of price plane ``k`` (RLE, DELTA, TDELTA over the previous
+    pixels sp, HDELTA lag 1 or 2) into out; returns (encoding, length)."""
+    if k == P_RLE:
+        return ENC_RLE, rle_encode_into(px, out)
+    if k == P_DELTA:
+        return ENC_DELTA, delta_encode_into(px, out)
+    if k == P_TDELTA:
+        return ENC_TDELTA, tdelta_encode_into(px, sp, out)
+    return ENC_HDELTA, hdelta_encode_into(px, out, k - P_HD1 + 1)
 
 
 @njit(cache=True)
-def _hdelta_bits(row, lag, lengths):
-    """Bits of a row's HDELTA codes (predictor ``lag``) with the strip's code ``lengths``."""
-    hist = np.zeros(SYMBOLS, np.int64)
-    hdelta_histogram(row, lag, hist)
-    bits = 16 * hist[ESCAPE]
-    for c in range(SYMBOLS):
-        bits += hist[c] * lengths[c]
-    return bits
-
-
-@njit(cache=True)
-def _row_size(enc, row, prow, nib_of, no_output, lag, lengths):
-    """A row's encoded size; for TDELTA without a table, with the strip's table ``nib_of``; for
-    HDELTA without its header, with the strip's predictor ``lag`` and code ``lengths``."""
-    if enc == ENC_RLE:
-        return rle_len(row)
-    if enc == ENC_DELTA:
-        return delta_len(row)
-    if enc == ENC_HDELTA:
-        return (_hdelta_bits(row, lag, lengths) + 7) // 8
-    return tdelta_ops(row, prow, nib_of, no_output, 0, False)
-
-
-@njit(cache=True)
-def _strip_code(frame, x, y, w, h, lengths):
-    """(lag, bytes): the HDELTA predictor of a strip's bands and the code lengths that price its
-    rows (each band gets its own code when encoded): of lag 1 and 2 the cheaper over the rows."""
-    best_lag = 1
-    best = -1
-    trial = np.zeros(SYMBOLS, np.int64)
-    for lag in (1, 2):
-        hist = np.zeros(SYMBOLS, np.int64)
-        for r in range(h):
-            hdelta_histogram(frame[y + r, x:x + w], lag, hist)
-        hdelta_lengths(hist, trial)
-        size = hdelta_cost(hist, trial)
-        if best < 0 or size < best:
-            best, best_lag = size, lag
-            lengths[:] = trial
-    return best_lag, best
-
-
-@njit(cache=True)
-def _strip_bands(frame, prev, x, y, w, h, room, allowed, out, o, tab, nb, sizes, scratch):
-    """Bands of one strip whose rows fit a payload raw (2 * w <= room): per band the smallest of
-    the ``allowed`` encodings (CANDIDATES order; estimated from per-row sizes, checked when
-    encoded), RAW where none is smaller. TDELTA codes over ``prev``, the panel's pixels."""
-    if not allowed.any():
+def _strip_bands(frame, prev, x, y, w, h, room, use, pr, out, o, tab, nb, rows, scratch):
+    """Bands of one strip whose rows fit a payload raw (2 * w <= room): each as many rows as fit
+    ``room`` by the prices of the ``use``d encodings (``pr``: planes, lengths, meta, scale, calib
+    as prices.Prices holds them), given the cheapest by its price, encoded once; RAW where that
+    is not smaller. TDELTA codes over ``prev``, the panel's pixels. A band whose real size passes
+    ``room`` is tried with the next cheapest encoding, then with fewer rows."""
+    planes, lengths, meta, scale, calib = pr
+    if not use.any():
         return _raw_bands(frame, x, y, w, h, room, out, o, tab, nb)
-    use = allowed.copy()
-    use[3] = allowed[3] and w * h >= HDELTA_MIN_PIXELS
-    nib_of = np.empty(128, np.int64)
-    no_output = np.empty(0, np.uint8)
-    if use[2]:   # the strip's TDELTA table prices its rows (each band gets its own when encoded)
-        hist = np.zeros(128, np.int64)
-        for r in range(h):
-            step_histogram(frame[y + r, x:x + w], prev[y + r, x:x + w], hist)
-        table_of(hist, nib_of)
-    lengths = np.zeros(SYMBOLS, np.int64)
-    k = len(CANDIDATES)
-    total = 0
-    for r in range(h):
-        row = frame[y + r, x:x + w]
-        prow = prev[y + r, x:x + w]
-        best = 2 * w
-        for e in range(k - 1):
-            sizes[r, e] = _row_size(CANDIDATES[e], row, prow, nib_of, no_output, 1, lengths) if use[e] else 4 * w + 16
-            best = min(best, sizes[r, e])
-        sizes[r, k - 1] = 4 * w + 16
-        sizes[r, k] = best
-        total += best
-    lag = 1
-    use[3] = use[3] and 8 * total > HDELTA_MIN_BITS * w * h
-    if use[3]:   # HDELTA's rows are priced only where its strip-wide size promises to beat the others
-        lag, size = _strip_code(frame, x, y, w, h, lengths)
-        use[3] = size < total
-    if use[3]:
-        total = 0
-        for r in range(h):
-            sizes[r, k - 1] = _row_size(ENC_HDELTA, frame[y + r, x:x + w], prev[y + r, x:x + w], nib_of, no_output,
-                                        lag, lengths)
-            sizes[r, k] = min(sizes[r, k], sizes[r, k - 1])
-            total += sizes[r, k]
-    if total >= 2 * w * h:
-        return _raw_bands(frame, x, y, w, h, room, out, o, tab, nb)
+    k = 5
+    acc = np.empty(k, np.int64)
+    est = np.empty(k, np.int64)
     r0 = 0
     while r0 < h:
+        band_header_bits(meta, use, acc)
         r1 = r0
-        acc = max(TABLE_BYTES if use[2] else 0, HDELTA_TABLE_BYTES if use[3] else 0)
-        while r1 < h and acc + sizes[r1, len(CANDIDATES)] <= room:
-            acc += sizes[r1, len(CANDIDATES)]
+        while r1 < h:   # as many rows as the cheapest encoding fits in room, by the prices
+            rows[r1, :] = 0
+            row_bits(planes, lengths, use, frame, x, x + w - 1, y + r1, r1 == r0, rows[r1])
+            fits = False
+            for e in range(k):
+                if acc[e] >= 0 and (acc[e] + rows[r1, e]) * scale[e] <= 8 * SCALE_ONE * room:
+                    fits = True
+            if not fits:
+                break
+            for e in range(k):
+                if acc[e] >= 0:
+                    acc[e] += rows[r1, e]
             r1 += 1
         if r1 == r0:
             r1 = r0 + 1
         while True:
-            nb, o, length = _band(frame, prev, x, y, w, r0, r1, room, use, lag, out, o, tab, nb, sizes, scratch)
+            band_header_bits(meta, use, est)
+            for r in range(r0, r1):
+                for e in range(k):
+                    if est[e] >= 0:
+                        est[e] += rows[r, e]
+            nb, o, length = _band(frame, prev, x, y, w, r0, r1, room, est, scale, calib, out, o, tab, nb, scratch)
             if length <= room or r1 - r0 == 1 or length >= 2 * w * (r1 - r0):
                 break
-            # the rows' sizes underestimated the band (the stream runs across rows): fewer rows
+            # the prices underestimated the band: fewer rows
             r1 = r0 + max(1, min(r1 - r0 - 1, (r1 - r0) * room // length))
         if length > room or length >= 2 * w * (r1 - r0):
             nb, o = _raw_bands(frame, x, y + r0, w, r1 - r0, room, out, o, tab, nb)
@@ -173,16 +111,11 @@ def _strip_bands(frame, prev, x, y, w, h, room, allowed, out, o, tab, nb, sizes,
 
 
 @njit(cache=True)
-def _band(frame, prev, x, y, w, r0, r1, room, allowed, lag, out, o, tab, nb, sizes, scratch):
-    """Rows r0..r1-1 of the strip as one band of the allowed encodings, tried from the smallest
-    by the rows' sizes until one fits ``room`` and beats RAW; appended if one does.
-    Returns (nb, o, length: the band's, or the smallest of the encodings that did not fit)."""
-    k = len(CANDIDATES)
-    est = np.zeros(k, np.int64)
-    for r in range(r0, r1):
-        for e in range(k):
-            est[e] += sizes[r, e]
-    est[3] += HDELTA_TABLE_BYTES   # its header, which the rows' sizes leave out
+def _band(frame, prev, x, y, w, r0, r1, room, est, scale, calib, out, o, tab, nb, scratch):
+    """Rows r0..r1-1 of the strip as one band, encoded with the cheapest encoding by ``est``
+    (priced bits per plane, -1 for the unused, times ``scale``), then the next cheapest while one
+    does not fit ``room`` or beat RAW; appended if one does, its priced and real bits added to
+    ``calib``. Returns (nb, o, length: the band's, or the smallest of the encodings that did not fit)."""
     n = 0
     for yy in range(y + r0, y + r1):
         for xx in range(x, x + w):
@@ -190,21 +123,63 @@ def _band(frame, prev, x, y, w, r0, r1, room, allowed, lag, out, o, tab, nb, siz
             scratch[1, n] = prev[yy, xx]
             n += 1
     missed = -1
-    for _ in range(k):
+    for c in range(est.shape[0]):
+        if est[c] >= 0:
+            est[c] = est[c] * scale[c] // SCALE_ONE
+    for _ in range(est.shape[0]):
         e = -1
-        for c in range(k):
-            if allowed[c] and est[c] >= 0 and (e < 0 or est[c] < est[e]):
+        for c in range(est.shape[0]):
+            if est[c] >= 0 and (e < 0 or est[c] < est[e]):
                 e = c
-        if e < 0:
+        if e < 0 or est[e] >= 16 * n:
             break
+        priced = est[e] * SCALE_ONE // scale[e]
         est[e] = -1
-        length = _encode(CANDIDATES[e], scratch[0, :n], scratch[1, :n], out[o:], lag)
+        if e == P_HD1 or e == P_HD2:
+            est[P_HD1] = -1   # the other lag would miss as well
+            est[P_HD2] = -1
+        enc, length = _encode(e, scratch[0, :n], scratch[1, :n], out[o:])
+        calib[e, 0] += priced
+        calib[e, 1] += 8 * length
         if length <= room and length < 2 * n:
-            nb = _put(tab, nb, x, y + r0, w, r1 - r0, CANDIDATES[e], o, length)
+            nb = _put(tab, nb, x, y + r0, w, r1 - r0, enc, o, length)
             return nb, o + length, length
         if missed < 0 or length < missed:
             missed = length  # the best of the misses decides about fewer rows
+    if missed < 0:
+        missed = 2 * n
     return nb, o, missed
+
+
+@njit(cache=True)
+def encode_priced(frame, rects, room, use_rle, use_solid, out, tab, use_delta, prev, use_tdelta, use_hdelta,
+                  planes, lengths, meta, scale, calib):
+    """encode_rects with the frame's prices already made (prices.Prices: planes over the
+    rectangles, lengths, meta, scale; ``calib`` gathers the bands' priced and real bits)."""
+    h_all, w_all = frame.shape
+    rows = np.empty((h_all, 5), np.int64)
+    scratch = np.empty((2, h_all * w_all), np.uint16)
+    has_prev = prev.shape[0] != 0
+    use = np.array([use_rle, use_delta, use_tdelta and has_prev, use_hdelta])
+    base = prev if has_prev else frame
+    pr = (planes, lengths, meta, scale, calib)
+    nb = 0
+    o = 0
+    for k in range(rects.shape[0]):
+        x, y = rects[k, 0], rects[k, 1]
+        w, h = rects[k, 2] - x + 1, rects[k, 3] - y + 1
+        if use_solid and is_solid(planes, frame, x, y, x + w - 1, y + h - 1):
+            c = frame[y, x]
+            out[o] = c >> 8
+            out[o + 1] = c & 0xFF
+            nb = _put(tab, nb, x, y, w, h, ENC_SOLID, o, 2)
+            o += 2
+            continue
+        sw = min(w, room // 2)
+        for cx in range(x, x + w, sw):
+            nb, o = _strip_bands(frame, base, cx, y, min(sw, x + w - cx), h, room, use, pr, out, o,
+                                 tab, nb, rows, scratch)
+    return nb, o
 
 
 @njit(cache=True)
@@ -216,41 +191,25 @@ def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=Fal
     ``use_delta`` (the device announced ENCMASK_DELTA), HDELTA only with ``use_hdelta``
     (ENCMASK_HDELTA), TDELTA bands only with ``use_tdelta`` and
     ``prev``, the image the panel shows (a v2 device announcing ENCMASK_TDELTA, whose shadow
-    frame holds it; codec.NO_PREV when there is none). Returns (bands, bytes used). Callers pass every
-    argument with these types, so the kernel compiles once.
+    frame holds it; codec.NO_PREV when there is none). The rectangles are priced here (the
+    encoder prices a frame once for its search and its bands: encode_priced). Returns (bands,
+    bytes used). Callers pass every argument with these types, so the kernel compiles once.
     """
     h_all, w_all = frame.shape
-    sizes = np.empty((h_all, len(CANDIDATES) + 1), np.int64)
-    scratch = np.empty((2, h_all * w_all), np.uint16)
     has_prev = prev.shape[0] != 0
-    allowed = np.array([use_rle, use_delta, use_tdelta and has_prev, use_hdelta])
-    base = prev if has_prev else frame
-    nb = 0
-    o = 0
+    use = np.array([use_rle, use_delta, use_tdelta and has_prev, use_hdelta])
+    lo = np.empty(h_all, np.int64)
+    hi = np.empty(h_all, np.int64)
+    rect_ranges(rects, h_all, w_all, lo, hi)
+    d = np.zeros((h_all, w_all), np.bool_)
     for k in range(rects.shape[0]):
-        x, y = rects[k, 0], rects[k, 1]
-        w, h = rects[k, 2] - x + 1, rects[k, 3] - y + 1
-        if use_solid:
-            c = frame[y, x]
-            same = True
-            for yy in range(y, y + h):
-                for xx in range(x, x + w):
-                    if frame[yy, xx] != c:
-                        same = False
-                        break
-                if not same:
-                    break
-            if same:
-                out[o] = c >> 8
-                out[o + 1] = c & 0xFF
-                nb = _put(tab, nb, x, y, w, h, ENC_SOLID, o, 2)
-                o += 2
-                continue
-        sw = min(w, room // 2)
-        for cx in range(x, x + w, sw):
-            nb, o = _strip_bands(frame, base, cx, y, min(sw, x + w - cx), h, room, allowed, out, o,
-                                 tab, nb, sizes, scratch)
-    return nb, o
+        d[rects[k, 1]:rects[k, 3] + 1, rects[k, 0]:rects[k, 2] + 1] = True
+    planes = np.empty((PLANES, h_all, w_all + 1), np.int32)
+    lengths = np.zeros((2, SYMBOLS + 1), np.int64)
+    meta = np.zeros(5, np.int64)
+    price_planes(frame, prev, d, lo, hi, use, planes, lengths, meta)
+    return encode_priced(frame, rects, room, use_rle, use_solid, out, tab, use_delta, prev, use_tdelta, use_hdelta,
+                         planes, lengths, meta, np.full(5, SCALE_ONE, np.int64), np.zeros((5, 2), np.int64))
 
 
 @njit(cache=True)

@@ -438,46 +438,102 @@ def hdelta_code(px, lengths):
 
 
 @njit(cache=True)
-def _emit(out, o, acc, nbits, value, length):
-    """Appends ``length`` bits of ``value`` to the bit buffer (acc, nbits), whole bytes to out[o:]."""
-    acc = (acc << length) | value
-    nbits += length
-    while nbits >= 8:
-        nbits -= 8
-        out[o] = (acc >> nbits) & 0xFF
-        o += 1
-    return o, acc & ((1 << nbits) - 1), nbits
+def step_code(a, b):
+    """delta_code without branches (vectorisable): the 0rrgggbb byte stepping a to b, or ESCAPE."""
+    a = np.int32(a)
+    b = np.int32(b)
+    dr = (b >> 11) - (a >> 11) + 2
+    dg = ((b >> 5) & 63) - ((a >> 5) & 63) + 4
+    db = (b & 31) - (a & 31) + 2
+    bad = (dr & ~3) | (dg & ~7) | (db & ~3)
+    return np.int32(ESCAPE) if bad else (dr << 5) | (dg << 2) | db
 
 
 @njit(cache=True)
-def _emit_stretch(out, o, acc, nbits, run, lengths, code):
-    """The codes of ``run`` pixels equal to their predictor (as _count_stretch counts them)."""
+def _put_stretch(sym, m, run):
+    """HDELTA's codes of ``run`` >= 4 pixels equal to their predictor written at sym[m:] (greedy
+    runs of 4 << k, the rest no-change steps); returns the new end."""
     while run >= 4:
         k = 0
         while k < RUNS - 1 and 8 << k <= run:
             k += 1
-        o, acc, nbits = _emit(out, o, acc, nbits, code[RUN + k], lengths[RUN + k])
+        sym[m] = RUN + k
+        m += 1
         run -= 4 << k
     for _ in range(run):
-        o, acc, nbits = _emit(out, o, acc, nbits, code[ZERO_CODE], lengths[ZERO_CODE])
-    return o, acc, nbits
+        sym[m] = ZERO_CODE
+        m += 1
+    return m
+
+
+@njit(cache=True)
+def hdelta_symbols(px, lag, sym, pos):
+    """HDELTA's codes for ``px`` with predictor ``lag`` (tglwire._hdelta_symbols) into sym[:m]
+    and each code's first pixel into pos[:m] (both at least len(px) long); returns m. A pixel
+    equal to its predictor is written as a no-change step first and its stretch rewritten as
+    runs once it ends 4 or more long, so the common path has no data-dependent branch."""
+    n = px.shape[0]
+    m = 0
+    run = 0
+    for i in range(n):
+        p = px[i - lag] if i >= lag else np.uint16(0)
+        same = px[i] == p
+        if not same and run >= 4:
+            m = _put_stretch(sym, m - run, run)
+        sym[m] = ZERO_CODE if same else step_code(p, px[i])
+        pos[m] = i
+        m += 1
+        run = run + 1 if same else 0
+    if run >= 4:
+        m = _put_stretch(sym, m - run, run)
+    return m
+
+
+@njit(cache=True)
+def _symbol_size(sym, m, hist, lengths):
+    """Bytes of the HDELTA stream of the codes sym[:m] (header included), exact: fills ``hist``
+    and ``lengths`` (SYMBOLS int64) with their counts and code lengths."""
+    hist[:] = 0
+    for j in range(m):
+        hist[sym[j]] += 1
+    hdelta_lengths(hist, lengths)
+    return hdelta_cost(hist, lengths)
 
 
 @njit(cache=True)
 def hdelta_encode_into(px, out, lag=0):
     """numba kernel: HDELTA of the 1-D uint16 pixels ``px`` with predictor ``lag`` (0: the
     shorter of 1 and 2) into ``out`` (uint8; 3 * len + HEADER + SYMBOLS bytes always suffice);
-    returns the length, or len(out) + 1 if it does not fit."""
+    returns the length, or len(out) + 1 if it does not fit (then nothing is written: the size
+    is known exactly before the codes are)."""
     cap = out.shape[0]
-    if cap < HEADER + SYMBOLS:
-        return cap + 1
+    n = px.shape[0]
+    sym = np.empty(n, np.uint8)
+    pos = np.empty(n, np.int32)
+    hist = np.zeros(SYMBOLS, np.int64)
     lengths = np.zeros(SYMBOLS, np.int64)
     if lag == 0:
-        lag, _ = hdelta_code(px, lengths)
+        m = hdelta_symbols(px, 1, sym, pos)
+        size = _symbol_size(sym, m, hist, lengths)
+        sym2 = np.empty(n, np.uint8)
+        pos2 = np.empty(n, np.int32)
+        m2 = hdelta_symbols(px, 2, sym2, pos2)
+        lengths2 = np.zeros(SYMBOLS, np.int64)
+        size2 = _symbol_size(sym2, m2, hist, lengths2)
+        lag = 1
+        if size2 < size:
+            lag, sym, pos, m, size, lengths = 2, sym2, pos2, m2, size2, lengths2
     else:
-        hist = np.zeros(SYMBOLS, np.int64)
-        hdelta_histogram(px, lag, hist)
-        hdelta_lengths(hist, lengths)
+        m = hdelta_symbols(px, lag, sym, pos)
+        size = _symbol_size(sym, m, hist, lengths)
+    if size > cap:
+        return cap + 1
+    return _hdelta_write(px, sym, pos, m, lag, lengths, out)
+
+
+@njit(cache=True)
+def _hdelta_write(px, sym, pos, m, lag, lengths, out):
+    """The HDELTA stream of the codes sym[:m] with code ``lengths`` into ``out``; returns its length."""
     code = np.zeros(SYMBOLS, np.int64)
     out[0] = lag
     for k in range(1, MAX_LEN + 1):
@@ -493,27 +549,30 @@ def hdelta_encode_into(px, out, lag=0):
                 out[o] = c
                 o += 1
         nxt <<= 1
-    acc = 0
+    acc = np.uint64(0)
     nbits = 0
-    run = 0
-    for i in range(px.shape[0]):
-        p = px[i - lag] if i >= lag else 0
-        if px[i] == p:
-            run += 1
-            continue
-        if o + run + 8 > cap:
-            return cap + 1   # (only a caller's too small ``out``) never written past its end
-        o, acc, nbits = _emit_stretch(out, o, acc, nbits, run, lengths, code)
-        run = 0
-        c = hdelta_symbol(p, px[i])
-        o, acc, nbits = _emit(out, o, acc, nbits, code[c], lengths[c])
+    for j in range(m):
+        c = sym[j]
+        acc = (acc << np.uint64(lengths[c])) | np.uint64(code[c])
+        nbits += lengths[c]
         if c == ESCAPE:
-            o, acc, nbits = _emit(out, o, acc, nbits, px[i], 16)
-    if o + run + 8 > cap:
-        return cap + 1
-    o, acc, nbits = _emit_stretch(out, o, acc, nbits, run, lengths, code)
+            acc = (acc << np.uint64(16)) | np.uint64(px[pos[j]])
+            nbits += 16
+        if nbits >= 32:   # at most 31 + 8 + 16 bits are ever pending
+            nbits -= 32
+            word = acc >> np.uint64(nbits)
+            out[o] = np.uint8((word >> np.uint64(24)) & np.uint64(0xFF))
+            out[o + 1] = np.uint8((word >> np.uint64(16)) & np.uint64(0xFF))
+            out[o + 2] = np.uint8((word >> np.uint64(8)) & np.uint64(0xFF))
+            out[o + 3] = np.uint8(word & np.uint64(0xFF))
+            o += 4
+            acc &= (np.uint64(1) << np.uint64(nbits)) - np.uint64(1)
+    while nbits >= 8:
+        nbits -= 8
+        out[o] = np.uint8((acc >> np.uint64(nbits)) & np.uint64(0xFF))
+        o += 1
     if nbits:
-        out[o] = (acc << (8 - nbits)) & 0xFF
+        out[o] = np.uint8((acc << np.uint64(8 - nbits)) & np.uint64(0xFF))
         o += 1
     return o
 

@@ -17,7 +17,7 @@ from functools import cached_property
 import numpy as np
 
 from tinygl.firmware import tglwire
-from tinygl.link import bands, tiles
+from tinygl.link import bands, prices, tiles
 
 ALL_ENCODINGS = (tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA
                  | tglwire.ENCMASK_TDELTA | tglwire.ENCMASK_HDELTA)
@@ -156,6 +156,7 @@ class Encoder:
         self.age = np.zeros((-(-self.height // self.tile_h), -(-self.width // self.tile_w)), np.int64)
         self._out = np.empty(3 * self.width * self.height + bands.OUT_SLACK, np.uint8)
         self._tab = np.empty((self.width * self.height + 1, 7), np.int64)
+        self.prices = prices.Prices(self.height, self.width)
 
     def set_max_payload(self, max_payload: int) -> None:
         """Bands of later encode() / split() calls fit ``max_payload`` bytes (loss adaptation)."""
@@ -211,13 +212,19 @@ class Encoder:
         full = bool(self.stale.all())
         # TDELTA only where the copy is known everywhere (what the device's shadow holds)
         tdelta = self.use_tdelta and not self.stale.any()
+        prev = self.shadow if tdelta else bands.NO_PREV
+        changed = self._changed(frame, None if full else dirty)
+        use = np.array([self.use_rle, self.use_delta, tdelta, self.use_hdelta])
+        p = self.prices
+        p.fill(frame, prev, changed, use, tiles.BLOCK)   # one pass prices every encoding for the search and the bands
         if full:
             rects = np.array([[0, 0, self.width - 1, self.height - 1]], np.int32)
         else:
-            rects = tiles.find_rects(self._changed(frame, dirty), frame, self.room, tiles.GAP, int(self.packet_cost),
-                                     self.use_delta, self.shadow if tdelta else tiles.NO_PREV)
-        nb, used = bands.encode_rects(frame, rects, self.room, self.use_rle, self.use_solid,
-                                      self._out, self._tab, self.use_delta, self.shadow, tdelta, self.use_hdelta)
+            rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), p.planes, p.lengths,
+                                     p.meta, p.scale, use, p.last)
+        nb, used = bands.encode_priced(frame, rects, self.room, self.use_rle, self.use_solid, self._out, self._tab,
+                                       self.use_delta, prev, tdelta, self.use_hdelta, p.planes, p.lengths, p.meta,
+                                       p.scale, p.calib)
         table = self._tab[:nb].copy()
         if budget is not None and nb:
             table = table[self._within_budget(table.tolist(), budget)]

@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 from tinygl.firmware import tglwire
-from tinygl.link.codec import NO_PREV, delta_code, nibble_code
+from tinygl.link.prices import SCALE_ONE, is_solid, rect_bits
 
 BLOCK = 16
 SPLITS = (1, 2, 4, 8)          # bands per block tried
@@ -33,113 +33,27 @@ def changed_mask(shadow, frame, stale):
 
 
 @njit(cache=True)
-def run_breaks(frame):
-    """(H, W + 1) int32 prefix counts of run starts: breaks[y, x + 1] - breaks[y, s + 1] is the number
-    of pixels in s+1..x differing from their left neighbour (so a segment's run count is 1 + that)."""
-    h, w = frame.shape
-    brk = np.zeros((h, w + 1), np.int32)
-    for y in range(h):
-        acc = 0
-        for x in range(w):
-            if x > 0 and frame[y, x] != frame[y, x - 1]:
-                acc += 1
-            brk[y, x + 1] = acc
-    return brk
-
-
-# DELTA cost estimate per pixel from its left neighbour, in quarter bytes: equal (inside a
-# repeat), a nibble step (half a byte in a nibble run), a 0rrgggbb step, anything else (literal)
-DQ_SAME, DQ_NIBBLE, DQ_STEP, DQ_LITERAL = 0, 2, 4, 9
-
-
-@njit(cache=True)
-def delta_quarters(frame):
-    """(H, W + 1) int32 prefix sums of the estimated DELTA cost (quarter bytes) of each pixel
-    after the first of its row: dq[y, x + 1] - dq[y, s + 1] prices pixels s+1..x."""
-    h, w = frame.shape
-    dq = np.zeros((h, w + 1), np.int32)
-    for y in range(h):
-        acc = 0
-        for x in range(w):
-            if x > 0:
-                a = frame[y, x - 1]
-                b = frame[y, x]
-                if a == b:
-                    acc += DQ_SAME
-                elif nibble_code(a, b) >= 0:
-                    acc += DQ_NIBBLE
-                elif delta_code(a, b) >= 0:
-                    acc += DQ_STEP
-                else:
-                    acc += DQ_LITERAL
-            dq[y, x + 1] = acc
-    return dq
-
-
-# TDELTA cost estimate per pixel from the panel's pixel at its place, in quarter bytes:
-# unchanged (in a skip or a nibble run), a 0rrgggbb step (a table nibble, mostly), anything else
-TQ_SAME, TQ_STEP, TQ_LITERAL = 1, 2, 9
-TQ_TABLE = 16  # quarters of a band's table (about 4 bytes on average)
-NO_TQ = np.zeros((0, 1), np.int32)          # rect_cost without TDELTA
-
-
-@njit(cache=True)
-def temporal_quarters(frame, prev):
-    """(H, W + 1) int32 prefix sums of the estimated TDELTA cost (quarter bytes) of each pixel
-    over ``prev``, the image the panel shows: tq[y, x + 1] - tq[y, s] prices pixels s..x."""
-    h, w = frame.shape
-    tq = np.zeros((h, w + 1), np.int32)
-    for y in range(h):
-        acc = 0
-        for x in range(w):
-            a = prev[y, x]
-            b = frame[y, x]
-            if a == b:
-                acc += TQ_SAME
-            elif delta_code(a, b) >= 0:
-                acc += TQ_STEP
-            else:
-                acc += TQ_LITERAL
-            tq[y, x + 1] = acc
-    return tq
-
-
-@njit(cache=True)
-def rect_cost(brk, dq, frame, x0, y0, x1, y1, room, packet_cost, tq=NO_TQ):
-    """Estimated wire bytes of one rectangle (inclusive corners): SOLID, or the cheapest of RAW,
-    RLE (about 2.5 bytes per run of equal pixels), DELTA (``dq``; pass an empty array when the
-    device has no DELTA) and TDELTA (``tq``; empty when TDELTA is not used), plus the overhead of its bands."""
-    c = frame[y0, x0]
-    solid = True
-    runs = 0
-    quarters = 0
-    tquarters = TQ_TABLE
-    for y in range(y0, y1 + 1):
-        r = 1 + brk[y, x1 + 1] - brk[y, x0 + 1]
-        runs += r
-        if dq.shape[0]:
-            quarters += DQ_LITERAL + dq[y, x1 + 1] - dq[y, x0 + 1]
-        if tq.shape[0]:
-            tquarters += tq[y, x1 + 1] - tq[y, x0]
-        if r != 1 or frame[y, x0] != c:
-            solid = False
-    if solid:
+def rect_cost(planes, lengths, meta, scale, use, frame, x0, y0, x1, y1, room, packet_cost):
+    """Estimated wire bytes of one rectangle (inclusive corners): SOLID, or the cheapest of RAW
+    and the ``use``d encodings by their prices (times their ``scale``), plus the overhead of its bands."""
+    if is_solid(planes, frame, x0, y0, x1, y1):
         return packet_cost + 2
-    data = min((5 * runs) // 2, 2 * (x1 - x0 + 1) * (y1 - y0 + 1))
-    if dq.shape[0]:
-        data = min(data, quarters // 4 + 1)
-    if tq.shape[0]:
-        data = min(data, tquarters // 4 + 1)
+    bits = np.empty(5, np.int64)
+    rect_bits(planes, lengths, meta, use, frame, x0, y0, x1, y1, bits)
+    data = 2 * (x1 - x0 + 1) * (y1 - y0 + 1)
+    for k in range(5):
+        if bits[k] >= 0:
+            data = min(data, (bits[k] * scale[k] // SCALE_ONE + 7) // 8)
     return data + packet_cost * (data // room + 1)
 
 
 @njit(cache=True)
-def _band(d, brk, dq, tq, frame, y0, y1, room, out, k, cols, gap, packet_cost):
+def _band(d, planes, lengths, meta, scale, use, frame, y0, y1, room, out, k, cols, gap, packet_cost):
     """Rectangles of the changes in rows y0..y1-1 appended to out from row k; returns (k, cost)."""
     w = d.shape[1]
     # bridge a gap when carrying it along (about 2 bytes a pixel, a quarter with TDELTA) is
     # cheaper than a new packet
-    if tq.shape[0]:
+    if use[2]:
         gap = max(gap, 4 * packet_cost // (y1 - y0))
     else:
         gap = max(gap, packet_cost // (2 * (y1 - y0)))
@@ -175,28 +89,21 @@ def _band(d, brk, dq, tq, frame, y0, y1, room, out, k, cols, gap, packet_cost):
         out[k, 2] = e
         out[k, 3] = r1
         k += 1
-        cost += rect_cost(brk, dq, frame, s, r0, e, r1, room, packet_cost, tq)
+        cost += rect_cost(planes, lengths, meta, scale, use, frame, s, r0, e, r1, room, packet_cost)
     return k, cost
 
 
 @njit(cache=True)
-def find_rects(d, frame, room, gap=GAP, packet_cost=PACKET_COST, use_delta=False, prev=NO_PREV):
-    """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
-    ``use_delta``: price rectangles with DELTA too (the device announced it); ``prev``: the
-    image the panel shows, to price TDELTA too (an empty array when TDELTA is not used)."""
+def find_rects(d, frame, room, gap, packet_cost, planes, lengths, meta, scale, use, last):
+    """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners,
+    priced from the frame's price planes, code lengths, meta and scales (prices.Prices, filled
+    for every BLOCK rows' changed columns) for the encodings ``use`` (RLE, DELTA, TDELTA, HDELTA); ``last``
+    is each row's last changed column (-1 where none: prices.row_extents)."""
     h, w = d.shape
     out = np.empty((h * w // 2 + h, 4), np.int32)
     trial = np.empty((BLOCK * (w // 2 + 1), 4), np.int32)
     cols = np.empty(w, np.bool_)
-    brk = run_breaks(frame)
-    dq = delta_quarters(frame) if use_delta else np.zeros((0, w + 1), np.int32)
-    tq = temporal_quarters(frame, prev) if prev.shape[0] else np.zeros((0, w + 1), np.int32)
-    rows = np.zeros(h, np.bool_)
-    for y in range(h):
-        for x in range(w):
-            if d[y, x]:
-                rows[y] = True
-                break
+    rows = last >= 0
     k = 0
     for b0 in range(0, h, BLOCK):
         b1 = min(b0 + BLOCK, h)
@@ -209,12 +116,12 @@ def find_rects(d, frame, room, gap=GAP, packet_cost=PACKET_COST, use_delta=False
             n = 0
             cost = 0
             for y in range(b0, b1, bh):
-                n, c = _band(d, brk, dq, tq, frame, y, min(y + bh, b1), room, trial, n, cols, gap, packet_cost)
+                n, c = _band(d, planes, lengths, meta, scale, use, frame, y, min(y + bh, b1), room, trial, n, cols, gap, packet_cost)
                 cost += c
             if best_cost < 0 or cost < best_cost:
                 best_cost = cost
                 best_split = split
         bh = (b1 - b0 + best_split - 1) // best_split
         for y in range(b0, b1, bh):
-            k, _ = _band(d, brk, dq, tq, frame, y, min(y + bh, b1), room, out, k, cols, gap, packet_cost)
+            k, _ = _band(d, planes, lengths, meta, scale, use, frame, y, min(y + bh, b1), room, out, k, cols, gap, packet_cost)
     return out[:k]

@@ -1,0 +1,366 @@
+"""Per-pixel prices of every encoding in one pass (numba): row prefix sums, in bits.
+
+The rectangle search (tiles.py) and the band encoder (bands.py) price any run of a row's
+pixels under RLE, DELTA, TDELTA and HDELTA (lag 1 and 2) from these sums, with no trial
+encoding: only the encoding a band is given is then encoded, once, for real. The prices are
+estimates (a band's own TDELTA table and HDELTA code, runs crossing rows, limits of 128 pixels
+are left out), except where ``exact`` says so.
+
+``planes[k, y, x]`` is the price of the pixels lo[y]..x-1 of row y (planes[k, y, lo[y]] = 0), so
+the pixels s..e (lo[y] <= s <= e <= hi[y]) cost ``planes[k, y, e + 1] - planes[k, y, s + 1]``
+plus FIRST[k] for pixel s, whose predictor lies outside.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from tinygl.link.codec import (ESCAPE, NO_PREV, RUN, RUNS, SYMBOLS, ZERO_CODE, HEADER, hdelta_lengths, step_code,
+                               table_of, _NIB_OF_CODE)
+
+P_RLE, P_DELTA, P_TDELTA, P_HD1, P_HD2, P_BREAKS = 0, 1, 2, 3, 4, 5   # planes; P_BREAKS counts pixels unlike their left
+PLANES = 6
+# DELTA, in bits from the left neighbour's code: a pixel equal to it (a nibble, or inside a
+# repeat once 5 are equal), a nibble step (a 0rrgggbb byte until 4 make a nibble run, then half
+# a byte), another 0rrgggbb step, anything else (a literal pixel and its share of a control)
+D_NIBBLE, D_STEP, D_LITERAL = 4, 8, 18
+# TDELTA, from the panel's pixel: unchanged (a skip or a nibble), a step of the frame's table (a
+# nibble), another step, anything else
+T_SAME, T_TABLE, T_STEP, T_LITERAL = 2, 4, 8, 18
+RLE_FIRST = 24   # a row's first pixel starts a run (3 bytes) or a literal (control + 2 bytes)
+DUMMY = SYMBOLS  # histogram slot of pixels that add no symbol (inside a run)
+SCALE_ONE = 256  # calibration scales (real bytes / priced bytes) in 1/256
+
+
+def _delta_bits() -> np.ndarray:
+    """DELTA's bits of a pixel by its code from the left neighbour, outside stretches (-1: a nibble)."""
+    out = np.full(SYMBOLS + 1, D_LITERAL, np.int32)
+    for c in range(128):
+        out[c] = -1 if _NIB_OF_CODE[c] >= 0 else D_STEP
+    return out
+
+
+DELTA_BITS = _delta_bits()   # 0rrgggbb code or ESCAPE -> bits
+
+
+@njit(cache=True)
+def _delta_prefix(codes, a, b, plane):
+    """plane[a + 1..b + 1]: running DELTA bits of the codes a..b, from the greedy encoder's
+    stretches: equal pixels (nibbles, a repeat from the 5th on, a control per 64), nibble steps
+    (0rrgggbb bytes for the first 3, then a nibble run) and other steps or literals."""
+    acc = 0
+    n = 0
+    m = 0
+    plane[a] = 0
+    for x in range(a, b + 1):
+        c = codes[x]
+        n = n + 1 if c == ZERO_CODE else 0
+        bits = DELTA_BITS[c]
+        m = m + 1 if bits < 0 else 0
+        if n >= 5:
+            m = 0
+            acc += -8 if n == 5 else (8 if n % 64 == 5 else 0)
+        elif bits < 0:
+            acc += D_STEP if m <= 3 else (0 if m == 4 else D_NIBBLE)
+        else:
+            acc += bits
+        plane[x + 1] = acc
+
+
+def _run_symbols() -> np.ndarray:
+    """Histogram slot of the n-th pixel (1..128) of a stretch equal to its predictor: a
+    no-change step for the first three, a run where one of 4 << k ends, else none."""
+    out = np.full(129, DUMMY, np.int64)
+    out[1:4] = ZERO_CODE
+    for k in range(RUNS):
+        out[4 << k] = RUN + k
+    return out
+
+
+RUN_SYMBOLS = _run_symbols()
+
+
+@njit(cache=True)
+def _stretch_bits(lengths, dbits):
+    """dbits[n] (n = 1..128): what the n-th pixel of a stretch equal to its predictor adds to the
+    greedy codes of the stretch (runs of 4 << k, then no-change steps), so a stretch of L pixels
+    sums to its exact bits (L > 128 repeats the pattern after the first 128)."""
+    prev = 0
+    for n in range(1, 129):
+        run = n
+        bits = 0
+        while run >= 4:
+            k = 0
+            while k < RUNS - 1 and 8 << k <= run:
+                k += 1
+            bits += lengths[RUN + k] if lengths[RUN + k] else 64
+            run -= 4 << k
+        bits += run * (lengths[ZERO_CODE] if lengths[ZERO_CODE] else 64)
+        dbits[n] = bits - prev
+        prev = bits
+    dbits[0] = dbits[128]
+
+
+@njit(cache=True)
+def _row_codes(f, y, w, a, b, lag, out):
+    """out[a..b]: the 0rrgggbb code (or ESCAPE) stepping each pixel of row y from the pixel
+    ``lag`` before it in the frame's row-major order ``f`` (0 before the frame)."""
+    base = y * w
+    start = a
+    while start <= b and base + start < lag:
+        out[start] = step_code(0, f[base + start])
+        start += 1
+    for x in range(start, b + 1):
+        out[x] = step_code(f[base + x - lag], f[base + x])
+
+
+@njit(cache=True)
+def _stretch_prefix(codes, a, b, hbits, dbits, plane):
+    """plane[a + 1..b + 1]: running HDELTA bits of the codes a..b (a stretch of pixels equal to
+    their predictor priced by dbits, as its greedy runs sum up)."""
+    acc = 0
+    n = 0
+    plane[a] = 0
+    for x in range(a, b + 1):
+        c = codes[x]
+        n = n + 1 if c == ZERO_CODE else 0
+        acc += dbits[n & 127] if n else hbits[c]
+        plane[x + 1] = acc
+
+
+@njit(cache=True)
+def price_planes(frame, prev, d, lo, hi, use, planes, lengths, meta):
+    """Fill ``planes`` (PLANES, H, W + 1) int32 for the pixels lo[y]..hi[y] of each row (none
+    where lo > hi). ``use``: RLE, DELTA, TDELTA (over ``prev``, the panel's pixels), HDELTA.
+    The HDELTA codes (``lengths`` (2, SYMBOLS + 1), lag 1 and 2) and the TDELTA table are the
+    frame's, from the pixels ``d`` marks; ``meta``: [table size, HDELTA symbols used lag 1, lag 2,
+    escape bits lag 1, lag 2] (the band headers and first pixels FIRST prices)."""
+    h, w = frame.shape
+    f = frame.reshape(-1)
+    has_prev = prev.shape[0] != 0 and use[2]
+    codes = np.empty((3, h, w), np.uint8)
+    hist = np.zeros((2, SYMBOLS + 1), np.int64)
+    thist = np.zeros(128, np.int64)
+    for y in range(h):
+        a, b = lo[y], hi[y]
+        if a > b:
+            continue
+        _row_codes(f, y, w, a, b, 1, codes[0, y])
+        if use[3]:
+            _row_codes(f, y, w, a, b, 2, codes[1, y])
+        if has_prev:
+            for x in range(a, b + 1):
+                codes[2, y, x] = step_code(prev[y, x], frame[y, x])
+        n1 = 0
+        n2 = 0
+        for x in range(a, b + 1):   # the frame's histograms, over the changed pixels
+            c1 = codes[0, y, x]
+            n1 = n1 + 1 if c1 == ZERO_CODE else 0
+            if use[3]:
+                c2 = codes[1, y, x]
+                n2 = n2 + 1 if c2 == ZERO_CODE else 0
+            if d[y, x]:
+                if use[3]:
+                    hist[0, RUN_SYMBOLS[(n1 - 1) % 128 + 1] if n1 else c1] += 1
+                    hist[1, RUN_SYMBOLS[(n2 - 1) % 128 + 1] if n2 else c2] += 1
+                if has_prev:
+                    thist[codes[2, y, x]] += 1
+    tbits = np.full(SYMBOLS + 1, T_LITERAL, np.int32)
+    if has_prev:
+        thist[ESCAPE] = 0
+        nib_of = np.empty(128, np.int64)
+        meta[0] = table_of(thist[:128], nib_of)
+        for c in range(128):
+            tbits[c] = T_TABLE if nib_of[c] > 0 else T_STEP
+        tbits[ZERO_CODE] = T_SAME
+    dbits = np.zeros((2, 129), np.int32)
+    hbits = np.zeros((2, SYMBOLS + 1), np.int32)
+    if use[3]:
+        for lag in range(2):
+            hist[lag, DUMMY] = 0
+            hl = lengths[lag]
+            hdelta_lengths(hist[lag, :SYMBOLS], hl[:SYMBOLS])
+            used = 0
+            for c in range(SYMBOLS):
+                if hl[c] == 0:
+                    hl[c] = 12   # a symbol the frame's code lacks: priced as a long code
+                else:
+                    used += 1
+            meta[1 + lag] = used
+            meta[3 + lag] = hl[ESCAPE] + 16
+            for c in range(SYMBOLS):
+                hbits[lag, c] = hl[c]
+            hbits[lag, ESCAPE] += 16
+            _stretch_bits(hl, dbits[lag])
+    for y in range(h):
+        a, b = lo[y], hi[y]
+        if a > b:
+            continue
+        c1 = codes[0, y]
+        row = frame[y]
+        br = planes[P_BREAKS, y]
+        br[a] = 0
+        acc = 0
+        for x in range(a, b + 1):
+            acc += 0 if x > 0 and c1[x] == ZERO_CODE else 1
+            br[x + 1] = acc
+        if use[0]:
+            pl = planes[P_RLE, y]
+            pl[a] = 0
+            acc = 0
+            for x in range(a, b + 1):
+                eq_left = x > 0 and c1[x] == ZERO_CODE
+                eq_right = x + 1 < w and row[x + 1] == row[x]
+                left_single = x > 0 and not (x > 1 and row[x - 1] == row[x - 2])
+                acc += 0 if eq_left else (24 if eq_right or not left_single else 16)
+                pl[x + 1] = acc
+        if use[1]:
+            _delta_prefix(c1, a, b, planes[P_DELTA, y])
+        if has_prev:
+            pl = planes[P_TDELTA, y]
+            ct = codes[2, y]
+            pl[a] = 0
+            acc = 0
+            for x in range(a, b + 1):
+                acc += tbits[ct[x]]
+                pl[x + 1] = acc
+        if use[3]:
+            _stretch_prefix(c1, a, b, hbits[0], dbits[0], planes[P_HD1, y])
+            _stretch_prefix(codes[1, y], a, b, hbits[1], dbits[1], planes[P_HD2, y])
+
+@njit(cache=True)
+def row_bits(planes, lengths, use, frame, x0, x1, y, first, bits):
+    """Adds to ``bits`` (5 int64: RLE, DELTA, TDELTA, HDELTA lag 1, HDELTA lag 2) the estimated
+    bits of the pixels x0..x1 of row y in a band's stream, the first pixel priced from its real
+    predictor: the band's pixel before it (the last of the row above), unless ``first``."""
+    v = frame[y, x0]
+    p = frame[y - 1, x1] if not first else np.uint16(0)
+    c = step_code(p, v)
+    if use[0]:
+        bits[P_RLE] += planes[P_RLE, y, x1 + 1] - planes[P_RLE, y, x0 + 1] + (0 if c == ZERO_CODE else RLE_FIRST)
+    if use[1]:
+        bits[P_DELTA] += planes[P_DELTA, y, x1 + 1] - planes[P_DELTA, y, x0 + 1] + (
+            0 if c == ZERO_CODE else (D_NIBBLE if DELTA_BITS[c] < 0 else DELTA_BITS[c]))
+    if use[2]:
+        bits[P_TDELTA] += planes[P_TDELTA, y, x1 + 1] - planes[P_TDELTA, y, x0]
+    if use[3]:
+        first_bits = 0 if c == ZERO_CODE else lengths[0, c] + (16 if c == ESCAPE else 0)
+        bits[P_HD1] += planes[P_HD1, y, x1 + 1] - planes[P_HD1, y, x0 + 1] + first_bits
+        p2 = frame[y - 1, x1 - 1] if not first and x1 > x0 else np.uint16(0)
+        c2 = step_code(p2, v)
+        first_bits = 0 if c2 == ZERO_CODE else lengths[1, c2] + (16 if c2 == ESCAPE else 0)
+        bits[P_HD2] += planes[P_HD2, y, x1 + 1] - planes[P_HD2, y, x0 + 1] + first_bits
+
+
+@njit(cache=True)
+def band_header_bits(meta, use, bits):
+    """Sets ``bits`` (5 int64, as row_bits) to what a band costs before its rows: TDELTA's table
+    and HDELTA's header as the frame's would be; -1 for the encodings not used."""
+    bits[P_RLE] = 0 if use[0] else -1
+    bits[P_DELTA] = 0 if use[1] else -1
+    bits[P_TDELTA] = 8 * (1 + meta[0]) if use[2] else -1
+    bits[P_HD1] = 8 * (HEADER + meta[1]) if use[3] else -1
+    bits[P_HD2] = 8 * (HEADER + meta[2]) if use[3] else -1
+
+
+@njit(cache=True)
+def rect_bits(planes, lengths, meta, use, frame, x0, y0, x1, y1, bits):
+    """Estimated bits of one rectangle's pixel data (inclusive corners) per encoding into ``bits``
+    (as row_bits; -1 where not used), as one band."""
+    band_header_bits(meta, use, bits)
+    for y in range(y0, y1 + 1):
+        row_bits(planes, lengths, use, frame, x0, x1, y, y == y0, bits)
+
+
+@njit(cache=True)
+def scales(calib, scale):
+    """scale[k] (1/256): real bytes over priced bytes of the bands given encoding k lately
+    (``calib`` (5, 2): priced, real bits; halved here so older frames count less), 1 if none,
+    clipped to 1/4..4; the prices are multiplied by it when they choose."""
+    for k in range(5):
+        scale[k] = SCALE_ONE
+        if calib[k, 0] > 0:
+            scale[k] = min(4 * SCALE_ONE, max(SCALE_ONE // 4, calib[k, 1] * SCALE_ONE // calib[k, 0]))
+        calib[k, 0] //= 2
+        calib[k, 1] //= 2
+
+
+@njit(cache=True)
+def is_solid(planes, frame, x0, y0, x1, y1):
+    """Whether every pixel of the rectangle has the colour of its first (from the breaks plane)."""
+    c = frame[y0, x0]
+    for y in range(y0, y1 + 1):
+        if planes[P_BREAKS, y, x1 + 1] != planes[P_BREAKS, y, x0 + 1] or frame[y, x0] != c:
+            return False
+    return True
+
+
+@njit(cache=True)
+def row_extents(d, first, last):
+    """first, last per row: its first and last changed column (w, -1 where none)."""
+    h, w = d.shape
+    for y in range(h):
+        anyc = False
+        for x in range(w):
+            anyc |= d[y, x]
+        first[y] = w
+        last[y] = -1
+        if anyc:
+            x = 0
+            while not d[y, x]:
+                x += 1
+            first[y] = x
+            x = w - 1
+            while not d[y, x]:
+                x -= 1
+            last[y] = x
+
+
+@njit(cache=True)
+def row_ranges(first, last, lo, hi, block):
+    """lo, hi per row: the columns of each ``block``-row band's changes (``first``, ``last`` per
+    row; rows of a band without changes get them too, as a rectangle of the band may cover
+    them); lo > hi where none."""
+    h = first.shape[0]
+    for b0 in range(0, h, block):
+        b1 = min(b0 + block, h)
+        a = first[b0:b1].min()
+        z = last[b0:b1].max()
+        lo[b0:b1] = a
+        hi[b0:b1] = z
+
+
+@njit(cache=True)
+def rect_ranges(rects, h, w, lo, hi):
+    """lo, hi per row: the union of the columns of the rectangles (x0, y0, x1, y1 inclusive) there."""
+    lo[:] = w
+    hi[:] = -1
+    for k in range(rects.shape[0]):
+        for y in range(rects[k, 1], rects[k, 3] + 1):
+            lo[y] = min(lo[y], rects[k, 0])
+            hi[y] = max(hi[y], rects[k, 2])
+
+
+class Prices:
+    """The planes, code lengths and meta of one frame (buffers reused from frame to frame)."""
+
+    def __init__(self, height: int, width: int) -> None:
+        self.planes = np.zeros((PLANES, height, width + 1), np.int32)
+        self.lengths = np.zeros((2, SYMBOLS + 1), np.int64)
+        self.meta = np.zeros(5, np.int64)
+        self.calib = np.zeros((5, 2), np.int64)   # priced and real bits per encoding, lately (scales)
+        self.scale = np.full(5, SCALE_ONE, np.int64)
+        self.lo = np.empty(height, np.int64)
+        self.hi = np.empty(height, np.int64)
+        self.first = np.empty(height, np.int64)   # each row's first and last changed column
+        self.last = np.empty(height, np.int64)
+
+    def fill(self, frame: np.ndarray, prev: np.ndarray, d: np.ndarray, use: np.ndarray, block: int) -> None:
+        """Price the changed pixels ``d`` of every ``block`` rows (prices.row_ranges) for the encodings ``use``."""
+        row_extents(d, self.first, self.last)
+        row_ranges(self.first, self.last, self.lo, self.hi, block)
+        self.meta[:] = 0
+        price_planes(frame, prev, d, self.lo, self.hi, use, self.planes, self.lengths, self.meta)
+        scales(self.calib, self.scale)
+
+
