@@ -20,50 +20,57 @@ from tinygl.link.codec import (ESCAPE, NO_PREV, RUN, RUNS, SYMBOLS, ZERO_CODE, H
 
 P_RLE, P_DELTA, P_TDELTA, P_HD1, P_HD2, P_BREAKS = 0, 1, 2, 3, 4, 5   # planes; P_BREAKS counts pixels unlike their left
 PLANES = 6
-# DELTA, in bits from the left neighbour's code: a pixel equal to it (a nibble, or inside a
-# repeat once 5 are equal), a nibble step (a 0rrgggbb byte until 4 make a nibble run, then half
-# a byte), another 0rrgggbb step, anything else (a literal pixel and its share of a control)
-D_NIBBLE, D_STEP, D_LITERAL = 4, 8, 18
-# TDELTA, from the panel's pixel: unchanged (a skip or a nibble), a step of the frame's table (a
-# nibble), another step, anything else
-T_SAME, T_TABLE, T_STEP, T_LITERAL = 2, 4, 8, 18
+# DELTA and TDELTA, from a pixel's code (from its left neighbour, or from the panel's pixel):
+# a nibble (no change, a DELTA nibble step or a step of the frame's TDELTA table: 0rrgggbb bytes
+# for the first 3 of a stretch, then a nibble run, half a byte each), another 0rrgggbb step, a
+# literal (a control per 32, then 2 bytes); pixels equal to their predictor become a repeat or a
+# skip from the 5th on (a control per 64)
+NIB, LIT, STEP = -1, -2, 8
 RLE_FIRST = 24   # a row's first pixel starts a run (3 bytes) or a literal (control + 2 bytes)
 DUMMY = SYMBOLS  # histogram slot of pixels that add no symbol (inside a run)
 SCALE_ONE = 256  # calibration scales (real bytes / priced bytes) in 1/256
 
 
-def _delta_bits() -> np.ndarray:
-    """DELTA's bits of a pixel by its code from the left neighbour, outside stretches (-1: a nibble)."""
-    out = np.full(SYMBOLS + 1, D_LITERAL, np.int32)
+def _delta_kinds() -> np.ndarray:
+    out = np.full(SYMBOLS + 1, LIT, np.int32)
     for c in range(128):
-        out[c] = -1 if _NIB_OF_CODE[c] >= 0 else D_STEP
+        out[c] = NIB if _NIB_OF_CODE[c] >= 0 else STEP
     return out
 
 
-DELTA_BITS = _delta_bits()   # 0rrgggbb code or ESCAPE -> bits
+DELTA_KINDS = _delta_kinds()   # DELTA: 0rrgggbb code or ESCAPE -> NIB, STEP or LIT
 
 
 @njit(cache=True)
-def _delta_prefix(codes, a, b, plane):
-    """plane[a + 1..b + 1]: running DELTA bits of the codes a..b, from the greedy encoder's
-    stretches: equal pixels (nibbles, a repeat from the 5th on, a control per 64), nibble steps
-    (0rrgggbb bytes for the first 3, then a nibble run) and other steps or literals."""
+def _kind_bits(kind):
+    """What one pixel of a kind costs on its own (a row's first, whose stretch is unknown)."""
+    return 4 if kind == NIB else (24 if kind == LIT else kind)
+
+
+@njit(cache=True)
+def _greedy_prefix(codes, a, b, kinds, plane):
+    """plane[a + 1..b + 1]: running DELTA (or TDELTA) bits of the codes a..b by their ``kinds``,
+    following the greedy encoder's stretches (see NIB, LIT, STEP)."""
     acc = 0
     n = 0
     m = 0
+    lit = 0
     plane[a] = 0
     for x in range(a, b + 1):
         c = codes[x]
         n = n + 1 if c == ZERO_CODE else 0
-        bits = DELTA_BITS[c]
-        m = m + 1 if bits < 0 else 0
+        kind = kinds[c]
+        m = m + 1 if kind == NIB else 0
+        lit = lit + 1 if kind == LIT else 0
         if n >= 5:
             m = 0
             acc += -8 if n == 5 else (8 if n % 64 == 5 else 0)
-        elif bits < 0:
-            acc += D_STEP if m <= 3 else (0 if m == 4 else D_NIBBLE)
+        elif kind == NIB:
+            acc += 8 if m <= 3 else (0 if m == 4 else 4)
+        elif kind == LIT:
+            acc += 24 if lit % 32 == 1 else 16
         else:
-            acc += bits
+            acc += kind
         plane[x + 1] = acc
 
 
@@ -140,7 +147,7 @@ def price_planes(frame, prev, d, lo, hi, use, planes, lengths, meta):
     has_prev = prev.shape[0] != 0 and use[2]
     codes = np.empty((3, h, w), np.uint8)
     hist = np.zeros((2, SYMBOLS + 1), np.int64)
-    thist = np.zeros(128, np.int64)
+    thist = np.zeros(SYMBOLS + 1, np.int64)
     for y in range(h):
         a, b = lo[y], hi[y]
         if a > b:
@@ -165,14 +172,13 @@ def price_planes(frame, prev, d, lo, hi, use, planes, lengths, meta):
                     hist[1, RUN_SYMBOLS[(n2 - 1) % 128 + 1] if n2 else c2] += 1
                 if has_prev:
                     thist[codes[2, y, x]] += 1
-    tbits = np.full(SYMBOLS + 1, T_LITERAL, np.int32)
+    tkinds = np.full(SYMBOLS + 1, LIT, np.int32)
     if has_prev:
         thist[ESCAPE] = 0
         nib_of = np.empty(128, np.int64)
         meta[0] = table_of(thist[:128], nib_of)
         for c in range(128):
-            tbits[c] = T_TABLE if nib_of[c] > 0 else T_STEP
-        tbits[ZERO_CODE] = T_SAME
+            tkinds[c] = NIB if nib_of[c] >= 0 else STEP
     dbits = np.zeros((2, 129), np.int32)
     hbits = np.zeros((2, SYMBOLS + 1), np.int32)
     if use[3]:
@@ -215,15 +221,9 @@ def price_planes(frame, prev, d, lo, hi, use, planes, lengths, meta):
                 acc += 0 if eq_left else (24 if eq_right or not left_single else 16)
                 pl[x + 1] = acc
         if use[1]:
-            _delta_prefix(c1, a, b, planes[P_DELTA, y])
+            _greedy_prefix(c1, a, b, DELTA_KINDS, planes[P_DELTA, y])
         if has_prev:
-            pl = planes[P_TDELTA, y]
-            ct = codes[2, y]
-            pl[a] = 0
-            acc = 0
-            for x in range(a, b + 1):
-                acc += tbits[ct[x]]
-                pl[x + 1] = acc
+            _greedy_prefix(codes[2, y], a, b, tkinds, planes[P_TDELTA, y])
         if use[3]:
             _stretch_prefix(c1, a, b, hbits[0], dbits[0], planes[P_HD1, y])
             _stretch_prefix(codes[1, y], a, b, hbits[1], dbits[1], planes[P_HD2, y])
@@ -240,7 +240,7 @@ def row_bits(planes, lengths, use, frame, x0, x1, y, first, bits):
         bits[P_RLE] += planes[P_RLE, y, x1 + 1] - planes[P_RLE, y, x0 + 1] + (0 if c == ZERO_CODE else RLE_FIRST)
     if use[1]:
         bits[P_DELTA] += planes[P_DELTA, y, x1 + 1] - planes[P_DELTA, y, x0 + 1] + (
-            0 if c == ZERO_CODE else (D_NIBBLE if DELTA_BITS[c] < 0 else DELTA_BITS[c]))
+            0 if c == ZERO_CODE else _kind_bits(DELTA_KINDS[c]))
     if use[2]:
         bits[P_TDELTA] += planes[P_TDELTA, y, x1 + 1] - planes[P_TDELTA, y, x0]
     if use[3]:
