@@ -221,7 +221,7 @@ class Encoder:
             rects = np.array([[0, 0, self.width - 1, self.height - 1]], np.int32)
         else:
             rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), p.planes, p.lengths,
-                                     p.meta, p.scale, use, p.last)
+                                     p.meta, p.scale, use, p.first, p.last)
         nb, used = bands.encode_priced(frame, rects, self.room, self.use_rle, self.use_solid, self._out, self._tab,
                                        self.use_delta, prev, tdelta, self.use_hdelta, p.planes, p.lengths, p.meta,
                                        p.scale, p.calib)

@@ -48,39 +48,28 @@ def _kind_bits(kind):
 
 
 @njit(cache=True)
-def _greedy_prefix(codes, a, b, kinds, plane):
-    """plane[a + 1..b + 1]: running DELTA (or TDELTA) bits of the codes a..b by their ``kinds``,
-    following the greedy encoder's stretches (see NIB, LIT, STEP)."""
-    acc = 0
-    n = 0
-    m = 0
-    lit = 0
-    plane[a] = 0
-    for x in range(a, b + 1):
-        c = codes[x]
-        n = n + 1 if c == ZERO_CODE else 0
-        kind = kinds[c]
-        m = m + 1 if kind == NIB else 0
-        lit = lit + 1 if kind == LIT else 0
-        if n >= 5:
-            m = 0
-            acc += -8 if n == 5 else (8 if n % 64 == 5 else 0)
-        elif kind == NIB:
-            acc += 8 if m <= 3 else (0 if m == 4 else 4)
-        elif kind == LIT:
-            acc += 24 if lit % 32 == 1 else 16
-        else:
-            acc += kind
-        plane[x + 1] = acc
+def _greedy_step(kind, same, n, m, lit):
+    """One pixel of DELTA's (or TDELTA's) greedy stretches (see NIB, LIT, STEP): its bits and the
+    new counters (pixels equal to the predictor, nibbles, literals in a row)."""
+    n = n + 1 if same else 0
+    m = m + 1 if kind == NIB else 0
+    lit = lit + 1 if kind == LIT else 0
+    if n >= 5:
+        return (-8 if n == 5 else (8 if n % 64 == 5 else 0)), n, 0, lit
+    if kind == NIB:
+        return (8 if m <= 3 else (0 if m == 4 else 4)), n, m, lit
+    if kind == LIT:
+        return (24 if lit % 32 == 1 else 16), n, m, lit
+    return kind, n, m, lit
 
 
 def _run_symbols() -> np.ndarray:
-    """Histogram slot of the n-th pixel (1..128) of a stretch equal to its predictor: a
-    no-change step for the first three, a run where one of 4 << k ends, else none."""
-    out = np.full(129, DUMMY, np.int64)
-    out[1:4] = ZERO_CODE
+    """Histogram slot of the n-th pixel (n = 1..128, at n - 1) of a stretch equal to its
+    predictor: a no-change step for the first three, a run where one of 4 << k ends, else none."""
+    out = np.full(128, DUMMY, np.int64)
+    out[0:3] = ZERO_CODE
     for k in range(RUNS):
-        out[4 << k] = RUN + k
+        out[(4 << k) - 1] = RUN + k
     return out
 
 
@@ -109,124 +98,118 @@ def _stretch_bits(lengths, dbits):
 
 
 @njit(cache=True)
-def _row_codes(f, y, w, a, b, lag, out):
-    """out[a..b]: the 0rrgggbb code (or ESCAPE) stepping each pixel of row y from the pixel
-    ``lag`` before it in the frame's row-major order ``f`` (0 before the frame)."""
-    base = y * w
-    start = a
-    while start <= b and base + start < lag:
-        out[start] = step_code(0, f[base + start])
-        start += 1
-    for x in range(start, b + 1):
-        out[x] = step_code(f[base + x - lag], f[base + x])
+def price_pass(frame, prev, d, lo, hi, use, tables, planes, hist, thist):
+    """The one pass: fill ``planes`` (PLANES, H, W + 1) int32 for the pixels lo[y]..hi[y] of each
+    row (none where lo > hi) with the code ``tables`` (make_tables), and add the codes of the
+    pixels ``d`` marks to ``hist`` (2, SYMBOLS + 1: HDELTA lag 1, 2) and ``thist`` (TDELTA steps).
+    ``use``: RLE, DELTA, TDELTA (over ``prev``, the panel's pixels), HDELTA."""
+    tkinds, hbits, dbits = tables
+    h, w = frame.shape
+    f = frame.reshape(-1)
+    u_rle, u_delta, u_hdelta = use[0], use[1], use[3]
+    u_tdelta = prev.shape[0] != 0 and use[2]
+    hb1, hb2, db1, db2 = hbits[0], hbits[1], dbits[0], dbits[1]
+    hist1, hist2 = hist[0], hist[1]
+    for y in range(h):
+        a, b = lo[y], hi[y]
+        if a > b:
+            continue
+        base = y * w
+        p_rle, p_delta, p_tdelta = planes[P_RLE, y], planes[P_DELTA, y], planes[P_TDELTA, y]
+        p_hd1, p_hd2, p_brk = planes[P_HD1, y], planes[P_HD2, y], planes[P_BREAKS, y]
+        mask = d[y]
+        prow = prev[y] if u_tdelta else f[:0]
+        p_rle[a] = p_delta[a] = p_tdelta[a] = p_hd1[a] = p_hd2[a] = p_brk[a] = 0
+        rle = dl = tl = h1 = h2 = brk = 0
+        dn = dm = dli = tn = tm = tli = n1 = n2 = 0
+        left_eq = a > 1 and f[base + a - 1] == f[base + a - 2]
+        for x in range(a, b + 1):
+            i = base + x
+            v = f[i]
+            c1 = step_code(f[i - 1] if i >= 1 else np.uint16(0), v)
+            same1 = c1 == ZERO_CODE
+            eq = x > 0 and same1
+            brk += 0 if eq else 1
+            p_brk[x + 1] = brk
+            if u_rle:
+                eq_right = x + 1 < w and f[i + 1] == v
+                rle += 0 if eq else (24 if eq_right or x == 0 or left_eq else 16)
+                p_rle[x + 1] = rle
+            left_eq = eq
+            if u_delta:
+                bits, dn, dm, dli = _greedy_step(DELTA_KINDS[c1], same1, dn, dm, dli)
+                dl += bits
+                p_delta[x + 1] = dl
+            if u_tdelta:
+                ct = step_code(prow[x], v)
+                bits, tn, tm, tli = _greedy_step(tkinds[ct], ct == ZERO_CODE, tn, tm, tli)
+                tl += bits
+                p_tdelta[x + 1] = tl
+                if mask[x]:
+                    thist[ct] += 1
+            if u_hdelta:
+                c2 = step_code(f[i - 2] if i >= 2 else np.uint16(0), v)
+                n1 = n1 + 1 if same1 else 0
+                n2 = n2 + 1 if c2 == ZERO_CODE else 0
+                h1 += db1[n1 & 127] if n1 else hb1[c1]
+                h2 += db2[n2 & 127] if n2 else hb2[c2]
+                p_hd1[x + 1] = h1
+                p_hd2[x + 1] = h2
+                if mask[x]:
+                    hist1[RUN_SYMBOLS[(n1 - 1) & 127] if n1 else c1] += 1
+                    hist2[RUN_SYMBOLS[(n2 - 1) & 127] if n2 else c2] += 1
 
 
 @njit(cache=True)
-def _stretch_prefix(codes, a, b, hbits, dbits, plane):
-    """plane[a + 1..b + 1]: running HDELTA bits of the codes a..b (a stretch of pixels equal to
-    their predictor priced by dbits, as its greedy runs sum up)."""
-    acc = 0
-    n = 0
-    plane[a] = 0
-    for x in range(a, b + 1):
-        c = codes[x]
-        n = n + 1 if c == ZERO_CODE else 0
-        acc += dbits[n & 127] if n else hbits[c]
-        plane[x + 1] = acc
+def make_tables(hist, thist, lengths, meta, tables):
+    """The frame's codes from price_pass's histograms (consumed): HDELTA's code ``lengths``
+    (2, SYMBOLS + 1; a symbol the code lacks gets 12 bits) and TDELTA's table, and ``tables``
+    for the next price_pass (TDELTA kinds, HDELTA bits per code, per stretch pixel); ``meta``:
+    [table size, HDELTA symbols used lag 1, lag 2, escape bits lag 1, lag 2]."""
+    tkinds, hbits, dbits = tables
+    thist[ESCAPE] = 0
+    nib_of = np.empty(128, np.int64)
+    meta[0] = table_of(thist[:128], nib_of)
+    tkinds[:] = LIT
+    for c in range(128):
+        tkinds[c] = NIB if nib_of[c] >= 0 else STEP
+    for lag in range(2):
+        hist[lag, DUMMY] = 0
+        hl = lengths[lag]
+        hdelta_lengths(hist[lag, :SYMBOLS], hl[:SYMBOLS])
+        used = 0
+        for c in range(SYMBOLS):
+            if hl[c] == 0:
+                hl[c] = 12
+            else:
+                used += 1
+        meta[1 + lag] = used
+        meta[3 + lag] = hl[ESCAPE] + 16
+        for c in range(SYMBOLS):
+            hbits[lag, c] = hl[c]
+        hbits[lag, ESCAPE] += 16
+        _stretch_bits(hl, dbits[lag])
+    hist[:] = 0
+    thist[:] = 0
+
+
+def new_tables():
+    """Empty code tables for price_pass (TDELTA kinds, HDELTA bits per code and per stretch pixel)."""
+    return (np.full(SYMBOLS + 1, LIT, np.int32), np.zeros((2, SYMBOLS + 1), np.int32), np.zeros((2, 129), np.int32))
 
 
 @njit(cache=True)
 def price_planes(frame, prev, d, lo, hi, use, planes, lengths, meta):
-    """Fill ``planes`` (PLANES, H, W + 1) int32 for the pixels lo[y]..hi[y] of each row (none
-    where lo > hi). ``use``: RLE, DELTA, TDELTA (over ``prev``, the panel's pixels), HDELTA.
-    The HDELTA codes (``lengths`` (2, SYMBOLS + 1), lag 1 and 2) and the TDELTA table are the
-    frame's, from the pixels ``d`` marks; ``meta``: [table size, HDELTA symbols used lag 1, lag 2,
-    escape bits lag 1, lag 2] (the band headers and first pixels FIRST prices)."""
-    h, w = frame.shape
-    f = frame.reshape(-1)
-    has_prev = prev.shape[0] != 0 and use[2]
-    codes = np.empty((3, h, w), np.uint8)
+    """A frame priced on its own (the band encoder's rectangles from elsewhere): a first pass
+    makes its codes, a second prices with them (price_pass, make_tables)."""
+    tables = (np.full(SYMBOLS + 1, LIT, np.int32), np.zeros((2, SYMBOLS + 1), np.int32),
+              np.zeros((2, 129), np.int32))
     hist = np.zeros((2, SYMBOLS + 1), np.int64)
     thist = np.zeros(SYMBOLS + 1, np.int64)
-    for y in range(h):
-        a, b = lo[y], hi[y]
-        if a > b:
-            continue
-        _row_codes(f, y, w, a, b, 1, codes[0, y])
-        if use[3]:
-            _row_codes(f, y, w, a, b, 2, codes[1, y])
-        if has_prev:
-            for x in range(a, b + 1):
-                codes[2, y, x] = step_code(prev[y, x], frame[y, x])
-        n1 = 0
-        n2 = 0
-        for x in range(a, b + 1):   # the frame's histograms, over the changed pixels
-            c1 = codes[0, y, x]
-            n1 = n1 + 1 if c1 == ZERO_CODE else 0
-            if use[3]:
-                c2 = codes[1, y, x]
-                n2 = n2 + 1 if c2 == ZERO_CODE else 0
-            if d[y, x]:
-                if use[3]:
-                    hist[0, RUN_SYMBOLS[(n1 - 1) % 128 + 1] if n1 else c1] += 1
-                    hist[1, RUN_SYMBOLS[(n2 - 1) % 128 + 1] if n2 else c2] += 1
-                if has_prev:
-                    thist[codes[2, y, x]] += 1
-    tkinds = np.full(SYMBOLS + 1, LIT, np.int32)
-    if has_prev:
-        thist[ESCAPE] = 0
-        nib_of = np.empty(128, np.int64)
-        meta[0] = table_of(thist[:128], nib_of)
-        for c in range(128):
-            tkinds[c] = NIB if nib_of[c] >= 0 else STEP
-    dbits = np.zeros((2, 129), np.int32)
-    hbits = np.zeros((2, SYMBOLS + 1), np.int32)
-    if use[3]:
-        for lag in range(2):
-            hist[lag, DUMMY] = 0
-            hl = lengths[lag]
-            hdelta_lengths(hist[lag, :SYMBOLS], hl[:SYMBOLS])
-            used = 0
-            for c in range(SYMBOLS):
-                if hl[c] == 0:
-                    hl[c] = 12   # a symbol the frame's code lacks: priced as a long code
-                else:
-                    used += 1
-            meta[1 + lag] = used
-            meta[3 + lag] = hl[ESCAPE] + 16
-            for c in range(SYMBOLS):
-                hbits[lag, c] = hl[c]
-            hbits[lag, ESCAPE] += 16
-            _stretch_bits(hl, dbits[lag])
-    for y in range(h):
-        a, b = lo[y], hi[y]
-        if a > b:
-            continue
-        c1 = codes[0, y]
-        row = frame[y]
-        br = planes[P_BREAKS, y]
-        br[a] = 0
-        acc = 0
-        for x in range(a, b + 1):
-            acc += 0 if x > 0 and c1[x] == ZERO_CODE else 1
-            br[x + 1] = acc
-        if use[0]:
-            pl = planes[P_RLE, y]
-            pl[a] = 0
-            acc = 0
-            for x in range(a, b + 1):
-                eq_left = x > 0 and c1[x] == ZERO_CODE
-                eq_right = x + 1 < w and row[x + 1] == row[x]
-                left_single = x > 0 and not (x > 1 and row[x - 1] == row[x - 2])
-                acc += 0 if eq_left else (24 if eq_right or not left_single else 16)
-                pl[x + 1] = acc
-        if use[1]:
-            _greedy_prefix(c1, a, b, DELTA_KINDS, planes[P_DELTA, y])
-        if has_prev:
-            _greedy_prefix(codes[2, y], a, b, tkinds, planes[P_TDELTA, y])
-        if use[3]:
-            _stretch_prefix(c1, a, b, hbits[0], dbits[0], planes[P_HD1, y])
-            _stretch_prefix(codes[1, y], a, b, hbits[1], dbits[1], planes[P_HD2, y])
+    price_pass(frame, prev, d, lo, hi, use, tables, planes, hist, thist)
+    make_tables(hist, thist, lengths, meta, tables)
+    price_pass(frame, prev, d, lo, hi, use, tables, planes, hist, thist)
+
 
 @njit(cache=True)
 def row_bits(planes, lengths, use, frame, x0, x1, y, first, bits):
@@ -342,12 +325,18 @@ def rect_ranges(rects, h, w, lo, hi):
 
 
 class Prices:
-    """The planes, code lengths and meta of one frame (buffers reused from frame to frame)."""
+    """An encoder's prices: the planes of the frame, and the codes (HDELTA's, TDELTA's table)
+    made from the previous frame's changes, which price this one (an animation changes slowly;
+    the first frame, or one after a gap, is priced with its own, in two passes)."""
 
     def __init__(self, height: int, width: int) -> None:
         self.planes = np.zeros((PLANES, height, width + 1), np.int32)
         self.lengths = np.zeros((2, SYMBOLS + 1), np.int64)
         self.meta = np.zeros(5, np.int64)
+        self.tables = new_tables()
+        self.hist = np.zeros((2, SYMBOLS + 1), np.int64)
+        self.thist = np.zeros(SYMBOLS + 1, np.int64)
+        self.ready = False   # the codes come from a frame before
         self.calib = np.zeros((5, 2), np.int64)   # priced and real bits per encoding, lately (scales)
         self.scale = np.full(5, SCALE_ONE, np.int64)
         self.lo = np.empty(height, np.int64)
@@ -356,11 +345,14 @@ class Prices:
         self.last = np.empty(height, np.int64)
 
     def fill(self, frame: np.ndarray, prev: np.ndarray, d: np.ndarray, use: np.ndarray, block: int) -> None:
-        """Price the changed pixels ``d`` of every ``block`` rows (prices.row_ranges) for the encodings ``use``."""
+        """Price the changed pixels ``d`` of every ``block`` rows (row_ranges) for the encodings ``use``."""
         row_extents(d, self.first, self.last)
         row_ranges(self.first, self.last, self.lo, self.hi, block)
-        self.meta[:] = 0
-        price_planes(frame, prev, d, self.lo, self.hi, use, self.planes, self.lengths, self.meta)
+        if not self.ready:   # no changes priced before: this frame's own codes
+            self.hist[:] = 0
+            self.thist[:] = 0
+            price_pass(frame, prev, d, self.lo, self.hi, use, self.tables, self.planes, self.hist, self.thist)
+        make_tables(self.hist, self.thist, self.lengths, self.meta, self.tables)
+        price_pass(frame, prev, d, self.lo, self.hi, use, self.tables, self.planes, self.hist, self.thist)
+        self.ready = bool(self.last.max() >= 0)
         scales(self.calib, self.scale)
-
-

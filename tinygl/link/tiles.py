@@ -48,30 +48,31 @@ def rect_cost(planes, lengths, meta, scale, use, frame, x0, y0, x1, y1, room, pa
 
 
 @njit(cache=True)
-def _band(d, planes, lengths, meta, scale, use, frame, y0, y1, room, out, k, cols, gap, packet_cost):
-    """Rectangles of the changes in rows y0..y1-1 appended to out from row k; returns (k, cost)."""
-    w = d.shape[1]
+def _band(d, planes, lengths, meta, scale, use, frame, y0, y1, room, out, k, cols, gap, packet_cost, first, last):
+    """Rectangles of the changes in rows y0..y1-1 (``first``, ``last``: each row's changed
+    columns) appended to out from row k; returns (k, cost)."""
     # bridge a gap when carrying it along (about 2 bytes a pixel, a quarter with TDELTA) is
     # cheaper than a new packet
     if use[2]:
         gap = max(gap, 4 * packet_cost // (y1 - y0))
     else:
         gap = max(gap, packet_cost // (2 * (y1 - y0)))
-    cols[:] = False
+    a = first[y0:y1].min()
+    z = last[y0:y1].max()
+    cols[a:z + 1] = False
     for y in range(y0, y1):          # row-major: which columns change anywhere in the band
-        for x in range(w):
-            if d[y, x]:
-                cols[x] = True
+        for x in range(first[y], last[y] + 1):
+            cols[x] |= d[y, x]
     cost = 0
-    x = 0
-    while x < w:
-        while x < w and not cols[x]:
+    x = a
+    while x <= z:
+        while x <= z and not cols[x]:
             x += 1
-        if x == w:
+        if x > z:
             break
         s = x
         e = x
-        while x < w and x - e <= gap:  # extend over changed columns, bridging short gaps
+        while x <= z and x - e <= gap:  # extend over changed columns, bridging short gaps
             if cols[x]:
                 e = x
             x += 1
@@ -94,11 +95,11 @@ def _band(d, planes, lengths, meta, scale, use, frame, y0, y1, room, out, k, col
 
 
 @njit(cache=True)
-def find_rects(d, frame, room, gap, packet_cost, planes, lengths, meta, scale, use, last):
+def find_rects(d, frame, room, gap, packet_cost, planes, lengths, meta, scale, use, first, last):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners,
     priced from the frame's price planes, code lengths, meta and scales (prices.Prices, filled
-    for every BLOCK rows' changed columns) for the encodings ``use`` (RLE, DELTA, TDELTA, HDELTA); ``last``
-    is each row's last changed column (-1 where none: prices.row_extents)."""
+    for every BLOCK rows' changed columns) for the encodings ``use`` (RLE, DELTA, TDELTA, HDELTA); ``first``
+    and ``last`` are each row's first and last changed column (w, -1 where none: prices.row_extents)."""
     h, w = d.shape
     out = np.empty((h * w // 2 + h, 4), np.int32)
     trial = np.empty((BLOCK * (w // 2 + 1), 4), np.int32)
@@ -116,12 +117,14 @@ def find_rects(d, frame, room, gap, packet_cost, planes, lengths, meta, scale, u
             n = 0
             cost = 0
             for y in range(b0, b1, bh):
-                n, c = _band(d, planes, lengths, meta, scale, use, frame, y, min(y + bh, b1), room, trial, n, cols, gap, packet_cost)
+                n, c = _band(d, planes, lengths, meta, scale, use, frame, y, min(y + bh, b1), room, trial, n, cols, gap, packet_cost,
+                             first, last)
                 cost += c
             if best_cost < 0 or cost < best_cost:
                 best_cost = cost
                 best_split = split
         bh = (b1 - b0 + best_split - 1) // best_split
         for y in range(b0, b1, bh):
-            k, _ = _band(d, planes, lengths, meta, scale, use, frame, y, min(y + bh, b1), room, out, k, cols, gap, packet_cost)
+            k, _ = _band(d, planes, lengths, meta, scale, use, frame, y, min(y + bh, b1), room, out, k, cols, gap,
+                         packet_cost, first, last)
     return out[:k]
