@@ -307,48 +307,8 @@ ESCAPE = tglwire.HDELTA_ESCAPE
 SYMBOLS = tglwire.HDELTA_SYMBOLS
 MAX_LEN = tglwire.HDELTA_MAX_LEN
 HEADER = tglwire.HDELTA_HEADER
-
-
-@njit(cache=True)
-def hdelta_symbol(p, q):
-    """HDELTA's symbol stepping pixel p to q: its 0rrgggbb code, or ESCAPE."""
-    c = delta_code(p, q)
-    return c if c >= 0 else ESCAPE
-
-
 RUN = tglwire.HDELTA_RUN
 RUNS = tglwire.HDELTA_RUNS
-
-
-@njit(cache=True)
-def _count_stretch(hist, run):
-    """Adds the codes of ``run`` pixels equal to their predictor (tglwire._hdelta_symbols'
-    greedy runs of 4 << k, the rest no-change steps) to ``hist``."""
-    while run >= 4:
-        k = 0
-        while k < RUNS - 1 and 8 << k <= run:
-            k += 1
-        hist[RUN + k] += 1
-        run -= 4 << k
-    hist[ZERO_CODE] += run
-
-
-@njit(cache=True)
-def hdelta_histogram(px, lag, hist):
-    """Adds to ``hist`` (SYMBOLS int64) the symbols of HDELTA's codes for ``px`` with predictor
-    ``lag`` (tglwire._hdelta_symbols' codes, in one pass: stretches of pixels equal to their predictor
-    become runs, the other pixels their step or an escape)."""
-    run = 0
-    for i in range(px.shape[0]):
-        p = px[i - lag] if i >= lag else 0
-        if px[i] == p:
-            run += 1
-            continue
-        if run:
-            _count_stretch(hist, run)
-            run = 0
-        hist[hdelta_symbol(p, px[i])] += 1
-    _count_stretch(hist, run)
 
 
 @njit(cache=True)
@@ -416,25 +376,6 @@ def hdelta_cost(hist, lengths):
         if lengths[c]:
             used += 1
     return HEADER + used + (bits + 7) // 8
-
-
-@njit(cache=True)
-def hdelta_code(px, lengths):
-    """(lag, code lengths) the HDELTA encoder picks for ``px`` (tglwire.hdelta_encode's choice);
-    fills ``lengths`` and returns (lag, bytes)."""
-    best_lag = 0
-    best = 0
-    trial = np.zeros(SYMBOLS, np.int64)
-    for lag in (1, 2):
-        hist = np.zeros(SYMBOLS, np.int64)
-        hdelta_histogram(px, lag, hist)
-        hdelta_lengths(hist, trial)
-        size = hdelta_cost(hist, trial)
-        if best_lag == 0 or size < best:
-            best_lag = lag
-            best = size
-            lengths[:] = trial
-    return best_lag, best
 
 
 @njit(cache=True)

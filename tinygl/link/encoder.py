@@ -216,12 +216,14 @@ class Encoder:
         changed = self._changed(frame, None if full else dirty)
         use = np.array([self.use_rle, self.use_delta, tdelta, self.use_hdelta])
         p = self.prices
-        p.fill(frame, prev, changed, use, tiles.BLOCK)   # one pass prices every encoding for the search and the bands
+        p.prepare(frame, prev, changed, use, tiles.BLOCK)
         if full:
             rects = np.array([[0, 0, self.width - 1, self.height - 1]], np.int32)
-        else:
-            rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), p.planes, p.lengths,
-                                     p.meta, p.scale, use, p.first, p.last)
+            p.price_all(frame, prev, changed, use, tiles.BLOCK)
+        else:   # prices the rectangles it weighs: one pass over their pixels for every encoding
+            rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), use, prev,
+                                     (p.planes, p.lengths, p.meta, p.scale, p.tables, p.hist, p.thist),
+                                     p.first, p.last)
         nb, used = bands.encode_priced(frame, rects, self.room, self.use_rle, self.use_solid, self._out, self._tab,
                                        self.use_delta, prev, tdelta, self.use_hdelta, p.planes, p.lengths, p.meta,
                                        p.scale, p.calib)

@@ -23,8 +23,8 @@ PLANES = 6
 # DELTA and TDELTA, from a pixel's code (from its left neighbour, or from the panel's pixel):
 # a nibble (no change, a DELTA nibble step or a step of the frame's TDELTA table: 0rrgggbb bytes
 # for the first 3 of a stretch, then a nibble run, half a byte each), another 0rrgggbb step, a
-# literal (a control per 32, then 2 bytes); pixels equal to their predictor become a repeat or a
-# skip from the 5th on (a control per 64)
+# literal (a control per 32, then 2 bytes); pixels equal to their predictor are a repeat or a
+# skip (a control per 64) from the 2nd on, or inside a nibble run from the 5th on
 NIB, LIT, STEP = -1, -2, 8
 RLE_FIRST = 24   # a row's first pixel starts a run (3 bytes) or a literal (control + 2 bytes)
 DUMMY = SYMBOLS  # histogram slot of pixels that add no symbol (inside a run)
@@ -48,19 +48,32 @@ def _kind_bits(kind):
 
 
 @njit(cache=True)
-def _greedy_step(kind, same, n, m, lit):
+def _greedy_step(kind, same, n, m, lit, in_run):
     """One pixel of DELTA's (or TDELTA's) greedy stretches (see NIB, LIT, STEP): its bits and the
-    new counters (pixels equal to the predictor, nibbles, literals in a row)."""
-    n = n + 1 if same else 0
-    m = m + 1 if kind == NIB else 0
-    lit = lit + 1 if kind == LIT else 0
-    if n >= 5:
-        return (-8 if n == 5 else (8 if n % 64 == 5 else 0)), n, 0, lit
+    new counters (pixels equal to the predictor, nibbles, literals in a row; whether the equal
+    stretch began inside a nibble run, which it continues until 5 are equal, where outside one
+    2 make a repeat or skip)."""
+    if same:
+        n += 1
+        lit = 0
+        if n == 1:
+            in_run = m >= 4
+        if in_run:
+            if n < 5:
+                return 4, n, m + 1, lit, in_run
+            return (-8 if n == 5 else (8 if n % 64 == 5 else 0)), n, 0, lit, in_run
+        if n == 1:
+            m += 1
+            return (8 if m <= 3 else (0 if m == 4 else 4)), n, m, lit, in_run
+        return (8 if n % 64 == 1 else 0), n, 0, lit, in_run
+    n = 0
     if kind == NIB:
-        return (8 if m <= 3 else (0 if m == 4 else 4)), n, m, lit
+        m += 1
+        return (8 if m <= 3 else (0 if m == 4 else 4)), n, m, 0, in_run
     if kind == LIT:
-        return (24 if lit % 32 == 1 else 16), n, m, lit
-    return kind, n, m, lit
+        lit += 1
+        return (24 if lit % 32 == 1 else 16), n, 0, lit, in_run
+    return kind, n, 0, 0, in_run
 
 
 def _run_symbols() -> np.ndarray:
@@ -98,66 +111,89 @@ def _stretch_bits(lengths, dbits):
 
 
 @njit(cache=True)
+def _price_row(f, frame, prev, d, y, a, b, use, tables, planes, hist, thist):
+    """price_pass for the pixels a..b of row y (the prefix sums start at 0 at pixel a)."""
+    tkinds, hbits, dbits = tables
+    w = frame.shape[1]
+    u_rle, u_delta, u_hdelta = use[0], use[1], use[3]
+    u_tdelta = prev.shape[0] != 0 and use[2]
+    hb1, hb2, db1, db2 = hbits[0], hbits[1], dbits[0], dbits[1]
+    hist1, hist2 = hist[0], hist[1]
+    base = y * w
+    p_rle, p_delta, p_tdelta = planes[P_RLE, y], planes[P_DELTA, y], planes[P_TDELTA, y]
+    p_hd1, p_hd2, p_brk = planes[P_HD1, y], planes[P_HD2, y], planes[P_BREAKS, y]
+    mask = d[y]
+    prow = prev[y] if u_tdelta else f[:0]
+    p_rle[a] = p_delta[a] = p_tdelta[a] = p_hd1[a] = p_hd2[a] = p_brk[a] = 0
+    rle = dl = tl = h1 = h2 = brk = 0
+    dn = dm = dli = tn = tm = tli = n1 = n2 = 0
+    drun = trun = False
+    left_eq = a > 1 and f[base + a - 1] == f[base + a - 2]
+    for x in range(a, b + 1):
+        i = base + x
+        v = f[i]
+        c1 = step_code(f[i - 1] if i >= 1 else np.uint16(0), v)
+        same1 = c1 == ZERO_CODE
+        eq = x > 0 and same1
+        brk += 0 if eq else 1
+        p_brk[x + 1] = brk
+        if u_rle:
+            eq_right = x + 1 < w and f[i + 1] == v
+            rle += 0 if eq else (24 if eq_right or x == 0 or left_eq else 16)
+            p_rle[x + 1] = rle
+        left_eq = eq
+        if u_delta:
+            bits, dn, dm, dli, drun = _greedy_step(DELTA_KINDS[c1], same1, dn, dm, dli, drun)
+            dl += bits
+            p_delta[x + 1] = dl
+        if u_tdelta:
+            ct = step_code(prow[x], v)
+            bits, tn, tm, tli, trun = _greedy_step(tkinds[ct], ct == ZERO_CODE, tn, tm, tli, trun)
+            tl += bits
+            p_tdelta[x + 1] = tl
+            if mask[x]:
+                thist[ct] += 1
+        if u_hdelta:
+            c2 = step_code(f[i - 2] if i >= 2 else np.uint16(0), v)
+            n1 = n1 + 1 if same1 else 0
+            n2 = n2 + 1 if c2 == ZERO_CODE else 0
+            h1 += db1[n1 & 127] if n1 else hb1[c1]
+            h2 += db2[n2 & 127] if n2 else hb2[c2]
+            p_hd1[x + 1] = h1
+            p_hd2[x + 1] = h2
+            if mask[x]:
+                hist1[RUN_SYMBOLS[(n1 - 1) & 127] if n1 else c1] += 1
+                hist2[RUN_SYMBOLS[(n2 - 1) & 127] if n2 else c2] += 1
+
+
+@njit(cache=True)
 def price_pass(frame, prev, d, lo, hi, use, tables, planes, hist, thist):
     """The one pass: fill ``planes`` (PLANES, H, W + 1) int32 for the pixels lo[y]..hi[y] of each
     row (none where lo > hi) with the code ``tables`` (make_tables), and add the codes of the
     pixels ``d`` marks to ``hist`` (2, SYMBOLS + 1: HDELTA lag 1, 2) and ``thist`` (TDELTA steps).
     ``use``: RLE, DELTA, TDELTA (over ``prev``, the panel's pixels), HDELTA."""
-    tkinds, hbits, dbits = tables
-    h, w = frame.shape
     f = frame.reshape(-1)
-    u_rle, u_delta, u_hdelta = use[0], use[1], use[3]
-    u_tdelta = prev.shape[0] != 0 and use[2]
-    hb1, hb2, db1, db2 = hbits[0], hbits[1], dbits[0], dbits[1]
-    hist1, hist2 = hist[0], hist[1]
-    for y in range(h):
-        a, b = lo[y], hi[y]
-        if a > b:
-            continue
-        base = y * w
-        p_rle, p_delta, p_tdelta = planes[P_RLE, y], planes[P_DELTA, y], planes[P_TDELTA, y]
-        p_hd1, p_hd2, p_brk = planes[P_HD1, y], planes[P_HD2, y], planes[P_BREAKS, y]
-        mask = d[y]
-        prow = prev[y] if u_tdelta else f[:0]
-        p_rle[a] = p_delta[a] = p_tdelta[a] = p_hd1[a] = p_hd2[a] = p_brk[a] = 0
-        rle = dl = tl = h1 = h2 = brk = 0
-        dn = dm = dli = tn = tm = tli = n1 = n2 = 0
-        left_eq = a > 1 and f[base + a - 1] == f[base + a - 2]
-        for x in range(a, b + 1):
-            i = base + x
-            v = f[i]
-            c1 = step_code(f[i - 1] if i >= 1 else np.uint16(0), v)
-            same1 = c1 == ZERO_CODE
-            eq = x > 0 and same1
-            brk += 0 if eq else 1
-            p_brk[x + 1] = brk
-            if u_rle:
-                eq_right = x + 1 < w and f[i + 1] == v
-                rle += 0 if eq else (24 if eq_right or x == 0 or left_eq else 16)
-                p_rle[x + 1] = rle
-            left_eq = eq
-            if u_delta:
-                bits, dn, dm, dli = _greedy_step(DELTA_KINDS[c1], same1, dn, dm, dli)
-                dl += bits
-                p_delta[x + 1] = dl
-            if u_tdelta:
-                ct = step_code(prow[x], v)
-                bits, tn, tm, tli = _greedy_step(tkinds[ct], ct == ZERO_CODE, tn, tm, tli)
-                tl += bits
-                p_tdelta[x + 1] = tl
-                if mask[x]:
-                    thist[ct] += 1
-            if u_hdelta:
-                c2 = step_code(f[i - 2] if i >= 2 else np.uint16(0), v)
-                n1 = n1 + 1 if same1 else 0
-                n2 = n2 + 1 if c2 == ZERO_CODE else 0
-                h1 += db1[n1 & 127] if n1 else hb1[c1]
-                h2 += db2[n2 & 127] if n2 else hb2[c2]
-                p_hd1[x + 1] = h1
-                p_hd2[x + 1] = h2
-                if mask[x]:
-                    hist1[RUN_SYMBOLS[(n1 - 1) & 127] if n1 else c1] += 1
-                    hist2[RUN_SYMBOLS[(n2 - 1) & 127] if n2 else c2] += 1
+    for y in range(frame.shape[0]):
+        if lo[y] <= hi[y]:
+            _price_row(f, frame, prev, d, y, lo[y], hi[y], use, tables, planes, hist, thist)
+
+
+@njit(cache=True)
+def price_marked(frame, prev, d, need, y0, y1, use, tables, planes, hist, thist):
+    """price_pass for the pixels ``need`` marks in rows y0..y1-1, each run of them on its own
+    (its prefix sums start at its first pixel)."""
+    f = frame.reshape(-1)
+    w = frame.shape[1]
+    for y in range(y0, y1):
+        x = 0
+        while x < w:
+            if not need[y, x]:
+                x += 1
+                continue
+            a = x
+            while x < w and need[y, x]:
+                x += 1
+            _price_row(f, frame, prev, d, y, a, x - 1, use, tables, planes, hist, thist)
 
 
 @njit(cache=True)
@@ -344,15 +380,21 @@ class Prices:
         self.first = np.empty(height, np.int64)   # each row's first and last changed column
         self.last = np.empty(height, np.int64)
 
-    def fill(self, frame: np.ndarray, prev: np.ndarray, d: np.ndarray, use: np.ndarray, block: int) -> None:
-        """Price the changed pixels ``d`` of every ``block`` rows (row_ranges) for the encodings ``use``."""
+    def prepare(self, frame: np.ndarray, prev: np.ndarray, d: np.ndarray, use: np.ndarray, block: int) -> None:
+        """Before pricing the frame's changed pixels ``d``: each row's changed columns, the codes
+        (from the previous frame's pass, or, when none was made, from a pass over this frame's
+        changes in ``block``-row bands) and the calibration scales."""
         row_extents(d, self.first, self.last)
-        row_ranges(self.first, self.last, self.lo, self.hi, block)
-        if not self.ready:   # no changes priced before: this frame's own codes
+        if not self.ready:
             self.hist[:] = 0
             self.thist[:] = 0
+            row_ranges(self.first, self.last, self.lo, self.hi, block)
             price_pass(frame, prev, d, self.lo, self.hi, use, self.tables, self.planes, self.hist, self.thist)
         make_tables(self.hist, self.thist, self.lengths, self.meta, self.tables)
-        price_pass(frame, prev, d, self.lo, self.hi, use, self.tables, self.planes, self.hist, self.thist)
-        self.ready = bool(self.last.max() >= 0)
         scales(self.calib, self.scale)
+        self.ready = bool(self.last.max() >= 0)   # this frame's pass gathers the next codes
+
+    def price_all(self, frame: np.ndarray, prev: np.ndarray, d: np.ndarray, use: np.ndarray, block: int) -> None:
+        """Price the changed columns of every ``block`` rows (row_ranges; after prepare)."""
+        row_ranges(self.first, self.last, self.lo, self.hi, block)
+        price_pass(frame, prev, d, self.lo, self.hi, use, self.tables, self.planes, self.hist, self.thist)

@@ -13,7 +13,7 @@ import numpy as np
 from numba import njit
 
 from tinygl.firmware import tglwire
-from tinygl.link.prices import SCALE_ONE, is_solid, rect_bits
+from tinygl.link.prices import SCALE_ONE, is_solid, price_marked, rect_bits
 
 BLOCK = 16
 SPLITS = (1, 2, 4, 8)          # bands per block tried
@@ -43,17 +43,17 @@ def rect_cost(planes, lengths, meta, scale, use, frame, x0, y0, x1, y1, room, pa
     data = 2 * (x1 - x0 + 1) * (y1 - y0 + 1)
     for k in range(5):
         if bits[k] >= 0:
-            data = min(data, (bits[k] * scale[k] // SCALE_ONE + 7) // 8)
+            data = min(data, (bits[k] + 7) // 8)
     return data + packet_cost * (data // room + 1)
 
 
 @njit(cache=True)
-def _band(d, planes, lengths, meta, scale, use, frame, y0, y1, room, out, k, cols, gap, packet_cost, first, last):
+def _segments(d, y0, y1, out, k, cols, gap, packet_cost, tdelta, first, last):
     """Rectangles of the changes in rows y0..y1-1 (``first``, ``last``: each row's changed
-    columns) appended to out from row k; returns (k, cost)."""
+    columns) appended to out from row k; returns k."""
     # bridge a gap when carrying it along (about 2 bytes a pixel, a quarter with TDELTA) is
     # cheaper than a new packet
-    if use[2]:
+    if tdelta:
         gap = max(gap, 4 * packet_cost // (y1 - y0))
     else:
         gap = max(gap, packet_cost // (2 * (y1 - y0)))
@@ -63,7 +63,6 @@ def _band(d, planes, lengths, meta, scale, use, frame, y0, y1, room, out, k, col
     for y in range(y0, y1):          # row-major: which columns change anywhere in the band
         for x in range(first[y], last[y] + 1):
             cols[x] |= d[y, x]
-    cost = 0
     x = a
     while x <= z:
         while x <= z and not cols[x]:
@@ -79,7 +78,7 @@ def _band(d, planes, lengths, meta, scale, use, frame, y0, y1, room, out, k, col
         r0 = -1
         r1 = -1
         for y in range(y0, y1):
-            for xx in range(s, e + 1):
+            for xx in range(max(s, first[y]), min(e, last[y]) + 1):
                 if d[y, xx]:
                     if r0 < 0:
                         r0 = y
@@ -90,19 +89,23 @@ def _band(d, planes, lengths, meta, scale, use, frame, y0, y1, room, out, k, col
         out[k, 2] = e
         out[k, 3] = r1
         k += 1
-        cost += rect_cost(planes, lengths, meta, scale, use, frame, s, r0, e, r1, room, packet_cost)
-    return k, cost
+    return k
 
 
 @njit(cache=True)
-def find_rects(d, frame, room, gap, packet_cost, planes, lengths, meta, scale, use, first, last):
-    """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners,
-    priced from the frame's price planes, code lengths, meta and scales (prices.Prices, filled
-    for every BLOCK rows' changed columns) for the encodings ``use`` (RLE, DELTA, TDELTA, HDELTA); ``first``
-    and ``last`` are each row's first and last changed column (w, -1 where none: prices.row_extents)."""
+def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last):
+    """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
+    ``first`` and ``last`` are each row's first and last changed column (w, -1 where none:
+    prices.row_extents). Per block, the rectangles every split proposes are priced (their pixels
+    only, prices.price_marked: ``pr`` holds planes, lengths, meta, scale, tables, hist, thist as
+    prices.Prices does) for the encodings ``use`` (RLE, DELTA, TDELTA over ``prev``, HDELTA);
+    the planes then hold the prices of the rectangles returned."""
+    planes, lengths, meta, scale, tables, hist, thist = pr
     h, w = d.shape
     out = np.empty((h * w // 2 + h, 4), np.int32)
-    trial = np.empty((BLOCK * (w // 2 + 1), 4), np.int32)
+    cand = np.empty((len(SPLITS), BLOCK * (w // 2 + 1), 4), np.int32)
+    counts = np.zeros(len(SPLITS), np.int64)
+    need = np.zeros((h, w), np.bool_)
     cols = np.empty(w, np.bool_)
     rows = last >= 0
     k = 0
@@ -110,21 +113,25 @@ def find_rects(d, frame, room, gap, packet_cost, planes, lengths, meta, scale, u
         b1 = min(b0 + BLOCK, h)
         if not rows[b0:b1].any():
             continue
-        best_cost = -1
-        best_split = 1
-        for split in SPLITS:
-            bh = (b1 - b0 + split - 1) // split
+        for si in range(len(SPLITS)):
+            bh = (b1 - b0 + SPLITS[si] - 1) // SPLITS[si]
             n = 0
-            cost = 0
             for y in range(b0, b1, bh):
-                n, c = _band(d, planes, lengths, meta, scale, use, frame, y, min(y + bh, b1), room, trial, n, cols, gap, packet_cost,
-                             first, last)
-                cost += c
+                n = _segments(d, y, min(y + bh, b1), cand[si], n, cols, gap, packet_cost, use[2], first, last)
+            counts[si] = n
+            for j in range(n):
+                need[cand[si, j, 1]:cand[si, j, 3] + 1, cand[si, j, 0]:cand[si, j, 2] + 1] = True
+        price_marked(frame, prev, d, need, b0, b1, use, tables, planes, hist, thist)
+        best_cost = -1
+        best = 0
+        for si in range(len(SPLITS)):
+            cost = 0
+            for j in range(counts[si]):
+                x0, y0, x1, y1 = cand[si, j, 0], cand[si, j, 1], cand[si, j, 2], cand[si, j, 3]
+                cost += rect_cost(planes, lengths, meta, scale, use, frame, x0, y0, x1, y1, room, packet_cost)
             if best_cost < 0 or cost < best_cost:
                 best_cost = cost
-                best_split = split
-        bh = (b1 - b0 + best_split - 1) // best_split
-        for y in range(b0, b1, bh):
-            k, _ = _band(d, planes, lengths, meta, scale, use, frame, y, min(y + bh, b1), room, out, k, cols, gap,
-                         packet_cost, first, last)
+                best = si
+        out[k:k + counts[best]] = cand[best, :counts[best]]
+        k += counts[best]
     return out[:k]
