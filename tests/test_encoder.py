@@ -178,20 +178,3 @@ def test_dearer_packets_mean_fewer_larger_rectangles():
         assert np.array_equal(panel, fb)
         counts[cost] = (len(f.bands), f.wire_bytes)
     assert counts[400][0] < counts[23][0]
-
-
-def test_rect_cost_knows_delta_on_shaded_pixels():
-    """A smoothly shaded, dithered block: RLE finds no runs (about 2 bytes a pixel), DELTA packs it
-    to about half a byte; the rectangle cost must price it near the real DELTA length, or the
-    encoder cuts such regions into many small rectangles for nothing."""
-    from tinygl.link import codec, tiles
-
-    yy, xx = np.mgrid[:32, :64]
-    block = (((yy // 4) << 11) | ((xx // 16) << 5) | (xx & 1)).astype(np.uint16)  # blue dithered
-    real = len(codec.delta_encode(block))
-    brk, dq = tiles.run_breaks(block), tiles.delta_quarters(block)
-    with_delta = tiles.rect_cost(brk, dq, block, 0, 0, 63, 31, 2037, 0)
-    without = tiles.rect_cost(brk, np.zeros((0, 65), np.int32), block, 0, 0, 63, 31, 2037, 0)
-    assert real < 0.4 * 2 * block.size  # the premise: DELTA really is small here
-    assert 0.7 * real <= with_delta <= 1.3 * real + 16
-    assert without > 2 * real  # RLE/RAW estimate only

@@ -256,7 +256,7 @@ def row_bits(planes, lengths, use, frame, x0, x1, y, first, bits):
     p = frame[y - 1, x1] if not first else np.uint16(0)
     c = step_code(p, v)
     if use[0]:
-        bits[P_RLE] += planes[P_RLE, y, x1 + 1] - planes[P_RLE, y, x0 + 1] + (0 if c == ZERO_CODE else RLE_FIRST)
+        bits[P_RLE] += planes[P_RLE, y, x1 + 1] - planes[P_RLE, y, x0 + 1] + (0 if c == ZERO_CODE and not first else RLE_FIRST)
     if use[1]:
         bits[P_DELTA] += planes[P_DELTA, y, x1 + 1] - planes[P_DELTA, y, x0 + 1] + (
             0 if c == ZERO_CODE else _kind_bits(DELTA_KINDS[c]))
