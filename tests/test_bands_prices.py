@@ -200,8 +200,8 @@ def test_rect_cost_prices_delta_and_hdelta_near_their_real_size():
     for use, real in (([True, True, False, False], delta), ([True, False, False, True], hdelta)):
         use = np.array(use)
         p = priced(block, use)
-        cost = tiles.rect_cost(p.planes, p.lengths, p.meta, p.scale, use, block, 0, 0, 63, 31, 2037, 0)
+        cost = tiles.rect_cost(p.planes, p.lengths, p.meta, use, block, 0, 0, 63, 31, 2037, 0)
         assert 0.7 * real <= cost <= 1.3 * real + 16, (use, cost, real)
     use = np.array([True, False, False, False])
     p = priced(block, use)
-    assert tiles.rect_cost(p.planes, p.lengths, p.meta, p.scale, use, block, 0, 0, 63, 31, 2037, 0) > 2 * delta
+    assert tiles.rect_cost(p.planes, p.lengths, p.meta, use, block, 0, 0, 63, 31, 2037, 0) > 2 * delta

@@ -1,8 +1,9 @@
 """Delta encoder: the host's copy of the panel, changed pixels -> rectangles -> RECT payloads.
 
 Per frame (compiled with numba): the changed pixels against the copy, covered by tight
-rectangles (tinygl/link/tiles.py), each encoded SOLID, RLE or RAW (whichever is smaller) and
-cut into bands of whole rows that fit the device's max_payload (tinygl/link/bands.py). With a
+rectangles (tinygl/link/tiles.py) priced for every encoding in one pass (tinygl/link/prices.py),
+each SOLID or cut into bands of whole rows that fit the device's max_payload, each band encoded
+once with the encoding its price makes cheapest, else RAW (tinygl/link/bands.py). With a
 byte budget, bands are sent oldest-change first and the rest deferred to the next frame (the
 copy only takes what was sent), so the link never builds a backlog and every change lands
 within a bounded number of frames.
@@ -222,7 +223,7 @@ class Encoder:
             p.price_all(frame, prev, changed, use, tiles.BLOCK)
         else:   # prices the rectangles it weighs: one pass over their pixels for every encoding
             rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), use, prev,
-                                     (p.planes, p.lengths, p.meta, p.scale, p.tables, p.hist, p.thist),
+                                     (p.planes, p.lengths, p.meta, p.tables, p.hist, p.thist),
                                      p.first, p.last)
         nb, used = bands.encode_priced(frame, rects, self.room, self.use_rle, self.use_solid, self._out, self._tab,
                                        self.use_delta, prev, tdelta, self.use_hdelta, p.planes, p.lengths, p.meta,

@@ -3,19 +3,21 @@
 The rectangle search (tiles.py) and the band encoder (bands.py) price any run of a row's
 pixels under RLE, DELTA, TDELTA and HDELTA (lag 1 and 2) from these sums, with no trial
 encoding: only the encoding a band is given is then encoded, once, for real. The prices are
-estimates (a band's own TDELTA table and HDELTA code, runs crossing rows, limits of 128 pixels
-are left out), except where ``exact`` says so.
+estimates (a band's own TDELTA table and HDELTA code, runs crossing rows, RLE's limits of 128
+and 129 pixels are left out), exact for RLE over a whole row of at most 128 pixels and for the
+breaks plane, which tells a solid rectangle.
 
-``planes[k, y, x]`` is the price of the pixels lo[y]..x-1 of row y (planes[k, y, lo[y]] = 0), so
-the pixels s..e (lo[y] <= s <= e <= hi[y]) cost ``planes[k, y, e + 1] - planes[k, y, s + 1]``
-plus FIRST[k] for pixel s, whose predictor lies outside.
+``planes[k, y, x]`` is the price of the pixels a..x-1 of row y, a being where its priced run of
+pixels starts (planes[k, y, a] = 0), so the pixels s..e of that run cost
+``planes[k, y, e + 1] - planes[k, y, s + 1]`` plus the first pixel s, whose predictor in a
+band's stream lies outside (row_bits adds it).
 """
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
 
-from tinygl.link.codec import (ESCAPE, NO_PREV, RUN, RUNS, SYMBOLS, ZERO_CODE, HEADER, hdelta_lengths, step_code,
+from tinygl.link.codec import (ESCAPE, RUN, RUNS, SYMBOLS, ZERO_CODE, HEADER, hdelta_lengths, step_code,
                                table_of, _NIB_OF_CODE)
 
 P_RLE, P_DELTA, P_TDELTA, P_HD1, P_HD2, P_BREAKS = 0, 1, 2, 3, 4, 5   # planes; P_BREAKS counts pixels unlike their left

@@ -4,7 +4,8 @@ The frame is cut into blocks of BLOCK rows. Each block is tried as 1, 2, 4 or 8 
 height; in a band, the columns holding changes form segments (gaps of up to GAP columns, or as
 many as a packet's cost pays for, are bridged) and each segment becomes a rectangle shrunk to
 the rows it changes. Per block the split with the smallest estimated wire cost wins: packet
-overhead against unchanged pixels carried along. Sparse changes (a rotating lit sphere's
+overhead against unchanged pixels carried along, every proposed rectangle priced from one pass
+over its pixels for all encodings (prices.py), no trial encoding. Sparse changes (a rotating lit sphere's
 shading contours) get thin rectangles, solid moving shapes get tall ones.
 """
 from __future__ import annotations
@@ -13,7 +14,7 @@ import numpy as np
 from numba import njit
 
 from tinygl.firmware import tglwire
-from tinygl.link.prices import SCALE_ONE, is_solid, price_marked, rect_bits
+from tinygl.link.prices import is_solid, price_marked, rect_bits
 
 BLOCK = 16
 SPLITS = (1, 2, 4, 8)          # bands per block tried
@@ -33,9 +34,9 @@ def changed_mask(shadow, frame, stale):
 
 
 @njit(cache=True)
-def rect_cost(planes, lengths, meta, scale, use, frame, x0, y0, x1, y1, room, packet_cost):
+def rect_cost(planes, lengths, meta, use, frame, x0, y0, x1, y1, room, packet_cost):
     """Estimated wire bytes of one rectangle (inclusive corners): SOLID, or the cheapest of RAW
-    and the ``use``d encodings by their prices (times their ``scale``), plus the overhead of its bands."""
+    and the ``use``d encodings by their prices, plus the overhead of its bands."""
     if is_solid(planes, frame, x0, y0, x1, y1):
         return packet_cost + 2
     bits = np.empty(5, np.int64)
@@ -97,10 +98,10 @@ def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
     ``first`` and ``last`` are each row's first and last changed column (w, -1 where none:
     prices.row_extents). Per block, the rectangles every split proposes are priced (their pixels
-    only, prices.price_marked: ``pr`` holds planes, lengths, meta, scale, tables, hist, thist as
+    only, prices.price_marked: ``pr`` holds planes, lengths, meta, tables, hist, thist as
     prices.Prices does) for the encodings ``use`` (RLE, DELTA, TDELTA over ``prev``, HDELTA);
     the planes then hold the prices of the rectangles returned."""
-    planes, lengths, meta, scale, tables, hist, thist = pr
+    planes, lengths, meta, tables, hist, thist = pr
     h, w = d.shape
     out = np.empty((h * w // 2 + h, 4), np.int32)
     cand = np.empty((len(SPLITS), BLOCK * (w // 2 + 1), 4), np.int32)
@@ -128,7 +129,7 @@ def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last):
             cost = 0
             for j in range(counts[si]):
                 x0, y0, x1, y1 = cand[si, j, 0], cand[si, j, 1], cand[si, j, 2], cand[si, j, 3]
-                cost += rect_cost(planes, lengths, meta, scale, use, frame, x0, y0, x1, y1, room, packet_cost)
+                cost += rect_cost(planes, lengths, meta, use, frame, x0, y0, x1, y1, room, packet_cost)
             if best_cost < 0 or cost < best_cost:
                 best_cost = cost
                 best = si
