@@ -130,11 +130,14 @@ def _price_row(f, frame, prev, d, y, a, b, use, tables, planes, hist, thist):
     rle = dl = tl = h1 = h2 = brk = 0
     dn = dm = dli = tn = tm = tli = n1 = n2 = 0
     drun = trun = False
-    left_eq = a > 1 and f[base + a - 1] == f[base + a - 2]
+    i0 = base + a
+    q1 = f[i0 - 1] if i0 >= 1 else np.uint16(0)   # the pixels 1 and 2 before, in the frame's order
+    q2 = f[i0 - 2] if i0 >= 2 else np.uint16(0)
+    left_eq = a > 1 and q1 == q2
     for x in range(a, b + 1):
         i = base + x
         v = f[i]
-        c1 = step_code(f[i - 1] if i >= 1 else np.uint16(0), v)
+        c1 = step_code(q1, v)
         same1 = c1 == ZERO_CODE
         eq = x > 0 and same1
         brk += 0 if eq else 1
@@ -156,7 +159,7 @@ def _price_row(f, frame, prev, d, y, a, b, use, tables, planes, hist, thist):
             if mask[x]:
                 thist[ct] += 1
         if u_hdelta:
-            c2 = step_code(f[i - 2] if i >= 2 else np.uint16(0), v)
+            c2 = step_code(q2, v)
             n1 = n1 + 1 if same1 else 0
             n2 = n2 + 1 if c2 == ZERO_CODE else 0
             h1 += db1[n1 & 127] if n1 else hb1[c1]
@@ -166,6 +169,8 @@ def _price_row(f, frame, prev, d, y, a, b, use, tables, planes, hist, thist):
             if mask[x]:
                 hist1[RUN_SYMBOLS[(n1 - 1) & 127] if n1 else c1] += 1
                 hist2[RUN_SYMBOLS[(n2 - 1) & 127] if n2 else c2] += 1
+        q2 = q1
+        q1 = v
 
 
 @njit(cache=True)
