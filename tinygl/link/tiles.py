@@ -1,6 +1,6 @@
 """Changed-region finder (numba): the changed pixels of a frame covered by few, tight rectangles.
 
-The frame is cut into blocks of BLOCK rows. Each block is tried as 1, 2, 4 or 8 bands of equal
+The frame is cut into blocks of BLOCK rows. Each block is tried as 1, 2 or 4 bands of equal
 height; in a band, the columns holding changes form segments (gaps of up to GAP columns, or as
 many as a packet's cost pays for, are bridged) and each segment becomes a rectangle shrunk to
 the rows it changes. Per block the split with the smallest estimated wire cost wins: packet
@@ -17,7 +17,7 @@ from tinygl.firmware import tglwire
 from tinygl.link.prices import is_solid, price_marked, rect_bits
 
 BLOCK = 16
-SPLITS = (1, 2, 4, 8)          # bands per block tried
+SPLITS = (1, 2, 4)             # bands per block tried (8 as well: bytes -0.5 % at most, the search 10-25 % slower)
 GAP = 4                        # unchanged columns bridged inside a band
 PACKET_COST = tglwire.OVERHEAD + tglwire.RECT_HEADER_SIZE   # bytes a rectangle costs besides its pixels
 
