@@ -14,6 +14,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from tinygl import numba_cache
+
 if TYPE_CHECKING:
     from tinygl.gl.context import WebGLRenderingContext
 
@@ -25,6 +27,7 @@ _LAZY = {"create_context": "tinygl.gl.context", "WebGLRenderingContext": "tinygl
          "vertex_shader": "tinygl.gl.program", "mv": None}
 
 __version__ = "0.1.0"
+numba_cache.install()  # before any kernel compiles: numba's cache alone is not safe for concurrent processes
 
 
 def framebuffer(gl: "WebGLRenderingContext") -> np.ndarray:

@@ -1,0 +1,61 @@
+"""tinygl.numba_cache: entries that processes (here threads, each with its own lock file handle) save into one numba
+cache index at the same time each load back their own data; numba's unlocked save loses or swaps them."""
+import threading
+import time
+
+import pytest
+from numba.core import caching
+
+import tinygl  # noqa: F401 - importing tinygl installs the locked save
+from tinygl import numba_cache
+
+
+def _save_at_once(tmp_path, save, monkeypatch, writers=6):
+    """``writers`` threads save key i -> data "code of i" into one index at once, each reading the index slowly
+    (as a process that is busy when another compiles); returns what each key loads back afterwards."""
+    load_index = caching.IndexDataCacheFile._load_index
+
+    def slow_load_index(self):
+        overloads = load_index(self)
+        time.sleep(0.1)
+        return overloads
+    monkeypatch.setattr(caching.IndexDataCacheFile, "_load_index", slow_load_index)
+    barrier = threading.Barrier(writers)
+
+    def writer(i):
+        cache_file = caching.IndexDataCacheFile(str(tmp_path), "kernel-12.py311", ("stamp", 1))
+        barrier.wait()
+        save(cache_file, ("sig", i), f"code of {i}")
+    threads = [threading.Thread(target=writer, args=(i,)) for i in range(writers)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    reader = caching.IndexDataCacheFile(str(tmp_path), "kernel-12.py311", ("stamp", 1))
+    return [reader.load(("sig", i)) for i in range(writers)]
+
+
+def test_importing_tinygl_installs_the_locked_save():
+    assert caching.IndexDataCacheFile.save is numba_cache._save
+
+
+def test_concurrent_saves_each_load_their_own_data(tmp_path, monkeypatch):
+    got = _save_at_once(tmp_path, numba_cache._save, monkeypatch)
+    assert got == [f"code of {i}" for i in range(6)]
+
+
+def test_numbas_own_save_loses_entries_when_saves_overlap(tmp_path, monkeypatch):
+    """Why the lock exists (if a numba release fixes this, this test says so and the lock can go)."""
+    got = _save_at_once(tmp_path, numba_cache.UNLOCKED_SAVE, monkeypatch)
+    assert got != [f"code of {i}" for i in range(6)]
+
+
+@pytest.mark.parametrize("missing", [True, False])
+def test_a_key_saved_again_keeps_its_data_file(tmp_path, missing):
+    cache_file = caching.IndexDataCacheFile(str(tmp_path), "k-1.py311", ("stamp", 1))
+    numba_cache._save(cache_file, "a", "one")
+    numba_cache._save(cache_file, "b", "two")
+    if missing:
+        (tmp_path / "k-1.py311.nbi").unlink()          # an index lost: entries are numbered afresh
+    numba_cache._save(cache_file, "a", "three")
+    assert cache_file.load("a") == "three" and cache_file.load("b") == (None if missing else "two")
