@@ -1,0 +1,170 @@
+"""The fused draw's rasterizer and fragment stores, compiled once for every program of compiled shaders.
+
+A program's module (tinygl.pipeline.fused, fused_template.py) compiles only its shaders and a row shader, which shades
+the fragments of one row run that passed the early depth test; ``draw_rows`` does everything else and calls the row
+shader through its address (tinygl.pipeline.fused_calls), with the program's uniforms behind an untyped pointer. Its
+own signature is fixed (DRAW_ROWS), so numba caches one machine code for all programs: a program used to compile this
+code, and optimize it again as part of its kernel, in each of its modules.
+
+The loop follows tinygl.pipeline.raster._tri_kernel step for step (same set-up, fill rule, row runs, depth and weight
+formulas), so the fragments, their order and their interpolated values are the batch path's bit for bit.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, types
+
+from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT, INFO_WIDTH
+from tinygl.pipeline.fixed import DEPTH_MAX
+from tinygl.pipeline.fused_calls import function_at
+from tinygl.pipeline.ops import (OP_DEPTH_FUNC, OP_DEPTH_MASK, OP_DEPTH_TEST, OP_DITHER, OP_STENCIL_TEST,
+                                 color_mask_565, direct_565, store_fragments, unblended_565)
+from tinygl.pipeline.raster import _row_run, _tri_prelude, _tri_setup, depth_passes
+
+_F64_2D = types.float64[:, ::1]
+_I64 = types.int64[::1]
+# Inputs are read-only: a writable array converts to one where the row shader and draw_rows are called.
+_IN_2D = types.Array(types.float64, 2, "C", readonly=True)
+_IN_1D = types.Array(types.float64, 1, "C", readonly=True)
+# A program's row shader (fused_template.shade_run): (uniforms pointer, vertex varying table (N, K), the triangle's
+# vertex rows v0, v1, v2, weight planes g, vertex 1/w w0, w1, w2, front facing, window row iy, n fragments, their
+# window x (n,), their weights, z and 1/w (5, n), colour out (n, 4), kept out (n,)) -> how many kept had a NaN colour.
+SHADE_RUN = types.int64(types.voidptr, _IN_2D, types.int64, types.int64, types.int64, types.UniTuple(types.float64, 9),
+                        types.float64, types.float64, types.float64, types.boolean, types.int64, types.int64,
+                        types.int32[::1], _F64_2D, _F64_2D, types.boolean[::1])
+# draw_rows: (row shader address, uniforms pointer, win (N, 3), inv_w (N,), varying table (N, K), prims (T, 3),
+# params, offsets, ops, the target's planes as core.targets.kernel_args gives them) -> NaN colour count.
+DRAW_ROWS = types.int64(types.int64, types.voidptr, _IN_2D, _IN_1D, _IN_2D, types.Array(types.int64, 2, "C", readonly=True),
+                        _I64, types.float64[::1], _I64, types.uint16[:, ::1], types.uint8[:, :, ::1], types.uint16[:, ::1],
+                        types.uint8[:, ::1], _I64)
+_shader_at = function_at(SHADE_RUN)
+# draw_rows_at(address)(...): draw_rows called through its address (a program's module calls it so)
+draw_rows_at = function_at(DRAW_ROWS)
+
+
+@njit(cache=True)
+def draw_rows(shader, uniforms, win, inv_w, table, prims, params, offsets, ops, color565, color8, depth, stencil, info):
+    """One draw's (clipped) triangles, from the vertex table to the stored pixels: each triangle's window coordinates
+    gathered from win (N, 3) and inv_w (N,) by its vertex rows prims (T, 3), raster._tri_setup, then row_loop.
+    ``params`` (fused.triangle_params): int64 [clip rectangle (4), cull front, cull back, front is CCW, lower-edge
+    rule, polygon offset on]; ``offsets`` [factor, units]. Returns how many kept fragments had a NaN colour."""
+    count = prims.shape[0]
+    tri_win = np.empty((count, 3, 3))
+    tri_inv_w = np.empty((count, 3))
+    for t in range(count):
+        for k in range(3):
+            v = prims[t, k]
+            tri_win[t, k, 0], tri_win[t, k, 1], tri_win[t, k, 2] = win[v, 0], win[v, 1], win[v, 2]
+            tri_inv_w[t, k] = inv_w[v]
+    clip = params[0:4]
+    front_ccw = params[6] != 0
+    X, Y, live, _ = _tri_setup(tri_win, tri_inv_w, clip, params[4] != 0, params[5] != 0, front_ccw)
+    w = max(info[INFO_WIDTH], 1)
+    return row_loop(_shader_at(shader), uniforms, X, Y, live, tri_win, tri_inv_w, prims, table, clip, front_ccw,
+                    params[7] != 0, params[8] != 0, offsets[0], offsets[1], (color565, color8, depth, stencil, info), ops,
+                    np.empty(w, np.int32), np.empty(w, np.int32), np.empty(w, np.uint16), np.empty(w, np.bool_),
+                    np.empty((w, 4), np.float64), np.empty(w, np.bool_), np.empty((5, w), np.float64),
+                    np.empty(w, np.int64))
+
+
+@njit(cache=True)
+def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw, lower, offset_on, factor, units,
+             target, ops, sx, sy, sd, sf, srgba, skeep, wq, wd):
+    """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),
+    IW (T, 3); prims (T, 3) rows of the vertex varying table); returns how many kept fragments had a NaN colour.
+
+    Each row's covered run is computed over scratch rows one target row long: wq (5, W) and wd (W,) get its pixels'
+    weights, z, 1/w and 16-bit depths; the fragments passing the early depth test are moved to the front of wq, with
+    their x in sx and depth in sd; ``shade`` (the program's row shader) colours them into srgba, skeep; then they are
+    stored, in order. The pixels of a run are distinct, so none of them can see another's store.
+
+    Early depth: with the depth test on and the stencil test off, a fragment failing the depth test against
+    the real depth buffer is not shaded. That is exact with or without discard: nothing between this test and
+    its store changes the buffer, and a failing fragment changes nothing else.
+
+    Direct stores (ops.direct_565: a 565 panel, no stencil, no blending): all store_fragments would do after
+    the early depth test is the depth write and the colour store, so the loop does them itself, with
+    store_fragments' own helpers.
+    """
+    color565 = target[0]
+    depth = target[2]
+    info = target[4]
+    height = info[INFO_HEIGHT]
+    flip = info[INFO_FLIP_Y] != 0
+    early = ops[OP_DEPTH_TEST] != 0 and ops[OP_STENCIL_TEST] == 0
+    func = ops[OP_DEPTH_FUNC]
+    direct = direct_565(info, ops)
+    depth_write = ops[OP_DEPTH_TEST] != 0 and ops[OP_DEPTH_MASK] != 0
+    dither = ops[OP_DITHER] != 0
+    mask565 = color_mask_565(ops)
+    keep565 = 0xFFFF & ~mask565
+    nan_colors = 0
+    for t in range(X.shape[0]):
+        if not live[t]:
+            continue
+        front, iy0, iy1, edges, g, z0, z1, z2, w0, w1, w2, offset = _tri_prelude(
+            X, Y, win, IW, t, clip, front_ccw, lower, offset_on, factor, units)
+        v0, v1, v2 = prims[t, 0], prims[t, 1], prims[t, 2]
+        g0, g3, g6 = g[0], g[3], g[6]
+        for iy in range(iy0, iy1):
+            lo, hi = _row_run(iy, *edges)
+            if lo >= hi:
+                continue
+            r0 = g[1] * iy + g[2]
+            r1 = g[4] * iy + g[5]
+            r2 = g[7] * iy + g[8]
+            row = height - 1 - iy if flip else iy
+            # The run's weights and depths first, with raster._tri_fragment's arithmetic in a loop without
+            # branches (selects only), which the compiler vectorises; then the early depth test.
+            for j in range(hi - lo):
+                fx = float(lo + j)
+                b0 = g0 * fx + r0
+                b1 = g3 * fx + r1
+                b2 = g6 * fx + r2
+                z = b0 * z0 + b1 * z1 + b2 * z2 + offset
+                z = 0.0 if z < 0.0 else (1.0 if z > 1.0 else z)
+                p0 = b0 * w0
+                p1 = b1 * w1
+                p2 = b2 * w2
+                sw = p0 + p1 + p2
+                ok = (sw > 0.0) & (sw < np.inf)
+                rw = 1.0 / (sw if ok else 1.0)
+                wq[0, j] = p0 * rw if ok else b0
+                wq[1, j] = p1 * rw if ok else b1
+                wq[2, j] = p2 * rw if ok else b2
+                wq[3, j] = z
+                wq[4, j] = sw
+                wd[j] = int((z if z >= 0.0 else 0.0) * DEPTH_MAX + 0.5)  # raster._quantize_depth
+            n = 0
+            for j in range(hi - lo):
+                d = wd[j]
+                if early and not depth_passes(func, d, depth[row, lo + j]):
+                    continue
+                if n != j:
+                    for c in range(5):
+                        wq[c, n] = wq[c, j]
+                sx[n] = lo + j
+                sd[n] = d
+                n += 1
+            if n == 0:
+                continue
+            nan_colors += shade(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, iy, n, sx, wq, srgba, skeep)
+            if direct:
+                for k in range(n):
+                    if not skeep[k]:
+                        continue
+                    ix = np.int64(sx[k])
+                    if depth_write:
+                        depth[row, ix] = sd[k]
+                    if keep565 == 0:
+                        color565[row, ix] = unblended_565(srgba[k, 0], srgba[k, 1], srgba[k, 2], ix, iy, dither)
+                    elif mask565 != 0:
+                        color565[row, ix] = ((np.int64(color565[row, ix]) & keep565)
+                                             | (unblended_565(srgba[k, 0], srgba[k, 1], srgba[k, 2], ix, iy, dither)
+                                                & mask565))
+                continue
+            for k in range(n):
+                sy[k] = iy
+                sf[k] = front
+            store_fragments(target, ops, sx, sy, sd, sf, srgba, skeep, True, 0, n)
+    return nan_colors
