@@ -1,5 +1,7 @@
-"""The fused draw's rasterizer and fragment stores, compiled once for every program of compiled shaders.
+"""The fused draw's vertex projection, rasterizer and fragment stores, compiled once for every program of compiled
+shaders.
 
+``project_vertices`` finishes a program's vertex shader run (fused_template.run_vertices) as the batch path does.
 A program's module (tinygl.pipeline.fused, fused_template.py) compiles only its shaders and a row shader, which shades
 the fragments of one row run that passed the early depth test; ``draw_rows`` does everything else and calls the row
 shader through its address (tinygl.pipeline.fused_calls), with the program's uniforms behind an untyped pointer. Its
@@ -15,6 +17,7 @@ import numpy as np
 from numba import njit, types
 
 from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT, INFO_WIDTH
+from tinygl.pipeline.clip import project_vertex
 from tinygl.pipeline.fixed import DEPTH_MAX
 from tinygl.pipeline.fused_calls import function_at
 from tinygl.pipeline.ops import (OP_DEPTH_FUNC, OP_DEPTH_MASK, OP_DEPTH_TEST, OP_DITHER, OP_STENCIL_TEST,
@@ -29,17 +32,40 @@ _IN_1D = types.Array(types.float64, 1, "C", readonly=True)
 # A program's row shader (fused_template.shade_run): (uniforms pointer, vertex varying table (N, K), the triangle's
 # vertex rows v0, v1, v2, weight planes g, vertex 1/w w0, w1, w2, front facing, window row iy, n fragments, their
 # window x (n,), their weights, z and 1/w (5, n), colour out (n, 4), kept out (n,)) -> how many kept had a NaN colour.
-SHADE_RUN = types.int64(types.voidptr, _IN_2D, types.int64, types.int64, types.int64, types.UniTuple(types.float64, 9),
-                        types.float64, types.float64, types.float64, types.boolean, types.int64, types.int64,
-                        types.int32[::1], _F64_2D, _F64_2D, types.boolean[::1])
+SHADE_RUN = types.int64(types.voidptr, _IN_2D, types.int64, types.int64, types.int64,
+                        types.UniTuple(types.float64, 9), types.float64, types.float64, types.float64, types.boolean,
+                        types.int64, types.int64, types.int32[::1], _F64_2D, _F64_2D, types.boolean[::1])
 # draw_rows: (row shader address, uniforms pointer, win (N, 3), inv_w (N,), varying table (N, K), prims (T, 3),
 # params, offsets, ops, the target's planes as core.targets.kernel_args gives them) -> NaN colour count.
-DRAW_ROWS = types.int64(types.int64, types.voidptr, _IN_2D, _IN_1D, _IN_2D, types.Array(types.int64, 2, "C", readonly=True),
-                        _I64, types.float64[::1], _I64, types.uint16[:, ::1], types.uint8[:, :, ::1], types.uint16[:, ::1],
-                        types.uint8[:, ::1], _I64)
+DRAW_ROWS = types.int64(types.int64, types.voidptr, _IN_2D, _IN_1D, _IN_2D,
+                        types.Array(types.int64, 2, "C", readonly=True), _I64, types.float64[::1], _I64,
+                        types.uint16[:, ::1], types.uint8[:, :, ::1], types.uint16[:, ::1], types.uint8[:, ::1], _I64)
 _shader_at = function_at(SHADE_RUN)
 # draw_rows_at(address)(...): draw_rows called through its address (a program's module calls it so)
 draw_rows_at = function_at(DRAW_ROWS)
+
+
+@njit(cache=True)
+def project_vertices(position, view, max_coord, win, inv_w, inside, valid):
+    """The vertex shader's clip positions (N, 4) tested, rounded to float32 in place and projected for the viewport
+    ``view`` (Viewport.kernel_params()): window xyz (N, 3), 1/w (N,), inside (N,) and valid (N,: every |coordinate|
+    <= max_coord, before rounding). Returns how many vertices are outside some clip plane and how many are invalid."""
+    outside = 0
+    invalid = 0
+    for i in range(position.shape[0]):
+        x, y, z, w = position[i, 0], position[i, 1], position[i, 2], position[i, 3]
+        ok = abs(x) <= max_coord and abs(y) <= max_coord and abs(z) <= max_coord and abs(w) <= max_coord
+        valid[i] = ok
+        if not ok:
+            invalid += 1
+        x, y = np.float64(np.float32(x)), np.float64(np.float32(y))
+        z, w = np.float64(np.float32(z)), np.float64(np.float32(w))
+        position[i, 0], position[i, 1], position[i, 2], position[i, 3] = x, y, z, w
+        win[i, 0], win[i, 1], win[i, 2], inv_w[i], ins = project_vertex(x, y, z, w, view, True)
+        inside[i] = ins
+        if not ins:
+            outside += 1
+    return outside, invalid
 
 
 @njit(cache=True)
@@ -61,7 +87,8 @@ def draw_rows(shader, uniforms, win, inv_w, table, prims, params, offsets, ops, 
     X, Y, live, _ = _tri_setup(tri_win, tri_inv_w, clip, params[4] != 0, params[5] != 0, front_ccw)
     w = max(info[INFO_WIDTH], 1)
     return row_loop(_shader_at(shader), uniforms, X, Y, live, tri_win, tri_inv_w, prims, table, clip, front_ccw,
-                    params[7] != 0, params[8] != 0, offsets[0], offsets[1], (color565, color8, depth, stencil, info), ops,
+                    params[7] != 0, params[8] != 0, offsets[0], offsets[1], (color565, color8, depth, stencil, info),
+                    ops,
                     np.empty(w, np.int32), np.empty(w, np.int32), np.empty(w, np.uint16), np.empty(w, np.bool_),
                     np.empty((w, 4), np.float64), np.empty(w, np.bool_), np.empty((5, w), np.float64),
                     np.empty(w, np.int64))

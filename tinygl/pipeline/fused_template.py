@@ -18,7 +18,7 @@ from tinygl.pipeline.fused_calls import stash, unstash
 from tinygl.pipeline.fused_raster import draw_rows_at
 
 
-@njit(cache=CACHE)
+@njit(cache=CACHE, no_cfunc_wrapper=True)
 def quad_weights(g, w0, w1, w2, x, y):
     """The perspective-correct weights at pixel (x, y) of the triangle with weight planes g and vertex 1/w w0..w2,
     exactly as the rasterizer computes them for a covered pixel (for the quad's helper pixels too)."""
@@ -33,7 +33,7 @@ def quad_weights(g, w0, w1, w2, x, y):
     return b0, b1, b2
 
 
-@njit(cache=CACHE)
+@njit(cache=CACHE, no_cfunc_wrapper=True)
 def run_vertices(table, uarr, position, varyings):
     """The vertex shader over rows of table (N, A) (attributes in declaration order): clip positions (N, 4)
     and the packed varyings (N, K) of the program's layout."""
@@ -47,7 +47,7 @@ def run_vertices(table, uarr, position, varyings):
         store_varyings(varyings, i, out)
 
 
-@njit(cache=CACHE, _nrt=KERNEL_NRT)
+@njit(cache=CACHE, _nrt=KERNEL_NRT, no_cfunc_wrapper=True)
 def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
     """The fragment shader over rows of packed varyings (M, K) and built-ins: colours (M, 4) and discard (M,)."""
     u = fs_uniforms(uarr)
@@ -62,7 +62,7 @@ def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
         discard[m] = kill
 
 
-@njit(cache=CACHE)
+@njit(cache=CACHE, no_cfunc_wrapper=True)
 def draw_triangles(raster, shader, win, inv_w, table, prims, params, offsets, ops, color565, color8, depth, stencil,
                    info, uarr):
     """One draw's (clipped) triangles, from the vertex table to the stored pixels: fused_raster.draw_rows, compiled
@@ -73,7 +73,7 @@ def draw_triangles(raster, shader, win, inv_w, table, prims, params, offsets, op
 
 
 # KERNEL_NRT (header): False for a textured fragment shader, whose per-fragment values hold arrays
-@njit(cache=CACHE, _nrt=KERNEL_NRT)
+@njit(cache=CACHE, _nrt=KERNEL_NRT, no_cfunc_wrapper=True)
 def shade_run(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, iy, n, xs, wq, rgba, keep):
     """The fragment shader over the n fragments of one row run of a triangle (fused_raster.SHADE_RUN): window x
     xs[k], weights, z and 1/w wq[:, k], interpolated from the rows v0, v1, v2 of the varying table; colours into
