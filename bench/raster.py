@@ -12,6 +12,11 @@ the process (``tinygl_cpu_ms``, steadier on a shared machine). ``ratio`` is comp
 ``ratio_batch`` batch tinygl / llvmpipe. ``stages`` are the compiled run's median ms per pipeline stage
 (DrawContext.stage_times); "api" is the rest of the frame (state, buffer upload, clear, uniforms).
 
+``--compile`` instead measures what a program's first frame costs to compile: in a new process with a temporary numba
+cache, every case's first frame is drawn once (compiling the kernels every program shares), then the cache entries
+of the programs (the generated modules and the shader functions) are deleted and each case's first frame is drawn
+again in a new process: its CPU seconds, and the CPU seconds of each top-level numba compilation in it.
+
 ``--model`` instead sweeps the culled lit sphere (subdivision levels MODEL_LEVELS on the panel sizes
 MODEL_SIZES, 16x16 to 480x320) and fits ms = fixed + per_triangle * triangles + per_fragment * fragments
 (least squares over the fastest frame of each point) for tinygl (compiled Gouraud) and llvmpipe, with each
@@ -23,7 +28,9 @@ import argparse
 import json
 import os
 import statistics
+import subprocess
 import sys
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from time import perf_counter, process_time
@@ -170,15 +177,75 @@ def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
              "loadavg_1min": round(os.getloadavg()[0], 2)} for renderer, points in rows.items() if points]
 
 
+# cache entries of a program's own code: the generated modules and the modules defining the cases' shader functions
+PROGRAM_CACHE_PREFIXES = ("tinygl_fused_", "book_compiled.", "compiled_scenes.", "compiled_textures.",
+                          "texture_cases.", "textures.")
+
+
+def first_frame(name: str) -> dict:
+    """Draw one compiled-form frame of case ``name`` in this process: its CPU seconds and those of each top-level
+    numba compilation in it (process CPU time, nested compilations included in their caller's)."""
+    from numba.core import event
+    depth, compiles = [0], {}
+
+    class Compiles(event.Listener):
+        def on_start(self, ev):
+            depth[0] += 1
+            if depth[0] == 1:
+                compiles["_t0"] = process_time()
+
+        def on_end(self, ev):
+            depth[0] -= 1
+            if depth[0] == 0:
+                fn = getattr(getattr((ev.data or {}).get("dispatcher"), "py_func", None), "__qualname__", "?")
+                compiles[fn] = compiles.get(fn, 0.0) + process_time() - compiles.pop("_t0")
+
+    scene = C.compiled_twin(CASES[name][0](0.0))
+    with event.install_listener("numba:compile", Compiles()):
+        cpu = process_time()
+        S.TinyglRenderer().render(scene)
+        cpu = process_time() - cpu
+    return {"compile_case": name, "first_frame_cpu_s": round(cpu, 2),
+            "compiles_cpu_s": {k: round(v, 2) for k, v in sorted(compiles.items(), key=lambda kv: -kv[1])},
+            "loadavg_1min": round(os.getloadavg()[0], 2)}
+
+
+def compile_times(names: list[str]) -> list[dict]:
+    """--compile: each case's first frame in a new process whose numba cache holds the shared kernels only."""
+    results = []
+    with tempfile.TemporaryDirectory(prefix="tinygl-compile-") as cache:
+        env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        child = [sys.executable, __file__, "--first-frame"]
+        subprocess.run([*child, *names], env=env, check=True, stdout=subprocess.DEVNULL)   # the shared kernels
+        for name in names:
+            for root, _, files in os.walk(cache):
+                for f in files:
+                    if f.startswith(PROGRAM_CACHE_PREFIXES):
+                        os.remove(os.path.join(root, f))
+            out = subprocess.run([*child, name], env=env, check=True, capture_output=True, text=True).stdout
+            results.append(json.loads(out.strip().splitlines()[-1]))
+    return results
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--frames", type=int, default=30, help="timed frames per case (after warm-up)")
     parser.add_argument("--case", action="append", choices=[*CASES, *OWN_LOOP_CASES],
                         help="run only this case (repeatable)")
     parser.add_argument("--model", action="store_true", help="fit ms per frame / triangle / fragment from a sweep")
+    parser.add_argument("--compile", action="store_true", help="CPU seconds of each case's program's first compile")
+    parser.add_argument("--first-frame", nargs="+", metavar="CASE", help=argparse.SUPPRESS)   # --compile's child
     parser.add_argument("--llvmpipe-threads", type=int, default=None,
                         help="LP_NUM_THREADS for llvmpipe (default: Mesa's, one per core); 0 = rasterize in the caller")
     args = parser.parse_args(argv)
+    if args.first_frame:
+        for name in args.first_frame:
+            print(json.dumps(first_frame(name)), flush=True)
+        return
+    if args.compile:
+        for line in compile_times(args.case or list(CASES)):
+            print(json.dumps(line), flush=True)
+        return
     if args.llvmpipe_threads is not None:
         os.environ["LP_NUM_THREADS"] = str(args.llvmpipe_threads)  # read when the context is created
     reason = llvmpipe.unavailable_reason()
