@@ -30,17 +30,20 @@ _I64 = types.int64[::1]
 _IN_2D = types.Array(types.float64, 2, "C", readonly=True)
 _IN_1D = types.Array(types.float64, 1, "C", readonly=True)
 # A program's row shader (fused_template.shade_run): (uniforms pointer, vertex varying table (N, K), the triangle's
-# vertex rows v0, v1, v2, weight planes g, vertex 1/w w0, w1, w2, front facing, window row iy, n fragments, their
-# window x (n,), their weights, z and 1/w (5, n), colour out (n, 4), kept out (n,)) -> how many kept had a NaN colour.
+# vertex rows v0, v1, v2, weight planes g, vertex 1/w w0, w1, w2, front facing, n fragments, their window x and y
+# (n,), their weights, z and 1/w (5, n), colour out (n, 4), kept out (n,)) -> how many kept had a NaN colour.
 SHADE_RUN = types.int64(types.voidptr, _IN_2D, types.int64, types.int64, types.int64,
                         types.UniTuple(types.float64, 9), types.float64, types.float64, types.float64, types.boolean,
-                        types.int64, types.int64, types.int32[::1], _F64_2D, _F64_2D, types.boolean[::1])
+                        types.int64, types.int32[::1], types.int32[::1], _F64_2D, _F64_2D, types.boolean[::1])
 # draw_rows: (row shader address, uniforms pointer, win (N, 3), inv_w (N,), varying table (N, K), prims (T, 3),
 # params, offsets, ops, the target's planes as core.targets.kernel_args gives them) -> NaN colour count.
 DRAW_ROWS = types.int64(types.int64, types.voidptr, _IN_2D, _IN_1D, _IN_2D,
                         types.Array(types.int64, 2, "C", readonly=True), _I64, types.float64[::1], _I64,
                         types.uint16[:, ::1], types.uint8[:, :, ::1], types.uint16[:, ::1], types.uint8[:, ::1], _I64)
 _shader_at = function_at(SHADE_RUN)
+# Fragments row_loop gathers before it shades them, at least a target row: one row shader call for several rows
+# of a small triangle, the scratch rows small enough to stay in the L1 cache.
+SPAN = 256
 # draw_rows_at(address)(...): draw_rows called through its address (a program's module calls it so)
 draw_rows_at = function_at(DRAW_ROWS)
 
@@ -85,7 +88,7 @@ def draw_rows(shader, uniforms, win, inv_w, table, prims, params, offsets, ops, 
     clip = params[0:4]
     front_ccw = params[6] != 0
     X, Y, live, _ = _tri_setup(tri_win, tri_inv_w, clip, params[4] != 0, params[5] != 0, front_ccw)
-    w = max(info[INFO_WIDTH], 1)
+    w = max(info[INFO_WIDTH], SPAN)
     return row_loop(_shader_at(shader), uniforms, X, Y, live, tri_win, tri_inv_w, prims, table, clip, front_ccw,
                     params[7] != 0, params[8] != 0, offsets[0], offsets[1], (color565, color8, depth, stencil, info),
                     ops,
@@ -100,20 +103,17 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
     """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),
     IW (T, 3); prims (T, 3) rows of the vertex varying table); returns how many kept fragments had a NaN colour.
 
-    Each row's covered run is computed over scratch rows one target row long: wq (5, W) and wd (W,) get its pixels'
-    weights, z, 1/w and 16-bit depths; the fragments passing the early depth test are moved to the front of wq, with
-    their x in sx and depth in sd; ``shade`` (the program's row shader) colours them into srgba, skeep; then they are
-    stored, in order. The pixels of a run are distinct, so none of them can see another's store.
+    Each row's covered run is computed into scratch rows (at least one target row long): wq (5, S) and wd (S,) get
+    its pixels' weights, z, 1/w and 16-bit depths; the fragments passing the early depth test are kept at the front
+    of wq, with their window x, y in sx, sy and depth in sd. A triangle's fragments gather there, row after row,
+    until the triangle ends or the next run might not fit; then ``shade`` (the program's row shader) colours them
+    into srgba, skeep and they are stored, in order (flush). A triangle's pixels are distinct, so none of them can
+    see another's store, and the next triangle is tested against a depth buffer holding this one's.
 
     Early depth: with the depth test on and the stencil test off, a fragment failing the depth test against
     the real depth buffer is not shaded. That is exact with or without discard: nothing between this test and
     its store changes the buffer, and a failing fragment changes nothing else.
-
-    Direct stores (ops.direct_565: a 565 panel, no stencil, no blending): all store_fragments would do after
-    the early depth test is the depth write and the colour store, so the loop does them itself, with
-    store_fragments' own helpers.
     """
-    color565 = target[0]
     depth = target[2]
     info = target[4]
     height = info[INFO_HEIGHT]
@@ -121,10 +121,7 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
     early = ops[OP_DEPTH_TEST] != 0 and ops[OP_STENCIL_TEST] == 0
     func = ops[OP_DEPTH_FUNC]
     direct = direct_565(info, ops)
-    depth_write = ops[OP_DEPTH_TEST] != 0 and ops[OP_DEPTH_MASK] != 0
-    dither = ops[OP_DITHER] != 0
-    mask565 = color_mask_565(ops)
-    keep565 = 0xFFFF & ~mask565
+    size = wd.shape[0]
     nan_colors = 0
     for t in range(X.shape[0]):
         if not live[t]:
@@ -133,16 +130,22 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
             X, Y, win, IW, t, clip, front_ccw, lower, offset_on, factor, units)
         v0, v1, v2 = prims[t, 0], prims[t, 1], prims[t, 2]
         g0, g3, g6 = g[0], g[3], g[6]
+        n = 0
         for iy in range(iy0, iy1):
             lo, hi = _row_run(iy, *edges)
             if lo >= hi:
                 continue
+            if n + (hi - lo) > size:
+                nan_colors += flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, n, target, ops, direct,
+                                    sx, sy, sd, sf, srgba, skeep, wq)
+                n = 0
             r0 = g[1] * iy + g[2]
             r1 = g[4] * iy + g[5]
             r2 = g[7] * iy + g[8]
             row = height - 1 - iy if flip else iy
-            # The run's weights and depths first, with raster._tri_fragment's arithmetic in a loop without
-            # branches (selects only), which the compiler vectorises; then the early depth test.
+            # The run's weights and depths first (after the n fragments kept so far), with raster._tri_fragment's
+            # arithmetic in a loop without branches (selects only), which the compiler vectorises; then the early
+            # depth test.
             for j in range(hi - lo):
                 fx = float(lo + j)
                 b0 = g0 * fx + r0
@@ -156,42 +159,64 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
                 sw = p0 + p1 + p2
                 ok = (sw > 0.0) & (sw < np.inf)
                 rw = 1.0 / (sw if ok else 1.0)
-                wq[0, j] = p0 * rw if ok else b0
-                wq[1, j] = p1 * rw if ok else b1
-                wq[2, j] = p2 * rw if ok else b2
-                wq[3, j] = z
-                wq[4, j] = sw
-                wd[j] = int((z if z >= 0.0 else 0.0) * DEPTH_MAX + 0.5)  # raster._quantize_depth
-            n = 0
+                m = n + j
+                wq[0, m] = p0 * rw if ok else b0
+                wq[1, m] = p1 * rw if ok else b1
+                wq[2, m] = p2 * rw if ok else b2
+                wq[3, m] = z
+                wq[4, m] = sw
+                wd[m] = int((z if z >= 0.0 else 0.0) * DEPTH_MAX + 0.5)  # raster._quantize_depth
+            first = n
             for j in range(hi - lo):
-                d = wd[j]
+                d = wd[first + j]
                 if early and not depth_passes(func, d, depth[row, lo + j]):
                     continue
-                if n != j:
+                if n != first + j:
                     for c in range(5):
-                        wq[c, n] = wq[c, j]
+                        wq[c, n] = wq[c, first + j]
                 sx[n] = lo + j
+                sy[n] = iy
                 sd[n] = d
                 n += 1
-            if n == 0:
-                continue
-            nan_colors += shade(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, iy, n, sx, wq, srgba, skeep)
-            if direct:
-                for k in range(n):
-                    if not skeep[k]:
-                        continue
-                    ix = np.int64(sx[k])
-                    if depth_write:
-                        depth[row, ix] = sd[k]
-                    if keep565 == 0:
-                        color565[row, ix] = unblended_565(srgba[k, 0], srgba[k, 1], srgba[k, 2], ix, iy, dither)
-                    elif mask565 != 0:
-                        color565[row, ix] = ((np.int64(color565[row, ix]) & keep565)
-                                             | (unblended_565(srgba[k, 0], srgba[k, 1], srgba[k, 2], ix, iy, dither)
-                                                & mask565))
-                continue
-            for k in range(n):
-                sy[k] = iy
-                sf[k] = front
-            store_fragments(target, ops, sx, sy, sd, sf, srgba, skeep, True, 0, n)
+        if n:
+            nan_colors += flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, n, target, ops, direct,
+                                sx, sy, sd, sf, srgba, skeep, wq)
+    return nan_colors
+
+
+@njit(cache=True)
+def flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, n, target, ops, direct, sx, sy, sd, sf, srgba,
+          skeep, wq):
+    """Shade the n gathered fragments of one triangle (row_loop) and store them in order; their NaN colour count.
+
+    Direct stores (ops.direct_565: a 565 panel, no stencil, no blending): all store_fragments would do after
+    the early depth test is the depth write and the colour store, so they are done here, with store_fragments'
+    own helpers."""
+    nan_colors = shade(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, n, sx, sy, wq, srgba, skeep)
+    if not direct:
+        for k in range(n):
+            sf[k] = front
+        store_fragments(target, ops, sx, sy, sd, sf, srgba, skeep, True, 0, n)
+        return nan_colors
+    color565 = target[0]
+    depth = target[2]
+    info = target[4]
+    height = info[INFO_HEIGHT]
+    flip = info[INFO_FLIP_Y] != 0
+    depth_write = ops[OP_DEPTH_TEST] != 0 and ops[OP_DEPTH_MASK] != 0
+    dither = ops[OP_DITHER] != 0
+    mask565 = color_mask_565(ops)
+    keep565 = 0xFFFF & ~mask565
+    for k in range(n):
+        if not skeep[k]:
+            continue
+        ix, iy = np.int64(sx[k]), np.int64(sy[k])
+        row = height - 1 - iy if flip else iy
+        if depth_write:
+            depth[row, ix] = sd[k]
+        if keep565 == 0:
+            color565[row, ix] = unblended_565(srgba[k, 0], srgba[k, 1], srgba[k, 2], ix, iy, dither)
+        elif mask565 != 0:
+            color565[row, ix] = ((np.int64(color565[row, ix]) & keep565)
+                                 | (unblended_565(srgba[k, 0], srgba[k, 1], srgba[k, 2], ix, iy, dither) & mask565))
     return nan_colors

@@ -74,14 +74,14 @@ def draw_triangles(raster, shader, win, inv_w, table, prims, params, offsets, op
 
 # KERNEL_NRT (header): False for a textured fragment shader, whose per-fragment values hold arrays
 @njit(cache=CACHE, _nrt=KERNEL_NRT, no_cfunc_wrapper=True)
-def shade_run(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, iy, n, xs, wq, rgba, keep):
-    """The fragment shader over the n fragments of one row run of a triangle (fused_raster.SHADE_RUN): window x
-    xs[k], weights, z and 1/w wq[:, k], interpolated from the rows v0, v1, v2 of the varying table; colours into
-    rgba (n, 4), keep[k] False where discarded. Returns how many kept fragments had a NaN colour."""
+def shade_run(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, n, xs, ys, wq, rgba, keep):
+    """The fragment shader over n fragments of one triangle (fused_raster.SHADE_RUN): window x, y xs[k], ys[k],
+    weights, z and 1/w wq[:, k], interpolated from the rows v0, v1, v2 of the varying table; colours into rgba
+    (n, 4), keep[k] False where discarded. Returns how many kept fragments had a NaN colour."""
     u = fs_uniforms(unstash(uniforms, UARR))
     nan_colors = 0
     for k in range(n):
-        ix = np.int64(xs[k])
+        ix, iy = np.int64(xs[k]), np.int64(ys[k])
         q0, q1, q2, z, sw = wq[0, k], wq[1, k], wq[2, k], wq[3, k], wq[4, k]
         v = fs_varyings_tri(table, v0, v1, v2, q0, q1, q2)
         b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)

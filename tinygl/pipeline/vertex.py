@@ -230,7 +230,7 @@ def _attribute_table(attributes: dict[str, np.ndarray], declared: dict[str, str]
 def _compiled_vertices(module: Any, table: np.ndarray, uarr: np.ndarray | tuple, width: int,
                        viewport: Viewport) -> Vertices:
     """The compiled vertex stage (vertex_template.vertex_stage) over the rows of ``table``: positions rounded to
-    float32 and projected for ``viewport`` in the same loop."""
+    float32 and projected for ``viewport`` (fused_raster.project_vertices)."""
     n = table.shape[0]
     position, varyings = np.empty((n, 4)), np.empty((n, width))
     win, inv_w = np.empty((n, 3)), np.empty(n)
