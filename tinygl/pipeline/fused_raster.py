@@ -94,18 +94,19 @@ def draw_rows(shader, uniforms, win, inv_w, table, prims, params, offsets, ops, 
                     ops,
                     np.empty(w, np.int32), np.empty(w, np.int32), np.empty(w, np.uint16), np.empty(w, np.bool_),
                     np.empty((w, 4), np.float64), np.empty(w, np.bool_), np.empty((5, w), np.float64),
-                    np.empty(w, np.int64))
+                    np.empty((5, w), np.float64), np.empty(w, np.int64))
 
 
 @njit(cache=True)
 def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw, lower, offset_on, factor, units,
-             target, ops, sx, sy, sd, sf, srgba, skeep, wq, wd):
+             target, ops, sx, sy, sd, sf, srgba, skeep, wq, wr, wd):
     """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),
     IW (T, 3); prims (T, 3) rows of the vertex varying table); returns how many kept fragments had a NaN colour.
 
-    Each row's covered run is computed into scratch rows (at least one target row long): wq (5, S) and wd (S,) get
-    its pixels' weights, z, 1/w and 16-bit depths; the fragments passing the early depth test are kept at the front
-    of wq, with their window x, y in sx, sy and depth in sd. A triangle's fragments gather there, row after row,
+    Each row's covered run is computed into scratch rows (at least one target row long): wr (5, S) and wd (S,) get
+    its pixels' weights, z, 1/w and 16-bit depths (from index 0: at an offset the loop was not vectorised); the
+    fragments passing the early depth test are appended to wq (5, S), with their window x, y in sx, sy and depth in
+    sd. A triangle's fragments gather there, row after row,
     until the triangle ends or the next run might not fit; then ``shade`` (the program's row shader) colours them
     into srgba, skeep and they are stored, in order (flush). A triangle's pixels are distinct, so none of them can
     see another's store, and the next triangle is tested against a depth buffer holding this one's.
@@ -143,9 +144,9 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
             r1 = g[4] * iy + g[5]
             r2 = g[7] * iy + g[8]
             row = height - 1 - iy if flip else iy
-            # The run's weights and depths first (after the n fragments kept so far), with raster._tri_fragment's
+            # The run's weights and depths first, into the row scratch wr, wd, with raster._tri_fragment's
             # arithmetic in a loop without branches (selects only), which the compiler vectorises; then the early
-            # depth test.
+            # depth test, which appends the passing fragments to the triangle's gathered ones in wq.
             for j in range(hi - lo):
                 fx = float(lo + j)
                 b0 = g0 * fx + r0
@@ -159,21 +160,18 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
                 sw = p0 + p1 + p2
                 ok = (sw > 0.0) & (sw < np.inf)
                 rw = 1.0 / (sw if ok else 1.0)
-                m = n + j
-                wq[0, m] = p0 * rw if ok else b0
-                wq[1, m] = p1 * rw if ok else b1
-                wq[2, m] = p2 * rw if ok else b2
-                wq[3, m] = z
-                wq[4, m] = sw
-                wd[m] = int((z if z >= 0.0 else 0.0) * DEPTH_MAX + 0.5)  # raster._quantize_depth
-            first = n
+                wr[0, j] = p0 * rw if ok else b0
+                wr[1, j] = p1 * rw if ok else b1
+                wr[2, j] = p2 * rw if ok else b2
+                wr[3, j] = z
+                wr[4, j] = sw
+                wd[j] = int((z if z >= 0.0 else 0.0) * DEPTH_MAX + 0.5)  # raster._quantize_depth
             for j in range(hi - lo):
-                d = wd[first + j]
+                d = wd[j]
                 if early and not depth_passes(func, d, depth[row, lo + j]):
                     continue
-                if n != first + j:
-                    for c in range(5):
-                        wq[c, n] = wq[c, first + j]
+                for c in range(5):
+                    wq[c, n] = wr[c, j]
                 sx[n] = lo + j
                 sy[n] = iy
                 sd[n] = d
