@@ -30,6 +30,7 @@ def _locked(path: str) -> Iterator[None]:
             fcntl.flock(f.fileno(), fcntl.LOCK_EX)
         else:
             import msvcrt
+            f.seek(0)  # the same byte the unlock below releases
             msvcrt.locking(f.fileno(), msvcrt.LK_LOCK, 1)
         try:
             yield
