@@ -2,9 +2,10 @@
 shaders.
 
 ``project_vertices`` finishes a program's vertex shader run (fused_template.run_vertices) as the batch path does.
-A program's module (tinygl.pipeline.fused, fused_template.py) compiles only its shaders and a row shader, which shades
-the fragments of one row run that passed the early depth test; ``draw_rows`` does everything else and calls the row
-shader through its address (tinygl.pipeline.fused_calls), with the program's uniforms behind an untyped pointer. Its
+A program's module (tinygl.pipeline.fused, fused_template.py) compiles only its shaders and its fragment loop over a
+triangle's gathered row runs (early depth test, shading, the direct store into the panel); ``draw_rows`` does
+everything else (set-up, row runs, each pixel's weights and depth, the stores of blending and stencil) and calls the
+fragment loop through its address (tinygl.pipeline.fused_calls), with the program's uniforms behind an untyped pointer. Its
 own signature is fixed (DRAW_ROWS), so numba caches one machine code for all programs: a program used to compile this
 code, and optimize it again as part of its kernel, in each of its modules.
 
@@ -21,7 +22,7 @@ from tinygl.pipeline.clip import project_vertex
 from tinygl.pipeline.fixed import DEPTH_MAX
 from tinygl.pipeline.fused_calls import function_at
 from tinygl.pipeline.ops import (OP_DEPTH_FUNC, OP_DEPTH_MASK, OP_DEPTH_TEST, OP_DITHER, OP_STENCIL_TEST,
-                                 color_mask_565, direct_565, store_fragments, unblended_565)
+                                 color_mask_565, direct_565, store_fragments)
 from tinygl.pipeline.raster import _row_run, _tri_prelude, _tri_setup, depth_passes
 
 _F64_2D = types.float64[:, ::1]
@@ -29,20 +30,23 @@ _I64 = types.int64[::1]
 # Inputs are read-only: a writable array converts to one where the row shader and draw_rows are called.
 _IN_2D = types.Array(types.float64, 2, "C", readonly=True)
 _IN_1D = types.Array(types.float64, 1, "C", readonly=True)
-# A program's row shader (fused_template.shade_run): (uniforms pointer, vertex varying table (N, K), the triangle's
-# vertex rows v0, v1, v2, weight planes g, vertex 1/w w0, w1, w2, front facing, n fragments, their window x and y
-# (n,), their weights, z and 1/w (5, n), colour out (n, 4), kept out (n,)) -> how many kept had a NaN colour.
-SHADE_RUN = types.int64(types.voidptr, _IN_2D, types.int64, types.int64, types.int64,
-                        types.UniTuple(types.float64, 9), types.float64, types.float64, types.float64, types.boolean,
-                        types.int64, types.int32[::1], types.int32[::1], _F64_2D, _F64_2D, types.boolean[::1])
+# A program's fragment loop (fused_template.shade_run): (uniforms pointer, vertex varying table (N, K), the
+# triangle's vertex rows v0, v1, v2, weight planes g, vertex 1/w w0, w1, w2, front facing, its row runs (R, 4) and
+# how many, their weights, z and 1/w (5, S) and depths (S,), the depth and RGB565 planes, row_loop's ctl, gathered
+# x, y, depth and colour out) -> (kept fragments with a NaN colour, fragments gathered for ops.store_fragments).
+SHADE_RUN = types.UniTuple(types.int64, 2)(
+    types.voidptr, _IN_2D, types.int64, types.int64, types.int64, types.UniTuple(types.float64, 9), types.float64,
+    types.float64, types.float64, types.boolean, types.int64[:, ::1], types.int64, _F64_2D, _I64, types.uint16[:, ::1],
+    types.uint16[:, ::1], types.UniTuple(types.int64, 8), types.int32[::1], types.int32[::1], types.uint16[::1],
+    _F64_2D)
 # draw_rows: (row shader address, uniforms pointer, win (N, 3), inv_w (N,), varying table (N, K), prims (T, 3),
 # params, offsets, ops, the target's planes as core.targets.kernel_args gives them) -> NaN colour count.
 DRAW_ROWS = types.int64(types.int64, types.voidptr, _IN_2D, _IN_1D, _IN_2D,
                         types.Array(types.int64, 2, "C", readonly=True), _I64, types.float64[::1], _I64,
                         types.uint16[:, ::1], types.uint8[:, :, ::1], types.uint16[:, ::1], types.uint8[:, ::1], _I64)
 _shader_at = function_at(SHADE_RUN)
-# Fragments row_loop gathers before it shades them, at least a target row: one row shader call for several rows
-# of a small triangle, the scratch rows small enough to stay in the L1 cache.
+# Pixels row_loop gathers before the fragment loop takes them, at least a target row: one call for several rows of
+# a small triangle, the scratch rows small enough to stay in the L1 cache.
 SPAN = 256
 # draw_rows_at(address)(...): draw_rows called through its address (a program's module calls it so)
 draw_rows_at = function_at(DRAW_ROWS)
@@ -91,37 +95,40 @@ def draw_rows(shader, uniforms, win, inv_w, table, prims, params, offsets, ops, 
     w = max(info[INFO_WIDTH], SPAN)
     return row_loop(_shader_at(shader), uniforms, X, Y, live, tri_win, tri_inv_w, prims, table, clip, front_ccw,
                     params[7] != 0, params[8] != 0, offsets[0], offsets[1], (color565, color8, depth, stencil, info),
-                    ops,
+                    ops, np.empty((w, 4), np.int64), np.empty((5, w), np.float64), np.empty(w, np.int64),
                     np.empty(w, np.int32), np.empty(w, np.int32), np.empty(w, np.uint16), np.empty(w, np.bool_),
-                    np.empty((w, 4), np.float64), np.empty(w, np.bool_), np.empty((5, w), np.float64),
-                    np.empty((5, w), np.float64), np.empty(w, np.int64))
+                    np.empty((w, 4), np.float64))
 
 
-@njit(cache=True)
+# row_loop and flush count no references (they allocate nothing, and every array they touch is draw_rows'): with
+# the program's fragment loop an opaque call between, numba could not drop the increments and decrements of each
+# array argument around it, about 40 atomic operations per triangle (most of the lit sphere's lost time).
+@njit(cache=True, _nrt=False)
 def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw, lower, offset_on, factor, units,
-             target, ops, sx, sy, sd, sf, srgba, skeep, wq, wr, wd):
+             target, ops, runs, wr, wd, sx, sy, sd, sf, srgba):
     """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),
     IW (T, 3); prims (T, 3) rows of the vertex varying table); returns how many kept fragments had a NaN colour.
 
-    Each row's covered run is computed into scratch rows (at least one target row long): wr (5, S) and wd (S,) get
-    its pixels' weights, z, 1/w and 16-bit depths (from index 0: at an offset the loop was not vectorised); the
-    fragments passing the early depth test are appended to wq (5, S), with their window x, y in sx, sy and depth in
-    sd. A triangle's fragments gather there, row after row,
-    until the triangle ends or the next run might not fit; then ``shade`` (the program's row shader) colours them
-    into srgba, skeep and they are stored, in order (flush). A triangle's pixels are distinct, so none of them can
-    see another's store, and the next triangle is tested against a depth buffer holding this one's.
+    A triangle's covered row runs are gathered, row after row, until the triangle ends or the next run might not
+    fit the scratch (at least a target row): each run's pixels' weights, z, 1/w (wr (5, S)) and 16-bit depths
+    (wd (S,)) are computed here, in a loop without branches that the compiler vectorises, and the run noted in
+    ``runs`` (row, first pixel, pixels, first scratch column). Then ``shade``, the program's fragment loop,
+    takes them: early depth test, shading, and the store into the panel (ops.direct_565: a 565 panel, no
+    stencil, no blending), or else the kept fragments back in sx, sy, sd, srgba for ops.store_fragments, in
+    order. A triangle's pixels are distinct, so none of them can see another's store, and the next triangle is
+    tested against a depth buffer holding this one's.
 
     Early depth: with the depth test on and the stencil test off, a fragment failing the depth test against
     the real depth buffer is not shaded. That is exact with or without discard: nothing between this test and
     its store changes the buffer, and a failing fragment changes nothing else.
     """
+    color565 = target[0]
     depth = target[2]
     info = target[4]
-    height = info[INFO_HEIGHT]
-    flip = info[INFO_FLIP_Y] != 0
-    early = ops[OP_DEPTH_TEST] != 0 and ops[OP_STENCIL_TEST] == 0
-    func = ops[OP_DEPTH_FUNC]
-    direct = direct_565(info, ops)
+    ctl = (np.int64(ops[OP_DEPTH_TEST] != 0 and ops[OP_STENCIL_TEST] == 0), ops[OP_DEPTH_FUNC],
+           np.int64(direct_565(info, ops)), np.int64(ops[OP_DEPTH_TEST] != 0 and ops[OP_DEPTH_MASK] != 0),
+           np.int64(ops[OP_DITHER] != 0), np.int64(color_mask_565(ops)), info[INFO_HEIGHT],
+           np.int64(info[INFO_FLIP_Y] != 0))
     size = wd.shape[0]
     nan_colors = 0
     for t in range(X.shape[0]):
@@ -132,21 +139,22 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
         v0, v1, v2 = prims[t, 0], prims[t, 1], prims[t, 2]
         g0, g3, g6 = g[0], g[3], g[6]
         n = 0
+        count = 0
         for iy in range(iy0, iy1):
             lo, hi = _row_run(iy, *edges)
             if lo >= hi:
                 continue
             if n + (hi - lo) > size:
-                nan_colors += flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, n, target, ops, direct,
-                                    sx, sy, sd, sf, srgba, skeep, wq)
+                nan_colors += flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr, wd,
+                                    target, ops, ctl, sx, sy, sd, sf, srgba)
                 n = 0
+                count = 0
             r0 = g[1] * iy + g[2]
             r1 = g[4] * iy + g[5]
             r2 = g[7] * iy + g[8]
-            row = height - 1 - iy if flip else iy
-            # The run's weights and depths first, into the row scratch wr, wd, with raster._tri_fragment's
-            # arithmetic in a loop without branches (selects only), which the compiler vectorises; then the early
-            # depth test, which appends the passing fragments to the triangle's gathered ones in wq.
+            # raster._tri_fragment's arithmetic in a loop without branches (selects only), which the compiler
+            # vectorises; the columns are unsigned (no negative-index wrap-around per pixel, which stops that).
+            base = np.uint64(n)
             for j in range(hi - lo):
                 fx = float(lo + j)
                 b0 = g0 * fx + r0
@@ -160,61 +168,34 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
                 sw = p0 + p1 + p2
                 ok = (sw > 0.0) & (sw < np.inf)
                 rw = 1.0 / (sw if ok else 1.0)
-                wr[0, j] = p0 * rw if ok else b0
-                wr[1, j] = p1 * rw if ok else b1
-                wr[2, j] = p2 * rw if ok else b2
-                wr[3, j] = z
-                wr[4, j] = sw
-                wd[j] = int((z if z >= 0.0 else 0.0) * DEPTH_MAX + 0.5)  # raster._quantize_depth
-            for j in range(hi - lo):
-                d = wd[j]
-                if early and not depth_passes(func, d, depth[row, lo + j]):
-                    continue
-                for c in range(5):
-                    wq[c, n] = wr[c, j]
-                sx[n] = lo + j
-                sy[n] = iy
-                sd[n] = d
-                n += 1
-        if n:
-            nan_colors += flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, n, target, ops, direct,
-                                sx, sy, sd, sf, srgba, skeep, wq)
+                k = base + np.uint64(j)
+                wr[0, k] = p0 * rw if ok else b0
+                wr[1, k] = p1 * rw if ok else b1
+                wr[2, k] = p2 * rw if ok else b2
+                wr[3, k] = z
+                wr[4, k] = sw
+                wd[k] = int((z if z >= 0.0 else 0.0) * DEPTH_MAX + 0.5)  # raster._quantize_depth
+            runs[count, 0] = iy
+            runs[count, 1] = lo
+            runs[count, 2] = hi - lo
+            runs[count, 3] = n
+            count += 1
+            n += hi - lo
+        if count:
+            nan_colors += flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr, wd,
+                                target, ops, ctl, sx, sy, sd, sf, srgba)
     return nan_colors
 
 
-@njit(cache=True)
-def flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, n, target, ops, direct, sx, sy, sd, sf, srgba,
-          skeep, wq):
-    """Shade the n gathered fragments of one triangle (row_loop) and store them in order; their NaN colour count.
-
-    Direct stores (ops.direct_565: a 565 panel, no stencil, no blending): all store_fragments would do after
-    the early depth test is the depth write and the colour store, so they are done here, with store_fragments'
-    own helpers."""
-    nan_colors = shade(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, n, sx, sy, wq, srgba, skeep)
-    if not direct:
+@njit(cache=True, _nrt=False)
+def flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr, wd, target, ops, ctl, sx, sy, sd,
+          sf, srgba):
+    """The program's fragment loop over the gathered runs of one triangle (row_loop), then ops.store_fragments for
+    the fragments it handed back (none when it stored them itself); their NaN colour count."""
+    nan_colors, n = shade(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr, wd, target[2],
+                          target[0], ctl, sx, sy, sd, srgba)
+    if n:
         for k in range(n):
             sf[k] = front
-        store_fragments(target, ops, sx, sy, sd, sf, srgba, skeep, True, 0, n)
-        return nan_colors
-    color565 = target[0]
-    depth = target[2]
-    info = target[4]
-    height = info[INFO_HEIGHT]
-    flip = info[INFO_FLIP_Y] != 0
-    depth_write = ops[OP_DEPTH_TEST] != 0 and ops[OP_DEPTH_MASK] != 0
-    dither = ops[OP_DITHER] != 0
-    mask565 = color_mask_565(ops)
-    keep565 = 0xFFFF & ~mask565
-    for k in range(n):
-        if not skeep[k]:
-            continue
-        ix, iy = np.int64(sx[k]), np.int64(sy[k])
-        row = height - 1 - iy if flip else iy
-        if depth_write:
-            depth[row, ix] = sd[k]
-        if keep565 == 0:
-            color565[row, ix] = unblended_565(srgba[k, 0], srgba[k, 1], srgba[k, 2], ix, iy, dither)
-        elif mask565 != 0:
-            color565[row, ix] = ((np.int64(color565[row, ix]) & keep565)
-                                 | (unblended_565(srgba[k, 0], srgba[k, 1], srgba[k, 2], ix, iy, dither) & mask565))
+        store_fragments(target, ops, sx, sy, sd, sf, srgba, sf, False, 0, n)
     return nan_colors

@@ -16,6 +16,8 @@ from numba import njit
 
 from tinygl.pipeline.fused_calls import stash, unstash
 from tinygl.pipeline.fused_raster import draw_rows_at
+from tinygl.pipeline.ops import unblended_565
+from tinygl.pipeline.raster import depth_passes
 
 
 @njit(cache=CACHE, no_cfunc_wrapper=True)
@@ -74,25 +76,52 @@ def draw_triangles(raster, shader, win, inv_w, table, prims, params, offsets, op
 
 # KERNEL_NRT (header): False for a textured fragment shader, whose per-fragment values hold arrays
 @njit(cache=CACHE, _nrt=KERNEL_NRT, no_cfunc_wrapper=True)
-def shade_run(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, n, xs, ys, wq, rgba, keep):
-    """The fragment shader over n fragments of one triangle (fused_raster.SHADE_RUN): window x, y xs[k], ys[k],
-    weights, z and 1/w wq[:, k], interpolated from the rows v0, v1, v2 of the varying table; colours into rgba
-    (n, 4), keep[k] False where discarded. Returns how many kept fragments had a NaN colour."""
+def shade_run(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr, wd, depth, color565, ctl, sx, sy, sd,
+              rgba):
+    """The fragment loop over the ``count`` row runs of one triangle (fused_raster.SHADE_RUN): run r covers
+    window row runs[r, 0], pixels runs[r, 1] + j for j < runs[r, 2], whose weights, z, 1/w and 16-bit depths are
+    wr[:, runs[r, 3] + j] and wd[...]. Each pixel gets the early depth test against ``depth``, then its varyings
+    (rows v0, v1, v2 of the varying table) and the fragment shader; a kept fragment is stored into the panel planes
+    at once when ``ctl`` says direct, else appended to sx, sy, sd, rgba for ops.store_fragments. ``ctl``
+    (fused_raster.row_loop): early depth test, depth func, direct, depth write, dither, colour mask 565, height, flip.
+    Returns (kept fragments with a NaN colour, fragments appended)."""
     u = fs_uniforms(unstash(uniforms, UARR))
+    early, func, direct, depth_write, dither, mask565, height, flip = ctl
+    keep565 = 0xFFFF & ~mask565
     nan_colors = 0
-    for k in range(n):
-        ix, iy = np.int64(xs[k]), np.int64(ys[k])
-        q0, q1, q2, z, sw = wq[0, k], wq[1, k], wq[2, k], wq[3, k], wq[4, k]
-        v = fs_varyings_tri(table, v0, v1, v2, q0, q1, q2)
-        b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
-        r, gr, bl, al, kill = fs_result(fragment_main(v, u, b))
-        keep[k] = not kill
-        if kill:
-            continue
-        if r != r or gr != gr or bl != bl or al != al:
-            nan_colors += 1
-        rgba[k, 0] = r
-        rgba[k, 1] = gr
-        rgba[k, 2] = bl
-        rgba[k, 3] = al
-    return nan_colors
+    n = 0
+    for r in range(count):
+        iy, lo, width, start = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
+        row = height - 1 - iy if flip else iy
+        for j in range(width):
+            k = start + j
+            d = wd[k]
+            ix = lo + j
+            if early and not depth_passes(func, d, depth[row, ix]):
+                continue
+            z, sw = wr[3, k], wr[4, k]
+            v = fs_varyings_tri(table, v0, v1, v2, wr[0, k], wr[1, k], wr[2, k])
+            b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
+            cr, cg, cb, ca, kill = fs_result(fragment_main(v, u, b))
+            if kill:
+                continue
+            if cr != cr or cg != cg or cb != cb or ca != ca:
+                nan_colors += 1
+            if direct:   # what ops.store_fragments does after the early depth test (ops.direct_565)
+                if depth_write:
+                    depth[row, ix] = d
+                if keep565 == 0:
+                    color565[row, ix] = unblended_565(cr, cg, cb, ix, iy, dither)
+                elif mask565 != 0:
+                    color565[row, ix] = ((np.int64(color565[row, ix]) & keep565)
+                                         | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
+                continue
+            sx[n] = ix
+            sy[n] = iy
+            sd[n] = d
+            rgba[n, 0] = cr
+            rgba[n, 1] = cg
+            rgba[n, 2] = cb
+            rgba[n, 3] = ca
+            n += 1
+    return nan_colors, n
