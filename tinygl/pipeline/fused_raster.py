@@ -20,7 +20,7 @@ from numba import njit, types
 from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT, INFO_WIDTH
 from tinygl.pipeline.clip import project_vertex
 from tinygl.pipeline.fixed import DEPTH_MAX
-from tinygl.pipeline.fused_calls import function_at
+from tinygl.pipeline.fused_calls import function_at, stash
 from tinygl.pipeline.ops import (OP_DEPTH_FUNC, OP_DEPTH_MASK, OP_DEPTH_TEST, OP_DITHER, OP_STENCIL_TEST,
                                  color_mask_565, direct_565, store_fragments)
 from tinygl.pipeline.raster import _row_run, _tri_prelude, _tri_setup, depth_passes
@@ -30,15 +30,18 @@ _I64 = types.int64[::1]
 # Inputs are read-only: a writable array converts to one where the row shader and draw_rows are called.
 _IN_2D = types.Array(types.float64, 2, "C", readonly=True)
 _IN_1D = types.Array(types.float64, 1, "C", readonly=True)
-# A program's fragment loop (fused_template.shade_run): (uniforms pointer, vertex varying table (N, K), the
-# triangle's vertex rows v0, v1, v2, weight planes g, vertex 1/w w0, w1, w2, front facing, its row runs (R, 4) and
-# how many, their weights, z and 1/w (5, S) and depths (S,), the depth and RGB565 planes, row_loop's ctl, gathered
-# x, y, depth and colour out) -> (kept fragments with a NaN colour, fragments gathered for ops.store_fragments).
+# What the fragment loop works in, the same for a whole draw (row_loop hands it over behind one pointer: passed as
+# arguments, their fields cost a hundred stack words per call, per triangle): vertex varying table (N, K), the
+# triangle's row runs (R, 4), their weights, z and 1/w (5, S) and depths (S,), the depth and RGB565 planes, gathered
+# x, y, depth and colour out, row_loop's ctl.
+SCRATCH = types.Tuple((_IN_2D, types.int64[:, ::1], _F64_2D, _I64, types.uint16[:, ::1], types.uint16[:, ::1],
+                       types.int32[::1], types.int32[::1], types.uint16[::1], _F64_2D, types.UniTuple(types.int64, 8)))
+# A program's fragment loop (fused_template.shade_run): (uniforms pointer, SCRATCH pointer, the triangle's vertex
+# rows v0, v1, v2 of the varying table, weight planes g, vertex 1/w w0, w1, w2, front facing, how many row runs)
+# -> (kept fragments with a NaN colour, fragments gathered for ops.store_fragments).
 SHADE_RUN = types.UniTuple(types.int64, 2)(
-    types.voidptr, _IN_2D, types.int64, types.int64, types.int64, types.UniTuple(types.float64, 9), types.float64,
-    types.float64, types.float64, types.boolean, types.int64[:, ::1], types.int64, _F64_2D, _I64, types.uint16[:, ::1],
-    types.uint16[:, ::1], types.UniTuple(types.int64, 8), types.int32[::1], types.int32[::1], types.uint16[::1],
-    _F64_2D)
+    types.voidptr, types.voidptr, types.int64, types.int64, types.int64, types.UniTuple(types.float64, 9),
+    types.float64, types.float64, types.float64, types.boolean, types.int64)
 # draw_rows: (row shader address, uniforms pointer, win (N, 3), inv_w (N,), varying table (N, K), prims (T, 3),
 # params, offsets, ops, the target's planes as core.targets.kernel_args gives them) -> NaN colour count.
 DRAW_ROWS = types.int64(types.int64, types.voidptr, _IN_2D, _IN_1D, _IN_2D,
@@ -129,6 +132,7 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
            np.int64(direct_565(info, ops)), np.int64(ops[OP_DEPTH_TEST] != 0 and ops[OP_DEPTH_MASK] != 0),
            np.int64(ops[OP_DITHER] != 0), np.int64(color_mask_565(ops)), info[INFO_HEIGHT],
            np.int64(info[INFO_FLIP_Y] != 0))
+    scratch = stash((table, runs, wr, wd, depth, color565, sx, sy, sd, srgba, ctl), SCRATCH)
     size = wd.shape[0]
     nan_colors = 0
     for t in range(X.shape[0]):
@@ -145,8 +149,8 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
             if lo >= hi:
                 continue
             if n + (hi - lo) > size:
-                nan_colors += flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr, wd,
-                                    target, ops, ctl, sx, sy, sd, sf, srgba)
+                nan_colors += flush(shade, uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count, target, ops,
+                                    sx, sy, sd, sf, srgba)
                 n = 0
                 count = 0
             r0 = g[1] * iy + g[2]
@@ -182,18 +186,16 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
             count += 1
             n += hi - lo
         if count:
-            nan_colors += flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr, wd,
-                                target, ops, ctl, sx, sy, sd, sf, srgba)
+            nan_colors += flush(shade, uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count, target, ops, sx, sy,
+                                sd, sf, srgba)
     return nan_colors
 
 
-@njit(cache=True, _nrt=False)
-def flush(shade, uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr, wd, target, ops, ctl, sx, sy, sd,
-          sf, srgba):
+@njit(cache=True, _nrt=False, inline="always")
+def flush(shade, uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count, target, ops, sx, sy, sd, sf, srgba):
     """The program's fragment loop over the gathered runs of one triangle (row_loop), then ops.store_fragments for
     the fragments it handed back (none when it stored them itself); their NaN colour count."""
-    nan_colors, n = shade(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr, wd, target[2],
-                          target[0], ctl, sx, sy, sd, srgba)
+    nan_colors, n = shade(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count)
     if n:
         for k in range(n):
             sf[k] = front

@@ -15,7 +15,7 @@ import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
 from tinygl.pipeline.fused_calls import stash, unstash
-from tinygl.pipeline.fused_raster import draw_rows_at
+from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at
 from tinygl.pipeline.ops import unblended_565
 from tinygl.pipeline.raster import depth_passes
 
@@ -76,9 +76,9 @@ def draw_triangles(raster, shader, win, inv_w, table, prims, params, offsets, op
 
 # KERNEL_NRT (header): False for a textured fragment shader, whose per-fragment values hold arrays
 @njit(cache=CACHE, _nrt=KERNEL_NRT, no_cfunc_wrapper=True)
-def shade_run(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr, wd, depth, color565, ctl, sx, sy, sd,
-              rgba):
-    """The fragment loop over the ``count`` row runs of one triangle (fused_raster.SHADE_RUN): run r covers
+def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
+    """The fragment loop over the ``count`` row runs of one triangle (fused_raster.SHADE_RUN, its arrays behind
+    ``scratch``: fused_raster.SCRATCH): run r covers
     window row runs[r, 0], pixels runs[r, 1] + j for j < runs[r, 2], whose weights, z, 1/w and 16-bit depths are
     wr[:, runs[r, 3] + j] and wd[...]. Each pixel gets the early depth test against ``depth``, then its varyings
     (rows v0, v1, v2 of the varying table) and the fragment shader; a kept fragment is stored into the panel planes
@@ -86,6 +86,7 @@ def shade_run(uniforms, table, v0, v1, v2, g, w0, w1, w2, front, runs, count, wr
     (fused_raster.row_loop): early depth test, depth func, direct, depth write, dither, colour mask 565, height, flip.
     Returns (kept fragments with a NaN colour, fragments appended)."""
     u = fs_uniforms(unstash(uniforms, UARR))
+    table, runs, wr, wd, depth, color565, sx, sy, sd, rgba, ctl = unstash(scratch, SCRATCH)
     early, func, direct, depth_write, dither, mask565, height, flip = ctl
     keep565 = 0xFFFF & ~mask565
     nan_colors = 0
