@@ -17,7 +17,10 @@ from numba import njit
 from tinygl.pipeline.fused_calls import stash, unstash
 from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at
 from tinygl.pipeline.ops import unblended_565
-from tinygl.pipeline.raster import depth_passes
+from tinygl.core import enums as E
+from tinygl.pipeline.raster import DEPTH_FUNC_CODES, depth_passes
+
+_DEPTH_LESS = DEPTH_FUNC_CODES[E.LESS]   # the usual depth func, tested without a jump table
 
 
 @njit(cache=CACHE, no_cfunc_wrapper=True)
@@ -93,13 +96,15 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     n = 0
     for r in range(count):
         iy, lo, width, start = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
-        row = height - 1 - iy if flip else iy
+        # the planes' and scratch's indices unsigned (all are >= 0): no negative-index wrap-around per pixel
+        row = np.uint64(height - 1 - iy if flip else iy)
         for j in range(width):
-            k = start + j
+            k = np.uint64(start + j)
+            x = np.uint64(lo + j)
             d = wd[k]
-            ix = lo + j
-            if early and not depth_passes(func, d, depth[row, ix]):
+            if early and not (d < depth[row, x] if func == _DEPTH_LESS else depth_passes(func, d, depth[row, x])):
                 continue
+            ix = lo + j
             z, sw = wr[3, k], wr[4, k]
             v = fs_varyings_tri(table, v0, v1, v2, wr[0, k], wr[1, k], wr[2, k])
             b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
@@ -110,12 +115,12 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
                 nan_colors += 1
             if direct:   # what ops.store_fragments does after the early depth test (ops.direct_565)
                 if depth_write:
-                    depth[row, ix] = d
+                    depth[row, x] = d
                 if keep565 == 0:
-                    color565[row, ix] = unblended_565(cr, cg, cb, ix, iy, dither)
+                    color565[row, x] = unblended_565(cr, cg, cb, ix, iy, dither)
                 elif mask565 != 0:
-                    color565[row, ix] = ((np.int64(color565[row, ix]) & keep565)
-                                         | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
+                    color565[row, x] = ((np.int64(color565[row, x]) & keep565)
+                                        | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
                 continue
             sx[n] = ix
             sy[n] = iy
