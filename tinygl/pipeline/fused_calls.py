@@ -2,7 +2,7 @@
 through an untyped pointer.
 
 They let the fused draw's rasterizer (tinygl.pipeline.fused_raster) be compiled once for every program: a program's
-module hands it the address of its row shader and a pointer to its uniforms, whose type only the row shader knows.
+module hands it the address of its fragment loop and a pointer to its uniforms, whose type only that loop knows.
 A direct numba call would instead compile the rasterizer's code again into every program (numba links a callee's
 machine code into each caller and optimizes it there). Under NUMBA_DISABLE_JIT=1 an "address" is the Python function
 itself and a pointer the value, so the same code runs as plain Python.
@@ -61,7 +61,7 @@ def function_at(signature: types.Type) -> Callable:
 
 def _stash(typingctx, value, expected):
     if value != expected.instance_type:
-        raise errors.TypingError(f"fused kernel: uniforms of type {value}, the program's row shader takes "
+        raise errors.TypingError(f"fused kernel: a value of type {value} stashed where the callee takes "
                                  f"{expected.instance_type}")
 
     def codegen(context, builder, sig, args):

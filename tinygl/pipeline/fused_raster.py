@@ -27,7 +27,7 @@ from tinygl.pipeline.raster import _row_run, _tri_prelude, _tri_setup, depth_pas
 
 _F64_2D = types.float64[:, ::1]
 _I64 = types.int64[::1]
-# Inputs are read-only: a writable array converts to one where the row shader and draw_rows are called.
+# Inputs are read-only: a writable array converts to one where draw_rows is called.
 _IN_2D = types.Array(types.float64, 2, "C", readonly=True)
 _IN_1D = types.Array(types.float64, 1, "C", readonly=True)
 # What the fragment loop works in, the same for a whole draw (row_loop hands it over behind one pointer: passed as
@@ -42,7 +42,7 @@ SCRATCH = types.Tuple((_IN_2D, types.int64[:, ::1], _F64_2D, _I64, types.uint16[
 SHADE_RUN = types.UniTuple(types.int64, 2)(
     types.voidptr, types.voidptr, types.int64, types.int64, types.int64, types.UniTuple(types.float64, 9),
     types.float64, types.float64, types.float64, types.boolean, types.int64)
-# draw_rows: (row shader address, uniforms pointer, win (N, 3), inv_w (N,), varying table (N, K), prims (T, 3),
+# draw_rows: (fragment loop's address, uniforms pointer, win (N, 3), inv_w (N,), varying table (N, K), prims (T, 3),
 # params, offsets, ops, the target's planes as core.targets.kernel_args gives them) -> NaN colour count.
 DRAW_ROWS = types.int64(types.int64, types.voidptr, _IN_2D, _IN_1D, _IN_2D,
                         types.Array(types.int64, 2, "C", readonly=True), _I64, types.float64[::1], _I64,

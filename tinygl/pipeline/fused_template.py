@@ -8,16 +8,16 @@ numba type of the kernels' uniforms, fused_calls.uniform_type). One file per pro
 its machine code on disk (numba keys its cache by source file).
 
 Triangles are rasterized and stored by tinygl.pipeline.fused_raster, compiled once for every program; a program
-compiles only its shaders, the helpers above and the row shader that rasterizer calls (shade_run).
+compiles only its shaders, the helpers above and the fragment loop that rasterizer calls (shade_run).
 """
 # ruff: noqa: F821 - the names above come from the generated header
 import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
+from tinygl.core import enums as E
 from tinygl.pipeline.fused_calls import stash, unstash
 from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at
 from tinygl.pipeline.ops import unblended_565
-from tinygl.core import enums as E
 from tinygl.pipeline.raster import DEPTH_FUNC_CODES, depth_passes
 
 _DEPTH_LESS = DEPTH_FUNC_CODES[E.LESS]   # the usual depth func, tested without a jump table
@@ -71,7 +71,7 @@ def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
 def draw_triangles(raster, shader, win, inv_w, table, prims, params, offsets, ops, color565, color8, depth, stencil,
                    info, uarr):
     """One draw's (clipped) triangles, from the vertex table to the stored pixels: fused_raster.draw_rows, compiled
-    once for every program, called at its address ``raster`` with this program's row shader (shade_run, at address
+    once for every program, called at its address ``raster`` with this program's fragment loop (shade_run, at address
     ``shader``) and a pointer to the uniforms. Returns how many kept fragments had a NaN colour."""
     return draw_rows_at(raster)(shader, stash(uarr, UARR), win, inv_w, table, prims, params, offsets, ops, color565,
                                 color8, depth, stencil, info)
