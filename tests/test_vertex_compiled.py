@@ -103,16 +103,15 @@ def test_one_vertex_outside_takes_the_clipping_path():
 
 def test_primitive_rows_are_reused_only_for_frozen_primitives():
     row = np.array([0, 1, 0, 2, 1, 2])
-    verts = type("V", (), {"row": row})()
     prims = np.arange(6).reshape(2, 3)
     cache = VertexCache()
-    writable = primitive_rows(verts, prims, cache)
+    writable = primitive_rows(row, prims, cache)
     assert writable.tolist() == [[0, 1, 0], [2, 1, 2]]
     prims[0, 0] = 3
-    assert primitive_rows(verts, prims, cache).tolist() == [[2, 1, 0], [2, 1, 2]]
+    assert primitive_rows(row, prims, cache).tolist() == [[2, 1, 0], [2, 1, 2]]
     frozen = np.arange(6)
     frozen.flags.writeable = False
     view = frozen.reshape(2, 3)                            # a read-only view of a frozen array qualifies
-    first = primitive_rows(verts, view, cache)
-    assert primitive_rows(verts, view, cache) is first and first.tolist() == [[0, 1, 0], [2, 1, 2]]
-    assert primitive_rows(verts, view, VertexCache()) is not first
+    first = primitive_rows(row, view, cache)
+    assert primitive_rows(row, view, cache) is first and first.tolist() == [[0, 1, 0], [2, 1, 2]]
+    assert primitive_rows(row, view, VertexCache()) is not first

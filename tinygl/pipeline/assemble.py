@@ -7,6 +7,7 @@ are ignored, as GL requires.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from tinygl.core import enums as E
 
@@ -77,3 +78,24 @@ def drop_invalid(prims: np.ndarray, valid: np.ndarray) -> np.ndarray:
     if valid.all():
         return prims
     return prims[valid[prims].all(axis=1)]
+
+
+@njit(cache=True)
+def valid_primitives(prims, valid):
+    """drop_invalid in compiled code (the fused draw's): a new (P', k) array of the primitives whose vertices are all
+    valid, in order."""
+    keep = np.empty(prims.shape[0], np.bool_)
+    count = 0
+    for t in range(prims.shape[0]):
+        ok = True
+        for k in range(prims.shape[1]):
+            ok = ok and valid[prims[t, k]]
+        keep[t] = ok
+        count += ok
+    out = np.empty((count, prims.shape[1]), np.int64)
+    row = 0
+    for t in range(prims.shape[0]):
+        if keep[t]:
+            out[row] = prims[t]
+            row += 1
+    return out

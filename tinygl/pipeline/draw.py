@@ -23,12 +23,51 @@ from tinygl.pipeline.raster import (Fragments, early_depth_plane, primitive_chun
                                    rasterize_points, rasterize_triangles)
 from tinygl.core.state import FrozenUniforms, RenderState
 from tinygl.core.targets import kernel_args
-from tinygl.pipeline.vertex import VertexCache, primitive_rows, run_vertex_stage
+from tinygl.pipeline.vertex import (MAX_CLIP_COORD, VertexCache, compiled_table, is_frozen, kernel_primitives,
+                                    primitive_rows, run_vertex_stage)
 
 if TYPE_CHECKING:
     from tinygl.core.targets import RenderTarget
     from tinygl.gl.program import Program
 
+
+
+@dataclass
+class CompiledDraw:
+    """What a draw of triangles by a program of compiled shaders derived from its inputs (fused.program_draw_args),
+    reused while a draw comes with the very same ones: the program at the same link, the same mode, frozen primitive
+    stream and frozen attribute arrays, the same state snapshot (never mutated) and target with the same planes,
+    size, row order and colour bits. Only the uniforms are packed again."""
+
+    program: Any
+    generation: int
+    mode: int
+    indices: np.ndarray
+    attributes: tuple        # the draw's (name, array) pairs
+    state: RenderState
+    target: Any
+    target_size: tuple       # (width, height, flip_y, bits)
+    module: Any
+    layout: dict
+    args: tuple              # fused.program_draw_args: the target's kernel_args last
+
+    def fits(self, program: Program, attributes: dict, mode: int, indices: np.ndarray, state: RenderState,
+             target: RenderTarget) -> bool:
+        """True when a draw of these inputs would derive the same arguments."""
+        if not (program is self.program and indices is self.indices and state is self.state and target is self.target
+                and mode == self.mode and program.generation == self.generation
+                and len(attributes) == len(self.attributes)):
+            return False
+        for name, array in self.attributes:
+            if attributes.get(name) is not array:
+                return False
+        return _same_target(target, self.target_size, self.args[-5:])
+
+
+def _same_target(target: RenderTarget, size: tuple, kargs: tuple) -> bool:
+    """True while ``target`` has this (width, height, flip_y, bits) and the very planes of its kernel_args ``kargs``."""
+    return ((target.width, target.height, target.flip_y, target.bits) == size and kargs[0] is target.color565
+            and kargs[1] is target.color8 and kargs[2] is target.depth and kargs[3] is target.stencil)
 
 
 @dataclass
@@ -52,6 +91,8 @@ class DrawContext:
     last_packed: tuple | None = None
     # The last (viewport, sample offset, depth range) and its (clip.Viewport, clip planes float32, kernel params).
     last_viewport: tuple | None = None
+    # The last draw of compiled shaders whose inputs were all frozen, as derived (a draw fitting it packs only uniforms).
+    compiled_draw: CompiledDraw | None = None
 
     def assemble(self, mode: int, indices: np.ndarray, n: int) -> tuple[str, np.ndarray]:
         """assemble_primitives(mode, indices), checking (when a primitive is complete) every id lies in 0..n-1
@@ -128,13 +169,10 @@ class DrawContext:
         (the very arrays), size, row order and colour bits."""
         last = self.last_ops
         if (last is not None and last[1] is target and (last[0] is state or last[0] == state)
-                and last[2] == (target.width, target.height, target.flip_y, target.bits)):
-            kargs = last[3][2]
-            if (kargs[0] is target.color565 and kargs[1] is target.color8 and kargs[2] is target.depth
-                    and kargs[3] is target.stencil):
-                if last[0] is not state:  # an equal snapshot: the next draw of it is found by identity
-                    self.last_ops = (state, *last[1:])
-                return last[3]
+                and _same_target(target, last[2], last[3][2])):
+            if last[0] is not state:  # an equal snapshot: the next draw of it is found by identity
+                self.last_ops = (state, *last[1:])
+            return last[3]
         plan = (ops_codes(state, target), fused.triangle_params(state, target), kernel_args(target))
         self.last_ops = (state, target, (target.width, target.height, target.flip_y, target.bits), plan)
         return plan
@@ -177,6 +215,14 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     context = DrawContext() if context is None else context
     times = context.stage_times
     clock = perf_counter() if times is not None else 0.0
+    plan = context.compiled_draw
+    if plan is not None and plan.fits(program, attributes, mode, indices, state, fb):
+        nan_colors = fused.draw_program(plan.module, context.packed_uniforms(plan.layout, uniforms), plan.args)
+        if times is not None:
+            times["fused"] = times.get("fused", 0.0) + (perf_counter() - clock)
+        if nan_colors:
+            raise program.fragment.nan_error(nan_colors)
+        return
 
     def lap(stage: str) -> None:
         nonlocal clock
@@ -198,26 +244,35 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     compiled_vs, compiled_fs, module, layout = context.program_info(program)
     uarr = context.packed_uniforms(layout, uniforms) if layout is not None else None
     lap("assemble")
+    if compiled_vs and compiled_fs and kind == A.TRIANGLES:   # the whole draw is one compiled call
+        table, row = compiled_table(program, attributes, n, context.vertex_cache)
+        tris = kernel_primitives(row, prims, context.vertex_cache)
+        args = fused.program_draw_args(module, table, tris, context.target_plan(state, fb), context.clip_inputs(state),
+                                       MAX_CLIP_COORD)
+        if is_frozen(indices) and all(is_frozen(a) for a in attributes.values()):
+            context.compiled_draw = CompiledDraw(program, program.generation, mode, indices, tuple(attributes.items()),
+                                                 state, fb, (fb.width, fb.height, fb.flip_y, fb.bits), module, layout,
+                                                 args)
+        lap("vertex")
+        nan_colors = fused.draw_program(module, uarr, args)
+        lap("fused")
+        if nan_colors:
+            raise program.fragment.nan_error(nan_colors)
+        return
     viewport = context.viewport(state)
     verts = run_vertex_stage(program, attributes, uniforms, n, context.vertex_cache,
                              (module, uarr) if compiled_vs else None, viewport)
-    prims = primitive_rows(verts, prims, context.vertex_cache)
+    prims = primitive_rows(verts.row, prims, context.vertex_cache)
     if not verts.all_valid:
         prims = A.drop_invalid(prims, verts.valid)
     lap("vertex")
     if prims.shape[0] == 0:
         return
-    if compiled_fs and kind == A.TRIANGLES:
-        projected = verts.projected
-        if projected is not None:   # the compiled vertex stage projected them: the fused call clips what needs it
-            clipping = (verts.position, projected.inside, projected.all_inside, *context.clip_inputs(state))
-            win, inv_w, varyings = projected.win, projected.inv_w, verts.varyings
-        else:
-            geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
-            clipping, win, inv_w, varyings, prims = None, geo.win, geo.inv_w, geo.varyings, geo.prims
-            lap("clip")
-        nan_colors = fused.draw_triangles(module, win, inv_w, np.ascontiguousarray(prims, np.int64), varyings, uarr,
-                                          context.target_plan(state, fb), clipping)
+    if compiled_fs and kind == A.TRIANGLES:   # a batch vertex shader: clipped here, then the fused loop
+        geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
+        lap("clip")
+        nan_colors = fused.draw_triangles(module, geo.win, geo.inv_w, np.ascontiguousarray(geo.prims, np.int64),
+                                          geo.varyings, uarr, context.target_plan(state, fb))
         lap("fused")
         if nan_colors:
             raise program.fragment.nan_error(nan_colors)

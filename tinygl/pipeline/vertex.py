@@ -154,7 +154,7 @@ def distinct_vertices(attributes: dict[str, np.ndarray], cache: VertexCache) -> 
     if _same_frozen_arrays(last_arrays, arrays):
         return last_result              # the context's cached arrays of an unchanged redraw
     bits = [np.ascontiguousarray(a).reshape(n, -1).view(np.uint64) for a in arrays]
-    frozen = all(_is_frozen(a) for a in arrays)
+    frozen = all(is_frozen(a) for a in arrays)
     if len(last_bits) == len(bits) and all(x.shape == y.shape and np.array_equal(x, y)
                                            for x, y in zip(last_bits, bits)):
         result = last_result            # the same vertices as the previous draw (an animation frame)
@@ -166,7 +166,7 @@ def distinct_vertices(attributes: dict[str, np.ndarray], cache: VertexCache) -> 
     return result
 
 
-def _is_frozen(a: np.ndarray) -> bool:
+def is_frozen(a: np.ndarray) -> bool:
     """True for a read-only array that no writable array reaches: one owning its memory, such as the context's
     cached attribute arrays, or a read-only view of such an array (through read-only views only).
 
@@ -185,7 +185,7 @@ def _is_frozen(a: np.ndarray) -> bool:
 def _same_frozen_arrays(last: list[np.ndarray], arrays: list[np.ndarray]) -> bool:
     """True when ``arrays`` are, one for one, the very objects remembered in ``last`` (all frozen)."""
     return (len(last) == len(arrays) > 0
-            and all(x is y and _is_frozen(y) and x.shape == y.shape and x.dtype == y.dtype
+            and all(x is y and is_frozen(y) and x.shape == y.shape and x.dtype == y.dtype
                     for x, y in zip(last, arrays)))
 
 
@@ -197,7 +197,7 @@ def _derived(cache: VertexCache, slot: str, arrays: list[np.ndarray], first: np.
     if last_first is first and _same_frozen_arrays(last_arrays, arrays):
         return last_value
     value = build()
-    setattr(cache, slot, (arrays if all(_is_frozen(a) for a in arrays) else [], first, value))
+    setattr(cache, slot, (arrays if all(is_frozen(a) for a in arrays) else [], first, value))
     return value
 
 
@@ -242,13 +242,34 @@ def _compiled_vertices(module: Any, table: np.ndarray, uarr: np.ndarray | tuple,
                     all_valid=invalid == 0)
 
 
-def primitive_rows(verts: Vertices, prims: np.ndarray, cache: VertexCache) -> np.ndarray:
-    """The primitives (P, k) as rows of the vertex tables (``verts.row[prims]`` when repeats were shaded once);
+def primitive_rows(row: np.ndarray | None, prims: np.ndarray, cache: VertexCache) -> np.ndarray:
+    """The primitives (P, k) as rows of the vertex tables (``row[prims]`` when repeats were shaded once: Vertices.row);
     reused while the same frozen primitive array comes back with the same row map (an unchanged redraw)."""
-    row = verts.row
     if row is None:
         return prims
     return _derived(cache, "prims", [prims], row, lambda: row[prims])
+
+
+def compiled_table(program: Program, attributes: dict[str, np.ndarray], n: int,
+                   cache: VertexCache) -> tuple[np.ndarray, np.ndarray | None]:
+    """(the compiled vertex shader's (rows, A) attribute table, row) over the distinct vertices when enough repeat
+    (``row``: vertex id -> table row, as Vertices.row), else over all n vertices (row None)."""
+    distinct = distinct_vertices(attributes, cache)
+    first = row = None
+    if distinct is not None:
+        first, row = distinct
+        n = first.shape[0]
+    return _attribute_table(attributes, program.vertex.attributes, first, n, cache), row
+
+
+def kernel_primitives(row: np.ndarray | None, prims: np.ndarray, cache: VertexCache) -> np.ndarray:
+    """primitive_rows as the writable C-contiguous int64 array a compiled draw takes (numba compiles a kernel once
+    per writability; the primitives assembled from the context's stream are read-only views): a copy when they are
+    not one, reused while the same frozen primitive array comes back."""
+    rows = primitive_rows(row, prims, cache)
+    if rows.flags.writeable and rows.dtype == np.int64 and rows.flags.c_contiguous:
+        return rows
+    return _derived(cache, "prims", [prims], None, lambda: np.array(rows, np.int64, order="C"))
 
 
 def run_vertex_stage(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, n: int,
@@ -262,20 +283,19 @@ def run_vertex_stage(program: Program, attributes: dict[str, np.ndarray], unifor
     uniforms) runs a compiled vertex shader (tinygl.pipeline.fused) instead, over the same distinct vertices,
     and projects them for ``viewport`` (required then) in the same loop.
     """
+    if compiled is not None:
+        if viewport is None:
+            raise TypeError("run_vertex_stage: a compiled vertex shader needs the viewport")
+        module, uarr = compiled
+        table, row = compiled_table(program, attributes, n, cache)
+        verts = _compiled_vertices(module, table, uarr, sum(w for _, w in program.varying_layout), viewport)
+        verts.row = row
+        return verts
     distinct = distinct_vertices(attributes, cache)
     first = row = None
     if distinct is not None:
         first, row = distinct
         n = first.shape[0]
-    if compiled is not None:
-        if viewport is None:
-            raise TypeError("run_vertex_stage: a compiled vertex shader needs the viewport")
-        module, uarr = compiled
-        declared = program.vertex.attributes
-        verts = _compiled_vertices(module, _attribute_table(attributes, declared, first, n, cache),
-                                   uarr, sum(w for _, w in program.varying_layout), viewport)
-        verts.row = row
-        return verts
     if first is not None:
         attributes = _gather(attributes, first, cache)
     position, varyings, point_size = program.run_vertex(attributes, uniforms, n)
