@@ -421,3 +421,36 @@ def test_float_state_arguments_round_to_float32_as_numpy_does():
         assert bits([gl._state.polygon_offset_factor, gl._state.polygon_offset_units]) == bits(
             [v if v == v else 0.0 for v in (n, f)]), (near, far)
     assert gl.getError() == E.NO_ERROR
+
+
+def test_a_float_setter_called_again_with_the_same_arguments_changes_nothing_and_nothing_stale() -> None:
+    """depthRange, polygonOffset and blendColor skip a call whose argument bits equal their last successful call's
+    while their fields still hold what it left: a repeated call keeps the values (and the snapshot), -0.0 after 0.0
+    is a change, an invalid call records its error every time, and a field holding another value (written behind
+    the setter's back, as a context reset would) is set again."""
+    gl = tinygl.create_context(4, 4)
+    calls = [(gl.depthRange, (0.25, 0.75), ("depth_range",)),
+             (gl.polygonOffset, (1.5, -2.0), ("polygon_offset_factor", "polygon_offset_units")),
+             (gl.blendColor, (0.0, 0.5, 0.25, 1.0), ("blend_color",))]
+    for setter, args, fields in calls:
+        setter(*args)
+        values = [getattr(gl._state, f) for f in fields]
+        snap = gl._render_state()
+        setter(*args)
+        assert [getattr(gl._state, f) for f in fields] == values and gl._render_state() is snap
+        setter(*[int(a) if a == int(a) else a for a in args])     # ints of the same values: the same state
+        assert gl._render_state() is snap
+        signed = (-0.0,) + args[1:] if args[0] == 0.0 else args
+        for f in fields:
+            setattr(gl._state, f, 0.0 if f.startswith("polygon") else (0.0, 1.0) if f == "depth_range"
+                    else (1.0, 1.0, 1.0, 1.0))
+        gl._state_changed()
+        setter(*signed)
+        assert np.array_equal(np.array([getattr(gl._state, f) for f in fields], dtype=object).astype(float),
+                              np.array(values, dtype=object).astype(float))
+        if signed is not args:
+            assert np.copysign(1.0, gl._state.blend_color[0]) == -1.0   # the sign of a zero is a change
+    for _ in range(2):
+        gl.depthRange(0.9, 0.1)
+        assert gl.getError() == E.INVALID_OPERATION
+    assert gl._state.depth_range == (0.25, 0.75)

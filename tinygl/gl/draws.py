@@ -15,6 +15,8 @@ something unversioned (an incomplete framebuffer object, textures bound to sampl
 """
 from __future__ import annotations
 
+import importlib
+import sys
 from typing import Any, Callable
 
 import numpy as np
@@ -30,6 +32,14 @@ from tinygl.core.state import FrozenUniforms, RenderState
 from tinygl.core.targets import RenderTarget
 
 MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_STRIP, E.TRIANGLE_FAN)
+
+
+def pipeline_module(name: str) -> Any:
+    """The pipeline module ``name`` (tinygl.pipeline.draw, .ops) as sys.modules holds it at this call (tests swap in
+    a recorder there), imported on first use: a dictionary lookup, where an import statement per call costs a
+    microsecond or more."""
+    module = sys.modules.get(name)
+    return module if module is not None else importlib.import_module(name)
 
 
 class DrawCalls(ErrorState):
@@ -220,10 +230,16 @@ class DrawCalls(ErrorState):
             uniforms = dict(uniforms)
             if not self._sampler_uniforms(program, uniforms):
                 return None
-        from tinygl.pipeline.draw import DrawContext, draw  # looked up per call: tests swap in a recorder
-
+        pipeline = pipeline_module("tinygl.pipeline.draw")
         if self.pipeline is None:
-            self.pipeline = DrawContext()
+            self.pipeline = pipeline.DrawContext()
+        if instances is None and not target.samples:  # the common draw: one pass, one instance
+            try:
+                pipeline.draw(program, per_vertex, uniforms, mode, indices, state, target, context=self.pipeline)
+            except MemoryError:
+                self._record(E.OUT_OF_MEMORY)
+            return None
+        draw = pipeline.draw
         for instance in range(instances or 1):
             attributes = per_vertex
             if instances is not None:

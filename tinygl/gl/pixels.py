@@ -11,6 +11,7 @@ import numpy as np
 
 from tinygl.core import enums as E
 from tinygl.gl.arguments import as_glboolean, as_glclampf, as_glclampf_quad, as_glint
+from tinygl.gl.draws import pipeline_module
 from tinygl.gl.errors import ErrorState
 from tinygl.core.targets import RenderTarget
 from tinygl.gl.limits import MAX_READ_PIXELS
@@ -60,8 +61,10 @@ class PixelCalls(ErrorState):
         stencil = self._clear_stencil if mask & E.STENCIL_BUFFER_BIT and target.has_stencil else None
         if color is None and depth is None and stencil is None:
             return None
-        from tinygl.pipeline.ops import clear  # looked up per call: tests swap in a recorder
-
+        clear = pipeline_module("tinygl.pipeline.ops").clear
+        if not target.samples:
+            clear(target, self._render_state(), color, depth, stencil)
+            return None
         for pass_target, pass_state in target.passes(self._render_state(), coverage=False):  # every sample
             clear(pass_target, pass_state, color, depth, stencil)
         return None

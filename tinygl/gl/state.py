@@ -35,6 +35,9 @@ CAP_FIELDS = {E.BLEND: "blend", E.CULL_FACE: "cull_face", E.DEPTH_TEST: "depth_t
 # WebGL 1.0 section 6.13: a constant-colour and a constant-alpha factor together in the RGB pair is INVALID_OPERATION.
 _CONSTANT_COLOR = frozenset((E.CONSTANT_COLOR, E.ONE_MINUS_CONSTANT_COLOR))
 _CONSTANT_ALPHA = frozenset((E.CONSTANT_ALPHA, E.ONE_MINUS_CONSTANT_ALPHA))
+# The fields each float setter writes (the keys of its remembered last call).
+_DEPTH_RANGE, _POLYGON_OFFSET, _BLEND_COLOR = ("depth_range",), ("polygon_offset_factor", "polygon_offset_units"), \
+    ("blend_color",)
 
 
 def _blend_factor_error(src: int, dst: int) -> int:
@@ -54,6 +57,16 @@ _PLAIN = (int, bool)  # equal values of these types are the same value (no signe
 _DOUBLES = {n: struct.Struct(f"<{n}d") for n in (2, 4)}  # the float tuples of the state: depth range, blend colour
 RECENT_SNAPSHOTS = 4  # snapshots a context keeps to hand out again when its state returns to one of them
 _FLOAT_BITS = struct.Struct("<12d")  # every float of a RenderState, packed: equal bytes are the same values
+_ARG_DOUBLES = {n: struct.Struct(f"<{n}d") for n in (2, 4)}  # a float setter's arguments, packed
+
+
+def _arg_bits(*args: Any) -> bytes | None:
+    """The bits of a float setter's arguments as doubles, or None if one is not a number struct converts (a double
+    is what every conversion of a GLfloat argument starts from, so equal bits give equal results)."""
+    try:
+        return _ARG_DOUBLES[len(args)].pack(*args)
+    except (struct.error, OverflowError):
+        return None
 
 
 def _float_bits(fields: dict[str, Any]) -> bytes:
@@ -99,6 +112,24 @@ class FixedFunctionState(ErrorState):
         self.state_version = 0
         self._snapshot = None
         self._recent: list[tuple[RenderState, bytes]] = []  # (snapshot, _float_bits of it)
+        self._float_calls: dict[tuple[str, ...], tuple[bytes, tuple]] = {}  # fields -> (argument bits, values left)
+
+    def _same_float_call(self, bits: bytes | None, names: tuple[str, ...]) -> bool:
+        """True when a float setter (depthRange, polygonOffset, blendColor) gets the argument bits of its last
+        successful call and its fields ``names`` still hold the very values that call left: it would change nothing
+        (a frame setting its whole state again pays a struct call, not the conversions and comparisons)."""
+        last = self._float_calls.get(names)
+        if last is None or last[0] != bits or bits is None:
+            return False
+        fields = self._state.__dict__
+        values = last[1]
+        return fields[names[0]] is values[0] and (len(names) == 1 or fields[names[1]] is values[1])
+
+    def _remember_float_call(self, bits: bytes | None, names: tuple[str, ...]) -> None:
+        """After a successful float setter call: its argument bits and the values its fields hold now."""
+        if bits is not None:
+            fields = self._state.__dict__
+            self._float_calls[names] = (bits, tuple(fields[name] for name in names))
 
     def _set(self, name: str, value: Any) -> None:
         """Update one field of the live state; only a real change bumps the version and drops the snapshot."""
@@ -225,10 +256,14 @@ class FixedFunctionState(ErrorState):
 
     def depthRange(self, z_near: float, z_far: float) -> None:
         """Window depth range, each end clamped to [0, 1]; near > far is INVALID_OPERATION (WebGL 1.0 section 6.12)."""
+        bits = _arg_bits(z_near, z_far)
+        if self._same_float_call(bits, _DEPTH_RANGE):
+            return None
         near, far = as_glfloat_pair(z_near, z_far)
         if near > far:
             return self._record(E.INVALID_OPERATION)
-        return self._set("depth_range", (clamp01(near), clamp01(far)))
+        self._set("depth_range", (clamp01(near), clamp01(far)))
+        return self._remember_float_call(bits, _DEPTH_RANGE)
 
     def colorMask(self, r: bool, g: bool, b: bool, a: bool) -> None:
         """Which colour channels fragments and clear() write."""
@@ -263,9 +298,13 @@ class FixedFunctionState(ErrorState):
 
     def polygonOffset(self, factor: float, units: float) -> None:
         """Depth offset factor * max slope + units * r for filled triangles when POLYGON_OFFSET_FILL is on (NaN -> 0)."""
+        bits = _arg_bits(factor, units)
+        if self._same_float_call(bits, _POLYGON_OFFSET):
+            return None
         factor, units = as_glfloat_pair(factor, units)
         self._set("polygon_offset_factor", factor if factor == factor else 0.0)  # NaN -> 0: GL leaves it undefined
         self._set("polygon_offset_units", units if units == units else 0.0)
+        return self._remember_float_call(bits, _POLYGON_OFFSET)
 
     def blendFunc(self, sfactor: int, dfactor: int) -> None:
         """Source and destination factors for RGB and alpha."""
@@ -307,7 +346,11 @@ class FixedFunctionState(ErrorState):
 
     def blendColor(self, r: float, g: float, b: float, a: float) -> None:
         """The constant colour of the CONSTANT_* blend factors, clamped to [0, 1]."""
+        bits = _arg_bits(r, g, b, a)
+        if self._same_float_call(bits, _BLEND_COLOR):
+            return None
         self._set("blend_color", as_glclampf_quad(r, g, b, a))
+        return self._remember_float_call(bits, _BLEND_COLOR)
 
     def hint(self, target: int, mode: int) -> None:
         """GENERATE_MIPMAP_HINT (DONT_CARE, FASTEST, NICEST): remembered for getParameter, no effect."""
