@@ -454,3 +454,19 @@ def test_a_float_setter_called_again_with_the_same_arguments_changes_nothing_and
         gl.depthRange(0.9, 0.1)
         assert gl.getError() == E.INVALID_OPERATION
     assert gl._state.depth_range == (0.25, 0.75)
+
+
+def test_vertex_key_follows_enabled_arrays_however_they_are_switched() -> None:
+    """vertex_key's enabled-array mask, updated by each enable/disable when it was current and recomputed when not,
+    equals the mask read from the attributes after random switches (invalid indices included)."""
+    gl = tinygl.create_context(4, 4)
+    rng = np.random.default_rng(11)
+    for _ in range(400):
+        index = int(rng.integers(-1, 18))
+        (gl.enableVertexAttribArray if rng.integers(2) else gl.disableVertexAttribArray)(index)
+        gl.getError()
+        if rng.integers(3) == 0:
+            expected = sum(1 << i for i, a in enumerate(gl._attribs) if a.enabled)
+            assert gl.vertex_key() == (gl.pointer_version, expected)
+        if rng.integers(10) == 0:
+            gl.vertexAttrib1f(0, float(rng.integers(4)))     # a pointer-version change in between

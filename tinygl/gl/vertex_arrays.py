@@ -120,14 +120,23 @@ class VertexArrays(ErrorState):
         attrib = self._attrib(index)
         if attrib is not None and not attrib.enabled:
             attrib.enabled = True
-            self.vertex_version += 1  # the pointer stays: vertex_key tells this state by its enabled arrays
+            self._enabled_changed(as_glint(index))  # the pointer stays: vertex_key tells this state by its arrays
 
     def disableVertexAttribArray(self, index: int) -> None:
         """Read attribute index's current value (vertexAttrib*) in draws."""
         attrib = self._attrib(index)
         if attrib is not None and attrib.enabled:
             attrib.enabled = False
-            self.vertex_version += 1
+            self._enabled_changed(as_glint(index))
+
+    def _enabled_changed(self, index: int) -> None:
+        """Array index was just enabled or disabled: a new vertex_version, and vertex_key's cached key, when it was
+        up to date, with that array's bit flipped (rather than all arrays scanned again at the next draw)."""
+        version, (pointers, mask) = self._vertex_key
+        current = version == self.vertex_version
+        self.vertex_version += 1
+        if current:
+            self._vertex_key = (self.vertex_version, (pointers, mask ^ (1 << index)))
 
     def _set_current(self, index: int, values: Sequence[float]) -> None:
         """Attribute index's current value: values as GLfloats, the missing components from (0, 0, 0, 1)."""
