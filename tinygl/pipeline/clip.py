@@ -33,10 +33,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, types
+from numba import njit
 
 from tinygl.pipeline.fixed import GUARD_BAND_PX
-from tinygl.pipeline.fused_calls import function_at
 
 # Clip-space w below which a vertex is outside the volume: only the degenerate corner w = 0 needs
 # it (-w <= z <= w already forces w >= 0), so it is tiny and never visible.
@@ -239,17 +238,6 @@ def clip_project_triangles(position, varyings, tris, inside, win, inv_w, planes,
     new_win, new_inv_w, _ = _project(new_pos.astype(np.float64), view, False)
     return (np.concatenate((win, new_win)), np.concatenate((inv_w, new_inv_w)), np.concatenate((varyings, new_var)),
             np.ascontiguousarray(out))
-
-
-_F64_1D, _F64_2D, _I64_2D = types.float64[::1], types.float64[:, ::1], types.int64[:, ::1]
-# clip_project_triangles as the fused draw calls it (fused_template's draw_program, through its address: compiled
-# once for every program): (position, varyings, triangles, inside, win, inv_w, planes, view) -> (win, inv_w,
-# varyings, triangles).
-CLIP_PROJECT = types.Tuple((_F64_2D, _F64_1D, _F64_2D, _I64_2D))(
-    _F64_2D, _F64_2D, _I64_2D, types.boolean[::1], _F64_2D, _F64_1D, types.float32[:, ::1],
-    types.UniTuple(types.float64, 10))
-# clip_project_at(address)(...): clip_project_triangles called through its address
-clip_project_at = function_at(CLIP_PROJECT)
 
 
 def clip_lines(position: np.ndarray, varyings: np.ndarray, lines: np.ndarray, viewport: Viewport,

@@ -247,8 +247,8 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     if compiled_vs and compiled_fs and kind == A.TRIANGLES:   # the whole draw is one compiled call
         table, row = compiled_table(program, attributes, n, context.vertex_cache)
         tris = kernel_primitives(row, prims, context.vertex_cache)
-        args = fused.program_draw_args(module, table, tris, context.target_plan(state, fb), context.clip_inputs(state),
-                                       MAX_CLIP_COORD)
+        args = fused.program_draw_args(module, table, tris, sum(w for _, w in program.varying_layout),
+                                       context.target_plan(state, fb), context.clip_inputs(state), MAX_CLIP_COORD)
         if is_frozen(indices) and all(is_frozen(a) for a in attributes.values()):
             context.compiled_draw = CompiledDraw(program, program.generation, mode, indices, tuple(attributes.items()),
                                                  state, fb, (fb.width, fb.height, fb.flip_y, fb.bits), module, layout,
