@@ -31,21 +31,22 @@ import numpy as np
 
 from tinygl.core import enums as E
 from tinygl.core.targets import INFO_WIDTH
-from tinygl.pipeline import fused_raster, fused_types
+from tinygl.pipeline import fused_draw, fused_raster, fused_types
 from tinygl.pipeline import quad_lod as Q
 from tinygl.pipeline.fused_calls import jit_address
 from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
-from tinygl.pipeline.clip import clip_project_triangles
 from tinygl.pipeline.raster import _clip_rect
 
 # Bump when the generated header's form changes.
 _HEADER_VERSION = 3
 _MODULES: dict[tuple, Any] = {}
 _RASTER: Any = None   # fused_raster.draw_rows' address, once known
+_DRAWER: Any = None   # fused_draw.draw_program's address, once known
 _TEMPLATE = Path(__file__).resolve().parent / "fused_template.py"
 _VERTEX_TEMPLATE = Path(__file__).resolve().parent / "vertex_template.py"   # the compiled vertex stage
 # The code a generated module compiles in (numba's cache does not notice when these change; the file name does).
 _DEPENDENCIES = ("pipeline/raster.py", "pipeline/ops.py", "pipeline/fixed.py", "pipeline/clip.py", "core/targets.py",
+                 "pipeline/fused_draw.py",
                  "shaders/scalar.py", "shaders/libm.py", "pipeline/fused_types.py", "shaders/scalar_texture.py",
                  "pipeline/sampler.py", "pipeline/quad_lod.py", "pipeline/fused_calls.py", "pipeline/fused_raster.py")
 # np.errstate(over="ignore", invalid="ignore") where numba's kernels run as Python (NUMBA_DISABLE_JIT=1), else a
@@ -439,6 +440,22 @@ def _raster_address() -> Any:
     return _RASTER
 
 
+def _drawer_address() -> Any:
+    """fused_draw.draw_program's address (compiled, or loaded from numba's cache, on the first draw)."""
+    global _DRAWER
+    if _DRAWER is None:
+        _DRAWER = jit_address(fused_draw.draw_program, fused_draw.DRAW_PROGRAM)
+    return _DRAWER
+
+
+def _vertices_address(module: Any) -> Any:
+    """The address of a module's run_vertices_from (compiled, or loaded from numba's cache, on its first draw)."""
+    address = getattr(module, "run_vertices_address", None)
+    if address is None:
+        address = module.run_vertices_address = jit_address(module.run_vertices_from, fused_draw.RUN_VERTICES)
+    return address
+
+
 def _shader_address(module: Any) -> Any:
     """The address of a module's row shader (compiled, or loaded from numba's cache, on its first draw)."""
     address = getattr(module, "shade_run_address", None)
@@ -448,25 +465,45 @@ def _shader_address(module: Any) -> Any:
 
 
 def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.ndarray, varyings: np.ndarray,
-                   uarr: np.ndarray | tuple, plan: tuple, clipping: tuple | None = None) -> int:
-    """Clip, rasterize, shade and store triangles: prims (T, 3) are rows of the vertex tables win (N, 3), inv_w (N,)
-    and varyings (N, K); plan = (ops codes, triangle_params, core.targets.kernel_args of the target); clipping =
-    (position (N, 4) holding float32 values, inside (N,), all inside?, the viewport's clip planes as float32, its
-    kernel_params), or None when the triangles are clipped already. Clipping is clip.clip_project_triangles and
-    rasterizing fused_raster.draw_rows, both compiled once for every program; the module compiles its shaders and
-    row shader (the draw is one call of its draw_triangles). Returns how many kept fragments had a NaN colour."""
+                   uarr: np.ndarray | tuple, plan: tuple) -> int:
+    """Rasterize, shade and store clipped triangles: prims (T, 3) are rows of the vertex tables win (N, 3), inv_w (N,)
+    and varyings (N, K); plan = (ops codes, triangle_params, core.targets.kernel_args of the target). Rasterizing is
+    fused_raster.draw_rows, compiled once for every program; the module compiles its shaders and row shader (the draw
+    is one call of its draw_triangles). Returns how many kept fragments had a NaN colour."""
     codes, (params, offsets), target = plan
     kernel_uarr = kernel_uniforms(uarr, int(target[4][INFO_WIDTH]) // 2 + 1)
-    with quiet_under_python():   # clipping: float32 overflow drops a triangle, as in Mesa
-        if clipping is not None and not clipping[2]:
-            position, inside, _, planes, view = clipping
-            win, inv_w, varyings, prims = clip_project_triangles(position, varyings, _read_only(prims), inside, win,
-                                                                 inv_w, planes, view)
+    with quiet_under_python():
         nan_colors = int(module.draw_triangles(_raster_address(), _shader_address(module), _float64_c(win),
                                                _float64_c(inv_w), _float64_c(varyings), _read_only(prims), params,
                                                offsets, codes, *target, kernel_uarr))
     if module.textured_fragment:
         _lookup_errors(module, kernel_uarr[2])
+    return nan_colors
+
+
+def program_draw_args(module: Any, table: np.ndarray, prims: np.ndarray, width: int, plan: tuple, clip_inputs: tuple,
+                      max_coord: float) -> tuple:
+    """What the module's draw_program (vertex_template.py) takes after the uniforms, for a draw of triangles prims
+    (T, 3) (int64 C-contiguous and writable: numba compiles a kernel once per writability), rows of the attribute
+    table (N, A), ``width`` floats of varyings per vertex: plan as for draw_triangles, clip_inputs = (the viewport's
+    clip planes as float32, its kernel_params), max_coord = vertex.MAX_CLIP_COORD. The target's kernel_args come
+    last."""
+    codes, (params, offsets), target = plan
+    planes, view = clip_inputs
+    return (_drawer_address(), _vertices_address(module), _raster_address(), _shader_address(module), width, table,
+            prims, view, max_coord, planes, params, offsets, codes, *target)
+
+
+def draw_program(module: Any, uarr: np.ndarray | tuple, args: tuple) -> int:
+    """A whole draw of triangles by a program whose shaders are both compiled, in one call of the module's
+    draw_program: vertices, clipping, rasterizing, shading and stores. ``args``: program_draw_args. Returns how many
+    kept fragments had a NaN colour."""
+    if type(uarr) is tuple:   # samplers: a fresh quad_lod context as wide as the target
+        uarr = kernel_uniforms(uarr, int(args[-1][INFO_WIDTH]) // 2 + 1)
+    with quiet_under_python():   # invalid vertices overflow float32 (they are unused); so can clipping (as in Mesa)
+        nan_colors = module.draw_program(uarr, *args)
+    if module.textured_fragment:
+        _lookup_errors(module, uarr[2])
     return nan_colors
 
 
