@@ -80,8 +80,9 @@ def _timed(render: Callable[[], object]) -> tuple[float, float]:
     return perf_counter() - wall, process_time() - cpu
 
 
-def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
-    """Time ``frames`` frames of one case on the three renderers; the JSON-ready result."""
+def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int = 1) -> dict:
+    """Time ``frames`` frames of one case on the three renderers (four with ``threads`` > 1: the compiled form on
+    that many band threads too); the JSON-ready result."""
     make, triangles = CASES[name]
     batch_scenes = [make(3.0 * i) for i in range(frames + WARMUP)]
     # a case without a compiled twin (none today) would time the batch form in both columns and say so
@@ -89,9 +90,11 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
     compiled_form = all(t is not None for t in twins)
     compiled_scenes = twins if compiled_form else batch_scenes
     compiled, batch = S.TinyglRenderer(), S.TinyglRenderer()
+    banded = S.TinyglRenderer(threads=threads) if threads > 1 else None
     first = batch_scenes[0]
     gl = compiled.context(first.width, first.height)
-    times: dict[str, list[float]] = {k: [] for k in ("compiled", "compiled_cpu", "batch", "batch_cpu", "llvmpipe")}
+    times: dict[str, list[float]] = {k: [] for k in ("compiled", "compiled_cpu", "batch", "batch_cpu", "llvmpipe",
+                                                     "banded")}
     stage_samples = []
     for i in range(frames + WARMUP):  # frames alternate between the renderers, so load changes hit all three
         if gl.pipeline is None:  # kept across frames, as a program keeps its context (and the caches in it)
@@ -101,6 +104,7 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
         stages = gl.pipeline.stage_times
         b_wall, b_cpu = _timed(lambda: batch.render(batch_scenes[i]))
         r_wall = _timed(lambda: ref.render(batch_scenes[i]))[0] if ref is not None else None
+        t_wall = _timed(lambda: banded.render(compiled_scenes[i]))[0] if banded is not None else None
         if i >= WARMUP:
             times["compiled"].append(wall)
             times["compiled_cpu"].append(cpu)
@@ -109,10 +113,12 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
             stage_samples.append({**stages, "api": wall - sum(stages.values())})
             if r_wall is not None:
                 times["llvmpipe"].append(r_wall)
+            if t_wall is not None:
+                times["banded"].append(t_wall)
     stages = {k: _median_ms([s.get(k, 0.0) for s in stage_samples]) for k in stage_samples[0]}
     tiny_ms, batch_ms = _median_ms(times["compiled"]), _median_ms(times["batch"])
     ref_ms = _median_ms(times["llvmpipe"]) if times["llvmpipe"] else None
-    return {"case": name, "compiled_form": compiled_form, "tinygl_ms": tiny_ms, "tinygl_batch_ms": batch_ms,
+    result = {"case": name, "compiled_form": compiled_form, "tinygl_ms": tiny_ms, "tinygl_batch_ms": batch_ms,
             "llvmpipe_ms": ref_ms,
             "ratio": round(tiny_ms / ref_ms, 3) if ref_ms else None,
             "ratio_batch": round(batch_ms / ref_ms, 3) if ref_ms else None,
@@ -125,6 +131,12 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None) -> dict:
             "tinygl_threads": 1,
             "llvmpipe_threads": os.environ.get("LP_NUM_THREADS", f"default ({os.cpu_count()} cores)"),
             "loadavg_1min": round(os.getloadavg()[0], 2)}
+    if banded is not None:   # the band threads' figures, beside the one-thread ones above
+        banded_ms = _median_ms(times["banded"])
+        result.update({"banded_threads": threads, "tinygl_banded_ms": banded_ms,
+                       "tinygl_banded_min_ms": round(min(times["banded"]) * 1000.0, 3),
+                       "ratio_banded": round(banded_ms / ref_ms, 3) if ref_ms else None})
+    return result
 
 
 # --model's sweep: the culled lit sphere at these subdivision levels on these panel sizes. The small panels pin the
@@ -208,6 +220,12 @@ def first_frame(name: str) -> dict:
     return {"compile_case": name, "first_frame_cpu_s": round(cpu, 2),
             "compiles_cpu_s": {k: round(v, 2) for k, v in sorted(compiles.items(), key=lambda kv: -kv[1])},
             "loadavg_1min": round(os.getloadavg()[0], 2)}
+    if banded is not None:   # the band threads' figures, beside the one-thread ones above
+        banded_ms = _median_ms(times["banded"])
+        result.update({"banded_threads": threads, "tinygl_banded_ms": banded_ms,
+                       "tinygl_banded_min_ms": round(min(times["banded"]) * 1000.0, 3),
+                       "ratio_banded": round(banded_ms / ref_ms, 3) if ref_ms else None})
+    return result
 
 
 def compile_times(names: list[str]) -> list[dict]:
@@ -235,6 +253,8 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--model", action="store_true", help="fit ms per frame / triangle / fragment from a sweep")
     parser.add_argument("--compile", action="store_true", help="CPU seconds of each case's program's first compile")
     parser.add_argument("--first-frame", nargs="+", metavar="CASE", help=argparse.SUPPRESS)   # --compile's child
+    parser.add_argument("--threads", type=int, default=1,
+                        help="also time the compiled form on this many band threads (create_context(threads=N))")
     parser.add_argument("--llvmpipe-threads", type=int, default=None,
                         help="LP_NUM_THREADS for llvmpipe (default: Mesa's, one per core); 0 = rasterize in the caller")
     args = parser.parse_args(argv)
@@ -260,7 +280,7 @@ def main(argv: list[str] | None = None) -> None:
         if name in OWN_LOOP_CASES:
             result = OWN_LOOP_CASES[name](SIZE, max(args.frames, 1), WARMUP, ref)
         else:
-            result = run_case(name, max(args.frames, 1), ref)
+            result = run_case(name, max(args.frames, 1), ref, args.threads)
         print(json.dumps(result), flush=True)
 
 

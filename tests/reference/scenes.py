@@ -538,7 +538,8 @@ def _set_uniform(gl: Any, loc: Any, kind: str, value: Any) -> None:
 class TinyglRenderer:
     """Draws scenes with tinygl, one context per panel size, programs linked once per shader pair."""
 
-    def __init__(self) -> None:
+    def __init__(self, threads: int = 1) -> None:
+        self.threads = threads  # create_context's band threads
         self._contexts: dict[tuple[int, int], Any] = {}
         self._programs: dict[tuple[int, str], Any] = {}
         self._buffers: dict[tuple[int, int], tuple[np.ndarray, Any]] = {}
@@ -547,7 +548,7 @@ class TinyglRenderer:
         """The tinygl context for this panel size and target (a framebuffer object bound for FBO_FORMATS)."""
         key = (width, height, target)
         if key not in self._contexts:
-            gl = tinygl.create_context(width, height, stencil=target == "stencil")
+            gl = tinygl.create_context(width, height, stencil=target == "stencil", threads=self.threads)
             if target in FBO_FORMATS:
                 gl.bindFramebuffer(E.FRAMEBUFFER, gl.createFramebuffer())
                 for fmt, point in ((FBO_FORMATS[target], E.COLOR_ATTACHMENT0), (E.DEPTH_COMPONENT16, E.DEPTH_ATTACHMENT)):

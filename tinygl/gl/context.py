@@ -50,6 +50,7 @@ from tinygl.gl.stencil import StencilCalls
 from tinygl.gl.textures import TextureCalls
 from tinygl.gl.uniforms import UniformCalls
 from tinygl.gl.vertex_arrays import VertexArrays, VertexAttrib
+from tinygl.pipeline.band_threads import check_threads
 
 # The names this module has always offered (limits, enum sets, object classes), now defined beside their calls.
 __all__ = ["WebGLRenderingContext", "create_context", "Shader", "VertexAttrib", "MAX_VIEWPORT", "VIEWPORT_BOUNDS",
@@ -64,8 +65,10 @@ class WebGLRenderingContext(FixedFunctionState, ParameterQueries, BufferObjects,
     """A WebGL 1 context drawing into an RGB565 + depth16 (+ stencil8) Framebuffer of width x height pixels
     (antialiased: four samples per pixel, resolved to the panel plane), or into a bound framebuffer object."""
 
-    def __init__(self, width: int, height: int, stencil: bool = False, antialias: bool = False) -> None:
+    def __init__(self, width: int, height: int, stencil: bool = False, antialias: bool = False,
+                 threads: int = 1) -> None:
         width, height = as_glint(width), as_glint(height)
+        self.render_threads = check_threads(threads)
         if not (1 <= width <= MAX_VIEWPORT and 1 <= height <= MAX_VIEWPORT):
             raise ValueError(f"context size must be 1..{MAX_VIEWPORT} x 1..{MAX_VIEWPORT}, got {width} x {height}")
         self.drawingBufferWidth = width
@@ -119,7 +122,7 @@ WebGLRenderingContext.TRUE = 1  # type: ignore[attr-defined]
 
 
 def create_context(width: int, height: int, *, stencil: bool = False, antialias: bool = False,
-                   debug: bool = False) -> WebGLRenderingContext:
+                   debug: bool = False, threads: int = 1) -> WebGLRenderingContext:
     """A WebGL 1 context over a width x height RGB565 framebuffer (WebGLUtils.setupWebGL(canvas) in the book).
 
     ``stencil=True`` adds a STENCIL_INDEX8 plane, as WebGL's context attribute does. ``antialias=True`` gives
@@ -127,10 +130,12 @@ def create_context(width: int, height: int, *, stencil: bool = False, antialias:
     draw runs once per sample, and the panel plane is their box-filtered resolve whenever it is read
     (tinygl.framebuffer, readPixels, copyTex*Image2D). WebGL's default is antialias true; tinygl's is False,
     because it costs about four times the drawing. ``debug=True``: the first GL error raises
-    tinygl.gl.debug.GLDebugError with the call and the reason.
+    tinygl.gl.debug.GLDebugError with the call and the reason. ``threads`` (1..16, default 1): draws of compiled
+    programs' triangles are cut into that many horizontal bands, drawn at once on as many threads, with the same
+    pixels as one thread (tinygl.pipeline.band_threads); other draws run on one thread.
     """
     cls = WebGLRenderingContext
     if debug:
         from tinygl.gl.debug import DebugContext  # imports this module
         cls = DebugContext
-    return cls(width, height, stencil=stencil, antialias=antialias)
+    return cls(width, height, stencil=stencil, antialias=antialias, threads=threads)

@@ -28,6 +28,7 @@ from tinygl.gl.program import PER_VERTEX_WIDTHS, Program
 from tinygl.gl.vertex_arrays import VertexAttrib
 from tinygl.core.state import FrozenUniforms, RenderState
 from tinygl.core.targets import RenderTarget
+from tinygl.pipeline.band_threads import BandPool
 
 MODES = (E.POINTS, E.LINES, E.LINE_LOOP, E.LINE_STRIP, E.TRIANGLES, E.TRIANGLE_STRIP, E.TRIANGLE_FAN)
 
@@ -44,6 +45,8 @@ class DrawCalls(ErrorState):
     _bound_target: Callable[[], RenderTarget | None]  # framebuffer_objects.FramebufferObjects
     # This context's tinygl.pipeline.draw.DrawContext (vertex reuse cache, stage timing), made on the first draw.
     pipeline = None
+    # create_context's ``threads``: the fused path's triangles drawn in that many row bands at once (band_threads).
+    render_threads = 1
     # The draw plan's parts: each (key, value), reused while its key (the versions it was made under) matches.
     _covered: tuple | None = None  # (program, generation, vertex_key, vertices, instances) of the last valid check
     _rows: tuple | None = None  # (program, generation, vertex_key, first, count) -> per-vertex attribute arrays
@@ -51,6 +54,10 @@ class DrawCalls(ErrorState):
     _stencil_plan: tuple | None = None  # (state snapshot, stencil bits) whose faces agree
     _sequence: np.ndarray | None = None  # 0..n-1 read-only: drawArrays' primitive stream
     _elements: tuple | None = None  # (buffer, version, type, offset, count) -> (relative indices, lo, hi)
+
+    def _band_pool(self) -> Any:
+        """A tinygl.pipeline.band_threads.BandPool of render_threads threads, or None for one."""
+        return BandPool(self.render_threads) if self.render_threads > 1 else None
 
     def drawArrays(self, mode: int, first: int, count: int) -> None:
         """Draw vertices first..first+count-1 as primitives of mode."""
@@ -223,7 +230,7 @@ class DrawCalls(ErrorState):
         from tinygl.pipeline.draw import DrawContext, draw  # looked up per call: tests swap in a recorder
 
         if self.pipeline is None:
-            self.pipeline = DrawContext()
+            self.pipeline = DrawContext(band_pool=self._band_pool())
         for instance in range(instances or 1):
             attributes = per_vertex
             if instances is not None:

@@ -16,6 +16,7 @@ import numpy as np
 
 from tinygl.pipeline import assemble as A
 from tinygl.pipeline import fused
+from tinygl.pipeline.band_threads import BandPool
 from tinygl.pipeline.clip import Geometry, Viewport, clip_and_project
 from tinygl.pipeline.fragment import shade_and_write
 from tinygl.pipeline.ops import ops_codes
@@ -33,7 +34,7 @@ if TYPE_CHECKING:
 
 @dataclass
 class DrawContext:
-    """Per-context pipeline state: the vertex stage's reuse cache and optional stage timing.
+    """Per-context pipeline state: the vertex stage's reuse cache, optional stage timing and band threads.
 
     ``stage_times``: accumulated seconds per stage ("assemble", "vertex", "clip", "raster", "fragment", "ops";
     the fused path's whole triangle loop is "fused") when a dict.
@@ -41,6 +42,8 @@ class DrawContext:
 
     vertex_cache: VertexCache = field(default_factory=VertexCache)
     stage_times: dict[str, float] | None = None
+    # Band threads for the fused path's triangles (tinygl.pipeline.band_threads), or None: one thread.
+    band_pool: BandPool | None = None
     # The fused path's last (state, target, its size, row order and colour bits) and target_plan for them: reused while an equal state draws
     # into the same target (comparing two states costs a twentieth of building the plan).
     last_ops: tuple | None = None
@@ -217,7 +220,7 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
             clipping, win, inv_w, varyings, prims = None, geo.win, geo.inv_w, geo.varyings, geo.prims
             lap("clip")
         nan_colors = fused.draw_triangles(module, win, inv_w, np.ascontiguousarray(prims, np.int64), varyings, uarr,
-                                          context.target_plan(state, fb), clipping)
+                                          context.target_plan(state, fb), clipping, context.band_pool)
         lap("fused")
         if nan_colors:
             raise program.fragment.nan_error(nan_colors)

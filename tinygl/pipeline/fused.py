@@ -23,6 +23,7 @@ import inspect
 import os
 import sys
 import tempfile
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +34,7 @@ from tinygl.core import enums as E
 from tinygl.core.targets import INFO_WIDTH
 from tinygl.pipeline import fused_raster, fused_types
 from tinygl.pipeline import quad_lod as Q
+from tinygl.pipeline.band_threads import BandPool
 from tinygl.pipeline.fused_calls import jit_address
 from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
 from tinygl.pipeline.clip import clip_project_triangles
@@ -448,23 +450,42 @@ def _shader_address(module: Any) -> Any:
 
 
 def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.ndarray, varyings: np.ndarray,
-                   uarr: np.ndarray | tuple, plan: tuple, clipping: tuple | None = None) -> int:
+                   uarr: np.ndarray | tuple, plan: tuple, clipping: tuple | None = None,
+                   bands: BandPool | None = None) -> int:
     """Clip, rasterize, shade and store triangles: prims (T, 3) are rows of the vertex tables win (N, 3), inv_w (N,)
     and varyings (N, K); plan = (ops codes, triangle_params, core.targets.kernel_args of the target); clipping =
     (position (N, 4) holding float32 values, inside (N,), all inside?, the viewport's clip planes as float32, its
-    kernel_params), or None when the triangles are clipped already. Clipping is clip.clip_project_triangles and
-    rasterizing fused_raster.draw_rows, both compiled once for every program; the module compiles its shaders and
-    row shader (the draw is one call of its draw_triangles). Returns how many kept fragments had a NaN colour."""
+    kernel_params), or None when the triangles are clipped already; ``bands``: the context's band threads, if any
+    (band_threads). Clipping is clip.clip_project_triangles and rasterizing fused_raster.draw_rows, both compiled
+    once for every program; the module compiles its shaders and row shader (a band is one call of its
+    draw_triangles). Returns how many kept fragments had a NaN colour."""
     codes, (params, offsets), target = plan
-    kernel_uarr = kernel_uniforms(uarr, int(target[4][INFO_WIDTH]) // 2 + 1)
-    with quiet_under_python():   # clipping: float32 overflow drops a triangle, as in Mesa
-        if clipping is not None and not clipping[2]:
-            position, inside, _, planes, view = clipping
+    columns = int(target[4][INFO_WIDTH]) // 2 + 1
+    if clipping is not None and not clipping[2]:
+        position, inside, _, planes, view = clipping
+        with quiet_under_python():   # float32 overflow drops a triangle, as in Mesa
             win, inv_w, varyings, prims = clip_project_triangles(position, varyings, _read_only(prims), inside, win,
                                                                  inv_w, planes, view)
-        nan_colors = int(module.draw_triangles(_raster_address(), _shader_address(module), _float64_c(win),
-                                               _float64_c(inv_w), _float64_c(varyings), _read_only(prims), params,
-                                               offsets, codes, *target, kernel_uarr))
+    args = (_float64_c(win), _float64_c(inv_w), _float64_c(varyings), _read_only(prims))
+    rows = bands.bands(params, win, prims) if bands is not None else None
+    if rows is None or len(rows) == 1:
+        return _draw_band(module, args, params, offsets, codes, target, uarr, columns)
+    calls = []
+    for y0, y1 in rows:
+        band_params = params.copy()
+        band_params[1], band_params[3] = y0, y1   # the clip rectangle's rows (raster._clip_rect)
+        calls.append(partial(_draw_band, module, args, band_params, offsets, codes, target, uarr, columns))
+    return sum(bands.run(calls))
+
+
+def _draw_band(module: Any, args: tuple, params: np.ndarray, offsets: np.ndarray, codes: np.ndarray, target: tuple,
+               uarr: np.ndarray | tuple, columns: int) -> int:
+    """One call of the module's draw_triangles over the clip rectangle in params (with its own texture lookup
+    context, so bands never share one); the kept fragments' NaN colour count."""
+    kernel_uarr = kernel_uniforms(uarr, columns)
+    with quiet_under_python():   # per thread: numpy's error state is each thread's own
+        nan_colors = int(module.draw_triangles(_raster_address(), _shader_address(module), *args, params, offsets,
+                                               codes, *target, kernel_uarr))
     if module.textured_fragment:
         _lookup_errors(module, kernel_uarr[2])
     return nan_colors

@@ -62,7 +62,8 @@ def shade_rows(values, coord, front, point_coord, uarr, colors, discard):
         discard[m] = kill
 
 
-@njit(cache=CACHE, no_cfunc_wrapper=True)
+# nogil: band_threads draws several bands of one draw at once, each a call of this on a thread of its own
+@njit(cache=CACHE, no_cfunc_wrapper=True, nogil=True)
 def draw_triangles(raster, shader, win, inv_w, table, prims, params, offsets, ops, color565, color8, depth, stencil,
                    info, uarr):
     """One draw's (clipped) triangles, from the vertex table to the stored pixels: fused_raster.draw_rows, compiled

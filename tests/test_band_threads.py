@@ -1,0 +1,121 @@
+"""Band-parallel fused draws (create_context(threads=N)): every compiled scene draws the one-thread frame bit for bit
+on 3 threads, the bands really run on several threads, and the bands cover the clip rows exactly."""
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+from reference import compiled_scenes as C
+from reference import compiled_textures as CT
+from reference import scenes as S
+from test_conformance_textures import SCENES as TEXTURED
+
+import tinygl
+from tinygl.core import enums as E
+from tinygl.core.state import RenderState
+from tinygl.gl.framebuffer import Framebuffer
+from tinygl.gl.program import Program, ShaderError
+from tinygl.pipeline import band_threads as B
+from tinygl.pipeline import draw as D
+from tinygl.pipeline import fused
+from tinygl.shaders.compiled import compiled_fragment_shader
+
+TWINS = {s.name: s for s in C.compiled_scenes()}
+TEXTURED_TWINS = {name: twin for name, twin in ((n, CT.compiled_twin(s)) for n, s in TEXTURED.items())
+                  if twin is not None}
+BIG_SPHERE = S.sphere_scene("sphere_bands", 160, 128, 3, 40.0, C.LIT_COMPILED, cull=True)
+
+
+@pytest.fixture(scope="module")
+def one() -> S.TinyglRenderer:
+    return S.TinyglRenderer()
+
+
+@pytest.fixture(scope="module")
+def banded() -> S.TinyglRenderer:
+    return S.TinyglRenderer(threads=3)   # two inner band edges
+
+
+@pytest.mark.parametrize("name", list(TWINS))
+def test_compiled_scene_on_band_threads_is_the_one_thread_frame(name: str, one: S.TinyglRenderer,
+                                                                banded: S.TinyglRenderer) -> None:
+    assert np.array_equal(banded.render(TWINS[name]), one.render(TWINS[name])), f"{name}: the bands differ"
+
+
+@pytest.mark.parametrize("name", list(TEXTURED_TWINS))
+def test_textured_scene_on_band_threads_is_the_one_thread_frame(name: str, one: S.TinyglRenderer,
+                                                                banded: S.TinyglRenderer) -> None:
+    """Mipmapped lookups take their level of detail from 2x2 quads: a band edge must not cut one."""
+    twin = TEXTURED_TWINS[name]
+    assert np.array_equal(banded.render(twin), one.render(twin)), f"{name}: the bands differ"
+
+
+def test_the_bands_run_on_several_threads(one: S.TinyglRenderer, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each band waits for the other two before it draws: drawn one after another, they would time out."""
+    calls: list[tuple[int, int, int]] = []
+    draw_band = fused._draw_band
+    together = threading.Barrier(3, timeout=30)
+
+    def spy(module, args, params, *rest):
+        calls.append((threading.get_ident(), int(params[1]), int(params[3])))
+        together.wait()
+        return draw_band(module, args, params, *rest)
+
+    monkeypatch.setattr(fused, "_draw_band", spy)
+    frame = S.TinyglRenderer(threads=3).render(BIG_SPHERE)
+    monkeypatch.undo()
+    assert np.array_equal(frame, one.render(BIG_SPHERE)) and (frame != frame[0, 0]).sum() > 3000
+    bands = sorted(calls, key=lambda call: call[1])
+    assert len(bands) == 3 and len({ident for ident, _, _ in bands}) == 3, calls
+    assert bands[0][1] == 0 and bands[-1][2] == 128 and all(a[2] == b[1] for a, b in zip(bands, bands[1:]))
+
+
+@given(st.integers(-50, 300), st.integers(0, 300), st.integers(-400, 400), st.integers(-400, 400),
+       st.integers(1, B.MAX_THREADS))
+def test_bands_cover_the_clip_rows_exactly_on_even_inner_edges(y0: int, rows: int, lo: int, hi: int,
+                                                               threads: int) -> None:
+    y1 = y0 + rows
+    bands = B.band_edges(y0, y1, lo, hi, threads)
+    assert 1 <= len(bands) <= threads or (rows == 0 and bands == [])
+    if rows:
+        assert bands[0][0] == y0 and bands[-1][1] == y1
+    assert all(a < b for a, b in bands) and all(a[1] == b[0] for a, b in zip(bands, bands[1:]))
+    assert all(b[0] % 2 == 0 for b in bands[1:])
+
+
+def test_bands_split_the_touched_rows_evenly() -> None:
+    assert B.band_edges(0, 240, 60, 180, 2) == [(0, 120), (120, 240)]
+    assert B.band_edges(0, 240, 0, 240, 3) == [(0, 80), (80, 160), (160, 240)]
+    assert B.band_edges(0, 240, 100, 110, 4) == [(0, 240)]   # under 2 x MIN_BAND_ROWS rows: one band
+    win = np.array([[0.0, 10.2, 0.0], [5.0, np.nan, 0.0], [3.0, 99.5, 0.0]])
+    assert B.touched_rows(win, np.array([[0, 1, 2]])) == (9, 102)
+
+
+@compiled_fragment_shader(varyings={"fColor": "vec4"})
+def _nan_above_fs(v, u, b):
+    """NaN red above window row 40 (in the upper bands only)."""
+    return (np.nan if b.FragCoord[1] > 40.0 else v.fColor[0], v.fColor[1], v.fColor[2], 1.0)
+
+
+def test_a_shader_error_in_a_band_is_the_one_thread_error() -> None:
+    """NaN colours count in whichever band they are: the draw raises the one-thread draw's error, same count."""
+    program = Program(C.color_vs, _nan_above_fs)
+    pos = np.array([[-1, -1, 0, 1], [1, -1, 0, 1], [1, 1, 0, 1], [-1, 1, 0, 1]], np.float64)
+    attributes = {"vPosition": pos, "vColor": np.full((4, 4), 0.5)}
+    uniforms = {"mvp": np.eye(4), "pointSize": 1.0}
+    errors = []
+    for pool in (None, B.BandPool(3)):
+        with pytest.raises(ShaderError, match="NaN") as raised:
+            D.draw(program, attributes, uniforms, E.TRIANGLES, np.array([0, 1, 2, 0, 2, 3]),
+                   RenderState(viewport=(0, 0, 64, 64)), Framebuffer(64, 64), D.DrawContext(band_pool=pool))
+        errors.append(str(raised.value))
+    assert errors[0] == errors[1] and str(24 * 64) in errors[0]
+
+
+@pytest.mark.parametrize("threads", [0, 17, True, 1.5, "2"])
+def test_threads_out_of_range_is_a_clear_error(threads) -> None:
+    with pytest.raises(ValueError, match="threads must be an int 1..16"):
+        tinygl.create_context(16, 16, threads=threads)

@@ -1,0 +1,73 @@
+"""Band-parallel fused draws: a draw's rows cut into horizontal bands, drawn at once on threads of their own.
+
+A band is the draw's clip rectangle cut to some of its rows, so the thread drawing it writes only those rows (colour,
+depth, stencil) and visits the triangles in the draw's order, as one thread does: the frame is the one-thread frame
+bit for bit. A program's compiled draw_triangles releases the GIL, so the bands run on as many cores. Inner band
+edges fall on even window rows, so no 2x2 quad (a texture lookup's level of detail) straddles two bands.
+"""
+from __future__ import annotations
+
+from concurrent.futures import Future, ThreadPoolExecutor
+from typing import Any, Callable
+
+import numpy as np
+
+MAX_THREADS = 16
+# A band has at least this many rows: a thinner one costs more in per-call set-up than its thread gains.
+MIN_BAND_ROWS = 8
+
+
+def check_threads(threads: Any) -> int:
+    """``threads`` as an int 1..MAX_THREADS, else ValueError."""
+    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)) or not 1 <= threads <= MAX_THREADS:
+        raise ValueError(f"threads must be an int 1..{MAX_THREADS}, got {threads!r}")
+    return int(threads)
+
+
+def band_edges(y0: int, y1: int, lo: int, hi: int, bands: int) -> list[tuple[int, int]]:
+    """The clip rows [y0, y1) cut into at most ``bands`` consecutive ranges covering them all: the inner edges
+    split the rows [lo, hi) the draw touches into nearly equal parts on even rows, none under MIN_BAND_ROWS."""
+    lo, hi = max(lo, y0), min(hi, y1)
+    count = max(1, min(bands, (hi - lo) // MIN_BAND_ROWS))
+    inner = [(lo + (hi - lo) * k // count) & ~1 for k in range(1, count)]
+    edges = [y0, *(e for e in inner if y0 < e < y1), y1]
+    return [(a, b) for a, b in zip(edges, edges[1:]) if a < b]
+
+
+def touched_rows(win: np.ndarray, prims: np.ndarray) -> tuple[int, int]:
+    """Window rows [lo, hi) that hold every finite vertex of the triangles prims (T, 3) of win (N, 3), with a
+    row of margin each side (a guide for where bands split, not a bound on what is drawn)."""
+    ys = np.take(win[:, 1], prims)
+    ys = ys[np.isfinite(ys)]
+    if ys.size == 0:
+        return 0, 0
+    lo, hi = float(ys.min()), float(ys.max())
+    clamp = float(1 << 30)
+    return int(np.floor(max(lo, -clamp))) - 1, int(np.ceil(min(hi, clamp))) + 2
+
+
+class BandPool:
+    """The threads that draw a context's bands: threads - 1 workers, the calling thread drawing the first band."""
+
+    def __init__(self, threads: int) -> None:
+        self.threads = check_threads(threads)
+        self._workers = ThreadPoolExecutor(self.threads - 1, thread_name_prefix="tinygl-band") \
+            if self.threads > 1 else None
+
+    def bands(self, clip: np.ndarray, win: np.ndarray, prims: np.ndarray) -> list[tuple[int, int]]:
+        """The clip rectangle's rows (clip = [x0, y0, x1, y1]) cut into this pool's bands for these triangles."""
+        if self._workers is None:
+            return [(int(clip[1]), int(clip[3]))]
+        lo, hi = touched_rows(win, prims)
+        return band_edges(int(clip[1]), int(clip[3]), lo, hi, self.threads)
+
+    def run(self, calls: list[Callable[[], int]]) -> list[int]:
+        """Each call's result: the first on this thread, the others on the workers; returns once all have ended
+        (the first exception raised, after every band stopped writing)."""
+        futures: list[Future] = [self._workers.submit(call) for call in calls[1:]] if self._workers else []
+        try:
+            first = calls[0]()
+        finally:
+            for future in futures:
+                future.exception()   # waits
+        return [first] + [future.result() for future in futures]
