@@ -90,8 +90,18 @@ def test_bands_split_the_touched_rows_evenly() -> None:
     assert B.band_edges(0, 240, 60, 180, 2) == [(0, 120), (120, 240)]
     assert B.band_edges(0, 240, 0, 240, 3) == [(0, 80), (80, 160), (160, 240)]
     assert B.band_edges(0, 240, 100, 110, 4) == [(0, 240)]   # under 2 x MIN_BAND_ROWS rows: one band
-    win = np.array([[0.0, 10.2, 0.0], [5.0, np.nan, 0.0], [3.0, 99.5, 0.0]])
-    assert B.touched_rows(win, np.array([[0, 1, 2]])) == (9, 102)
+    win = np.array([[0.0, 10.2, 0.0], [5.0, np.nan, 0.0], [3.0, 99.5, 0.0], [1.0, 30.0, 0.0]])
+    low, high = B.triangle_rows(win, np.array([[0, 1, 2], [0, 2, 3]]))
+    assert np.isnan(low[0]) and (low[1], high[1]) == (10.2, 99.5) and B.touched_rows(low, high) == (9, 102)
+
+
+def test_a_band_gets_the_triangles_that_reach_its_rows_in_draw_order() -> None:
+    win = np.array([[0, y, 0] for y in (2.0, 20.0, 40.0, 60.0, 100.0, np.nan)], np.float64)
+    prims = np.array([[0, 1, 1], [3, 4, 4], [1, 2, 2], [5, 0, 1], [0, 4, 4]])   # rows 2-20, 60-100, 20-40, NaN, 2-100
+    parts = B.BandPool(2).bands(np.array([0, 0, 64, 128]), win, prims)
+    assert [(y0, y1) for y0, y1, _ in parts] == [(0, 50), (50, 128)]
+    assert parts[0][2].tolist() == [[0, 1, 1], [1, 2, 2], [0, 4, 4]]
+    assert parts[1][2].tolist() == [[3, 4, 4], [0, 4, 4]]
 
 
 @compiled_fragment_shader(varyings={"fColor": "vec4"})

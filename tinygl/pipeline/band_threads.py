@@ -34,16 +34,21 @@ def band_edges(y0: int, y1: int, lo: int, hi: int, bands: int) -> list[tuple[int
     return [(a, b) for a, b in zip(edges, edges[1:]) if a < b]
 
 
-def touched_rows(win: np.ndarray, prims: np.ndarray) -> tuple[int, int]:
-    """Window rows [lo, hi) that hold every finite vertex of the triangles prims (T, 3) of win (N, 3), with a
-    row of margin each side (a guide for where bands split, not a bound on what is drawn)."""
+def triangle_rows(win: np.ndarray, prims: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Each triangle's lowest and highest vertex window y (T,), NaN where a vertex's y is NaN."""
     ys = np.take(win[:, 1], prims)
-    ys = ys[np.isfinite(ys)]
-    if ys.size == 0:
+    return ys.min(axis=1), ys.max(axis=1)
+
+
+def touched_rows(low: np.ndarray, high: np.ndarray) -> tuple[int, int]:
+    """Window rows [lo, hi) that hold the triangles' finite vertex y (triangle_rows), with a row of margin each side
+    (a guide for where bands split, not a bound on what is drawn)."""
+    finite_low, finite_high = low[np.isfinite(low)], high[np.isfinite(high)]
+    if finite_low.size == 0 or finite_high.size == 0:
         return 0, 0
-    lo, hi = float(ys.min()), float(ys.max())
     clamp = float(1 << 30)
-    return int(np.floor(max(lo, -clamp))) - 1, int(np.ceil(min(hi, clamp))) + 2
+    return (int(np.floor(max(float(finite_low.min()), -clamp))) - 1,
+            int(np.ceil(min(float(finite_high.max()), clamp))) + 2)
 
 
 class BandPool:
@@ -54,12 +59,22 @@ class BandPool:
         self._workers = ThreadPoolExecutor(self.threads - 1, thread_name_prefix="tinygl-band") \
             if self.threads > 1 else None
 
-    def bands(self, clip: np.ndarray, win: np.ndarray, prims: np.ndarray) -> list[tuple[int, int]]:
-        """The clip rectangle's rows (clip = [x0, y0, x1, y1]) cut into this pool's bands for these triangles."""
+    def bands(self, clip: np.ndarray, win: np.ndarray, prims: np.ndarray) -> list[tuple[int, int, np.ndarray]]:
+        """The clip rectangle's rows (clip = [x0, y0, x1, y1]) cut into this pool's bands for the triangles prims
+        (T, 3) of win (N, 3): (first row, end row, the triangles that may cover a row of it, in draw order) for
+        each band that has any. A triangle goes to every band its vertices' rows reach, a row of margin each side:
+        a pixel row it covers has its centre between them. A triangle with a NaN y goes nowhere (raster drops
+        it)."""
         if self._workers is None:
-            return [(int(clip[1]), int(clip[3]))]
-        lo, hi = touched_rows(win, prims)
-        return band_edges(int(clip[1]), int(clip[3]), lo, hi, self.threads)
+            return [(int(clip[1]), int(clip[3]), prims)]
+        low, high = triangle_rows(win, prims)
+        lo, hi = touched_rows(low, high)
+        out = []
+        for y0, y1 in band_edges(int(clip[1]), int(clip[3]), lo, hi, self.threads):
+            mine = prims[(high >= y0 - 1) & (low <= y1 + 1)]
+            if mine.shape[0]:
+                out.append((y0, y1, mine))
+        return out
 
     def run(self, calls: list[Callable[[], int]]) -> list[int]:
         """Each call's result: the first on this thread, the others on the workers; returns once all have ended

@@ -466,15 +466,16 @@ def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.nd
         with quiet_under_python():   # float32 overflow drops a triangle, as in Mesa
             win, inv_w, varyings, prims = clip_project_triangles(position, varyings, _read_only(prims), inside, win,
                                                                  inv_w, planes, view)
-    args = (_float64_c(win), _float64_c(inv_w), _float64_c(varyings), _read_only(prims))
-    rows = bands.bands(params, win, prims) if bands is not None else None
-    if rows is None or len(rows) == 1:
-        return _draw_band(module, args, params, offsets, codes, target, uarr, columns)
+    tables = (_float64_c(win), _float64_c(inv_w), _float64_c(varyings))
+    parts = bands.bands(params, win, prims) if bands is not None else None
+    if parts is None or len(parts) <= 1:   # one band, or every y NaN: the draw as one call
+        return _draw_band(module, (*tables, _read_only(prims)), params, offsets, codes, target, uarr, columns)
     calls = []
-    for y0, y1 in rows:
+    for y0, y1, band_prims in parts:
         band_params = params.copy()
         band_params[1], band_params[3] = y0, y1   # the clip rectangle's rows (raster._clip_rect)
-        calls.append(partial(_draw_band, module, args, band_params, offsets, codes, target, uarr, columns))
+        calls.append(partial(_draw_band, module, (*tables, _read_only(band_prims)), band_params, offsets, codes,
+                             target, uarr, columns))
     return sum(bands.run(calls))
 
 
