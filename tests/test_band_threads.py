@@ -91,8 +91,8 @@ def test_bands_split_the_touched_rows_evenly() -> None:
     assert B.band_edges(0, 240, 0, 240, 3) == [(0, 80), (80, 160), (160, 240)]
     assert B.band_edges(0, 240, 100, 110, 4) == [(0, 240)]   # under 2 x MIN_BAND_ROWS rows: one band
     win = np.array([[0.0, 10.2, 0.0], [5.0, np.nan, 0.0], [3.0, 99.5, 0.0], [1.0, 30.0, 0.0]])
-    low, high = B.triangle_rows(win, np.array([[0, 1, 2], [0, 2, 3]]))
-    assert np.isnan(low[0]) and (low[1], high[1]) == (10.2, 99.5) and B.touched_rows(low, high) == (9, 102)
+    assert B.touched_rows(win, np.array([[0, 1, 2], [0, 2, 3]])) == (9, 102)
+    assert B.touched_rows(win, np.array([[1, 1, 1]])) == (0, 0)
 
 
 def test_a_band_gets_the_triangles_that_reach_its_rows_in_draw_order() -> None:

@@ -11,6 +11,7 @@ from concurrent.futures import Future, ThreadPoolExecutor
 from typing import Any, Callable
 
 import numpy as np
+from numba import njit
 
 MAX_THREADS = 16
 # A band has at least this many rows: a thinner one costs more in per-call set-up than its thread gains.
@@ -34,21 +35,41 @@ def band_edges(y0: int, y1: int, lo: int, hi: int, bands: int) -> list[tuple[int
     return [(a, b) for a, b in zip(edges, edges[1:]) if a < b]
 
 
-def triangle_rows(win: np.ndarray, prims: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Each triangle's lowest and highest vertex window y (T,), NaN where a vertex's y is NaN."""
-    ys = np.take(win[:, 1], prims)
-    return ys.min(axis=1), ys.max(axis=1)
-
-
-def touched_rows(low: np.ndarray, high: np.ndarray) -> tuple[int, int]:
-    """Window rows [lo, hi) that hold the triangles' finite vertex y (triangle_rows), with a row of margin each side
-    (a guide for where bands split, not a bound on what is drawn)."""
-    finite_low, finite_high = low[np.isfinite(low)], high[np.isfinite(high)]
-    if finite_low.size == 0 or finite_high.size == 0:
+@njit(cache=True, nogil=True)
+def touched_rows(win: np.ndarray, prims: np.ndarray) -> tuple[int, int]:
+    """Window rows [lo, hi) that hold the finite vertex y of the triangles prims (T, 3) of win (N, 3), with a row
+    of margin each side (a guide for where bands split, not a bound on what is drawn); (0, 0) if none is."""
+    lo, hi = np.inf, -np.inf
+    for t in range(prims.shape[0]):
+        for k in range(3):
+            y = win[prims[t, k], 1]
+            if np.isfinite(y):
+                lo, hi = min(lo, y), max(hi, y)
+    if lo > hi:
         return 0, 0
     clamp = float(1 << 30)
-    return (int(np.floor(max(float(finite_low.min()), -clamp))) - 1,
-            int(np.ceil(min(float(finite_high.max()), clamp))) + 2)
+    return int(np.floor(max(lo, -clamp))) - 1, int(np.ceil(min(hi, clamp))) + 2
+
+
+@njit(cache=True, nogil=True)
+def band_triangles(win: np.ndarray, prims: np.ndarray, edges: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For bands [edges[b], edges[b + 1]): out (B, T, 3) holding in out[b, :counts[b]] the triangles, in draw order,
+    whose vertex rows reach band b with a row of margin each side (a pixel row a triangle covers has its centre
+    between its lowest and highest vertex). A triangle with a NaN y goes nowhere (the rasterizer drops it)."""
+    bands = edges.shape[0] - 1
+    out = np.empty((bands, prims.shape[0], 3), np.int64)
+    counts = np.zeros(bands, np.int64)
+    for t in range(prims.shape[0]):
+        y0, y1, y2 = win[prims[t, 0], 1], win[prims[t, 1], 1], win[prims[t, 2], 1]
+        low, high = min(y0, y1, y2), max(y0, y1, y2)
+        if y0 != y0 or y1 != y1 or y2 != y2:
+            continue
+        for b in range(bands):
+            if high >= edges[b] - 1 and low <= edges[b + 1] + 1:
+                n = counts[b]
+                out[b, n, 0], out[b, n, 1], out[b, n, 2] = prims[t, 0], prims[t, 1], prims[t, 2]
+                counts[b] = n + 1
+    return out, counts
 
 
 class BandPool:
@@ -67,14 +88,13 @@ class BandPool:
         it)."""
         if self._workers is None:
             return [(int(clip[1]), int(clip[3]), prims)]
-        low, high = triangle_rows(win, prims)
-        lo, hi = touched_rows(low, high)
-        out = []
-        for y0, y1 in band_edges(int(clip[1]), int(clip[3]), lo, hi, self.threads):
-            mine = prims[(high >= y0 - 1) & (low <= y1 + 1)]
-            if mine.shape[0]:
-                out.append((y0, y1, mine))
-        return out
+        lo, hi = touched_rows(win, prims)
+        rows = band_edges(int(clip[1]), int(clip[3]), lo, hi, self.threads)
+        if len(rows) == 1:
+            return [(*rows[0], prims)]
+        edges = np.array([rows[0][0], *(y1 for _, y1 in rows)], np.int64)
+        out, counts = band_triangles(win, prims, edges)
+        return [(y0, y1, out[b, :counts[b]]) for b, (y0, y1) in enumerate(rows) if counts[b]]
 
     def run(self, calls: list[Callable[[], int]]) -> list[int]:
         """Each call's result: the first on this thread, the others on the workers; returns once all have ended
