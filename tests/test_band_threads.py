@@ -2,7 +2,11 @@
 on 3 threads, the bands really run on several threads, and the bands cover the clip rows exactly."""
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -129,3 +133,17 @@ def test_a_shader_error_in_a_band_is_the_one_thread_error() -> None:
 def test_threads_out_of_range_is_a_clear_error(threads) -> None:
     with pytest.raises(ValueError, match="threads must be an int 1..16"):
         tinygl.create_context(16, 16, threads=threads)
+
+
+SMALL_SPHERE = ("import sys; sys.path[:0] = ['tests']; import tinygl; from reference import scenes as S, "
+                "compiled_scenes as C; print(tinygl.frame_crc32(S.TinyglRenderer(threads=3).render("
+                "S.sphere_scene('small_sphere_bands', 32, 32, 1, 40.0, C.LIT_COMPILED, cull=True))))")
+
+
+def test_band_threads_give_the_same_frame_with_numba_disabled(one: S.TinyglRenderer) -> None:
+    """A 32x32 culled lit sphere on 3 band threads with NUMBA_DISABLE_JIT=1 (the kernels run as Python on the threads,
+    the GIL taking turns) is the compiled one-thread frame."""
+    out = subprocess.run([sys.executable, "-c", SMALL_SPHERE], env={**os.environ, "NUMBA_DISABLE_JIT": "1"},
+                         cwd=Path(__file__).resolve().parent.parent, capture_output=True, text=True, check=True).stdout
+    scene = S.sphere_scene("small_sphere_bands", 32, 32, 1, 40.0, C.LIT_COMPILED, cull=True)
+    assert int(out.split()[-1]) == tinygl.frame_crc32(one.render(scene))
