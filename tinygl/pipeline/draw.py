@@ -16,6 +16,7 @@ import numpy as np
 
 from tinygl.pipeline import assemble as A
 from tinygl.pipeline import fused
+from tinygl.pipeline.band_threads import BandPool
 from tinygl.pipeline.clip import Geometry, Viewport, clip_and_project
 from tinygl.pipeline.fragment import shade_and_write
 from tinygl.pipeline.ops import ops_codes
@@ -72,7 +73,7 @@ def _same_target(target: RenderTarget, size: tuple, kargs: tuple) -> bool:
 
 @dataclass
 class DrawContext:
-    """Per-context pipeline state: the vertex stage's reuse cache and optional stage timing.
+    """Per-context pipeline state: the vertex stage's reuse cache, optional stage timing and band threads.
 
     ``stage_times``: accumulated seconds per stage ("assemble", "vertex", "clip", "raster", "fragment", "ops";
     the fused path's whole triangle loop is "fused") when a dict.
@@ -80,6 +81,8 @@ class DrawContext:
 
     vertex_cache: VertexCache = field(default_factory=VertexCache)
     stage_times: dict[str, float] | None = None
+    # Band threads for the fused path's triangles (tinygl.pipeline.band_threads), or None: one thread.
+    band_pool: BandPool | None = None
     # The fused path's last (state, target, its size, row order and colour bits) and target_plan for them: reused while an equal state draws
     # into the same target (comparing two states costs a twentieth of building the plan).
     last_ops: tuple | None = None
@@ -244,7 +247,7 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     compiled_vs, compiled_fs, module, layout = context.program_info(program)
     uarr = context.packed_uniforms(layout, uniforms) if layout is not None else None
     lap("assemble")
-    if compiled_vs and compiled_fs and kind == A.TRIANGLES:   # the whole draw is one compiled call
+    if compiled_vs and compiled_fs and kind == A.TRIANGLES and context.band_pool is None:   # one compiled call
         table, row = compiled_table(program, attributes, n, context.vertex_cache)
         tris = kernel_primitives(row, prims, context.vertex_cache)
         args = fused.program_draw_args(module, table, tris, sum(w for _, w in program.varying_layout),
@@ -268,11 +271,11 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     lap("vertex")
     if prims.shape[0] == 0:
         return
-    if compiled_fs and kind == A.TRIANGLES:   # a batch vertex shader: clipped here, then the fused loop
-        geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
+    if compiled_fs and kind == A.TRIANGLES:   # a batch vertex shader, or band threads: clipped here, then the fused loop
+        geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport, verts.projected)
         lap("clip")
         nan_colors = fused.draw_triangles(module, geo.win, geo.inv_w, np.ascontiguousarray(geo.prims, np.int64),
-                                          geo.varyings, uarr, context.target_plan(state, fb))
+                                          geo.varyings, uarr, context.target_plan(state, fb), context.band_pool)
         lap("fused")
         if nan_colors:
             raise program.fragment.nan_error(nan_colors)

@@ -23,6 +23,7 @@ import inspect
 import os
 import sys
 import tempfile
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -33,6 +34,7 @@ from tinygl.core import enums as E
 from tinygl.core.targets import INFO_WIDTH
 from tinygl.pipeline import fused_draw, fused_raster, fused_types
 from tinygl.pipeline import quad_lod as Q
+from tinygl.pipeline.band_threads import BandPool
 from tinygl.pipeline.fused_calls import jit_address
 from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
 from tinygl.pipeline.raster import _clip_rect
@@ -465,17 +467,35 @@ def _shader_address(module: Any) -> Any:
 
 
 def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.ndarray, varyings: np.ndarray,
-                   uarr: np.ndarray | tuple, plan: tuple) -> int:
+                   uarr: np.ndarray | tuple, plan: tuple, bands: BandPool | None = None) -> int:
     """Rasterize, shade and store clipped triangles: prims (T, 3) are rows of the vertex tables win (N, 3), inv_w (N,)
-    and varyings (N, K); plan = (ops codes, triangle_params, core.targets.kernel_args of the target). Rasterizing is
-    fused_raster.draw_rows, compiled once for every program; the module compiles its shaders and row shader (the draw
-    is one call of its draw_triangles). Returns how many kept fragments had a NaN colour."""
+    and varyings (N, K); plan = (ops codes, triangle_params, core.targets.kernel_args of the target); ``bands``: the
+    context's band threads, if any (band_threads). Rasterizing is fused_raster.draw_rows, compiled once for every
+    program; the module compiles its shaders and fragment loop (a band is one call of its draw_triangles). Returns
+    how many kept fragments had a NaN colour."""
     codes, (params, offsets), target = plan
-    kernel_uarr = kernel_uniforms(uarr, int(target[4][INFO_WIDTH]) // 2 + 1)
-    with quiet_under_python():
-        nan_colors = int(module.draw_triangles(_raster_address(), _shader_address(module), _float64_c(win),
-                                               _float64_c(inv_w), _float64_c(varyings), _read_only(prims), params,
-                                               offsets, codes, *target, kernel_uarr))
+    columns = int(target[4][INFO_WIDTH]) // 2 + 1
+    tables = (_float64_c(win), _float64_c(inv_w), _float64_c(varyings))
+    parts = bands.bands(params, win, prims) if bands is not None else None
+    if parts is None or len(parts) <= 1:   # one band, or every y NaN: the draw as one call
+        return _draw_band(module, (*tables, _read_only(prims)), params, offsets, codes, target, uarr, columns)
+    calls = []
+    for y0, y1, band_prims in parts:
+        band_params = params.copy()
+        band_params[1], band_params[3] = y0, y1   # the clip rectangle's rows (raster._clip_rect)
+        calls.append(partial(_draw_band, module, (*tables, _read_only(band_prims)), band_params, offsets, codes,
+                             target, uarr, columns))
+    return sum(bands.run(calls))
+
+
+def _draw_band(module: Any, args: tuple, params: np.ndarray, offsets: np.ndarray, codes: np.ndarray, target: tuple,
+               uarr: np.ndarray | tuple, columns: int) -> int:
+    """One call of the module's draw_triangles over the clip rectangle in params (with its own texture lookup
+    context, so bands never share one); the kept fragments' NaN colour count."""
+    kernel_uarr = kernel_uniforms(uarr, columns)
+    with quiet_under_python():   # per thread: numpy's error state is each thread's own
+        nan_colors = int(module.draw_triangles(_raster_address(), _shader_address(module), *args, params, offsets,
+                                               codes, *target, kernel_uarr))
     if module.textured_fragment:
         _lookup_errors(module, kernel_uarr[2])
     return nan_colors
