@@ -271,7 +271,7 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     lap("vertex")
     if prims.shape[0] == 0:
         return
-    if compiled_fs and kind == A.TRIANGLES:   # a batch vertex shader, or band threads: clipped here, then the fused loop
+    if compiled_fs and kind == A.TRIANGLES:   # batch vertex shader or band threads: clipped here, then fused
         geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport, verts.projected)
         lap("clip")
         nan_colors = fused.draw_triangles(module, geo.win, geo.inv_w, np.ascontiguousarray(geo.prims, np.int64),
