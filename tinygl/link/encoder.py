@@ -146,8 +146,11 @@ class Encoder:
         self.set_max_payload(max_payload)
         self.use_rle = bool(encodings & tglwire.ENCMASK_RLE)
         self.use_solid = bool(encodings & tglwire.ENCMASK_SOLID)
-        self.use_delta = bool(encodings & tglwire.ENCMASK_DELTA)
         self.use_hdelta = bool(encodings & tglwire.ENCMASK_HDELTA)
+        # DELTA only without HDELTA: with it, pricing DELTA as well changed no bench animation's
+        # bytes by more than 0.4 % (HDELTA, RLE or TDELTA was as small) and cost about a fifth
+        # of the pricing pass
+        self.use_delta = bool(encodings & tglwire.ENCMASK_DELTA) and not self.use_hdelta
         # TDELTA codes over the device's shadow frame: v2 sessions with a device announcing it
         self.use_tdelta = bool(encodings & tglwire.ENCMASK_TDELTA) and version >= 2
         self.tile_w, self.tile_h = tile
