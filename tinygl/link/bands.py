@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from tinygl.firmware.tglwire import RECT_HEADER_SIZE
 from tinygl.link.codec import (NO_PREV, SYMBOLS, delta_encode_into, hdelta_encode_into, rle_encode_into,
                                tdelta_encode_into)
 from tinygl.link.prices import (P_DELTA, P_HD1, P_HD2, P_RLE, P_TDELTA, PLANES, SCALE_ONE, band_header_bits, is_solid,
@@ -214,9 +215,10 @@ def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=Fal
 
 @njit(cache=True)
 def pack_entries(tab, data, max_payload, entry_size, out, ends):
-    """v2 RECTS payloads: each band as an entry (<HHHHBH header, then its data) in ``out``, a new
-    payload started where the next entry would pass ``max_payload``. ``ends[i]`` is where
-    payload i ends in ``out``; returns the number of payloads."""
+    """Each band as an entry (<HHHHB header, then <H data length if ``entry_size`` is a RECTS
+    entry's 11 bytes, then its data) in ``out``, a new payload started where the next entry would
+    pass ``max_payload`` (0: one payload per entry, RECT payloads). ``ends[i]`` is where payload
+    i ends in ``out``; returns the number of payloads."""
     o = 0
     start = 0
     n = 0
@@ -230,8 +232,9 @@ def pack_entries(tab, data, max_payload, entry_size, out, ends):
             out[o + 2 * i] = tab[b, i] & 0xFF
             out[o + 2 * i + 1] = tab[b, i] >> 8
         out[o + 8] = tab[b, 4]
-        out[o + 9] = tab[b, 6] & 0xFF
-        out[o + 10] = tab[b, 6] >> 8
+        if entry_size > RECT_HEADER_SIZE:
+            out[o + 9] = tab[b, 6] & 0xFF
+            out[o + 10] = tab[b, 6] >> 8
         off = tab[b, 5]
         for k in range(tab[b, 6]):
             out[o + entry_size + k] = data[off + k]

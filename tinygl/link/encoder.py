@@ -11,7 +11,6 @@ within a bounded number of frames.
 from __future__ import annotations
 
 import time
-import zlib
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -19,6 +18,7 @@ import numpy as np
 
 from tinygl.firmware import tglwire
 from tinygl.link import bands, prices, tiles
+from tinygl.link.crc import FrameCRC
 
 ALL_ENCODINGS = (tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA
                  | tglwire.ENCMASK_TDELTA | tglwire.ENCMASK_HDELTA)
@@ -62,14 +62,15 @@ class EncodedFrame:
 
     def payloads(self) -> list[bytes]:
         """The RECT payload of every band, in order."""
-        return [b.payload() for b in self.bands]
+        return packed_payloads(self.table, self.data, 0, tglwire.RECT_HEADER_SIZE)
 
     @cached_property
     def packets(self) -> list[tuple[int, bytes]]:
         """(packet type, payload) to send, in order: a RECT per band (v1) or RECTS packets (v2)."""
         if self.version < 2:
             return [(tglwire.RECT, p) for p in self.payloads()]
-        return [(tglwire.RECTS, p) for p in rects_payloads(self.table, self.data, self.max_payload)]
+        return [(tglwire.RECTS, p) for p in packed_payloads(self.table, self.data, self.max_payload,
+                                                            tglwire.RECTS_ENTRY_SIZE)]
 
     @property
     def wire_bytes(self) -> int:
@@ -80,22 +81,17 @@ class EncodedFrame:
         return int(self.table[:, 6].sum()) + n * (tglwire.OVERHEAD + tglwire.RECT_HEADER_SIZE)
 
 
-def rects_payloads(table: np.ndarray, data: bytes, max_payload: int) -> list[bytes]:
-    """Bands (a table as EncodedFrame's) packed in order into RECTS payloads of <= max_payload bytes."""
+def packed_payloads(table: np.ndarray, data: bytes, max_payload: int, entry_size: int) -> list[bytes]:
+    """Bands (a table as EncodedFrame's) as payloads, in order: with ``entry_size`` RECTS_ENTRY_SIZE
+    packed into RECTS payloads of <= max_payload bytes, with RECT_HEADER_SIZE one RECT payload each."""
     if not len(table):
         return []
-    out = np.empty(int(table[:, 6].sum()) + len(table) * tglwire.RECTS_ENTRY_SIZE, np.uint8)
+    out = np.empty(int(table[:, 6].sum()) + len(table) * entry_size, np.uint8)
     ends = np.empty(len(table), np.int64)
-    n = bands.pack_entries(table, np.frombuffer(data, np.uint8), max_payload, tglwire.RECTS_ENTRY_SIZE,
-                           out, ends)
+    n = bands.pack_entries(table, np.frombuffer(data, np.uint8), max_payload, entry_size, out, ends)
     buf = out.tobytes()
     starts = [0] + ends[:n - 1].tolist()
     return [buf[a:b] for a, b in zip(starts, ends[:n].tolist())]
-
-
-def frame_crc_be(frame: np.ndarray) -> int:
-    """crc32 of a frame as big-endian RGB565 bytes, rows top to bottom (FRAME_END's frame_crc)."""
-    return zlib.crc32(np.ascontiguousarray(frame, dtype=">u2").data) & 0xFFFFFFFF
 
 
 def as_frame(fb, width: int, height: int) -> np.ndarray:
@@ -156,6 +152,10 @@ class Encoder:
         self.tile_w, self.tile_h = tile
         self.packet_cost = self.band_cost
         self.shadow = np.zeros((self.height, self.width), np.uint16)
+        self.shadow_be = np.zeros(2 * self.width * self.height, np.uint8)   # the same, big-endian bytes
+        self._crc = FrameCRC(self.height, self.width)
+        self._changes = np.empty((self.height, self.width), bool)
+        self._all_rows = (np.zeros(self.height, np.int64), np.full(self.height, self.width - 1, np.int64))
         self.stale = np.ones((self.height, self.width), bool)  # panel content unknown here
         self.age = np.zeros((-(-self.height // self.tile_h), -(-self.width // self.tile_w)), np.int64)
         self._out = np.empty(3 * self.width * self.height + bands.OUT_SLACK, np.uint8)
@@ -190,7 +190,7 @@ class Encoder:
                                       self.shadow, False, self.use_hdelta)
         table, data = self._tab[:nb].copy(), self._out[:used].tobytes()
         if ptype == tglwire.RECTS:
-            return rects_payloads(table, data, max_payload)
+            return packed_payloads(table, data, max_payload, tglwire.RECTS_ENTRY_SIZE)
         return EncodedFrame(table, data).payloads()
 
     def invalidate(self) -> None:
@@ -199,7 +199,7 @@ class Encoder:
 
     def _tile_ages(self, frame: np.ndarray) -> np.ndarray:
         """(ny, nx) bool: tiles still holding pixels the panel does not show yet."""
-        d = tiles.changed_mask(self.shadow, frame, self.stale)
+        d = self._changed(frame, None)
         t = np.logical_or.reduceat(d, np.arange(0, self.height, self.tile_h), axis=0)
         return np.logical_or.reduceat(t, np.arange(0, self.width, self.tile_w), axis=1)
 
@@ -213,14 +213,15 @@ class Encoder:
         """
         t0 = time.perf_counter()
         frame = np.ascontiguousarray(as_frame(fb, self.width, self.height))
-        full = bool(self.stale.all())
+        any_stale = bool(self.stale.any())
+        full = any_stale and bool(self.stale.all())
         # TDELTA only where the copy is known everywhere (what the device's shadow holds)
-        tdelta = self.use_tdelta and not self.stale.any()
+        tdelta = self.use_tdelta and not any_stale
         prev = self.shadow if tdelta else bands.NO_PREV
         changed = self._changed(frame, None if full else dirty)
         use = np.array([self.use_rle, self.use_delta, tdelta, self.use_hdelta])
         p = self.prices
-        p.prepare(frame, prev, changed, use, tiles.BLOCK)
+        p.prepare(frame, prev, changed, use, tiles.BLOCK, extents=False)
         if full:
             rects = np.array([[0, 0, self.width - 1, self.height - 1]], np.int32)
             p.price_all(frame, prev, changed, use, tiles.BLOCK)
@@ -239,23 +240,29 @@ class Encoder:
             for x, y, w, h in table[:, :4].tolist():
                 self.shadow[y:y + h, x:x + w] = frame[y:y + h, x:x + w]
                 self.stale[y:y + h, x:x + w] = False
+            tiles.commit(self.shadow, self.shadow_be, self.shadow, *self._all_rows, self._crc.dirty)   # its bytes
             if deferred:
                 self.age = np.where(self._tile_ages(frame), self.age + 1, 0)
-        else:
-            np.copyto(self.shadow, frame)
-            self.stale[:] = False
+        else:   # every change sent: the copy takes the changed pixels of each row
+            tiles.commit(self.shadow, self.shadow_be, frame, p.first, p.last, self._crc.dirty)
+            if any_stale:
+                self.stale[:] = False
             self.age[:] = 0
-        crc = frame_crc_be(self.shadow)
+        crc = self._crc.crc(self.shadow_be)
         return EncodedFrame(table, self._out[:used].tobytes(), crc, full, deferred,
                             (time.perf_counter() - t0) * 1e3, self.version, self.max_payload)
 
     def _changed(self, frame: np.ndarray, dirty) -> np.ndarray:
-        """(H, W) bool: the pixels to send, compared only inside the dirty hint's rectangles if given."""
+        """(H, W) bool: the pixels to send, compared only inside the dirty hint's rectangles if
+        given; the prices' first and last hold each row's first and last of them."""
+        p = self.prices
         if dirty is None:
-            return tiles.changed_mask(self.shadow, frame, self.stale)
+            tiles.changed_mask(self.shadow, frame, self.stale, self._changes, p.first, p.last)
+            return self._changes
         changed = np.zeros((self.height, self.width), bool)
         for rows, cols in dirty_slices(dirty, self.width, self.height):
             changed[rows, cols] = (self.shadow[rows, cols] != frame[rows, cols]) | self.stale[rows, cols]
+        prices.row_extents(changed, p.first, p.last)
         return changed
 
     def _within_budget(self, tab: list, budget: int) -> list[int]:

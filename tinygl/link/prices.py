@@ -387,11 +387,14 @@ class Prices:
         self.first = np.empty(height, np.int64)   # each row's first and last changed column
         self.last = np.empty(height, np.int64)
 
-    def prepare(self, frame: np.ndarray, prev: np.ndarray, d: np.ndarray, use: np.ndarray, block: int) -> None:
-        """Before pricing the frame's changed pixels ``d``: each row's changed columns, the codes
-        (from the previous frame's pass, or, when none was made, from a pass over this frame's
-        changes in ``block``-row bands) and the calibration scales."""
-        row_extents(d, self.first, self.last)
+    def prepare(self, frame: np.ndarray, prev: np.ndarray, d: np.ndarray, use: np.ndarray, block: int,
+                extents: bool = True) -> None:
+        """Before pricing the frame's changed pixels ``d``: each row's changed columns (unless
+        ``extents`` is False: ``first`` and ``last`` hold them already), the codes (from the
+        previous frame's pass, or, when none was made, from a pass over this frame's changes in
+        ``block``-row bands) and the calibration scales."""
+        if extents:
+            row_extents(d, self.first, self.last)
         if not self.ready:
             self.hist[:] = 0
             self.thist[:] = 0

@@ -23,14 +23,45 @@ PACKET_COST = tglwire.OVERHEAD + tglwire.RECT_HEADER_SIZE   # bytes a rectangle 
 
 
 @njit(cache=True)
-def changed_mask(shadow, frame, stale):
-    """(H, W) bool: pixels that differ from the panel copy or whose panel content is unknown."""
+def changed_mask(shadow, frame, stale, d, first, last):
+    """Fills ``d`` (H, W) bool with the pixels that differ from the panel copy or whose panel
+    content is unknown, and ``first``, ``last`` with each row's first and last of them (w, -1
+    where none), in one pass."""
     h, w = frame.shape
-    d = np.empty((h, w), np.bool_)
     for y in range(h):
-        for x in range(w):
-            d[y, x] = shadow[y, x] != frame[y, x] or stale[y, x]
-    return d
+        anyc = False
+        for x in range(w):   # no branch in this loop: it vectorises
+            c = (shadow[y, x] != frame[y, x]) | stale[y, x]
+            d[y, x] = c
+            anyc |= c
+        first[y] = w
+        last[y] = -1
+        if anyc:
+            a = 0
+            while not d[y, a]:
+                a += 1
+            z = w - 1
+            while not d[y, z]:
+                z -= 1
+            first[y] = a
+            last[y] = z
+
+
+@njit(cache=True)
+def commit(shadow, be, frame, first, last, rows_changed):
+    """The panel copy takes the frame's pixels first[y]..last[y] of every row (where it differs),
+    in ``shadow`` and as big-endian bytes in ``be`` (H * W * 2 uint8, what FRAME_END's CRC covers);
+    ``rows_changed`` marks the rows it wrote."""
+    w = frame.shape[1]
+    for y in range(frame.shape[0]):
+        if first[y] <= last[y]:
+            rows_changed[y] = True
+        for x in range(first[y], last[y] + 1):
+            v = frame[y, x]
+            shadow[y, x] = v
+            i = 2 * (y * w + x)
+            be[i] = v >> 8
+            be[i + 1] = v & 0xFF
 
 
 @njit(cache=True)
