@@ -4,7 +4,8 @@ FRAME_END carries zlib.crc32 of the whole frame as big-endian RGB565. CRC-32 is 
 GF(2): with raw(M) the register after M from 0 (no inversions), raw(A + B) = shift(raw(A), |B|)
 ^ raw(B), where shift(s, n) runs the register over n zero bytes. So each row's raw CRC is kept,
 recomputed (slice-by-8 tables) only for rows whose pixels changed, and the frame's CRC is
-Horner's rule over the rows with one precomputed shift by a row's bytes (four 256-entry tables).
+Horner's rule over the rows with one precomputed shift by a row's bytes (four 256-entry tables);
+a frame that changed many rows takes zlib's CRC instead.
 """
 from __future__ import annotations
 
@@ -29,7 +30,7 @@ def _slice_tables() -> np.ndarray:
     return t
 
 
-SLICE = _slice_tables()
+SLICE = _slice_tables().reshape(-1).astype(np.int64)
 
 
 def _zero_shift(s: int, n: int) -> int:
@@ -49,16 +50,18 @@ def shift_tables(n: int) -> np.ndarray:
 
 @njit(cache=True)
 def row_crc(be, a, b, table):
-    """The raw CRC (from 0, no inversions) of the bytes be[a:b] (slice-by-8)."""
-    c = np.uint32(0)
+    """The raw CRC (from 0, no inversions) of the bytes be[a:b] (slice-by-8; ``table`` is SLICE
+    flattened: table k at k * 256)."""
+    c = np.int64(0)
     i = a
     while i + 8 <= b:
-        c ^= np.uint32(be[i]) | (np.uint32(be[i + 1]) << 8) | (np.uint32(be[i + 2]) << 16) | (np.uint32(be[i + 3]) << 24)
-        c = (table[7, c & 0xFF] ^ table[6, (c >> 8) & 0xFF] ^ table[5, (c >> 16) & 0xFF] ^ table[4, c >> 24]
-             ^ table[3, be[i + 4]] ^ table[2, be[i + 5]] ^ table[1, be[i + 6]] ^ table[0, be[i + 7]])
+        c ^= np.int64(be[i]) | (np.int64(be[i + 1]) << 8) | (np.int64(be[i + 2]) << 16) | (np.int64(be[i + 3]) << 24)
+        c = np.int64(table[1792 + (c & 0xFF)] ^ table[1536 + ((c >> 8) & 0xFF)] ^ table[1280 + ((c >> 16) & 0xFF)]
+                     ^ table[1024 + (c >> 24)] ^ table[768 + be[i + 4]] ^ table[512 + be[i + 5]]
+                     ^ table[256 + be[i + 6]] ^ table[be[i + 7]])
         i += 8
     while i < b:
-        c = table[0, (c ^ be[i]) & 0xFF] ^ (c >> 8)
+        c = np.int64(table[(c ^ be[i]) & 0xFF]) ^ (c >> 8)
         i += 1
     return c
 
@@ -69,7 +72,7 @@ def frame_crc(be, rows, dirty, row_bytes, table, shift, start):
     the rows ``dirty`` marks are recomputed (and their marks cleared), then combined with
     ``shift`` (shift_tables(row_bytes)); ``start`` is the register 0xFFFFFFFF shifted over the
     whole frame."""
-    acc = np.uint32(0)
+    acc = np.int64(0)
     for y in range(rows.shape[0]):
         if dirty[y]:
             rows[y] = row_crc(be, y * row_bytes, (y + 1) * row_bytes, table)
@@ -84,11 +87,15 @@ class FrameCRC:
 
     def __init__(self, height: int, width: int) -> None:
         self.row_bytes = 2 * width
-        self.rows = np.zeros(height, np.uint32)
+        self.rows = np.zeros(height, np.int64)
         self.dirty = np.ones(height, np.bool_)   # rows whose CRC is not known
-        self.shift = shift_tables(self.row_bytes)
+        self.shift = shift_tables(self.row_bytes).astype(np.int64)
         self.start = _zero_shift(MASK, self.row_bytes * height)
 
     def crc(self, be: np.ndarray) -> int:
-        """zlib.crc32(be), reading only the rows marked in ``dirty`` since the last call."""
+        """zlib.crc32(be), reading only the rows marked in ``dirty`` since the last call; zlib's
+        own over the whole frame where a third of the rows or more changed (it reads about 3x
+        faster than the slice-by-8 loop here; those rows stay marked)."""
+        if 3 * int(np.count_nonzero(self.dirty)) >= len(self.dirty):
+            return zlib.crc32(be) & MASK
         return int(frame_crc(be, self.rows, self.dirty, self.row_bytes, SLICE, self.shift, self.start))
