@@ -155,6 +155,7 @@ class Encoder:
         self.shadow_be = np.zeros(2 * self.width * self.height, np.uint8)   # the same, big-endian bytes
         self._crc = FrameCRC(self.height, self.width)
         self._changes = np.empty((self.height, self.width), bool)
+        self._split_hint = np.zeros(-(-self.height // tiles.BLOCK), np.int64)   # each block's last split
         self._all_rows = (np.zeros(self.height, np.int64), np.full(self.height, self.width - 1, np.int64))
         self.stale = np.ones((self.height, self.width), bool)  # panel content unknown here
         self.age = np.zeros((-(-self.height // self.tile_h), -(-self.width // self.tile_w)), np.int64)
@@ -228,7 +229,7 @@ class Encoder:
         else:   # prices the rectangles it weighs: one pass over their pixels for every encoding
             rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), use, prev,
                                      (p.planes, p.lengths, p.meta, p.tables, p.hist, p.thist),
-                                     p.first, p.last)
+                                     p.first, p.last, self._split_hint)
         nb, used = bands.encode_priced(frame, rects, self.room, self.use_rle, self.use_solid, self._out, self._tab,
                                        self.use_delta, prev, tdelta, self.use_hdelta, p.planes, p.lengths, p.meta,
                                        p.scale, p.calib)

@@ -125,13 +125,29 @@ def _segments(d, y0, y1, out, k, cols, gap, packet_cost, tdelta, first, last):
 
 
 @njit(cache=True)
-def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last):
+def _split_cost(planes, lengths, meta, use, frame, cand, n, room, packet_cost, bound, tie_wins):
+    """The estimated cost of a split's n rectangles ``cand``, or -1 once it is sure to lose to
+    ``bound`` (>= 0; a tie wins if ``tie_wins``): the sum stops there."""
+    cost = 0
+    for j in range(n):
+        cost += rect_cost(planes, lengths, meta, use, frame, cand[j, 0], cand[j, 1], cand[j, 2], cand[j, 3],
+                          room, packet_cost)
+        if bound >= 0 and (cost > bound or (cost == bound and not tie_wins)):
+            return -1
+    return cost
+
+
+@njit(cache=True)
+def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last, hint):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
     ``first`` and ``last`` are each row's first and last changed column (w, -1 where none:
     prices.row_extents). Per block, the rectangles every split proposes are priced (their pixels
     only, prices.price_marked: ``pr`` holds planes, lengths, meta, tables, hist, thist as
     prices.Prices does) for the encodings ``use`` (RLE, DELTA, TDELTA over ``prev``, HDELTA);
-    the planes then hold the prices of the rectangles returned."""
+    the planes then hold the prices of the rectangles returned. The split that won a block last
+    frame (``hint``, one per block, updated) is costed first, so the others' sums stop as soon
+    as they lose; the choice is the same as costing every split whole (the cheapest, the first
+    of equals)."""
     planes, lengths, meta, tables, hist, thist = pr
     h, w = d.shape
     out = np.empty((h * w // 2 + h, 4), np.int32)
@@ -154,16 +170,17 @@ def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last):
             for j in range(n):
                 need[cand[si, j, 1]:cand[si, j, 3] + 1, cand[si, j, 0]:cand[si, j, 2] + 1] = True
         price_marked(frame, prev, d, need, b0, b1, use, tables, planes, hist, thist)
-        best_cost = -1
-        best = 0
+        best = hint[b0 // BLOCK]
+        best_cost = _split_cost(planes, lengths, meta, use, frame, cand[best], counts[best], room, packet_cost,
+                                -1, False)
         for si in range(len(SPLITS)):
-            cost = 0
-            for j in range(counts[si]):
-                x0, y0, x1, y1 = cand[si, j, 0], cand[si, j, 1], cand[si, j, 2], cand[si, j, 3]
-                cost += rect_cost(planes, lengths, meta, use, frame, x0, y0, x1, y1, room, packet_cost)
-            if best_cost < 0 or cost < best_cost:
-                best_cost = cost
-                best = si
+            if si != best:
+                cost = _split_cost(planes, lengths, meta, use, frame, cand[si], counts[si], room, packet_cost,
+                                   best_cost, si < best)
+                if cost >= 0:
+                    best_cost = cost
+                    best = si
+        hint[b0 // BLOCK] = best
         out[k:k + counts[best]] = cand[best, :counts[best]]
         k += counts[best]
     return out[:k]
