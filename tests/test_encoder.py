@@ -178,3 +178,16 @@ def test_dearer_packets_mean_fewer_larger_rectangles():
         assert np.array_equal(panel, fb)
         counts[cost] = (len(f.bands), f.wire_bytes)
     assert counts[400][0] < counts[23][0]
+
+
+def test_v1_packets_are_each_bands_rect_payload():
+    """The compiled packing of v1 RECT payloads gives each band's header and data (Band.payload,
+    built with struct) in order."""
+    rng = np.random.default_rng(4)
+    enc = Encoder(64, 48, max_payload=300)
+    fb = rng.integers(0, 4, (48, 64)).astype(np.uint16) * 0x0841
+    enc.encode(np.zeros((48, 64), np.uint16))
+    f = enc.encode(fb)
+    assert len(f.bands) > 3
+    assert f.packets == [(tglwire.RECT, b.payload()) for b in f.bands]
+    assert [p for _, p in f.packets] == f.payloads()

@@ -57,8 +57,8 @@ def row_crc(be, a, b, table):
     while i + 8 <= b:
         c ^= np.int64(be[i]) | (np.int64(be[i + 1]) << 8) | (np.int64(be[i + 2]) << 16) | (np.int64(be[i + 3]) << 24)
         c = np.int64(table[1792 + (c & 0xFF)] ^ table[1536 + ((c >> 8) & 0xFF)] ^ table[1280 + ((c >> 16) & 0xFF)]
-                     ^ table[1024 + (c >> 24)] ^ table[768 + be[i + 4]] ^ table[512 + be[i + 5]]
-                     ^ table[256 + be[i + 6]] ^ table[be[i + 7]])
+                     ^ table[1024 + (c >> 24)] ^ table[768 + np.int64(be[i + 4])] ^ table[512 + np.int64(be[i + 5])]
+                     ^ table[256 + np.int64(be[i + 6])] ^ table[np.int64(be[i + 7])])
         i += 8
     while i < b:
         c = np.int64(table[(c ^ be[i]) & 0xFF]) ^ (c >> 8)
@@ -92,10 +92,11 @@ class FrameCRC:
         self.shift = shift_tables(self.row_bytes).astype(np.int64)
         self.start = _zero_shift(MASK, self.row_bytes * height)
 
-    def crc(self, be: np.ndarray) -> int:
-        """zlib.crc32(be), reading only the rows marked in ``dirty`` since the last call; zlib's
-        own over the whole frame where a third of the rows or more changed (it reads about 3x
-        faster than the slice-by-8 loop here; those rows stay marked)."""
-        if 3 * int(np.count_nonzero(self.dirty)) >= len(self.dirty):
+    def crc(self, be: np.ndarray, changed_rows: int) -> int:
+        """zlib.crc32(be), reading only the rows marked in ``dirty`` since the last call. Where
+        ``changed_rows`` (the rows this frame changed) is a third of the rows or more, zlib's own
+        over the whole frame instead (it reads about 3x faster than the slice-by-8 loop here;
+        the rows stay marked, read once the changes get small)."""
+        if 3 * changed_rows >= len(self.dirty):
             return zlib.crc32(be) & MASK
         return int(frame_crc(be, self.rows, self.dirty, self.row_bytes, SLICE, self.shift, self.start))

@@ -249,7 +249,7 @@ class Encoder:
             if any_stale:
                 self.stale[:] = False
             self.age[:] = 0
-        crc = self._crc.crc(self.shadow_be)
+        crc = self._crc.crc(self.shadow_be, int(np.count_nonzero(p.last >= 0)))
         return EncodedFrame(table, self._out[:used].tobytes(), crc, full, deferred,
                             (time.perf_counter() - t0) * 1e3, self.version, self.max_payload)
 
