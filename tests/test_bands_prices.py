@@ -205,3 +205,31 @@ def test_rect_cost_prices_delta_and_hdelta_near_their_real_size():
     use = np.array([True, False, False, False])
     p = priced(block, use)
     assert tiles.rect_cost(p.planes, p.lengths, p.meta, use, block, 0, 0, 63, 31, 2037, 0) > 2 * delta
+
+
+def test_a_block_prices_the_encodings_its_bands_had_last_frame():
+    """Block 0 had HDELTA bands, block 1 TDELTA and DELTA, block 2 none: block 0 prices RLE and
+    HDELTA only, block 1 RLE, DELTA and TDELTA, block 2 everything; on a block's turn (every 4th
+    frame, blocks staggered) everything; never an encoding ``use`` leaves out."""
+    use = np.array([True, True, True, True])
+    won = np.array([1 << prices.P_HD1, (1 << prices.P_TDELTA) | (1 << prices.P_DELTA), 0, 1 << prices.P_HD1])
+    out = np.empty((4, 4), bool)
+    prices.block_encodings(use, won, 1, 4, out)
+    assert out.tolist() == [[True, False, False, True], [True, True, True, False], [True] * 4, [True] * 4]
+    prices.block_encodings(np.array([True, False, True, True]), won, 0, 4, out)
+    assert out.tolist() == [[True, False, True, True], [True, False, True, False], [True, False, True, True],
+                            [True, False, False, True]]
+
+
+def test_encoder_records_each_blocks_encodings():
+    """After a frame the encoder's per-block record holds the price planes of the encodings its
+    bands there were given (what the next frame prices)."""
+    enc = Encoder(96, 80, encodings=ALL_ENCODINGS, version=2)
+    for t in range(3):
+        f = enc.encode(shaded_frame(80, 96, t))
+    want = np.zeros_like(enc._won)
+    plane = {w.ENC_RLE: prices.P_RLE, w.ENC_TDELTA: prices.P_TDELTA, w.ENC_HDELTA: prices.P_HD1}
+    for x, y, bw, bh, e, _, _ in f.table.tolist():
+        if e in plane:
+            want[y // tiles.BLOCK] |= 1 << plane[e]
+    assert want.any() and enc._won.tolist() == want.tolist()

@@ -152,17 +152,21 @@ def _band(frame, prev, x, y, w, r0, r1, room, est, scale, calib, out, o, tab, nb
     return nb, o, missed
 
 
+PLANE_OF = np.array([-1, P_RLE, -1, P_DELTA, P_TDELTA, P_HD1])   # encoding -> its price plane (HDELTA's lag 1)
+
+
 @njit(cache=True)
-def encode_priced(frame, rects, room, use_rle, use_solid, out, tab, use_delta, prev, use_tdelta, use_hdelta,
-                  planes, lengths, meta, scale, calib):
+def encode_priced(frame, rects, room, use_solid, out, tab, prev, block_use, block, planes, lengths, meta, scale,
+                  calib, won):
     """encode_rects with the frame's prices already made (prices.Prices: planes over the
-    rectangles, lengths, meta, scale; ``calib`` gathers the bands' priced and real bits)."""
+    rectangles, lengths, meta, scale; ``calib`` gathers the bands' priced and real bits). A
+    rectangle in rows y // ``block`` == k (each lies in one) is priced for the encodings
+    ``block_use[k]`` (RLE, DELTA, TDELTA over ``prev``, HDELTA: the planes it has), and
+    ``won[k]`` gets the bit 1 << PLANE_OF[encoding] of each band encoded there (HDELTA: P_HD1)."""
     h_all, w_all = frame.shape
     rows = np.empty((h_all, 5), np.int64)
     scratch = np.empty((2, h_all * w_all), np.uint16)
-    has_prev = prev.shape[0] != 0
-    use = np.array([use_rle, use_delta, use_tdelta and has_prev, use_hdelta])
-    base = prev if has_prev else frame
+    base = prev if prev.shape[0] != 0 else frame
     pr = (planes, lengths, meta, scale, calib)
     nb = 0
     o = 0
@@ -176,10 +180,15 @@ def encode_priced(frame, rects, room, use_rle, use_solid, out, tab, use_delta, p
             nb = _put(tab, nb, x, y, w, h, ENC_SOLID, o, 2)
             o += 2
             continue
+        use = block_use[y // block]
+        start = nb
         sw = min(w, room // 2)
         for cx in range(x, x + w, sw):
             nb, o = _strip_bands(frame, base, cx, y, min(sw, x + w - cx), h, room, use, pr, out, o,
                                  tab, nb, rows, scratch)
+        for b in range(start, nb):
+            if PLANE_OF[tab[b, 4]] >= 0:
+                won[y // block] |= 1 << PLANE_OF[tab[b, 4]]
     return nb, o
 
 
@@ -209,8 +218,8 @@ def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=Fal
     lengths = np.zeros((2, SYMBOLS + 1), np.int64)
     meta = np.zeros(5, np.int64)
     price_planes(frame, prev, d, lo, hi, use, planes, lengths, meta)
-    return encode_priced(frame, rects, room, use_rle, use_solid, out, tab, use_delta, prev, use_tdelta, use_hdelta,
-                         planes, lengths, meta, np.full(5, SCALE_ONE, np.int64), np.zeros((5, 2), np.int64))
+    return encode_priced(frame, rects, room, use_solid, out, tab, prev, use.reshape(1, 4), h_all, planes, lengths,
+                         meta, np.full(5, SCALE_ONE, np.int64), np.zeros((5, 2), np.int64), np.zeros(1, np.int64))
 
 
 @njit(cache=True)

@@ -20,6 +20,9 @@ from tinygl.firmware import tglwire
 from tinygl.link import bands, prices, tiles
 from tinygl.link.crc import FrameCRC
 
+# a block prices only the encodings its bands had last frame, and every encoding once in this
+# many frames (blocks take turns), or when it had none
+REPRICE_EVERY = 4
 ALL_ENCODINGS = (tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA
                  | tglwire.ENCMASK_TDELTA | tglwire.ENCMASK_HDELTA)
 
@@ -155,7 +158,11 @@ class Encoder:
         self.shadow_be = np.zeros(2 * self.width * self.height, np.uint8)   # the same, big-endian bytes
         self._crc = FrameCRC(self.height, self.width)
         self._changes = np.empty((self.height, self.width), bool)
-        self._split_hint = np.zeros(-(-self.height // tiles.BLOCK), np.int64)   # each block's last split
+        blocks = -(-self.height // tiles.BLOCK)
+        self._split_hint = np.zeros(blocks, np.int64)   # each block's last split
+        self._won = np.zeros(blocks, np.int64)          # each block's encodings last frame (price planes' bits)
+        self._block_use = np.empty((blocks, 4), bool)
+        self._frames = 0
         self._all_rows = (np.zeros(self.height, np.int64), np.full(self.height, self.width - 1, np.int64))
         self.stale = np.ones((self.height, self.width), bool)  # panel content unknown here
         self.age = np.zeros((-(-self.height // self.tile_h), -(-self.width // self.tile_w)), np.int64)
@@ -223,16 +230,21 @@ class Encoder:
         use = np.array([self.use_rle, self.use_delta, tdelta, self.use_hdelta])
         p = self.prices
         p.prepare(frame, prev, changed, use, tiles.BLOCK, extents=False)
+        block_use = self._block_use
         if full:
             rects = np.array([[0, 0, self.width - 1, self.height - 1]], np.int32)
+            block_use[:] = use
             p.price_all(frame, prev, changed, use, tiles.BLOCK)
         else:   # prices the rectangles it weighs: one pass over their pixels for every encoding
-            rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), use, prev,
+            prices.block_encodings(use, self._won, self._frames, REPRICE_EVERY, block_use)
+            rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), block_use, prev,
                                      (p.planes, p.lengths, p.meta, p.tables, p.hist, p.thist),
                                      p.first, p.last, self._split_hint)
-        nb, used = bands.encode_priced(frame, rects, self.room, self.use_rle, self.use_solid, self._out, self._tab,
-                                       self.use_delta, prev, tdelta, self.use_hdelta, p.planes, p.lengths, p.meta,
-                                       p.scale, p.calib)
+        self._frames += 1
+        self._won[:] = 0
+        nb, used = bands.encode_priced(frame, rects, self.room, self.use_solid, self._out, self._tab, prev,
+                                       block_use, self.height if full else tiles.BLOCK,
+                                       p.planes, p.lengths, p.meta, p.scale, p.calib, self._won)
         table = self._tab[:nb].copy()
         if budget is not None and nb:
             table = table[self._within_budget(table.tolist(), budget)]

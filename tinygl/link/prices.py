@@ -312,6 +312,21 @@ def scales(calib, scale):
 
 
 @njit(cache=True)
+def block_encodings(use, won, frame_no, every, block_use):
+    """block_use[k] (4 bool per block: RLE, DELTA, TDELTA, HDELTA): the encodings of ``use`` whose
+    planes block k prices this frame: RLE always (the cheapest plane; without it a flat shape's
+    edges, moving into blocks whose bands were TDELTA or HDELTA, cost cube_flat v2 9 % more
+    bytes), the others where its bands had them last frame (``won[k]``: bits 1 << P_DELTA,
+    P_TDELTA, P_HD1), all where it had none or on its turn (block k in frame ``frame_no``
+    when (frame_no + k) % ``every`` == 0)."""
+    plane = (P_RLE, P_DELTA, P_TDELTA, P_HD1)
+    for k in range(block_use.shape[0]):
+        fresh = won[k] == 0 or (frame_no + k) % every == 0
+        for e in range(4):
+            block_use[k, e] = use[e] and (fresh or e == 0 or (won[k] >> plane[e]) & 1 == 1)
+
+
+@njit(cache=True)
 def is_solid(planes, frame, x0, y0, x1, y1):
     """Whether every pixel of the rectangle has the colour of its first (from the breaks plane)."""
     c = frame[y0, x0]

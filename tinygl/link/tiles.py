@@ -138,13 +138,14 @@ def _split_cost(planes, lengths, meta, use, frame, cand, n, room, packet_cost, b
 
 
 @njit(cache=True)
-def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last, hint):
+def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, last, hint):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
     ``first`` and ``last`` are each row's first and last changed column (w, -1 where none:
     prices.row_extents). Per block, the rectangles every split proposes are priced (their pixels
     only, prices.price_marked: ``pr`` holds planes, lengths, meta, tables, hist, thist as
-    prices.Prices does) for the encodings ``use`` (RLE, DELTA, TDELTA over ``prev``, HDELTA);
-    the planes then hold the prices of the rectangles returned. The split that won a block last
+    prices.Prices does) for the encodings ``block_use`` gives the block (one row per BLOCK
+    rows: RLE, DELTA, TDELTA over ``prev``, HDELTA); the planes then hold the prices of the
+    rectangles returned. The split that won a block last
     frame (``hint``, one per block, updated) is costed first, so the others' sums stop as soon
     as they lose; the choice is the same as costing every split whole (the cheapest, the first
     of equals)."""
@@ -161,6 +162,7 @@ def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last, hin
         b1 = min(b0 + BLOCK, h)
         if not rows[b0:b1].any():
             continue
+        use = block_use[b0 // BLOCK]
         for si in range(len(SPLITS)):
             bh = (b1 - b0 + SPLITS[si] - 1) // SPLITS[si]
             n = 0
