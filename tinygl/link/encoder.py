@@ -1,12 +1,12 @@
 """Delta encoder: the host's copy of the panel, changed pixels -> rectangles -> RECT payloads.
 
 Per frame (compiled with numba): the changed pixels against the copy, covered by tight
-rectangles (tinygl/link/tiles.py) priced for every encoding in one pass (tinygl/link/prices.py),
-each SOLID or cut into bands of whole rows that fit the device's max_payload, each band encoded
+rectangles (tinygl/link/tiles.py) priced in one pass (tinygl/link/prices.py) for RLE and the
+encodings each 16-row block used last frame (every encoding in turn), each SOLID or cut into bands of whole rows that fit the device's max_payload, each band encoded
 once with the encoding its price makes cheapest, else RAW (tinygl/link/bands.py). With a
 byte budget, bands are sent oldest-change first and the rest deferred to the next frame (the
 copy only takes what was sent), so the link never builds a backlog and every change lands
-within a bounded number of frames.
+within a bounded number of frames. FRAME_END's CRC comes from cached row CRCs (tinygl/link/crc.py).
 """
 from __future__ import annotations
 
@@ -20,8 +20,8 @@ from tinygl.firmware import tglwire
 from tinygl.link import bands, prices, tiles
 from tinygl.link.crc import FrameCRC
 
-# a block prices only the encodings its bands had last frame, and every encoding once in this
-# many frames (blocks take turns), or when it had none
+# a block prices RLE and the encodings its bands had last frame, every encoding once in this many
+# frames (blocks take turns) or when it had none (prices.block_encodings)
 REPRICE_EVERY = 4
 ALL_ENCODINGS = (tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA
                  | tglwire.ENCMASK_TDELTA | tglwire.ENCMASK_HDELTA)
