@@ -337,24 +337,31 @@ def is_solid(planes, frame, x0, y0, x1, y1):
 
 
 @njit(cache=True)
+def row_extent(d, y, anyc, first, last):
+    """first[y], last[y]: row y's first and last changed column (w, -1 where none; ``anyc``:
+    whether it has one)."""
+    w = d.shape[1]
+    first[y] = w
+    last[y] = -1
+    if anyc:
+        x = 0
+        while not d[y, x]:
+            x += 1
+        first[y] = x
+        x = w - 1
+        while not d[y, x]:
+            x -= 1
+        last[y] = x
+
+
+@njit(cache=True)
 def row_extents(d, first, last):
     """first, last per row: its first and last changed column (w, -1 where none)."""
-    h, w = d.shape
-    for y in range(h):
+    for y in range(d.shape[0]):
         anyc = False
-        for x in range(w):
+        for x in range(d.shape[1]):
             anyc |= d[y, x]
-        first[y] = w
-        last[y] = -1
-        if anyc:
-            x = 0
-            while not d[y, x]:
-                x += 1
-            first[y] = x
-            x = w - 1
-            while not d[y, x]:
-                x -= 1
-            last[y] = x
+        row_extent(d, y, anyc, first, last)
 
 
 @njit(cache=True)

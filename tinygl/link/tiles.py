@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 
 from tinygl.firmware import tglwire
-from tinygl.link.prices import is_solid, price_marked, rect_bits
+from tinygl.link.prices import is_solid, price_marked, rect_bits, row_extent
 
 BLOCK = 16
 SPLITS = (1, 2, 4)             # bands per block tried (8 as well: bytes -0.5 % at most, the search 10-25 % slower)
@@ -35,17 +35,7 @@ def changed_mask(shadow, frame, stale, d, first, last):
             c = (shadow[y, x] != frame[y, x]) | stale[y, x]
             d[y, x] = c
             anyc |= c
-        first[y] = w
-        last[y] = -1
-        if anyc:
-            a = 0
-            while not d[y, a]:
-                a += 1
-            z = w - 1
-            while not d[y, z]:
-                z -= 1
-            first[y] = a
-            last[y] = z
+        row_extent(d, y, anyc, first, last)
 
 
 @njit(cache=True)
