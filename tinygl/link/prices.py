@@ -186,19 +186,18 @@ def price_pass(frame, prev, d, lo, hi, use, tables, planes, hist, thist):
 
 
 @njit(cache=True)
-def price_marked(frame, prev, d, need, y0, y1, use, tables, planes, hist, thist):
-    """price_pass for the pixels ``need`` marks in rows y0..y1-1, each run of them on its own
-    (its prefix sums start at its first pixel)."""
+def price_marked(frame, prev, d, need, y0, y1, x0, x1, use, tables, planes, hist, thist):
+    """price_pass for the pixels ``need`` marks in rows y0..y1-1 (all in columns x0..x1), each
+    run of them on its own (its prefix sums start at its first pixel)."""
     f = frame.reshape(-1)
-    w = frame.shape[1]
     for y in range(y0, y1):
-        x = 0
-        while x < w:
+        x = x0
+        while x <= x1:
             if not need[y, x]:
                 x += 1
                 continue
             a = x
-            while x < w and need[y, x]:
+            while x <= x1 and need[y, x]:
                 x += 1
             _price_row(f, frame, prev, d, y, a, x - 1, use, tables, planes, hist, thist)
 

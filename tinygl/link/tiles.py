@@ -162,7 +162,9 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
             counts[si] = n
             for j in range(n):
                 need[cand[si, j, 1]:cand[si, j, 3] + 1, cand[si, j, 0]:cand[si, j, 2] + 1] = True
-        price_marked(frame, prev, d, need, b0, b1, use, tables, planes, hist, thist)
+        # the proposals lie within the block's changed columns
+        price_marked(frame, prev, d, need, b0, b1, first[b0:b1].min(), last[b0:b1].max(), use, tables, planes, hist,
+                     thist)
         best = hint[b0 // BLOCK]
         best_cost = _split_cost(planes, lengths, meta, use, frame, cand[best], counts[best], room, packet_cost,
                                 -1, False)
