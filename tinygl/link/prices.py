@@ -186,19 +186,18 @@ def price_pass(frame, prev, d, lo, hi, use, tables, planes, hist, thist):
 
 
 @njit(cache=True)
-def price_marked(frame, prev, d, need, y0, y1, use, tables, planes, hist, thist):
-    """price_pass for the pixels ``need`` marks in rows y0..y1-1, each run of them on its own
-    (its prefix sums start at its first pixel)."""
+def price_marked(frame, prev, d, need, y0, y1, x0, x1, use, tables, planes, hist, thist):
+    """price_pass for the pixels ``need`` marks in rows y0..y1-1 (all in columns x0..x1), each
+    run of them on its own (its prefix sums start at its first pixel)."""
     f = frame.reshape(-1)
-    w = frame.shape[1]
     for y in range(y0, y1):
-        x = 0
-        while x < w:
+        x = x0
+        while x <= x1:
             if not need[y, x]:
                 x += 1
                 continue
             a = x
-            while x < w and need[y, x]:
+            while x <= x1 and need[y, x]:
                 x += 1
             _price_row(f, frame, prev, d, y, a, x - 1, use, tables, planes, hist, thist)
 
@@ -312,6 +311,21 @@ def scales(calib, scale):
 
 
 @njit(cache=True)
+def block_encodings(use, won, frame_no, every, block_use):
+    """block_use[k] (4 bool per block: RLE, DELTA, TDELTA, HDELTA): the encodings of ``use`` whose
+    planes block k prices this frame: RLE always (the cheapest plane; without it a flat shape's
+    edges, moving into blocks whose bands were TDELTA or HDELTA, cost cube_flat v2 9 % more
+    bytes), the others where its bands had them last frame (``won[k]``: bits 1 << P_DELTA,
+    P_TDELTA, P_HD1), all where it had none or on its turn (block k in frame ``frame_no``
+    when (frame_no + k) % ``every`` == 0)."""
+    plane = (P_RLE, P_DELTA, P_TDELTA, P_HD1)
+    for k in range(block_use.shape[0]):
+        fresh = won[k] == 0 or (frame_no + k) % every == 0
+        for e in range(4):
+            block_use[k, e] = use[e] and (fresh or e == 0 or (won[k] >> plane[e]) & 1 == 1)
+
+
+@njit(cache=True)
 def is_solid(planes, frame, x0, y0, x1, y1):
     """Whether every pixel of the rectangle has the colour of its first (from the breaks plane)."""
     c = frame[y0, x0]
@@ -322,24 +336,31 @@ def is_solid(planes, frame, x0, y0, x1, y1):
 
 
 @njit(cache=True)
+def row_extent(d, y, anyc, first, last):
+    """first[y], last[y]: row y's first and last changed column (w, -1 where none; ``anyc``:
+    whether it has one)."""
+    w = d.shape[1]
+    first[y] = w
+    last[y] = -1
+    if anyc:
+        x = 0
+        while not d[y, x]:
+            x += 1
+        first[y] = x
+        x = w - 1
+        while not d[y, x]:
+            x -= 1
+        last[y] = x
+
+
+@njit(cache=True)
 def row_extents(d, first, last):
     """first, last per row: its first and last changed column (w, -1 where none)."""
-    h, w = d.shape
-    for y in range(h):
+    for y in range(d.shape[0]):
         anyc = False
-        for x in range(w):
+        for x in range(d.shape[1]):
             anyc |= d[y, x]
-        first[y] = w
-        last[y] = -1
-        if anyc:
-            x = 0
-            while not d[y, x]:
-                x += 1
-            first[y] = x
-            x = w - 1
-            while not d[y, x]:
-                x -= 1
-            last[y] = x
+        row_extent(d, y, anyc, first, last)
 
 
 @njit(cache=True)
@@ -387,11 +408,14 @@ class Prices:
         self.first = np.empty(height, np.int64)   # each row's first and last changed column
         self.last = np.empty(height, np.int64)
 
-    def prepare(self, frame: np.ndarray, prev: np.ndarray, d: np.ndarray, use: np.ndarray, block: int) -> None:
-        """Before pricing the frame's changed pixels ``d``: each row's changed columns, the codes
-        (from the previous frame's pass, or, when none was made, from a pass over this frame's
-        changes in ``block``-row bands) and the calibration scales."""
-        row_extents(d, self.first, self.last)
+    def prepare(self, frame: np.ndarray, prev: np.ndarray, d: np.ndarray, use: np.ndarray, block: int,
+                extents: bool = True) -> None:
+        """Before pricing the frame's changed pixels ``d``: each row's changed columns (unless
+        ``extents`` is False: ``first`` and ``last`` hold them already), the codes (from the
+        previous frame's pass, or, when none was made, from a pass over this frame's changes in
+        ``block``-row bands) and the calibration scales."""
+        if extents:
+            row_extents(d, self.first, self.last)
         if not self.ready:
             self.hist[:] = 0
             self.thist[:] = 0

@@ -5,8 +5,9 @@ height; in a band, the columns holding changes form segments (gaps of up to GAP 
 many as a packet's cost pays for, are bridged) and each segment becomes a rectangle shrunk to
 the rows it changes. Per block the split with the smallest estimated wire cost wins: packet
 overhead against unchanged pixels carried along, every proposed rectangle priced from one pass
-over its pixels for all encodings (prices.py), no trial encoding. Sparse changes (a rotating lit sphere's
-shading contours) get thin rectangles, solid moving shapes get tall ones.
+over its pixels for the block's encodings (prices.py, block_encodings), no trial encoding; the
+split that won last frame is costed first, so the others stop once they lose. Sparse changes (a
+rotating lit sphere's shading contours) get thin rectangles, solid moving shapes get tall ones.
 """
 from __future__ import annotations
 
@@ -14,7 +15,7 @@ import numpy as np
 from numba import njit
 
 from tinygl.firmware import tglwire
-from tinygl.link.prices import is_solid, price_marked, rect_bits
+from tinygl.link.prices import is_solid, price_marked, rect_bits, row_extent
 
 BLOCK = 16
 SPLITS = (1, 2, 4)             # bands per block tried (8 as well: bytes -0.5 % at most, the search 10-25 % slower)
@@ -23,14 +24,35 @@ PACKET_COST = tglwire.OVERHEAD + tglwire.RECT_HEADER_SIZE   # bytes a rectangle 
 
 
 @njit(cache=True)
-def changed_mask(shadow, frame, stale):
-    """(H, W) bool: pixels that differ from the panel copy or whose panel content is unknown."""
+def changed_mask(shadow, frame, stale, d, first, last):
+    """Fills ``d`` (H, W) bool with the pixels that differ from the panel copy or whose panel
+    content is unknown, and ``first``, ``last`` with each row's first and last of them (w, -1
+    where none), in one pass."""
     h, w = frame.shape
-    d = np.empty((h, w), np.bool_)
     for y in range(h):
-        for x in range(w):
-            d[y, x] = shadow[y, x] != frame[y, x] or stale[y, x]
-    return d
+        anyc = False
+        for x in range(w):   # no branch in this loop: it vectorises
+            c = (shadow[y, x] != frame[y, x]) | stale[y, x]
+            d[y, x] = c
+            anyc |= c
+        row_extent(d, y, anyc, first, last)
+
+
+@njit(cache=True)
+def commit(shadow, be, frame, first, last, rows_changed):
+    """The panel copy takes the frame's pixels first[y]..last[y] of every row (where it differs),
+    in ``shadow`` and as big-endian bytes in ``be`` (H * W * 2 uint8, what FRAME_END's CRC covers);
+    ``rows_changed`` marks the rows it wrote."""
+    w = frame.shape[1]
+    for y in range(frame.shape[0]):
+        if first[y] <= last[y]:
+            rows_changed[y] = True
+        for x in range(first[y], last[y] + 1):
+            v = frame[y, x]
+            shadow[y, x] = v
+            i = 2 * (y * w + x)
+            be[i] = v >> 8
+            be[i + 1] = v & 0xFF
 
 
 @njit(cache=True)
@@ -94,13 +116,30 @@ def _segments(d, y0, y1, out, k, cols, gap, packet_cost, tdelta, first, last):
 
 
 @njit(cache=True)
-def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last):
+def _split_cost(planes, lengths, meta, use, frame, cand, n, room, packet_cost, bound, tie_wins):
+    """The estimated cost of a split's n rectangles ``cand``, or -1 once it is sure to lose to
+    ``bound`` (>= 0; a tie wins if ``tie_wins``): the sum stops there."""
+    cost = 0
+    for j in range(n):
+        cost += rect_cost(planes, lengths, meta, use, frame, cand[j, 0], cand[j, 1], cand[j, 2], cand[j, 3],
+                          room, packet_cost)
+        if bound >= 0 and (cost > bound or (cost == bound and not tie_wins)):
+            return -1
+    return cost
+
+
+@njit(cache=True)
+def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, last, hint):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
     ``first`` and ``last`` are each row's first and last changed column (w, -1 where none:
     prices.row_extents). Per block, the rectangles every split proposes are priced (their pixels
     only, prices.price_marked: ``pr`` holds planes, lengths, meta, tables, hist, thist as
-    prices.Prices does) for the encodings ``use`` (RLE, DELTA, TDELTA over ``prev``, HDELTA);
-    the planes then hold the prices of the rectangles returned."""
+    prices.Prices does) for the encodings ``block_use`` gives the block (one row per BLOCK
+    rows: RLE, DELTA, TDELTA over ``prev``, HDELTA); the planes then hold the prices of the
+    rectangles returned. The split that won a block last
+    frame (``hint``, one per block, updated) is costed first, so the others' sums stop as soon
+    as they lose; the choice is the same as costing every split whole (the cheapest, the first
+    of equals)."""
     planes, lengths, meta, tables, hist, thist = pr
     h, w = d.shape
     out = np.empty((h * w // 2 + h, 4), np.int32)
@@ -114,6 +153,7 @@ def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last):
         b1 = min(b0 + BLOCK, h)
         if not rows[b0:b1].any():
             continue
+        use = block_use[b0 // BLOCK]
         for si in range(len(SPLITS)):
             bh = (b1 - b0 + SPLITS[si] - 1) // SPLITS[si]
             n = 0
@@ -122,17 +162,20 @@ def find_rects(d, frame, room, gap, packet_cost, use, prev, pr, first, last):
             counts[si] = n
             for j in range(n):
                 need[cand[si, j, 1]:cand[si, j, 3] + 1, cand[si, j, 0]:cand[si, j, 2] + 1] = True
-        price_marked(frame, prev, d, need, b0, b1, use, tables, planes, hist, thist)
-        best_cost = -1
-        best = 0
+        # the proposals lie within the block's changed columns
+        price_marked(frame, prev, d, need, b0, b1, first[b0:b1].min(), last[b0:b1].max(), use, tables, planes, hist,
+                     thist)
+        best = hint[b0 // BLOCK]
+        best_cost = _split_cost(planes, lengths, meta, use, frame, cand[best], counts[best], room, packet_cost,
+                                -1, False)
         for si in range(len(SPLITS)):
-            cost = 0
-            for j in range(counts[si]):
-                x0, y0, x1, y1 = cand[si, j, 0], cand[si, j, 1], cand[si, j, 2], cand[si, j, 3]
-                cost += rect_cost(planes, lengths, meta, use, frame, x0, y0, x1, y1, room, packet_cost)
-            if best_cost < 0 or cost < best_cost:
-                best_cost = cost
-                best = si
+            if si != best:
+                cost = _split_cost(planes, lengths, meta, use, frame, cand[si], counts[si], room, packet_cost,
+                                   best_cost, si < best)
+                if cost >= 0:
+                    best_cost = cost
+                    best = si
+        hint[b0 // BLOCK] = best
         out[k:k + counts[best]] = cand[best, :counts[best]]
         k += counts[best]
     return out[:k]
