@@ -24,7 +24,6 @@ from tinygl.hostsim.hardware import DeviceReset, Hardware, SimulationStopped
 from tinygl.hostsim.inputs import Button, Joystick
 from tinygl.hostsim.panels import Panel, variant_for
 from tinygl.hostsim.runtime import Firmware, load_firmware
-from tinygl.gl.framebuffer import frame_crc32
 from tinygl.hostsim.touch import (
     CST816S,
     XPT2046,
@@ -312,7 +311,8 @@ class SimBoard:
             return self.panel.visible()
 
     def crc32(self) -> int:
-        """tinygl.frame_crc32 of ``glass()``."""
+        """tinygl.frame_crc32 of ``glass()`` (imported here: the GL package loads numba, which hostsim needs not)."""
+        from tinygl.gl.framebuffer import frame_crc32
         return frame_crc32(self.glass())
 
     def screen_to_glass(self, x: float, y: float) -> tuple[float, float]:

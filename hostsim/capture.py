@@ -13,7 +13,6 @@ from PIL import Image
 
 from tinygl.hostsim.board import SimBoard
 from tinygl.color import to_image
-from tinygl.gl.framebuffer import frame_crc32
 
 
 class FrameCapture:
@@ -28,6 +27,7 @@ class FrameCapture:
         board.frame_listeners.append(self.on_frame)
 
     def on_frame(self, frame_no: int, status: int) -> None:
+        from tinygl.gl.framebuffer import frame_crc32   # here: the GL package loads numba, hostsim needs it not
         glass = self.board.glass()
         crc = frame_crc32(glass)
         if self.png:

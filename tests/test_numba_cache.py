@@ -1,5 +1,7 @@
 """tinygl.numba_cache: entries that processes (here threads, each with its own lock file handle) save into one numba
 cache index at the same time each load back their own data; numba's unlocked save loses or swaps them."""
+import subprocess
+import sys
 import threading
 import time
 
@@ -59,3 +61,12 @@ def test_a_key_saved_again_keeps_its_data_file(tmp_path, missing):
         (tmp_path / "k-1.py311.nbi").unlink()          # an index lost: entries are numbered afresh
     numba_cache._save(cache_file, "a", "three")
     assert cache_file.load("a") == "three" and cache_file.load("b") == (None if missing else "two")
+
+
+def test_import_tinygl_leaves_numba_unloaded_until_a_kernel_module_loads_it():
+    """``import tinygl`` (every CLI start) does not load numba; the lock is in place as soon as numba's cache is."""
+    code = ("import sys, tinygl\nprint('numba' in sys.modules)\nimport tinygl.pipeline.raster\n"
+            "from numba.core import caching\nfrom tinygl import numba_cache\n"
+            "print(caching.IndexDataCacheFile.save is numba_cache._save)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.split() == ["False", "True"]

@@ -27,7 +27,7 @@ _LAZY = {"create_context": "tinygl.gl.context", "WebGLRenderingContext": "tinygl
          "vertex_shader": "tinygl.gl.program", "mv": None}
 
 __version__ = "0.1.0"
-numba_cache.install()  # before any kernel compiles: numba's cache alone is not safe for concurrent processes
+numba_cache.install_when_numba_loads()  # before any kernel compiles: numba's cache is unsafe across processes
 
 
 def framebuffer(gl: "WebGLRenderingContext") -> np.ndarray:

@@ -7,14 +7,17 @@ as tinygl.shaders.libm's, or two signatures of one function) both read the same 
 overwrite each other: a later process then loads one function's machine code for another (seen here: libm's exp2
 returning log). ``install()`` replaces that save with one that holds an exclusive lock on a file beside the index,
 re-reads the index under it and writes the data before the index, so an entry in the index always names its own data.
+``install_when_numba_loads()`` (importing tinygl calls it) does that as soon as numba's caching module exists, so
+``import tinygl`` itself does not load numba (about half a second at every CLI start).
 """
 from __future__ import annotations
 
 import contextlib
+import importlib.abc
+import importlib.util
 import itertools
+import sys
 from typing import Any, Iterator
-
-from numba.core import caching
 
 try:
     import fcntl
@@ -56,9 +59,48 @@ def _save(self: Any, key: Any, data: Any) -> None:
         self._save_index(overloads)
 
 
-UNLOCKED_SAVE = caching.IndexDataCacheFile.save  # numba's own
+CACHING = "numba.core.caching"
+UNLOCKED_SAVE = None  # numba's own save, kept by install()
 
 
 def install() -> None:
-    """Use the locked save for every numba cache of this process (idempotent; importing tinygl calls it)."""
-    caching.IndexDataCacheFile.save = _save
+    """Use the locked save for every numba cache of this process (idempotent)."""
+    global UNLOCKED_SAVE
+    from numba.core import caching
+    if caching.IndexDataCacheFile.save is not _save:
+        UNLOCKED_SAVE = caching.IndexDataCacheFile.save
+        caching.IndexDataCacheFile.save = _save
+
+
+class _InstallAfterLoad(importlib.abc.Loader):
+    """numba.core.caching's own loader, then install(): nothing can save to a cache before the module exists."""
+
+    def __init__(self, loader: importlib.abc.Loader) -> None:
+        self.loader = loader
+
+    def create_module(self, spec: Any) -> Any:
+        return self.loader.create_module(spec)
+
+    def exec_module(self, module: Any) -> None:
+        self.loader.exec_module(module)
+        install()
+
+
+class _CachingFinder(importlib.abc.MetaPathFinder):
+    """Finds numba.core.caching the usual way (once) and hands it to _InstallAfterLoad."""
+
+    def find_spec(self, name: str, path: Any, target: Any = None) -> Any:
+        if name != CACHING:
+            return None
+        sys.meta_path.remove(self)
+        spec = importlib.util.find_spec(name)
+        spec.loader = _InstallAfterLoad(spec.loader)
+        return spec
+
+
+def install_when_numba_loads() -> None:
+    """install() now if numba's caching module is loaded, else the moment it loads (importing tinygl calls this)."""
+    if CACHING in sys.modules:
+        install()
+    elif not any(isinstance(f, _CachingFinder) for f in sys.meta_path):
+        sys.meta_path.insert(0, _CachingFinder())
