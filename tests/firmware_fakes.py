@@ -1,4 +1,4 @@
-"""Small local stand-ins for MicroPython's machine/micropython/time, and a loader that runs the
+"""Small local stand-ins for MicroPython's machine/micropython/time/gc, and a loader that runs the
 unmodified firmware files under CPython with them (independent of hostsim, so the firmware's
 byte-level behaviour is checked against the datasheet rules and tglwire's reference codec).
 
@@ -40,6 +40,14 @@ def make_micropython() -> types.ModuleType:
     m.native = lambda f: f
     m.viper = lambda f: f
     m.kbd_intr = lambda c: None
+    return m
+
+
+def make_gc() -> types.ModuleType:
+    """MicroPython's gc.collect, a no-op here: CPython frees the firmware's buffers by reference counting, and a
+    real collection of a test worker's heap (every compiled kernel's objects) took seconds per call."""
+    m = types.ModuleType("gc")
+    m.collect = lambda: None
     return m
 
 
@@ -145,7 +153,7 @@ class Firmware:
         self.clock = board.clock
         self.cwd = cwd
         self.stubs = {"machine": make_machine(board), "micropython": make_micropython(),
-                      "time": make_time(self.clock)}
+                      "time": make_time(self.clock), "gc": make_gc()}
         self.stubs.update(stubs or {})
         self.modules: dict[str, types.ModuleType] = {}
         self.builtins = dict(vars(builtins))
