@@ -27,11 +27,16 @@ def strict_panels(monkeypatch):
 # Test files that compile the same fused programs (the compiled conformance scenes and their batch twins):
 # one xdist group, so one worker compiles each program and the other loads it from the cache.
 SHARED_PROGRAMS = {"test_conformance.py": "compiled-scenes", "test_fused.py": "compiled-scenes"}
-# The groups that take longest on a cold numba cache (compiling programs, booting the emulated Pico), handed to the
-# workers first: pytest runs with --no-loadscope-reorder, so the groups go out in the order of the items, and a
-# long group left to the end would keep one worker busy while the other idles.
-SLOW_GROUPS_FIRST = ("compiled-scenes", "test_conformance_compiled_textures.py", "test_emupico.py",
-                     "test_session.py", "test_firmware_micropython.py", "test_examples.py")
+# The groups that take longest on a cold numba cache, handed out in this order (pytest runs with
+# --no-loadscope-reorder; xdist gives the first group to the first worker, the second to the second, and each
+# later one to the worker that finishes first), so that no long group is left to the end and the two workers do
+# not compile the same shared kernels at once (the cache lock serialises saves, not compiles): the compiled scenes
+# compile the rasterizer's shared kernels (fused_raster, raster, clip, ops) while test_session compiles the link
+# encoder's; the textured programs then find the first set cached and the emulated Pico the second.
+SLOW_GROUPS_FIRST = ("compiled-scenes", "test_session.py", "test_conformance_compiled_textures.py",
+                     "test_emupico.py", "test_firmware_micropython.py", "test_e2e_faults.py", "test_flash.py",
+                     "test_algorithms.py", "test_tdelta.py", "test_hdelta.py", "test_delta.py", "test_examples.py",
+                     "test_firmware_device.py")
 
 
 def pytest_collection_modifyitems(config, items) -> None:
