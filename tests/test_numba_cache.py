@@ -70,3 +70,51 @@ def test_import_tinygl_leaves_numba_unloaded_until_a_kernel_module_loads_it():
             "print(caching.IndexDataCacheFile.save is numba_cache._save)\n")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.split() == ["False", "True"]
+
+
+_PROBE_RUN = """
+import sys
+sys.path.insert(0, sys.argv[1])
+from tinygl import numba_cache
+numba_cache.PACKAGE = "probe"   # the stamp's rule, applied to this throwaway package
+from probe.kern import k
+print(k(1), sum(k.stats.cache_hits.values()))
+"""
+
+
+def _probe_package(tmp_path):
+    """probe/kern.py's kernel k calls probe/helper.py's h; probe/other.py is unrelated."""
+    pkg = tmp_path / "probe"
+    pkg.mkdir()
+    (pkg / "__init__.py").write_text("")
+    (pkg / "helper.py").write_text("from numba import njit\n\n@njit(cache=True)\ndef h(x):\n    return x + 1\n")
+    (pkg / "kern.py").write_text("from numba import njit\nfrom probe.helper import h\n\n"
+                                 "@njit(cache=True)\ndef k(x):\n    return h(x) * 2\n")
+    (pkg / "other.py").write_text("A = 1\n")
+    return pkg
+
+
+def _run_probe(tmp_path, stamp=True):
+    """(k(1), cache hits) in a fresh process; ``stamp=False``: with numba's own stamp."""
+    code = _PROBE_RUN if stamp else _PROBE_RUN.replace('numba_cache.PACKAGE = "probe"', 'numba_cache.PACKAGE = "-"')
+    out = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True, check=True)
+    return tuple(int(v) for v in out.stdout.split())
+
+
+def test_a_kernel_is_recompiled_when_a_file_it_calls_into_changes(tmp_path):
+    pkg = _probe_package(tmp_path)
+    assert _run_probe(tmp_path) == (4, 0)                 # compiled and saved
+    assert _run_probe(tmp_path) == (4, 1)                 # loaded from the cache
+    (pkg / "other.py").write_text("A = 2\n")
+    assert _run_probe(tmp_path) == (4, 1)                 # a file k cannot reach: still loaded
+    (pkg / "helper.py").write_text((pkg / "helper.py").read_text().replace("x + 1", "x + 2"))
+    assert _run_probe(tmp_path) == (6, 0)                 # the helper changed: compiled again
+    assert _run_probe(tmp_path) == (6, 1)
+
+
+def test_numbas_own_stamp_keeps_a_kernel_whose_callee_changed(tmp_path):
+    """Why the digest exists (if a numba release notices callees' files, this test says so)."""
+    pkg = _probe_package(tmp_path)
+    assert _run_probe(tmp_path, stamp=False) == (4, 0)
+    (pkg / "helper.py").write_text((pkg / "helper.py").read_text().replace("x + 1", "x + 2"))
+    assert _run_probe(tmp_path, stamp=False) == (4, 1)    # the old machine code of h, inside k

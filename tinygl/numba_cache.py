@@ -1,5 +1,5 @@
 """numba's on-disk cache made safe for processes that compile at the same time (xdist workers, two programs started
-together on a fresh install).
+together on a fresh install), and aware of the other files a kernel's machine code comes from.
 
 numba saves a compiled function by reading its cache index, picking the first free data file number and writing the
 index, then the data, with no lock. Two processes compiling two entries of one index (the closures of one factory,
@@ -7,17 +7,23 @@ as tinygl.shaders.libm's, or two signatures of one function) both read the same 
 overwrite each other: a later process then loads one function's machine code for another (seen here: libm's exp2
 returning log). ``install()`` replaces that save with one that holds an exclusive lock on a file beside the index,
 re-reads the index under it and writes the data before the index, so an entry in the index always names its own data.
+It also adds to each tinygl kernel's cache stamp a digest of the tinygl sources its module reaches (below).
 ``install_when_numba_loads()`` (importing tinygl calls it) does that as soon as numba's caching module exists, so
 ``import tinygl`` itself does not load numba (about half a second at every CLI start).
 """
 from __future__ import annotations
 
 import contextlib
+import functools
+import hashlib
 import importlib.abc
 import importlib.util
 import itertools
+import os
 import sys
-from typing import Any, Iterator
+import types
+from pathlib import Path
+from typing import Any, Callable, Iterator
 
 try:
     import fcntl
@@ -59,17 +65,79 @@ def _save(self: Any, key: Any, data: Any) -> None:
         self._save_index(overloads)
 
 
+# -- kernels whose callees' files changed ------------------------------------------------------------------------------
+# numba stamps a cache index with its own source file's mtime and size only, but a kernel holds the machine code of
+# every function it calls or inlines from other files (and the constants it reads from them): after such a file
+# changed, the cache would load the old code. The stamp of a tinygl kernel's index also gets a digest of the sources
+# of the tinygl modules its module reaches through its globals (imports, imported functions), transitively, so an
+# edit reaches the kernels that can use the edited file and no others.
+PACKAGE = "tinygl"
+
+
+def _is_ours(name: Any) -> bool:
+    return isinstance(name, str) and (name == PACKAGE or name.startswith(PACKAGE + "."))
+
+
+@functools.lru_cache(maxsize=None)
+def dependencies(module: str) -> frozenset[str]:
+    """``module`` and the tinygl modules reachable from its globals (modules, and what functions, classes and
+    kernels were imported from), transitively."""
+    seen: set[str] = set()
+    todo = [module]
+    while todo:
+        name = todo.pop()
+        if name in seen or name not in sys.modules:
+            continue
+        seen.add(name)
+        for value in vars(sys.modules[name]).values():
+            owner = value.__name__ if isinstance(value, types.ModuleType) else getattr(value, "__module__", None)
+            if _is_ours(owner) and owner not in seen:
+                todo.append(owner)
+    return frozenset(seen)
+
+
+@functools.lru_cache(maxsize=None)
+def sources_digest(module: str) -> str:
+    """SHA-256 of the source files of ``dependencies(module)``, by module name."""
+    h = hashlib.sha256()
+    for name in sorted(dependencies(module)):
+        path = getattr(sys.modules[name], "__file__", None)
+        if path and os.path.isfile(path):
+            h.update(name.encode() + b"\0" + Path(path).read_bytes() + b"\0")
+    return h.hexdigest()
+
+
+def _stamped(method: Callable) -> Callable:
+    """A Cache method that first adds the sources digest to the index's stamp (once, at the first load or save: the
+    module is imported by then)."""
+    @functools.wraps(method)
+    def with_dependencies(self: Any, *args: Any) -> Any:
+        module = getattr(self._py_func, "__module__", None)
+        if _is_ours(module) and not getattr(self, "_tinygl_stamped", False):
+            self._tinygl_stamped = True
+            cache_file = self._cache_file
+            cache_file._source_stamp = (cache_file._source_stamp, sources_digest(module))
+        return method(self, *args)
+    with_dependencies.tinygl_stamped = True
+    return with_dependencies
+
+
 CACHING = "numba.core.caching"
 UNLOCKED_SAVE = None  # numba's own save, kept by install()
 
 
 def install() -> None:
-    """Use the locked save for every numba cache of this process (idempotent)."""
+    """Use the locked save and the stamp with the sources digest for every numba cache of this process
+    (idempotent)."""
     global UNLOCKED_SAVE
     from numba.core import caching
     if caching.IndexDataCacheFile.save is not _save:
         UNLOCKED_SAVE = caching.IndexDataCacheFile.save
         caching.IndexDataCacheFile.save = _save
+    for name in ("load_overload", "save_overload"):
+        method = getattr(caching.Cache, name)
+        if not getattr(method, "tinygl_stamped", False):
+            setattr(caching.Cache, name, _stamped(method))
 
 
 class _InstallAfterLoad(importlib.abc.Loader):
