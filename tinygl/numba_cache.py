@@ -78,19 +78,30 @@ def _is_ours(name: Any) -> bool:
     return isinstance(name, str) and (name == PACKAGE or name.startswith(PACKAGE + "."))
 
 
+def _owner(value: Any) -> str | None:
+    """The module a global names: itself if a module, else where a function, class or kernel was defined; None for
+    other objects (what they hold can change at run time)."""
+    if isinstance(value, types.ModuleType):
+        return value.__name__
+    if isinstance(value, (types.FunctionType, type)) or hasattr(value, "py_func"):
+        return getattr(value, "__module__", None)
+    return None
+
+
 @functools.lru_cache(maxsize=None)
 def dependencies(module: str) -> frozenset[str]:
-    """``module`` and the tinygl modules reachable from its globals (modules, and what functions, classes and
-    kernels were imported from), transitively."""
+    """``module`` and the tinygl modules reachable from its globals (modules, and where its functions, classes and
+    kernels come from), transitively. Packages are not followed: their submodule attributes depend on what was
+    imported before, and the stamp must be the same in every process."""
     seen: set[str] = set()
     todo = [module]
     while todo:
         name = todo.pop()
-        if name in seen or name not in sys.modules:
+        if name in seen or name not in sys.modules or (name != module and hasattr(sys.modules[name], "__path__")):
             continue
         seen.add(name)
         for value in vars(sys.modules[name]).values():
-            owner = value.__name__ if isinstance(value, types.ModuleType) else getattr(value, "__module__", None)
+            owner = _owner(value)
             if _is_ours(owner) and owner not in seen:
                 todo.append(owner)
     return frozenset(seen)
