@@ -75,6 +75,7 @@ PACKAGE = "tinygl"
 
 
 def _is_ours(name: Any) -> bool:
+    """Whether ``name`` is the name of PACKAGE or of one of its modules."""
     return isinstance(name, str) and (name == PACKAGE or name.startswith(PACKAGE + "."))
 
 
