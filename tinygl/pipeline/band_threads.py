@@ -80,6 +80,11 @@ class BandPool:
         self._workers = ThreadPoolExecutor(self.threads - 1, thread_name_prefix="tinygl-band") \
             if self.threads > 1 else None
 
+    def may_split(self, rows: int) -> bool:
+        """True when a draw over this many clip rows may be cut into bands (else it is drawn as one call, on the
+        fastest path for its shaders): more than one thread, and rows for at least four of MIN_BAND_ROWS."""
+        return self._workers is not None and rows >= 4 * MIN_BAND_ROWS
+
     def bands(self, clip: np.ndarray, win: np.ndarray, prims: np.ndarray) -> list[tuple[int, int, np.ndarray]]:
         """The clip rectangle's rows (clip = [x0, y0, x1, y1]) cut into this pool's bands for the triangles prims
         (T, 3) of win (N, 3): (first row, end row, the triangles that may cover a row of it, in draw order) for

@@ -17,7 +17,7 @@ import numpy as np
 from tinygl.pipeline import assemble as A
 from tinygl.pipeline import fused
 from tinygl.pipeline.band_threads import BandPool
-from tinygl.pipeline.clip import Geometry, Viewport, clip_and_project
+from tinygl.pipeline.clip import Geometry, Viewport, clip_and_project, clip_project_triangles
 from tinygl.pipeline.fragment import shade_and_write
 from tinygl.pipeline.ops import ops_codes
 from tinygl.pipeline.raster import (Fragments, early_depth_plane, primitive_chunks, rasterize_lines,
@@ -247,7 +247,10 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     compiled_vs, compiled_fs, module, layout = context.program_info(program)
     uarr = context.packed_uniforms(layout, uniforms) if layout is not None else None
     lap("assemble")
-    if compiled_vs and compiled_fs and kind == A.TRIANGLES and context.band_pool is None:   # one compiled call
+    bands = context.band_pool
+    if bands is not None and not bands.may_split(min(vh, fb.height)):
+        bands = None
+    if compiled_vs and compiled_fs and kind == A.TRIANGLES and bands is None:   # the draw is one compiled call
         table, row = compiled_table(program, attributes, n, context.vertex_cache)
         tris = kernel_primitives(row, prims, context.vertex_cache)
         args = fused.program_draw_args(module, table, tris, sum(w for _, w in program.varying_layout),
@@ -271,11 +274,22 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     lap("vertex")
     if prims.shape[0] == 0:
         return
-    if compiled_fs and kind == A.TRIANGLES:   # batch vertex shader or band threads: clipped here, then fused
-        geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport, verts.projected)
+    if compiled_fs and kind == A.TRIANGLES:   # a batch vertex shader, or band threads: clipped here, then fused
+        projected = verts.projected
+        if projected is not None:   # the compiled vertex stage projected them: one compiled call clips what needs it
+            win, inv_w, varyings = projected.win, projected.inv_w, verts.varyings
+            if not projected.all_inside:
+                with fused.quiet_under_python():   # float32 overflow drops a triangle, as in Mesa
+                    win, inv_w, varyings, prims = clip_project_triangles(
+                        verts.position, varyings, fused.read_only(np.ascontiguousarray(prims, np.int64)),
+                        projected.inside, win, inv_w,
+                        *context.clip_inputs(state))
+        else:
+            geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
+            win, inv_w, varyings, prims = geo.win, geo.inv_w, geo.varyings, geo.prims
         lap("clip")
-        nan_colors = fused.draw_triangles(module, geo.win, geo.inv_w, np.ascontiguousarray(geo.prims, np.int64),
-                                          geo.varyings, uarr, context.target_plan(state, fb), context.band_pool)
+        nan_colors = fused.draw_triangles(module, win, inv_w, np.ascontiguousarray(prims, np.int64), varyings, uarr,
+                                          context.target_plan(state, fb), bands)
         lap("fused")
         if nan_colors:
             raise program.fragment.nan_error(nan_colors)

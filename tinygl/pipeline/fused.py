@@ -426,7 +426,7 @@ def triangle_params(state: Any, target: Any) -> tuple[np.ndarray, np.ndarray]:
     return params, np.array([state.polygon_offset_factor, state.polygon_offset_units], np.float64)
 
 
-def _read_only(prims: np.ndarray) -> np.ndarray:
+def read_only(prims: np.ndarray) -> np.ndarray:
     """A read-only view of prims: numba compiles a kernel once per writability of its arguments, and the draw's
     primitives come either way (an assembled view of the context's read-only stream, or a new array)."""
     view = prims.view()
@@ -478,12 +478,12 @@ def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.nd
     tables = (_float64_c(win), _float64_c(inv_w), _float64_c(varyings))
     parts = bands.bands(params, win, prims) if bands is not None else None
     if parts is None or len(parts) <= 1:   # one band, or every y NaN: the draw as one call
-        return _draw_band(module, (*tables, _read_only(prims)), params, offsets, codes, target, uarr, columns)
+        return _draw_band(module, (*tables, read_only(prims)), params, offsets, codes, target, uarr, columns)
     calls = []
     for y0, y1, band_prims in parts:
         band_params = params.copy()
         band_params[1], band_params[3] = y0, y1   # the clip rectangle's rows (raster._clip_rect)
-        calls.append(partial(_draw_band, module, (*tables, _read_only(band_prims)), band_params, offsets, codes,
+        calls.append(partial(_draw_band, module, (*tables, read_only(band_prims)), band_params, offsets, codes,
                              target, uarr, columns))
     return sum(bands.run(calls))
 
