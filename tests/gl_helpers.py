@@ -31,7 +31,7 @@ def recorder(monkeypatch: pytest.MonkeyPatch) -> PipelineRecorder:
     """The context's calls into the pipeline go to a PipelineRecorder for the test's duration."""
     rec = PipelineRecorder()
     monkeypatch.setitem(sys.modules, "tinygl.pipeline.draw", types.SimpleNamespace(draw=rec.draw,
-                                                                                      DrawContext=object))
+                                                                                      DrawContext=types.SimpleNamespace))
     monkeypatch.setitem(sys.modules, "tinygl.pipeline.ops", types.SimpleNamespace(clear=rec.clear))
     return rec
 
