@@ -220,12 +220,6 @@ def first_frame(name: str) -> dict:
     return {"compile_case": name, "first_frame_cpu_s": round(cpu, 2),
             "compiles_cpu_s": {k: round(v, 2) for k, v in sorted(compiles.items(), key=lambda kv: -kv[1])},
             "loadavg_1min": round(os.getloadavg()[0], 2)}
-    if banded is not None:   # the band threads' figures, beside the one-thread ones above
-        banded_ms = _median_ms(times["banded"])
-        result.update({"banded_threads": threads, "tinygl_banded_ms": banded_ms,
-                       "tinygl_banded_min_ms": round(min(times["banded"]) * 1000.0, 3),
-                       "ratio_banded": round(banded_ms / ref_ms, 3) if ref_ms else None})
-    return result
 
 
 def compile_times(names: list[str]) -> list[dict]:
