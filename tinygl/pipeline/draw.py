@@ -248,8 +248,10 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     uarr = context.packed_uniforms(layout, uniforms) if layout is not None else None
     lap("assemble")
     bands = context.band_pool
-    if bands is not None and not bands.may_split(min(vh, fb.height)):
-        bands = None
+    if bands is not None:   # the rows it would split: the clip rectangle's (fused.triangle_params)
+        clip = context.target_plan(state, fb)[1][0]
+        if not bands.may_split(int(clip[3] - clip[1])):
+            bands = None
     if compiled_vs and compiled_fs and kind == A.TRIANGLES and bands is None:   # the draw is one compiled call
         table, row = compiled_table(program, attributes, n, context.vertex_cache)
         tris = kernel_primitives(row, prims, context.vertex_cache)
