@@ -6,6 +6,7 @@ import socket
 import subprocess
 import sys
 import time
+import types
 
 import pytest
 
@@ -68,8 +69,16 @@ def test_served_board_driven_by_a_gesture_file_and_the_control_socket(tmp_path):
             f.write('{"t": 900, "tap": [120, 60]}\n')
             f.flush()
             assert json.loads(f.readline())["ok"]
-            last = {}
-            window = tinygl.run(example, d, seconds=2.5, on_present=lambda fb, n: last.update(fb=fb.copy()))
+            last, opened = {}, {}
+
+            def start(window):
+                opened["window"] = window
+                return example.start(window)
+
+            # until all three taps are in, however slowly a loaded machine turns the loop; 20 s bounds a lost tap
+            window = tinygl.run(types.SimpleNamespace(start=start), d, seconds=20.0,
+                                until=lambda: opened["window"].state.index >= 3 * 6,
+                                on_present=lambda fb, n: last.update(fb=fb.copy()))
             assert window.state.index == 3 * 6                   # two taps from the file, one from the socket
             f.write('{"glass": true}\n')
             f.flush()
