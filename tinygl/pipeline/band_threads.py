@@ -4,18 +4,27 @@ A band is the draw's clip rectangle cut to some of its rows, so the thread drawi
 depth, stencil) and visits the triangles in the draw's order, as one thread does: the frame is the one-thread frame
 bit for bit. A program's compiled draw_triangles releases the GIL, so the bands run on as many cores. Inner band
 edges fall on even window rows, so no 2x2 quad (a texture lookup's level of detail) straddles two bands.
+
+``split_bands`` cuts a draw (compiled: fused_draw.draw_banded calls it inside the draw's one compiled call, after the
+vertex stage and clipping); ``run_bands`` is how that compiled call hands the bands to the threads: through numba's
+object mode, to the Python function ``bands_job`` installed for the calling thread, which draws them on the pool.
 """
 from __future__ import annotations
 
+import contextlib
+import threading
+from collections.abc import Callable, Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
-from numba import njit
+from numba import njit, objmode
 
 MAX_THREADS = 16
 # A band has at least this many rows: a thinner one costs more in per-call set-up than its thread gains.
 MIN_BAND_ROWS = 8
+# Index, in the params of a banded draw (fused.triangle_params then this), of how many bands it may be cut into.
+P_BANDS = 9
 
 
 def check_threads(threads: Any) -> int:
@@ -25,14 +34,25 @@ def check_threads(threads: Any) -> int:
     return int(threads)
 
 
-def band_edges(y0: int, y1: int, lo: int, hi: int, bands: int) -> list[tuple[int, int]]:
-    """The clip rows [y0, y1) cut into at most ``bands`` consecutive ranges covering them all: the inner edges
-    split the rows [lo, hi) the draw touches into nearly equal parts on even rows, none under MIN_BAND_ROWS."""
+@njit(cache=True, nogil=True)
+def band_edges(y0: int, y1: int, lo: int, hi: int, bands: int) -> np.ndarray:
+    """The clip rows [y0, y1) cut into at most ``bands`` consecutive ranges covering them all, as their edges (int64,
+    first y0, last y1; [y0, y1] for one band, [y0] for no row): the inner edges split the rows [lo, hi) the draw
+    touches into nearly equal parts on even rows, none under MIN_BAND_ROWS."""
     lo, hi = max(lo, y0), min(hi, y1)
     count = max(1, min(bands, (hi - lo) // MIN_BAND_ROWS))
-    inner = [(lo + (hi - lo) * k // count) & ~1 for k in range(1, count)]
-    edges = [y0, *(e for e in inner if y0 < e < y1), y1]
-    return [(a, b) for a, b in zip(edges, edges[1:]) if a < b]
+    edges = np.empty(count + 1, np.int64)
+    edges[0] = y0
+    n = 1
+    for k in range(1, count):
+        e = (lo + (hi - lo) * k // count) & ~1
+        if edges[n - 1] < e < y1:
+            edges[n] = e
+            n += 1
+    if y1 > edges[n - 1]:
+        edges[n] = y1
+        n += 1
+    return edges[:n].copy()
 
 
 @njit(cache=True, nogil=True)
@@ -72,39 +92,76 @@ def band_triangles(win: np.ndarray, prims: np.ndarray, edges: np.ndarray) -> tup
     return out, counts
 
 
+@njit(cache=True, nogil=True)
+def split_bands(win: np.ndarray, prims: np.ndarray, y0: int, y1: int, bands: int
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The clip rows [y0, y1) cut into at most ``bands`` bands for the triangles prims (T, 3) of win (N, 3): (edges
+    (B + 1,), out (B, T, 3), counts (B,)) as band_edges and band_triangles give them. One band (B = 1: too few rows
+    touched) leaves out and counts empty: the draw is drawn whole."""
+    lo, hi = touched_rows(win, prims)
+    edges = band_edges(y0, y1, lo, hi, bands)
+    if edges.shape[0] <= 2:
+        return edges, np.empty((0, 0, 3), np.int64), np.empty(0, np.int64)
+    out, counts = band_triangles(win, prims, edges)
+    return edges, out, counts
+
+
+# The calling thread's bands_job (a draw's bands are drawn by the thread that made the draw, so one per thread).
+_JOBS = threading.local()
+
+
+@contextlib.contextmanager
+def bands_job(job: Callable[..., int]) -> Iterator[list]:
+    """While in the block, run_bands on this thread calls ``job(win, inv_w, varyings, edges, out, counts)`` (its NaN
+    colour count). Yields a list that holds, after the block, what the job raised, if it did (the compiled caller sees
+    only a count of -1)."""
+    raised: list = []
+    previous = getattr(_JOBS, "job", None)
+    _JOBS.job = (job, raised)
+    try:
+        yield raised
+    finally:
+        _JOBS.job = previous
+
+
+def call_job(win: np.ndarray, inv_w: np.ndarray, varyings: np.ndarray, edges: np.ndarray, out: np.ndarray,
+             counts: np.ndarray) -> int:
+    """The calling thread's bands_job over these bands (see run_bands); -1 when it raised (noted for bands_job)."""
+    job, raised = _JOBS.job
+    try:
+        return int(job(win, inv_w, varyings, edges, out, counts))
+    except BaseException as error:  # noqa: BLE001 - re-raised by the draw once the compiled call has returned
+        raised.append(error)
+        return -1
+
+
+@njit(cache=True)
+def run_bands(win, inv_w, varyings, edges, out, counts):
+    """From compiled code: the bands split_bands made, drawn by the calling thread's bands_job (numba's object mode
+    takes the GIL back for it; its band calls release it); their NaN colour count, -1 when the job raised."""
+    with objmode(nan_colors="int64"):
+        nan_colors = call_job(win, inv_w, varyings, edges, out, counts)
+    return nan_colors
+
+
 class BandPool:
     """The threads that draw a context's bands: threads - 1 workers, the calling thread drawing the first band."""
 
     def __init__(self, threads: int) -> None:
         self.threads = check_threads(threads)
-        self._workers = ThreadPoolExecutor(self.threads - 1, thread_name_prefix="tinygl-band") \
-            if self.threads > 1 else None
+        if self.threads < 2:
+            raise ValueError(f"a BandPool has at least 2 threads, got {threads!r} (one thread draws without one)")
+        self._workers = ThreadPoolExecutor(self.threads - 1, thread_name_prefix="tinygl-band")
 
     def may_split(self, rows: int) -> bool:
         """True when a draw over this many clip rows may be cut into bands (else it is drawn as one call, on the
-        fastest path for its shaders): more than one thread, and rows for at least four of MIN_BAND_ROWS."""
-        return self._workers is not None and rows >= 4 * MIN_BAND_ROWS
-
-    def bands(self, clip: np.ndarray, win: np.ndarray, prims: np.ndarray) -> list[tuple[int, int, np.ndarray]]:
-        """The clip rectangle's rows (clip = [x0, y0, x1, y1]) cut into this pool's bands for the triangles prims
-        (T, 3) of win (N, 3): (first row, end row, the triangles that may cover a row of it, in draw order) for
-        each band that has any. A triangle goes to every band its vertices' rows reach, a row of margin each side:
-        a pixel row it covers has its centre between them. A triangle with a NaN y goes nowhere (raster drops
-        it)."""
-        if self._workers is None:
-            return [(int(clip[1]), int(clip[3]), prims)]
-        lo, hi = touched_rows(win, prims)
-        rows = band_edges(int(clip[1]), int(clip[3]), lo, hi, self.threads)
-        if len(rows) == 1:
-            return [(*rows[0], prims)]
-        edges = np.array([rows[0][0], *(y1 for _, y1 in rows)], np.int64)
-        out, counts = band_triangles(win, prims, edges)
-        return [(y0, y1, out[b, :counts[b]]) for b, (y0, y1) in enumerate(rows) if counts[b]]
+        fastest path for its shaders): rows for at least four of MIN_BAND_ROWS."""
+        return rows >= 4 * MIN_BAND_ROWS
 
     def run(self, calls: list[Callable[[], int]]) -> list[int]:
         """Each call's result: the first on this thread, the others on the workers; returns once all have ended
         (the first exception raised, after every band stopped writing)."""
-        futures: list[Future] = [self._workers.submit(call) for call in calls[1:]] if self._workers else []
+        futures: list[Future] = [self._workers.submit(call) for call in calls[1:]]
         try:
             first = calls[0]()
         finally:

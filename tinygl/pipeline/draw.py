@@ -17,7 +17,7 @@ import numpy as np
 from tinygl.pipeline import assemble as A
 from tinygl.pipeline import fused
 from tinygl.pipeline.band_threads import BandPool
-from tinygl.pipeline.clip import Geometry, Viewport, clip_and_project, clip_project_triangles
+from tinygl.pipeline.clip import Geometry, Viewport, clip_and_project
 from tinygl.pipeline.fragment import shade_and_write
 from tinygl.pipeline.ops import ops_codes
 from tinygl.pipeline.raster import (Fragments, early_depth_plane, primitive_chunks, rasterize_lines,
@@ -51,6 +51,7 @@ class CompiledDraw:
     module: Any
     layout: dict
     args: tuple              # fused.program_draw_args: the target's kernel_args last
+    bands: BandPool | None   # the context's band threads when args are fused_draw.draw_banded's
 
     def fits(self, program: Program, attributes: dict, mode: int, indices: np.ndarray, state: RenderState,
              target: RenderTarget) -> bool:
@@ -220,7 +221,8 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     clock = perf_counter() if times is not None else 0.0
     plan = context.compiled_draw
     if plan is not None and plan.fits(program, attributes, mode, indices, state, fb):
-        nan_colors = fused.draw_program(plan.module, context.packed_uniforms(plan.layout, uniforms), plan.args)
+        nan_colors = fused.draw_program(plan.module, context.packed_uniforms(plan.layout, uniforms), plan.args,
+                                        plan.bands)
         if times is not None:
             times["fused"] = times.get("fused", 0.0) + (perf_counter() - clock)
         if nan_colors:
@@ -252,17 +254,18 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
         clip = context.target_plan(state, fb)[1][0]
         if not bands.may_split(int(clip[3] - clip[1])):
             bands = None
-    if compiled_vs and compiled_fs and kind == A.TRIANGLES and bands is None:   # the draw is one compiled call
+    if compiled_vs and compiled_fs and kind == A.TRIANGLES:   # the draw is one compiled call (its bands inside it)
         table, row = compiled_table(program, attributes, n, context.vertex_cache)
         tris = kernel_primitives(row, prims, context.vertex_cache)
         args = fused.program_draw_args(module, table, tris, sum(w for _, w in program.varying_layout),
-                                       context.target_plan(state, fb), context.clip_inputs(state), MAX_CLIP_COORD)
+                                       context.target_plan(state, fb), context.clip_inputs(state), MAX_CLIP_COORD,
+                                       bands)
         if is_frozen(indices) and all(is_frozen(a) for a in attributes.values()):
             context.compiled_draw = CompiledDraw(program, program.generation, mode, indices, tuple(attributes.items()),
                                                  state, fb, (fb.width, fb.height, fb.flip_y, fb.bits), module, layout,
-                                                 args)
+                                                 args, bands)
         lap("vertex")
-        nan_colors = fused.draw_program(module, uarr, args)
+        nan_colors = fused.draw_program(module, uarr, args, bands)
         lap("fused")
         if nan_colors:
             raise program.fragment.nan_error(nan_colors)
@@ -276,21 +279,10 @@ def draw(program: Program, attributes: dict[str, np.ndarray], uniforms: dict, mo
     lap("vertex")
     if prims.shape[0] == 0:
         return
-    if compiled_fs and kind == A.TRIANGLES:   # a batch vertex shader, or band threads: clipped here, then fused
-        projected = verts.projected
-        if projected is not None:   # the compiled vertex stage projected them: one compiled call clips what needs it
-            win, inv_w, varyings = projected.win, projected.inv_w, verts.varyings
-            if not projected.all_inside:
-                with fused.quiet_under_python():   # float32 overflow drops a triangle, as in Mesa
-                    win, inv_w, varyings, prims = clip_project_triangles(
-                        verts.position, varyings, fused.read_only(np.ascontiguousarray(prims, np.int64)),
-                        projected.inside, win, inv_w,
-                        *context.clip_inputs(state))
-        else:
-            geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
-            win, inv_w, varyings, prims = geo.win, geo.inv_w, geo.varyings, geo.prims
+    if compiled_fs and kind == A.TRIANGLES:   # a batch vertex shader: clipped here, then fused
+        geo = clip_and_project(kind, verts.position, verts.varyings, prims, viewport)
         lap("clip")
-        nan_colors = fused.draw_triangles(module, win, inv_w, np.ascontiguousarray(prims, np.int64), varyings, uarr,
+        nan_colors = fused.draw_triangles(module, geo.win, geo.inv_w, geo.prims, geo.varyings, uarr,
                                           context.target_plan(state, fb), bands)
         lap("fused")
         if nan_colors:

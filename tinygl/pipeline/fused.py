@@ -32,9 +32,9 @@ import numpy as np
 
 from tinygl.core import enums as E
 from tinygl.core.targets import INFO_WIDTH
-from tinygl.pipeline import fused_draw, fused_raster, fused_types
+from tinygl.pipeline import band_threads, fused_draw, fused_raster, fused_types
 from tinygl.pipeline import quad_lod as Q
-from tinygl.pipeline.band_threads import BandPool
+from tinygl.pipeline.band_threads import BandPool, split_bands
 from tinygl.pipeline.fused_calls import jit_address
 from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
 from tinygl.pipeline.raster import _clip_rect
@@ -44,6 +44,7 @@ _HEADER_VERSION = 3
 _MODULES: dict[tuple, Any] = {}
 _RASTER: Any = None   # fused_raster.draw_rows' address, once known
 _DRAWER: Any = None   # fused_draw.draw_program's address, once known
+_BANDED: Any = None   # fused_draw.draw_banded's address, once known
 _TEMPLATE = Path(__file__).resolve().parent / "fused_template.py"
 _VERTEX_TEMPLATE = Path(__file__).resolve().parent / "vertex_template.py"   # the compiled vertex stage
 # The code a generated module compiles in (numba's cache does not notice when these change; the file name does).
@@ -450,6 +451,14 @@ def _drawer_address() -> Any:
     return _DRAWER
 
 
+def _banded_address() -> Any:
+    """fused_draw.draw_banded's address (compiled, or loaded from numba's cache, on the first banded draw)."""
+    global _BANDED
+    if _BANDED is None:
+        _BANDED = jit_address(fused_draw.draw_banded, fused_draw.DRAW_PROGRAM)
+    return _BANDED
+
+
 def _vertices_address(module: Any) -> Any:
     """The address of a module's run_vertices_from (compiled, or loaded from numba's cache, on its first draw)."""
     address = getattr(module, "run_vertices_address", None)
@@ -474,18 +483,29 @@ def draw_triangles(module: Any, win: np.ndarray, inv_w: np.ndarray, prims: np.nd
     program; the module compiles its shaders and fragment loop (a band is one call of its draw_triangles). Returns
     how many kept fragments had a NaN colour."""
     codes, (params, offsets), target = plan
-    columns = int(target[4][INFO_WIDTH]) // 2 + 1
     tables = (_float64_c(win), _float64_c(inv_w), _float64_c(varyings))
-    parts = bands.bands(params, win, prims) if bands is not None else None
-    if parts is None or len(parts) <= 1:   # one band, or every y NaN: the draw as one call
-        return _draw_band(module, (*tables, read_only(prims)), params, offsets, codes, target, uarr, columns)
+    prims = read_only(np.ascontiguousarray(prims, np.int64))
+    if bands is not None:
+        edges, out, counts = split_bands(tables[0], prims, int(params[1]), int(params[3]), bands.threads)
+        if edges.shape[0] > 2:
+            return _draw_bands(module, uarr, plan, bands, *tables, edges, out, counts)
+    return _draw_band(module, (*tables, prims), params, offsets, codes, target, uarr, _columns(target))
+
+
+def _draw_bands(module: Any, uarr: np.ndarray | tuple, plan: tuple, bands: BandPool, win: np.ndarray,
+                inv_w: np.ndarray, varyings: np.ndarray, edges: np.ndarray, out: np.ndarray, counts: np.ndarray) -> int:
+    """The bands band_threads.split_bands made of a draw (edges (B + 1,), triangles out[b, :counts[b]]), each band
+    that has triangles one _draw_band on the pool; their NaN colour count."""
+    codes, (params, offsets), target = plan
+    columns = _columns(target)
     calls = []
-    for y0, y1, band_prims in parts:
-        band_params = params.copy()
-        band_params[1], band_params[3] = y0, y1   # the clip rectangle's rows (raster._clip_rect)
-        calls.append(partial(_draw_band, module, (*tables, read_only(band_prims)), band_params, offsets, codes,
-                             target, uarr, columns))
-    return sum(bands.run(calls))
+    for b, count in enumerate(counts.tolist()):
+        if count:
+            band_params = params.copy()
+            band_params[1], band_params[3] = edges[b], edges[b + 1]   # the clip rectangle's rows (raster._clip_rect)
+            calls.append(partial(_draw_band, module, (win, inv_w, varyings, read_only(out[b, :count])), band_params,
+                                 offsets, codes, target, uarr, columns))
+    return sum(bands.run(calls)) if calls else 0
 
 
 def _draw_band(module: Any, args: tuple, params: np.ndarray, offsets: np.ndarray, codes: np.ndarray, target: tuple,
@@ -501,29 +521,47 @@ def _draw_band(module: Any, args: tuple, params: np.ndarray, offsets: np.ndarray
     return nan_colors
 
 
+def _columns(target: tuple) -> int:
+    """Quad columns of a quad_lod context for the target of these kernel_args (its width in 2x2 quads, and one)."""
+    return int(target[4][INFO_WIDTH]) // 2 + 1
+
+
 def program_draw_args(module: Any, table: np.ndarray, prims: np.ndarray, width: int, plan: tuple, clip_inputs: tuple,
-                      max_coord: float) -> tuple:
+                      max_coord: float, bands: BandPool | None = None) -> tuple:
     """What the module's draw_program (vertex_template.py) takes after the uniforms, for a draw of triangles prims
     (T, 3) (int64 C-contiguous and writable: numba compiles a kernel once per writability), rows of the attribute
     table (N, A), ``width`` floats of varyings per vertex: plan as for draw_triangles, clip_inputs = (the viewport's
-    clip planes as float32, its kernel_params), max_coord = vertex.MAX_CLIP_COORD. The target's kernel_args come
-    last."""
+    clip planes as float32, its kernel_params), max_coord = vertex.MAX_CLIP_COORD; with ``bands`` (a context's
+    band threads), fused_draw.draw_banded's, else fused_draw.draw_program's. The target's kernel_args come last."""
     codes, (params, offsets), target = plan
     planes, view = clip_inputs
-    return (_drawer_address(), _vertices_address(module), _raster_address(), _shader_address(module), width, table,
+    drawer = _drawer_address()
+    if bands is not None:
+        drawer = _banded_address()
+        params = np.append(params, np.int64(bands.threads))   # at band_threads.P_BANDS
+    return (drawer, _vertices_address(module), _raster_address(), _shader_address(module), width, table,
             prims, view, max_coord, planes, params, offsets, codes, *target)
 
 
-def draw_program(module: Any, uarr: np.ndarray | tuple, args: tuple) -> int:
+def draw_program(module: Any, uarr: np.ndarray | tuple, args: tuple, bands: BandPool | None = None) -> int:
     """A whole draw of triangles by a program whose shaders are both compiled, in one call of the module's
-    draw_program: vertices, clipping, rasterizing, shading and stores. ``args``: program_draw_args. Returns how many
-    kept fragments had a NaN colour."""
+    draw_program: vertices, clipping, rasterizing, shading and stores. ``args``: program_draw_args (with ``bands``
+    when it got them: the bands are drawn on that pool, from inside the call). Returns how many kept fragments had
+    a NaN colour."""
+    kernel_uarr = uarr
     if type(uarr) is tuple:   # samplers: a fresh quad_lod context as wide as the target
-        uarr = kernel_uniforms(uarr, int(args[-1][INFO_WIDTH]) // 2 + 1)
+        kernel_uarr = kernel_uniforms(uarr, _columns(args[-5:]))
     with quiet_under_python():   # invalid vertices overflow float32 (they are unused); so can clipping (as in Mesa)
-        nan_colors = module.draw_program(uarr, *args)
+        if bands is None:
+            nan_colors = module.draw_program(kernel_uarr, *args)
+        else:
+            plan = (args[12], (args[10], args[11]), args[13:])
+            with band_threads.bands_job(partial(_draw_bands, module, uarr, plan, bands)) as raised:
+                nan_colors = module.draw_program(kernel_uarr, *args)
+            if raised:
+                raise raised[0]
     if module.textured_fragment:
-        _lookup_errors(module, uarr[2])
+        _lookup_errors(module, kernel_uarr[2])
     return nan_colors
 
 
