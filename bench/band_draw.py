@@ -7,8 +7,9 @@ inherits. Here each case's scene (bench/raster.py's CASES, compiled form) is dra
 once on a context of ``--threads`` band threads, the last draw of each captured (tinygl.pipeline.draw.draw's
 arguments), and then each captured draw is repeated ``--draws`` times in a row into its own target, the two
 alternating for ``--rounds`` rounds. The target's colour and depth are reset before each draw, outside the timing,
-so every draw stores what the first did. Printed: median and fastest wall ms per draw of each and the ratio of the
-medians (banded / one thread), with the load average (other processes share the cores).
+so every draw stores what the first did. Printed: median and fastest wall ms per draw of each, the ratio of the
+medians (banded / one thread), the median CPU ms of the process per draw (all its threads: what the split and the
+hand-over add, whatever else the cores run) and the load average (other processes share the cores).
 """
 from __future__ import annotations
 
@@ -18,7 +19,7 @@ import os
 import statistics
 import sys
 from pathlib import Path
-from time import perf_counter
+from time import perf_counter, process_time
 
 _REPO = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(_REPO), str(_REPO / "tests"), str(Path(__file__).resolve().parent)]
@@ -48,32 +49,39 @@ def captured_draw(threads: int, scene: S.Scene) -> tuple:
     return calls[-1]
 
 
-def repeat(args: tuple, draws: int) -> list[float]:
-    """Wall seconds of ``draws`` calls of draw(*args), the target's colour and depth reset before each."""
+def repeat(args: tuple, draws: int) -> tuple[list[float], list[float]]:
+    """(wall seconds, CPU seconds of the process: all its threads) of each of ``draws`` calls of draw(*args), the
+    target's colour and depth reset before each."""
     fb = args[6]
     color, depth = fb.color565.copy(), fb.depth.copy()
-    times = []
+    wall, cpu = [], []
     for _ in range(draws):
         fb.color565[...] = color
         fb.depth[...] = 0xFFFF
-        start = perf_counter()
+        start, start_cpu = perf_counter(), process_time()
         D.draw(*args)
-        times.append(perf_counter() - start)
+        wall.append(perf_counter() - start)
+        cpu.append(process_time() - start_cpu)
     fb.depth[...] = depth
-    return times
+    return wall, cpu
 
 
 def run_case(name: str, threads: int, draws: int, rounds: int) -> dict:
     scene = C.compiled_twin(CASES[name][0](20.0))
     captured = {1: captured_draw(1, scene), threads: captured_draw(threads, scene)}
     times: dict[int, list[float]] = {1: [], threads: []}
+    cpu: dict[int, list[float]] = {1: [], threads: []}
     for _ in range(rounds):
         for t, args in captured.items():
-            times[t] += repeat(args, draws)
+            wall, used = repeat(args, draws)
+            times[t] += wall
+            cpu[t] += used
     one, banded = (statistics.median(times[t]) * 1000.0 for t in (1, threads))
     return {"case": name, "draws": draws * rounds, "threads": threads, "one_ms": round(one, 3),
             "one_min_ms": round(min(times[1]) * 1000.0, 3), "banded_ms": round(banded, 3),
             "banded_min_ms": round(min(times[threads]) * 1000.0, 3), "ratio_banded": round(banded / one, 3),
+            "one_cpu_ms": round(statistics.median(cpu[1]) * 1000.0, 3),
+            "banded_cpu_ms": round(statistics.median(cpu[threads]) * 1000.0, 3),
             "loadavg_1min": round(os.getloadavg()[0], 2)}
 
 

@@ -129,6 +129,26 @@ def test_a_banded_plan_is_reused_and_draws_the_one_thread_frame() -> None:
     assert all(np.array_equal(frames[0], f) for f in frames[1:]) and len(np.unique(frames[0])) > 10
 
 
+def test_a_band_no_worker_has_started_is_drawn_by_the_calling_thread() -> None:
+    """With the pool's one worker busy, the second call runs on the calling thread once the first has returned; when
+    the first raises, the second (not started) never runs, and the exception comes out."""
+    pool = B.BandPool(2)
+    busy = threading.Event()
+    pool._workers.submit(busy.wait, 30)
+    ran: list[int] = []
+
+    def fails() -> int:
+        raise ValueError("band")
+
+    try:
+        assert pool.run([lambda: 1, threading.get_ident]) == [1, threading.get_ident()]
+        with pytest.raises(ValueError, match="band"):
+            pool.run([fails, lambda: ran.append(1) or 0])
+    finally:
+        busy.set()
+    assert ran == []
+
+
 def test_a_pool_has_at_least_two_threads() -> None:
     """One thread draws without a pool (a context with threads=1 makes none)."""
     with pytest.raises(ValueError, match="at least 2 threads"):

@@ -159,12 +159,16 @@ class BandPool:
         return rows >= 4 * MIN_BAND_ROWS
 
     def run(self, calls: list[Callable[[], int]]) -> list[int]:
-        """Each call's result: the first on this thread, the others on the workers; returns once all have ended
-        (the first exception raised, after every band stopped writing)."""
+        """Each call's result: the first on this thread, the others on the workers, except that a call no worker
+        has started when this thread is free is made here (on a loaded machine a worker may wake late); returns
+        once all have ended (the first exception raised, after every band stopped writing)."""
         futures: list[Future] = [self._workers.submit(call) for call in calls[1:]]
         try:
-            first = calls[0]()
+            results = [calls[0]()]
+            for call, future in zip(calls[1:], futures):
+                results.append(call() if future.cancel() else future.result())
         finally:
             for future in futures:
-                future.exception()   # waits
-        return [first] + [future.result() for future in futures]
+                if not future.cancel():
+                    future.exception()   # waits
+        return results
