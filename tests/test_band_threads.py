@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 import threading
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -15,6 +16,7 @@ from hypothesis import strategies as st
 from reference import compiled_scenes as C
 from reference import compiled_textures as CT
 from reference import scenes as S
+from test_conformance_compiled_textures import _draw_floor
 from test_conformance_textures import SCENES as TEXTURED
 
 import tinygl
@@ -147,6 +149,18 @@ def test_a_band_no_worker_has_started_is_drawn_by_the_calling_thread() -> None:
     finally:
         busy.set()
     assert ran == []
+
+
+def test_a_texture_misuse_in_a_band_is_the_one_thread_error(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A band's exception (a dependent texture read, found after its band call) leaves the compiled call as the
+    one-thread draw's ValueError."""
+    bands = []
+    draw_band = fused._draw_band
+    monkeypatch.setattr(fused, "_draw_band", lambda *args: (bands.append(1), draw_band(*args))[1])
+    monkeypatch.setattr(D, "DrawContext", partial(D.DrawContext, band_pool=B.BandPool(2)))
+    with pytest.raises(ValueError, match="depend on an earlier lookup"):
+        _draw_floor(0)
+    assert len(bands) == 2
 
 
 def test_a_pool_has_at_least_two_threads() -> None:
