@@ -46,6 +46,7 @@ from reference import scenes as S  # noqa: E402
 
 from tinygl.pipeline.draw import DrawContext  # noqa: E402
 
+import animation as A  # noqa: E402 - beside this file
 import texture_cases  # noqa: E402 - beside this file
 
 SIZE = 240
@@ -139,54 +140,85 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int
     return result
 
 
-# --model's sweep: the culled lit sphere at these subdivision levels on these panel sizes. The small panels pin the
-# fixed cost (few fragments: the fit's intercept is not an extrapolation from 30,000 fragments and more).
+# --model's sweep: the culled lit sphere at these subdivision levels on these panel sizes, its centre at these
+# distances from the eye (it covers about 57 % and 13 % of a square panel: fragments and panel pixels vary apart, so
+# a fit can tell their costs apart). The small panels pin the fixed cost (the intercept is not an extrapolation from
+# 30,000 fragments and more).
 MODEL_LEVELS = (2, 3, 4, 5, 6)
 MODEL_SIZES = ((16, 16), (120, 120), (240, 240), (480, 320))
+MODEL_DISTANCES = (3.0, 6.0)
+MODEL_TERMS = {3: ("fixed_ms", "per_triangle_us", "per_fragment_us"),
+               4: ("fixed_ms", "per_triangle_us", "per_fragment_us", "per_pixel_us")}
 
 
-def _least_squares(rows: list[tuple[int, int, float]]) -> dict:
-    """ms = fixed + per_triangle * triangles + per_fragment * fragments over (triangles, fragments, ms) rows: the
-    coefficients with their standard errors, and the residuals (what the plane does not explain)."""
-    design = np.array([[1.0, t, f] for t, f, _ in rows])
-    ms = np.array([m for _, _, m in rows])
+def _least_squares(rows: list[tuple[int, int, int, float]], terms: int) -> dict:
+    """ms = fixed + per_triangle * triangles + per_fragment * fragments (+ per_pixel * panel pixels with ``terms``
+    4) over (triangles, fragments, pixels, ms) rows: the coefficients with their standard errors, and the
+    residuals (what the model does not explain)."""
+    design = np.array([[1.0, t, f, p][:terms] for t, f, p, _ in rows])
+    ms = np.array([m for *_, m in rows])
     coef, *_ = np.linalg.lstsq(design, ms, rcond=None)
     residual = ms - design @ coef
-    dof = max(len(rows) - 3, 1)
+    dof = max(len(rows) - terms, 1)
     stderr = np.sqrt(np.diag(float(residual @ residual) / dof * np.linalg.inv(design.T @ design)))
-    return {"fixed_ms": round(coef[0], 4), "fixed_stderr_ms": round(stderr[0], 4),
-            "per_triangle_us": round(coef[1] * 1000.0, 4), "per_triangle_stderr_us": round(stderr[1] * 1000.0, 4),
-            "per_fragment_us": round(coef[2] * 1000.0, 5), "per_fragment_stderr_us": round(stderr[2] * 1000.0, 5),
-            "residual_rms_ms": round(float(np.sqrt(np.mean(residual ** 2))), 4),
-            "residual_max_rel": round(float(np.max(np.abs(residual) / ms)), 3),
-            "sweep": [{"triangles": t, "fragments": f, "ms": round(m, 3), "residual_ms": round(float(e), 3)}
-                      for (t, f, m), e in zip(rows, residual)]}
+    fit = {}
+    for name, c, e in zip(MODEL_TERMS[terms], coef, stderr):
+        scale = 1.0 if name == "fixed_ms" else 1000.0   # ms per frame; us per triangle, fragment, pixel
+        fit[name], fit[name.replace("_ms", "_stderr_ms").replace("_us", "_stderr_us")] = (
+            round(float(c * scale), 5), round(float(e * scale), 5))
+    fit["residual_rms_ms"] = round(float(np.sqrt(np.mean(residual ** 2))), 4)
+    fit["residual_max_rel"] = round(float(np.max(np.abs(residual) / ms)), 3)
+    fit["residuals_ms"] = [round(float(e), 3) for e in residual]
+    return fit
+
+
+def _fastest_median_ms(seconds: list[float]) -> float:
+    """The median of the fastest fifth of the frames (at least 3), in ms: what the renderer does undisturbed, less
+    noisy than the single fastest frame."""
+    fastest = sorted(seconds)[:max(3, len(seconds) // 5)]
+    return statistics.median(fastest) * 1000.0
 
 
 def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
-    """Sweep the culled lit sphere (MODEL_LEVELS x MODEL_SIZES) and fit ms per frame, triangle and fragment (least
-    squares over the fastest frame of each point, frames of the two renderers alternating)."""
-    rows: dict[str, list[tuple[int, int, float]]] = {"tinygl": [], "llvmpipe": []}
-    tiny = S.TinyglRenderer()
+    """Sweep the culled lit sphere (MODEL_LEVELS x MODEL_SIZES x MODEL_DISTANCES), each point's frames drawn as an
+    animated program draws them (bench/animation.py), and fit ms per frame, triangle, fragment (and panel pixel)."""
+    rows: dict[str, list[tuple[int, int, int, float]]] = {"tinygl": [], "llvmpipe": []}
+    harness = S.TinyglRenderer()
     for width, height in MODEL_SIZES:
         for level in MODEL_LEVELS:
-            scenes = [C.compiled_twin(S.sphere_scene("model", width, height, level, 3.0 * i, cull=True))
-                      for i in range(frames + WARMUP)]
-            t_ms, r_ms = [], []
-            for i, scene in enumerate(scenes):
-                t = _timed(lambda: tiny.render(scene))[0]
-                r = _timed(lambda: ref.render(scene))[0] if ref is not None else None
-                if i >= WARMUP:
-                    t_ms.append(t * 1000.0)
-                    if r is not None:
-                        r_ms.append(r * 1000.0)
-            covered = int((tiny.render(scenes[-1]) != 0).sum())   # culled convex sphere: one fragment per pixel
-            # fastest frames: on a shared machine the medians mostly measure the other jobs
-            rows["tinygl"].append((4 * 4 ** level, covered, min(t_ms)))
-            if r_ms:
-                rows["llvmpipe"].append((4 * 4 ** level, covered, min(r_ms)))
-    return [{"model": renderer, **_least_squares(points), "frames_per_point": frames,
-             "loadavg_1min": round(os.getloadavg()[0], 2)} for renderer, points in rows.items() if points]
+            for distance in MODEL_DISTANCES:
+                scenes = [C.compiled_twin(S.sphere_scene("model", width, height, level, 3.0 * i, cull=True,
+                                                         distance=distance)) for i in range(frames + WARMUP)]
+                animations = {"tinygl": A.TinyglAnimation(harness, scenes)}
+                if ref is not None:
+                    animations["llvmpipe"] = A.LlvmpipeAnimation(ref, scenes)
+                seconds: dict[str, list[float]] = {name: [] for name in animations}
+                for name, animation in animations.items():
+                    for i in range(WARMUP):
+                        animation.frame(i)
+                half = WARMUP + frames // 2
+                for lo, hi in ((WARMUP, half), (half, WARMUP + frames)):   # blocks of frames back to back
+                    for name, animation in animations.items():
+                        for i in range(lo, hi):
+                            seconds[name].append(_timed(lambda: animation.frame(i))[0])
+                last = {name: animation.frame(len(scenes) - 1).copy() for name, animation in animations.items()}
+                if not np.array_equal(last["tinygl"], harness.render(scenes[-1])) or (
+                        ref is not None and not np.array_equal(last["llvmpipe"], ref.render(scenes[-1]))):
+                    raise AssertionError(f"{width}x{height} level {level}: the animation's frame is not the scene's")
+                if ref is not None:
+                    animations["llvmpipe"].release()
+                covered = int((last["tinygl"] != 0).sum())   # culled convex sphere: one fragment per pixel
+                for name, samples in seconds.items():
+                    rows[name].append((4 * 4 ** level, covered, width * height, _fastest_median_ms(samples)))
+    lines = []
+    for renderer, points in rows.items():
+        if not points:
+            continue
+        line = {"model": renderer, "three_terms": _least_squares(points, 3), "four_terms": _least_squares(points, 4),
+                "sweep": [{"triangles": t, "fragments": f, "pixels": p, "ms": round(m, 3)} for t, f, p, m in points],
+                "frames_per_point": frames, "loadavg_1min": round(os.getloadavg()[0], 2)}
+        lines.append(line)
+    return lines
 
 
 # cache entries of a program's own code: the generated modules and the modules defining the cases' shader functions

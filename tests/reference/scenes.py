@@ -387,11 +387,11 @@ def lit_uniforms(model_view: np.ndarray, projection: np.ndarray) -> dict:
 
 
 def sphere_scene(name: str, width: int, height: int, levels: int, angle: float, shaders: ShaderPair = LIT,
-                 cull: bool = False) -> Scene:
+                 cull: bool = False, distance: float = 3.0) -> Scene:
     """A lit sphere (Gouraud Blinn-Phong, or ``shaders=PHONG``) with depth test (and back faces culled when
-    ``cull``), rotated by ``angle`` degrees."""
+    ``cull``), rotated by ``angle`` degrees, its centre ``distance`` units in front of the eye."""
     pts = sphere(levels)
-    mv = translation(0, 0, -3.0) @ rotation((0.3, 1.0, 0.2), angle)
+    mv = translation(0, 0, -distance) @ rotation((0.3, 1.0, 0.2), angle)
     proj = perspective(45.0, width / height, 1.0, 10.0)
     attrs = {"vPosition": pts, "vNormal": pts}
     return Scene(name, width, height, [
@@ -518,21 +518,27 @@ def _apply_state(gl: Any, state: State, width: int, height: int) -> None:
         gl.stencilMaskSeparate(face, write_mask)
 
 
+def uniform_call(gl: Any, loc: Any, kind: str, value: Any) -> tuple[Any, tuple]:
+    """The context's setter and its arguments that set a non-sampler uniform of GLSL type ``kind`` to ``value``
+    (matrices column-major float32, vectors float32, as a Float32Array would hold them)."""
+    if kind.startswith("mat"):
+        return gl.__getattribute__(f"uniformMatrix{kind[3]}fv"), (loc, False, f32(np.asarray(value).T.reshape(-1)))
+    if kind == "float":
+        return gl.uniform1f, (loc, float(value))
+    if kind in ("int", "bool"):
+        return gl.uniform1i, (loc, int(value))
+    if kind.startswith("vec"):
+        return gl.__getattribute__(f"uniform{kind[3]}fv"), (loc, f32(value))
+    return gl.__getattribute__(f"uniform{kind[4]}iv"), (loc, np.asarray(value, dtype=np.int32))
+
+
 def _set_uniform(gl: Any, loc: Any, kind: str, value: Any) -> None:
     if kind.startswith("sampler"):  # a reference.textures.TextureSpec: created, bound to its unit
         upload_tinygl(gl, value)
         gl.uniform1i(loc, value.unit)
-    elif kind.startswith("mat"):
-        n = int(kind[3])
-        gl.__getattribute__(f"uniformMatrix{n}fv")(loc, False, f32(np.asarray(value).T.reshape(-1)))
-    elif kind == "float":
-        gl.uniform1f(loc, float(value))
-    elif kind in ("int", "bool"):
-        gl.uniform1i(loc, int(value))
-    elif kind.startswith("vec"):
-        gl.__getattribute__(f"uniform{kind[3]}fv")(loc, f32(value))
     else:
-        gl.__getattribute__(f"uniform{kind[4]}iv")(loc, np.asarray(value, dtype=np.int32))
+        setter, args = uniform_call(gl, loc, kind, value)
+        setter(*args)
 
 
 class TinyglRenderer:
@@ -577,7 +583,9 @@ class TinyglRenderer:
             self._buffers[key] = (data, buf)  # holding data keeps its id from being reused
         return buf
 
-    def _draw(self, gl: Any, draw: Draw, width: int, height: int) -> None:
+    def bind_draw(self, gl: Any, draw: Draw, width: int, height: int) -> tuple[Any, list[int]]:
+        """Everything ``draw`` sets before its draw call: program, attribute arrays (enabled), uniforms and state;
+        (the program, the enabled attribute locations)."""
         prog = self._program(gl, width, height, draw.shaders)
         gl.useProgram(prog)
         locations = []
@@ -594,6 +602,10 @@ class TinyglRenderer:
             if loc is not None:
                 _set_uniform(gl, loc, draw.shaders.uniform_types[name], value)
         _apply_state(gl, draw.state, width, height)
+        return prog, locations
+
+    def _draw(self, gl: Any, draw: Draw, width: int, height: int) -> None:
+        _prog, locations = self.bind_draw(gl, draw, width, height)
         if draw.indices is None:
             gl.drawArrays(draw.mode, draw.first, draw.vertex_count())
         else:
