@@ -18,9 +18,12 @@ of the programs (the generated modules and the shader functions) are deleted and
 again in a new process: its CPU seconds, and the CPU seconds of each top-level numba compilation in it.
 
 ``--model`` instead sweeps the culled lit sphere (subdivision levels MODEL_LEVELS on the panel sizes
-MODEL_SIZES, 16x16 to 480x320) and fits ms = fixed + per_triangle * triangles + per_fragment * fragments
-(least squares over the fastest frame of each point) for tinygl (compiled Gouraud) and llvmpipe, with each
-coefficient's standard error and the residuals: a large residual says the frame time is not that plane.
+MODEL_SIZES, 16x16 to 480x320, at MODEL_DISTANCES from the eye), each point's frames drawn back to back as an
+animated program draws them (bench/animation.py: uniforms, clear, draw, the panel-ready frame; no state calls),
+and fits ms = fixed + per_triangle * triangles + per_fragment * fragments, and the same + per_pixel * panel pixels
+(least squares of the relative residuals over the median of each point's fastest fifth of frames) for tinygl
+(compiled Gouraud) and llvmpipe, with each coefficient's standard error and the residuals: a large residual says
+the frame time is not that model.
 """
 from __future__ import annotations
 
@@ -153,12 +156,14 @@ MODEL_TERMS = {3: ("fixed_ms", "per_triangle_us", "per_fragment_us"),
 
 def _least_squares(rows: list[tuple[int, int, int, float]], terms: int) -> dict:
     """ms = fixed + per_triangle * triangles + per_fragment * fragments (+ per_pixel * panel pixels with ``terms``
-    4) over (triangles, fragments, pixels, ms) rows: the coefficients with their standard errors, and the
-    residuals (what the model does not explain)."""
-    design = np.array([[1.0, t, f, p][:terms] for t, f, p, _ in rows])
+    4) over (triangles, fragments, pixels, ms) rows, each row weighted by 1 / ms (least squares of the relative
+    residuals: a frame's noise grows with its length, and unweighted the 20 ms points would decide the intercept of
+    the 0.2 ms ones): the coefficients with their standard errors, and the relative residuals (what the model does
+    not explain)."""
     ms = np.array([m for *_, m in rows])
-    coef, *_ = np.linalg.lstsq(design, ms, rcond=None)
-    residual = ms - design @ coef
+    design = np.array([[1.0, t, f, p][:terms] for t, f, p, _ in rows]) / ms[:, None]
+    coef, *_ = np.linalg.lstsq(design, np.ones(len(rows)), rcond=None)
+    residual = 1.0 - design @ coef   # (measured - modelled) / measured
     dof = max(len(rows) - terms, 1)
     stderr = np.sqrt(np.diag(float(residual @ residual) / dof * np.linalg.inv(design.T @ design)))
     fit = {}
@@ -166,9 +171,9 @@ def _least_squares(rows: list[tuple[int, int, int, float]], terms: int) -> dict:
         scale = 1.0 if name == "fixed_ms" else 1000.0   # ms per frame; us per triangle, fragment, pixel
         fit[name], fit[name.replace("_ms", "_stderr_ms").replace("_us", "_stderr_us")] = (
             round(float(c * scale), 5), round(float(e * scale), 5))
-    fit["residual_rms_ms"] = round(float(np.sqrt(np.mean(residual ** 2))), 4)
-    fit["residual_max_rel"] = round(float(np.max(np.abs(residual) / ms)), 3)
-    fit["residuals_ms"] = [round(float(e), 3) for e in residual]
+    fit["residual_rms_rel"] = round(float(np.sqrt(np.mean(residual ** 2))), 3)
+    fit["residual_max_rel"] = round(float(np.max(np.abs(residual))), 3)
+    fit["residuals_rel"] = [round(float(e), 3) for e in residual]
     return fit
 
 
