@@ -64,6 +64,10 @@ class DrawCalls(ErrorState):
     _stencil_plan: tuple | None = None  # (state snapshot, stencil bits) whose faces agree
     _sequence: np.ndarray | None = None  # 0..n-1 read-only: drawArrays' primitive stream
     _elements: tuple | None = None  # (buffer, version, type, offset, count) -> (relative indices, lo, hi)
+    # The last one-pass drawArrays without samplers: ((mode, first, count), program, (its generation, linked,
+    # vertex_key), state snapshot, target, (program, attribute rows, primitive stream)). The same call with all of
+    # these unchanged validates the same and draws the same vertices (with the uniform table of the moment).
+    _again: tuple | None = None
 
     def _band_pool(self) -> Any:
         """A tinygl.pipeline.band_threads.BandPool of render_threads threads, or None for one."""
@@ -80,6 +84,15 @@ class DrawCalls(ErrorState):
 
     def _draw_arrays(self, mode: int, first: int, count: int, instances: int | None) -> None:
         """drawArrays, or with ``instances`` (ANGLE_instanced_arrays' primcount) drawArraysInstancedANGLE."""
+        again = self._again
+        if (again is not None and instances is None and again[0] == (mode, first, count) and again[1] is self._program
+                and again[2] == (again[1].generation, again[1].linked, self.vertex_key()) and again[3] is self._snapshot):
+            target = self._bound_target()   # the framebuffer's completeness is not versioned: checked every draw
+            if target is again[4]:
+                program, per_vertex, indices = again[5]
+                return self._run(program, per_vertex, self._uniform_table(program)[0], mode, indices, again[3], target)
+            if target is None:
+                return None
         if not (type(mode) is int and type(first) is int and type(count) is int):
             mode, first, count = as_glint(mode), as_glint(first), as_glint(count)
         if mode not in MODES:
@@ -205,13 +218,13 @@ class DrawCalls(ErrorState):
         return rows
 
     def _uniform_table(self, program: Program) -> tuple[FrozenUniforms, bool]:
-        """The program's uniform values as the pipeline gets them, a frozen copy (read-only arrays: GLSL uniforms
+        """The program's uniform values as the pipeline gets them, a frozen copy (of read-only arrays: GLSL uniforms
         are read-only) remade only after a uniform set or a relink, and whether any of them is a sampler."""
         key = (program, program.generation, self.uniform_version)
         plan = self._uniform_plan
         if plan is not None and plan[0] == key:
             return plan[1]
-        table = FrozenUniforms({name: _read_only(v) for name, v in program.uniform_values.items()})
+        table = FrozenUniforms(program.uniform_values)   # read-only arrays and scalars: linking and the setters store no other
         if plan is not None and plan[0][:2] == key[:2]:
             samplers = plan[1][1]  # the same link: the same uniform types
         else:
@@ -241,11 +254,10 @@ class DrawCalls(ErrorState):
         if self.pipeline is None:
             self.pipeline = pipeline.DrawContext(band_pool=self._band_pool())
         if instances is None and not target.samples:  # the common draw: one pass, one instance
-            try:
-                pipeline.draw(program, per_vertex, uniforms, mode, indices, state, target, context=self.pipeline)
-            except MemoryError:
-                self._record(E.OUT_OF_MEMORY)
-            return None
+            if not samplers and indices is self._sequence:   # drawArrays: the same call again skips to _run
+                self._again = ((mode, first, count), program, (program.generation, program.linked, self.vertex_key()),
+                               state, target, (program, per_vertex, indices))
+            return self._run(program, per_vertex, uniforms, mode, indices, state, target)
         draw = pipeline.draw
         for instance in range(instances or 1):
             attributes = per_vertex
@@ -266,14 +278,15 @@ class DrawCalls(ErrorState):
                 return None
         return None
 
-
-def _read_only(value: Any) -> Any:
-    """A uniform value for one plan: a read-only array as it is (what the uniform setters store), another array
-    copied and made read-only (a link's defaults), scalars as they are."""
-    if isinstance(value, np.ndarray) and value.flags.writeable:
-        value = np.copy(value)
-        value.flags.writeable = False
-    return value
+    def _run(self, program: Program, per_vertex: dict, uniforms: Any, mode: int, indices: np.ndarray,
+             state: RenderState, target: RenderTarget) -> None:
+        """One pass of the pipeline (OUT_OF_MEMORY if it runs out)."""
+        try:
+            pipeline_module("tinygl.pipeline.draw").draw(program, per_vertex, uniforms, mode, indices, state, target,
+                                                         context=self.pipeline)
+        except MemoryError:
+            self._record(E.OUT_OF_MEMORY)
+        return None
 
 
 def _attribute_rows(attrib: VertexAttrib, width: int, first: int, count: int) -> np.ndarray:

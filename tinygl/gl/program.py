@@ -24,6 +24,14 @@ from tinygl.shaders.glsl_texture import in_quads
 MAX_VERTEX_ATTRIBS = 16  # WebGL guarantees at least 8
 
 
+def _frozen(value: Any) -> Any:
+    """value, made read-only if an array: every value a program stores is (the uniform setters store read-only
+    arrays), so a draw's uniform table is a plain copy of them."""
+    if isinstance(value, np.ndarray):
+        value.flags.writeable = False
+    return value
+
+
 class ShaderError(Exception):
     """A shader declaration, call or result broke the shader contract (the GLSL compiler's or driver's error)."""
 
@@ -381,7 +389,7 @@ class Program:
         assert vs is not None and fs is not None
         self.attrib_locations = self._assign_locations(list(vs.attributes))
         self.uniform_types = {name: glsl_type(t) for name, t in {**vs.uniforms, **fs.uniforms}.items()}
-        self.uniform_values = {name: t.default() for name, t in self.uniform_types.items()}
+        self.uniform_values = {name: _frozen(t.default()) for name, t in self.uniform_types.items()}
         self.varying_layout = [(name, PER_VERTEX_WIDTHS[t]) for name, t in vs.varyings.items() if name in fs.varyings]
         self.generation += 1
         self.linked = True
