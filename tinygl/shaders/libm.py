@@ -53,63 +53,23 @@ exp, log, exp2, log2 = _ieee(math.exp, 1), _ieee(math.log, 1), _ieee(math.exp2, 
 pow = _ieee(math.pow, 2, at_zero=math.inf)  # noqa: A001 - GLSL's name
 
 _F1, _F2 = ["float64(float64)"], ["float64(float64, float64)"]
+# The ufuncs' element functions by name, each calling its scalar. numba builds a ufunc's loop wrapper in LLVM at
+# every start (its cache keeps the element function only: about 0.2 s a ufunc), so each is built on first use
+# (module __getattr__) instead of at import: a program that calls none of them does not pay 2.4 s at start.
+_ELEMENTS: dict[str, tuple[Callable[..., float], list[str]]] = {
+    "USIN": (lambda x: sin(x), _F1), "UCOS": (lambda x: cos(x), _F1), "UTAN": (lambda x: tan(x), _F1),
+    "UASIN": (lambda x: asin(x), _F1), "UACOS": (lambda x: acos(x), _F1), "UATAN": (lambda x: atan(x), _F1),
+    "UATAN2": (lambda y, x: atan2(y, x), _F2), "UEXP": (lambda x: exp(x), _F1), "ULOG": (lambda x: log(x), _F1),
+    "UEXP2": (lambda x: exp2(x), _F1), "ULOG2": (lambda x: log2(x), _F1), "UPOW": (lambda x, y: pow(x, y), _F2),
+}
 
 
-@vectorize(_F1, cache=True)
-def USIN(x):  # noqa: N802 - ufuncs in capitals, beside the scalars of the same name
-    return sin(x)
-
-
-@vectorize(_F1, cache=True)
-def UCOS(x):  # noqa: N802
-    return cos(x)
-
-
-@vectorize(_F1, cache=True)
-def UTAN(x):  # noqa: N802
-    return tan(x)
-
-
-@vectorize(_F1, cache=True)
-def UASIN(x):  # noqa: N802
-    return asin(x)
-
-
-@vectorize(_F1, cache=True)
-def UACOS(x):  # noqa: N802
-    return acos(x)
-
-
-@vectorize(_F1, cache=True)
-def UATAN(x):  # noqa: N802
-    return atan(x)
-
-
-@vectorize(_F2, cache=True)
-def UATAN2(y, x):  # noqa: N802
-    return atan2(y, x)
-
-
-@vectorize(_F1, cache=True)
-def UEXP(x):  # noqa: N802
-    return exp(x)
-
-
-@vectorize(_F1, cache=True)
-def ULOG(x):  # noqa: N802
-    return log(x)
-
-
-@vectorize(_F1, cache=True)
-def UEXP2(x):  # noqa: N802
-    return exp2(x)
-
-
-@vectorize(_F1, cache=True)
-def ULOG2(x):  # noqa: N802
-    return log2(x)
-
-
-@vectorize(_F2, cache=True)
-def UPOW(x, y):  # noqa: N802
-    return pow(x, y)
+def __getattr__(name: str) -> Callable[..., object]:
+    """The ufunc ``name`` (USIN, ..., UPOW), built on first use and kept as a module attribute."""
+    if name not in _ELEMENTS:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    element, signatures = _ELEMENTS[name]
+    element.__name__ = element.__qualname__ = name   # the ufunc's name, and its cache entry's
+    ufunc = vectorize(signatures, cache=True)(element)
+    globals()[name] = ufunc
+    return ufunc
