@@ -9,6 +9,11 @@ frames in a row (tinygl's compiled form, then llvmpipe, alternating until each h
 scenes through the same harness (tests/reference) as bench/raster.py, each frame ending with the panel-ready
 RGB565 array. Printed per case (one JSON line): the median and fastest frame of each, wall clock, and the ratio
 of the medians.
+
+The harness sets a scene's whole state before its clear and before its draw (about 50 calls a frame), which a
+program does not; ``*_animated_*`` are the same frames drawn as an animated program draws them (bench/animation.py:
+state, program and geometry set once, then per frame the changed uniforms, clear, draw and the panel-ready frame),
+in blocks alternating with the others, and ``ratio_animated`` the ratio of their medians.
 """
 from __future__ import annotations
 
@@ -23,6 +28,7 @@ from time import perf_counter
 _REPO = Path(__file__).resolve().parent.parent
 sys.path[:0] = [str(_REPO), str(_REPO / "tests")]  # run from a checkout: the repo's tinygl and tests/reference
 
+import animation as A  # noqa: E402 - beside this file
 from reference import compiled_scenes as C  # noqa: E402
 from reference import llvmpipe  # noqa: E402
 from reference import scenes as S  # noqa: E402
@@ -40,29 +46,30 @@ def run_case(name: str, frames: int, block: int, ref: llvmpipe.Llvmpipe | None) 
     scenes = [CASES[name](3.0 * i) for i in range(frames + WARMUP)]
     compiled = [C.compiled_twin(s) for s in scenes]
     tiny = S.TinyglRenderer()
-    for scene in compiled[:WARMUP]:
-        tiny.render(scene)
+    drawers = {"tinygl": lambda i: tiny.render(compiled[i]),
+               "tinygl_animated": A.TinyglAnimation(S.TinyglRenderer(), compiled).frame}   # its own context
     if ref is not None:
-        for scene in scenes[:WARMUP]:
-            ref.render(scene)
-    times: dict[str, list[float]] = {"tinygl": [], "llvmpipe": []}
+        drawers.update(llvmpipe=lambda i: ref.render(scenes[i]),
+                       llvmpipe_animated=A.LlvmpipeAnimation(ref, scenes).frame)
+    for draw in drawers.values():
+        for i in range(WARMUP):
+            draw(i)
+    times: dict[str, list[float]] = {renderer: [] for renderer in drawers}
     for lo in range(WARMUP, WARMUP + frames, block):
         hi = min(lo + block, WARMUP + frames)
-        for renderer, batch in (("tinygl", (tiny, compiled)), ("llvmpipe", (ref, scenes))):
-            drawer, inputs = batch
-            if drawer is None:
-                continue
+        for renderer, draw in drawers.items():
             for i in range(lo, hi):
                 start = perf_counter()
-                drawer.render(inputs[i])
+                draw(i)
                 times[renderer].append(perf_counter() - start)
     result = {"case": name, "size": [scenes[0].width, scenes[0].height], "frames": frames, "block": block}
     for renderer, samples in times.items():
         if samples:
             result[f"{renderer}_ms"] = round(statistics.median(samples) * 1000.0, 3)
             result[f"{renderer}_min_ms"] = round(min(samples) * 1000.0, 3)
-    if times["llvmpipe"]:
+    if ref is not None:
         result["ratio"] = round(result["tinygl_ms"] / result["llvmpipe_ms"], 3)
+        result["ratio_animated"] = round(result["tinygl_animated_ms"] / result["llvmpipe_animated_ms"], 3)
     result.update(tinygl_threads=1, llvmpipe_threads=os.environ.get("LP_NUM_THREADS", f"default ({os.cpu_count()} cores)"),
                   loadavg_1min=round(os.getloadavg()[0], 2))
     return result

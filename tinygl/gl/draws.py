@@ -86,7 +86,8 @@ class DrawCalls(ErrorState):
         """drawArrays, or with ``instances`` (ANGLE_instanced_arrays' primcount) drawArraysInstancedANGLE."""
         again = self._again
         if (again is not None and instances is None and again[0] == (mode, first, count) and again[1] is self._program
-                and again[2] == (again[1].generation, again[1].linked, self.vertex_key()) and again[3] is self._snapshot):
+                and again[2] == (again[1].generation, again[1].linked, self.vertex_key())
+                and again[3] is self._snapshot):
             target = self._bound_target()   # the framebuffer's completeness is not versioned: checked every draw
             if target is again[4]:
                 program, per_vertex, indices = again[5]
@@ -224,7 +225,7 @@ class DrawCalls(ErrorState):
         plan = self._uniform_plan
         if plan is not None and plan[0] == key:
             return plan[1]
-        table = FrozenUniforms(program.uniform_values)   # read-only arrays and scalars: linking and the setters store no other
+        table = FrozenUniforms(program.uniform_values)   # linking and the setters store read-only arrays or scalars
         if plan is not None and plan[0][:2] == key[:2]:
             samplers = plan[1][1]  # the same link: the same uniform types
         else:
