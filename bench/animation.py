@@ -6,6 +6,7 @@ glReadPixels and the conversion to RGB565 (row 0 at the top). The harness's ``re
 whole state twice a frame (before its clear and before its draw, about 50 calls), looks up every location, sets
 every uniform, re-points and enables the attribute arrays, and copies tinygl's frame: costs a program does not pay.
 An animation is a list of scenes of one clear and one draw each that differ in their uniforms only (the frames).
+(Texture uploads and the harness's other set-up happen once, in the first frame's binding.)
 """
 from __future__ import annotations
 
@@ -23,12 +24,16 @@ def _clear_and_draw(scenes: list[S.Scene]) -> tuple[S.Clear, S.Draw]:
     """The first scene's clear and draw; ValueError unless every scene is such a pair that differs in uniforms only,
     whose clear runs under what the draw's state sets for it (so the state is set once, before the first frame)."""
     clear, draw = scenes[0].steps
-    if not clear.is_clear or draw.is_clear or draw.indices is not None:
-        raise ValueError("an animation is one clear and one drawArrays a frame")
+    if not clear.is_clear or draw.is_clear:
+        raise ValueError("an animation is one clear and one draw a frame")
     for scene in scenes[1:]:
         c, d = scene.steps
         if (c != clear or d.shaders != draw.shaders or d.mode != draw.mode or d.state != draw.state
-                or any(d.attributes[k] is not v for k, v in draw.attributes.items())):
+                or (d.first, d.count) != (draw.first, draw.count)
+                or (d.indices is None) != (draw.indices is None)
+                or (d.indices is not None and not np.array_equal(d.indices, draw.indices))
+                or any(d.attributes[k] is not v and not np.array_equal(d.attributes[k], v)
+                       for k, v in draw.attributes.items())):
             raise ValueError(f"{scene.name}: frames of an animation differ in their uniforms only")
     what_clear_uses = [(E.SCISSOR_TEST in s.enable, s.scissor, s.color_mask, s.depth_mask, s.stencil[0][6])
                        for s in (clear.state, draw.state)]
@@ -40,7 +45,8 @@ def _clear_and_draw(scenes: list[S.Scene]) -> tuple[S.Clear, S.Draw]:
 def _changing(scenes: list[S.Scene], draw: S.Draw) -> list[str]:
     """The uniforms whose value is not the same in every frame (those a program sets each frame)."""
     return [name for name, value in draw.uniforms.items()
-            if any(not np.array_equal(s.steps[1].uniforms[name], value) for s in scenes[1:])]
+            if any(s.steps[1].uniforms[name] is not value and not np.array_equal(s.steps[1].uniforms[name], value)
+                   for s in scenes[1:])]
 
 
 class TinyglAnimation:
@@ -56,7 +62,10 @@ class TinyglAnimation:
         gl.clearDepth(clear.depth)
         self.bits = E.COLOR_BUFFER_BIT | E.DEPTH_BUFFER_BIT
         self.count = draw.vertex_count()
-        self.mode, self.first = draw.mode, draw.first
+        self.mode, self.first, self.elements = draw.mode, draw.first, draw.indices is not None
+        if self.elements:   # the element buffer, uploaded once
+            gl.bindBuffer(E.ELEMENT_ARRAY_BUFFER, gl.createBuffer())
+            gl.bufferData(E.ELEMENT_ARRAY_BUFFER, np.ascontiguousarray(draw.indices, dtype=np.uint16), E.STATIC_DRAW)
         types = draw.shaders.uniform_types
         changing = [(name, gl.getUniformLocation(prog, name)) for name in _changing(scenes, draw)]
         self.uniforms = [[S.uniform_call(gl, loc, types[name], s.steps[1].uniforms[name])
@@ -68,7 +77,10 @@ class TinyglAnimation:
         for setter, args in self.uniforms[i]:
             setter(*args)
         gl.clear(self.bits)
-        gl.drawArrays(self.mode, self.first, self.count)
+        if self.elements:
+            gl.drawElements(self.mode, self.count, E.UNSIGNED_SHORT, 2 * self.first)
+        else:
+            gl.drawArrays(self.mode, self.first, self.count)
         return tinygl.framebuffer(gl)
 
 
@@ -85,7 +97,11 @@ class LlvmpipeAnimation:
         content = [(ref.ctx.buffer(np.ascontiguousarray(data, dtype=np.float32).tobytes()), f"{data.shape[1]}f", name)
                    for name, data in draw.attributes.items() if name in prog]
         self.buffers = [buf for buf, _, _ in content]
-        self.vao = ref.ctx.vertex_array(prog, content)
+        elements = None if draw.indices is None else ref.ctx.buffer(
+            np.ascontiguousarray(draw.indices, dtype=np.uint16).tobytes())
+        if elements is not None:
+            self.buffers.append(elements)
+        self.vao = ref.ctx.vertex_array(prog, content, elements, index_element_size=2)
         self.count, self.mode, self.first = draw.vertex_count(), draw.mode, draw.first
         self.bits = E.COLOR_BUFFER_BIT | E.DEPTH_BUFFER_BIT
         self.out = np.empty((h, w, 4), dtype=np.uint8)

@@ -10,7 +10,11 @@ frame. Each is warmed up first (numba compiles or loads its cache, llvmpipe JIT-
 then the median of the timed frames is reported: wall clock (``*_ms``), and for tinygl also CPU time of
 the process (``tinygl_cpu_ms``, steadier on a shared machine). ``ratio`` is compiled tinygl / llvmpipe,
 ``ratio_batch`` batch tinygl / llvmpipe. ``stages`` are the compiled run's median ms per pipeline stage
-(DrawContext.stage_times); "api" is the rest of the frame (state, buffer upload, clear, uniforms).
+(DrawContext.stage_times); "api" is the rest of the frame (state, buffer upload, clear, uniforms). These frames go
+through the conformance harness, which sets the scene's whole state before its clear and its draw and every uniform
+each frame; ``tinygl_animated_*``, ``llvmpipe_animated_*`` and ``ratio_animated`` are the same frames (compiled form)
+drawn as an animated program draws them (bench/animation.py: per frame the changed uniforms, clear, draw, the
+panel-ready frame), interleaved with the others.
 
 ``--compile`` instead measures what a program's first frame costs to compile: in a new process with a temporary numba
 cache, every case's first frame is drawn once (compiling the kernels every program shares), then the cache entries
@@ -95,10 +99,13 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int
     compiled_scenes = twins if compiled_form else batch_scenes
     compiled, batch = S.TinyglRenderer(), S.TinyglRenderer()
     banded = S.TinyglRenderer(threads=threads) if threads > 1 else None
+    # the compiled form and llvmpipe as an animated program draws (bench/animation.py), beside the harness's frames
+    animated = A.TinyglAnimation(S.TinyglRenderer(), compiled_scenes)
+    ref_animated = A.LlvmpipeAnimation(ref, batch_scenes) if ref is not None else None
     first = batch_scenes[0]
     gl = compiled.context(first.width, first.height)
     times: dict[str, list[float]] = {k: [] for k in ("compiled", "compiled_cpu", "batch", "batch_cpu", "llvmpipe",
-                                                     "banded")}
+                                                     "banded", "animated", "llvmpipe_animated")}
     stage_samples = []
     for i in range(frames + WARMUP):  # frames alternate between the renderers, so load changes hit all three
         if gl.pipeline is None:  # kept across frames, as a program keeps its context (and the caches in it)
@@ -109,7 +116,12 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int
         b_wall, b_cpu = _timed(lambda: batch.render(batch_scenes[i]))
         r_wall = _timed(lambda: ref.render(batch_scenes[i]))[0] if ref is not None else None
         t_wall = _timed(lambda: banded.render(compiled_scenes[i]))[0] if banded is not None else None
+        a_wall = _timed(lambda: animated.frame(i))[0]
+        ra_wall = _timed(lambda: ref_animated.frame(i))[0] if ref_animated is not None else None
         if i >= WARMUP:
+            times["animated"].append(a_wall)
+            if ra_wall is not None:
+                times["llvmpipe_animated"].append(ra_wall)
             times["compiled"].append(wall)
             times["compiled_cpu"].append(cpu)
             times["batch"].append(b_wall)
@@ -131,10 +143,18 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int
             "tinygl_min_ms": round(min(times["compiled"]) * 1000.0, 3),
             "tinygl_batch_min_ms": round(min(times["batch"]) * 1000.0, 3),
             "llvmpipe_min_ms": round(min(times["llvmpipe"]) * 1000.0, 3) if times["llvmpipe"] else None,
+            "tinygl_animated_ms": _median_ms(times["animated"]),
+            "tinygl_animated_min_ms": round(min(times["animated"]) * 1000.0, 3),
+            "llvmpipe_animated_ms": _median_ms(times["llvmpipe_animated"]) if ref is not None else None,
+            "llvmpipe_animated_min_ms": round(min(times["llvmpipe_animated"]) * 1000.0, 3) if ref is not None else None,
+            "ratio_animated": (round(_median_ms(times["animated"]) / _median_ms(times["llvmpipe_animated"]), 3)
+                               if ref is not None else None),
             "stages": stages, "frames": frames, "triangles": triangles, "size": [first.width, first.height],
             "tinygl_threads": 1,
             "llvmpipe_threads": os.environ.get("LP_NUM_THREADS", f"default ({os.cpu_count()} cores)"),
             "loadavg_1min": round(os.getloadavg()[0], 2)}
+    if ref_animated is not None:
+        ref_animated.release()
     if banded is not None:   # the band threads' figures, beside the one-thread ones above
         banded_ms = _median_ms(times["banded"])
         result.update({"banded_threads": threads, "tinygl_banded_ms": banded_ms,
