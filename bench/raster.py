@@ -88,6 +88,19 @@ def _timed(render: Callable[[], object]) -> tuple[float, float]:
     return perf_counter() - wall, process_time() - cpu
 
 
+def _check_animations(harness: S.TinyglRenderer, animated: A.TinyglAnimation, scene: S.Scene,
+                      ref: llvmpipe.Llvmpipe | None, ref_animated: A.LlvmpipeAnimation | None,
+                      ref_scene: S.Scene) -> np.ndarray:
+    """The animations' last frames against the harness's frames of the same scenes (AssertionError if they differ: the
+    timed frames would not be the scene's); tinygl's frame."""
+    frame = animated.frame(len(animated.uniforms) - 1).copy()
+    if not np.array_equal(frame, harness.render(scene)) or (
+            ref_animated is not None and not np.array_equal(ref_animated.frame(len(ref_animated.uniforms) - 1),
+                                                             ref.render(ref_scene))):
+        raise AssertionError(f"{scene.name}: an animation's frame is not the scene's")
+    return frame
+
+
 def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int = 1) -> dict:
     """Time ``frames`` frames of one case on the three renderers (four with ``threads`` > 1: the compiled form on
     that many band threads too); the JSON-ready result."""
@@ -153,6 +166,7 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int
             "tinygl_threads": 1,
             "llvmpipe_threads": os.environ.get("LP_NUM_THREADS", f"default ({os.cpu_count()} cores)"),
             "loadavg_1min": round(os.getloadavg()[0], 2)}
+    _check_animations(compiled, animated, compiled_scenes[-1], ref, ref_animated, batch_scenes[-1])
     if ref_animated is not None:
         ref_animated.release()
     if banded is not None:   # the band threads' figures, beside the one-thread ones above
@@ -226,13 +240,11 @@ def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
                     for name, animation in animations.items():
                         for i in range(lo, hi):
                             seconds[name].append(_timed(lambda: animation.frame(i))[0])
-                last = {name: animation.frame(len(scenes) - 1).copy() for name, animation in animations.items()}
-                if not np.array_equal(last["tinygl"], harness.render(scenes[-1])) or (
-                        ref is not None and not np.array_equal(last["llvmpipe"], ref.render(scenes[-1]))):
-                    raise AssertionError(f"{width}x{height} level {level}: the animation's frame is not the scene's")
+                frame = _check_animations(harness, animations["tinygl"], scenes[-1], ref, animations.get("llvmpipe"),
+                                          scenes[-1])
                 if ref is not None:
                     animations["llvmpipe"].release()
-                covered = int((last["tinygl"] != 0).sum())   # culled convex sphere: one fragment per pixel
+                covered = int((frame != 0).sum())   # culled convex sphere: one fragment per pixel
                 for name, samples in seconds.items():
                     rows[name].append((4 * 4 ** level, covered, width * height, _fastest_median_ms(samples)))
     lines = []

@@ -4,6 +4,7 @@ changed uniforms, clear and draw) gives every frame byte for byte as a full rend
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -22,8 +23,15 @@ def _frames(make) -> list[S.Scene]:
     return [make(a) for a in ANGLES]
 
 
+def _indexed(scene: S.Scene) -> S.Scene:
+    """The scene with its draw as drawElements of 0..n-1."""
+    clear, draw = scene.steps
+    return replace(scene, steps=[clear, replace(draw, indices=np.arange(draw.vertex_count(), dtype=np.uint16))])
+
+
 SCENES = {
     "cube 16x16": lambda a: S.cube_scene("cube", 16, 16, a),
+    "cube 16x16, drawElements": lambda a: _indexed(S.cube_scene("cube", 16, 16, a)),
     "sphere 48x32, far": lambda a: S.sphere_scene("sphere", 48, 32, 3, a, cull=True, distance=6.0),
 }
 
@@ -44,9 +52,10 @@ def test_tinygl_animation_draws_the_scenes_frames(form: str, name: str) -> None:
     assert len({f.tobytes() for f in frames}) == len(frames)   # the frames differ: the uniforms were set
 
 
-def test_llvmpipe_animation_draws_the_scenes_frames() -> None:
+@pytest.mark.parametrize("name", ["sphere 48x32, far", "cube 16x16, drawElements"])
+def test_llvmpipe_animation_draws_the_scenes_frames(name: str) -> None:
     ref = llvmpipe.required()
-    scenes = _frames(SCENES["sphere 48x32, far"])
+    scenes = _frames(SCENES[name])
     animation = A.LlvmpipeAnimation(ref, scenes)
     try:
         frames = [animation.frame(i) for i in range(len(scenes))]
