@@ -24,15 +24,16 @@ again in a new process: its CPU seconds, and the CPU seconds of each top-level n
 ``--model`` instead sweeps the culled lit sphere (subdivision levels MODEL_LEVELS on the panel sizes
 MODEL_SIZES, 16x16 to 480x320, at MODEL_DISTANCES from the eye), each point's frames drawn back to back as an
 animated program draws them (bench/animation.py: uniforms, clear, draw, the panel-ready frame; no state calls),
-and fits ms = fixed + per_triangle * triangles + per_fragment * fragments, and the same + per_pixel * panel pixels
-(least squares of the relative residuals over the median of each point's fastest fifth of frames) for tinygl
-(compiled Gouraud) and llvmpipe, with each coefficient's standard error and the residuals: a large residual says
-the frame time is not that model.
+and fits ms = fixed + per_triangle * triangles + per_fragment * fragments, the same + per_pixel * panel pixels, and
+that + per_row * estimated triangle rows (least squares of the relative residuals over the median of each point's
+fastest fifth of frames) for tinygl (compiled Gouraud) and llvmpipe, with each coefficient's standard error and the
+residuals: a large residual says the frame time is not that model.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -185,17 +186,26 @@ MODEL_LEVELS = (2, 3, 4, 5, 6)
 MODEL_SIZES = ((16, 16), (120, 120), (240, 240), (480, 320))
 MODEL_DISTANCES = (3.0, 6.0)
 MODEL_TERMS = {3: ("fixed_ms", "per_triangle_us", "per_fragment_us"),
-               4: ("fixed_ms", "per_triangle_us", "per_fragment_us", "per_pixel_us")}
+               4: ("fixed_ms", "per_triangle_us", "per_fragment_us", "per_pixel_us"),
+               5: ("fixed_ms", "per_triangle_us", "per_fragment_us", "per_pixel_us", "per_row_us")}
+
+
+def _estimated_rows(triangles: int, fragments: int) -> float:
+    """The rows the sphere's triangles span, estimated: the front half of the triangles, each about as tall as the
+    square root of its share of the fragments (the rasterizer sets up every row of a triangle: edge crossings, a
+    run). Not counted, so the per-row term is an estimate too."""
+    front = triangles / 2.0
+    return front * math.sqrt(fragments / front)
 
 
 def _least_squares(rows: list[tuple[int, int, int, float]], terms: int) -> dict:
     """ms = fixed + per_triangle * triangles + per_fragment * fragments (+ per_pixel * panel pixels with ``terms``
-    4) over (triangles, fragments, pixels, ms) rows, each row weighted by 1 / ms (least squares of the relative
+    4, + per_row * _estimated_rows with 5) over (triangles, fragments, pixels, ms) rows, each row weighted by 1 / ms (least squares of the relative
     residuals: a frame's noise grows with its length, and unweighted the 20 ms points would decide the intercept of
     the 0.2 ms ones): the coefficients with their standard errors, and the relative residuals (what the model does
     not explain)."""
     ms = np.array([m for *_, m in rows])
-    design = np.array([[1.0, t, f, p][:terms] for t, f, p, _ in rows]) / ms[:, None]
+    design = np.array([[1.0, t, f, p, _estimated_rows(t, f)][:terms] for t, f, p, _ in rows]) / ms[:, None]
     coef, *_ = np.linalg.lstsq(design, np.ones(len(rows)), rcond=None)
     residual = 1.0 - design @ coef   # (measured - modelled) / measured
     dof = max(len(rows) - terms, 1)
@@ -252,6 +262,7 @@ def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
         if not points:
             continue
         line = {"model": renderer, "three_terms": _least_squares(points, 3), "four_terms": _least_squares(points, 4),
+                "five_terms": _least_squares(points, 5),
                 "sweep": [{"triangles": t, "fragments": f, "pixels": p, "ms": round(m, 3)} for t, f, p, m in points],
                 "frames_per_point": frames, "loadavg_1min": round(os.getloadavg()[0], 2)}
         lines.append(line)
