@@ -45,13 +45,17 @@ _TARGET_FORMATS = {"panel": (_GL_RGB8, _GL_DEPTH_COMPONENT16, _GL_DEPTH_ATTACHME
                    "RGB565": (E.RGB565, _GL_DEPTH_COMPONENT16, _GL_DEPTH_ATTACHMENT)}
 
 
+# Each 8-bit channel value -> its field of the RGB565 word, by exact rounding: r5 = (r8 * 31 + 127) // 255, etc.
+_CHANNEL_565 = [(((np.arange(256) * top + 127) // 255) << shift).astype(np.uint16)
+                for top, shift in ((31, 11), (63, 5), (31, 0))]
+
+
 def rgba8_to_rgb565(rgba: np.ndarray) -> np.ndarray:
-    """(…, 4) uint8 RGBA -> (…) uint16 RGB565 by exact rounding: r5 = (r8 * 31 + 127) // 255, etc."""
-    c = rgba.astype(np.uint32)
-    r = (c[..., 0] * 31 + 127) // 255
-    g = (c[..., 1] * 63 + 127) // 255
-    b = (c[..., 2] * 31 + 127) // 255
-    return ((r << 11) | (g << 5) | b).astype(np.uint16)
+    """(…, 4) uint8 RGBA -> (…) uint16 RGB565 by exact rounding: r5 = (r8 * 31 + 127) // 255, etc. (through a
+    table per channel: integer division of every pixel took 11 ms of a 480x320 frame, the table 1.6)."""
+    rgba = np.asarray(rgba, dtype=np.uint8)
+    r, g, b = _CHANNEL_565
+    return r[rgba[..., 0]] | g[rgba[..., 1]] | b[rgba[..., 2]]
 
 
 class _RawGL:
