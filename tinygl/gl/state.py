@@ -54,17 +54,17 @@ _ALPHA_PAIRS = frozenset(_RGB_PAIRS)
 
 
 _PLAIN = (int, bool)  # equal values of these types are the same value (no signed zero)
-_DOUBLES = {n: struct.Struct(f"<{n}d") for n in (2, 4)}  # the float tuples of the state: depth range, blend colour
+# n doubles packed: the float tuples of the state (depth range, blend colour) and a float setter's arguments
+_DOUBLES = {n: struct.Struct(f"<{n}d") for n in (2, 4)}
 RECENT_SNAPSHOTS = 4  # snapshots a context keeps to hand out again when its state returns to one of them
 _FLOAT_BITS = struct.Struct("<12d")  # every float of a RenderState, packed: equal bytes are the same values
-_ARG_DOUBLES = {n: struct.Struct(f"<{n}d") for n in (2, 4)}  # a float setter's arguments, packed
 
 
 def _arg_bits(*args: Any) -> bytes | None:
     """The bits of a float setter's arguments as doubles, or None if one is not a number struct converts (a double
     is what every conversion of a GLfloat argument starts from, so equal bits give equal results)."""
     try:
-        return _ARG_DOUBLES[len(args)].pack(*args)
+        return _DOUBLES[len(args)].pack(*args)
     except (struct.error, OverflowError):
         return None
 
@@ -196,7 +196,11 @@ class FixedFunctionState(ErrorState):
     def _rect(self, x: int, y: int, width: int, height: int) -> tuple[int, int, int, int] | None:
         """A window rectangle argument, clamped to GLint range; a negative size is INVALID_VALUE (None)."""
         rect = (x, y, width, height)
-        if not (type(x) is int and type(y) is int and type(width) is int and type(height) is int):
+        ints = type(x) is int and type(y) is int and type(width) is int and type(height) is int
+        if ints and (INT32_MIN <= x <= INT32_MAX and INT32_MIN <= y <= INT32_MAX
+                     and 0 <= width <= INT32_MAX and 0 <= height <= INT32_MAX):
+            return rect   # nothing to convert or clamp
+        if not ints:
             rect = tuple(as_glint(0 if isinstance(v, float) and not math.isfinite(v) else v)  # WebIDL: NaN, inf -> 0
                          for v in rect)
         if not (INT32_MIN <= min(rect) and max(rect) <= INT32_MAX):
@@ -208,27 +212,19 @@ class FixedFunctionState(ErrorState):
 
     def viewport(self, x: int, y: int, width: int, height: int) -> None:
         """Map NDC to window rectangle (x, y, width, height); sizes clamp to MAX_VIEWPORT_DIMS, x/y to the bounds range."""
-        lo, hi = VIEWPORT_BOUNDS
-        if (type(x) is int and type(y) is int and type(width) is int and type(height) is int
-                and lo <= x <= hi and lo <= y <= hi and 0 <= width <= MAX_VIEWPORT and 0 <= height <= MAX_VIEWPORT):
-            return self._set_int("viewport", (x, y, width, height))  # nothing to convert or clamp
         rect = self._rect(x, y, width, height)
         if rect is not None:
             lo, hi = VIEWPORT_BOUNDS
             x, y, w, h = rect
             if not (lo <= x <= hi and lo <= y <= hi and w <= MAX_VIEWPORT and h <= MAX_VIEWPORT):
                 rect = (min(max(x, lo), hi), min(max(y, lo), hi), min(w, MAX_VIEWPORT), min(h, MAX_VIEWPORT))
-            self._set("viewport", rect)
+            self._set_int("viewport", rect)
 
     def scissor(self, x: int, y: int, width: int, height: int) -> None:
         """Set the scissor box (used while SCISSOR_TEST is enabled)."""
-        if (type(x) is int and type(y) is int and type(width) is int and type(height) is int
-                and INT32_MIN <= x <= INT32_MAX and INT32_MIN <= y <= INT32_MAX
-                and 0 <= width <= INT32_MAX and 0 <= height <= INT32_MAX):
-            return self._set_int("scissor_box", (x, y, width, height))  # nothing to convert or clamp
         rect = self._rect(x, y, width, height)
         if rect is not None:
-            self._set("scissor_box", rect)
+            self._set_int("scissor_box", rect)
         return None
 
     def depthFunc(self, func: int) -> None:
