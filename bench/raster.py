@@ -25,7 +25,7 @@ again in a new process: its CPU seconds, and the CPU seconds of each top-level n
 MODEL_SIZES, 16x16 to 480x320, at MODEL_DISTANCES from the eye), each point's frames drawn back to back as an
 animated program draws them (bench/animation.py: uniforms, clear, draw, the panel-ready frame; no state calls),
 and fits ms = fixed + per_triangle * triangles + per_fragment * fragments, the same + per_pixel * panel pixels, and
-that + per_row * estimated triangle rows (least squares of the relative residuals over the median of each point's
+that + per_row * the rows the front triangles span (least squares of the relative residuals over the median of each point's
 fastest fifth of frames) for tinygl (compiled Gouraud) and llvmpipe, with each coefficient's standard error and the
 residuals: a large residual says the frame time is not that model.
 """
@@ -33,7 +33,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import statistics
 import subprocess
@@ -190,22 +189,29 @@ MODEL_TERMS = {3: ("fixed_ms", "per_triangle_us", "per_fragment_us"),
                5: ("fixed_ms", "per_triangle_us", "per_fragment_us", "per_pixel_us", "per_row_us")}
 
 
-def _estimated_rows(triangles: int, fragments: int) -> float:
-    """The rows the sphere's triangles span, estimated: the front half of the triangles, each about as tall as the
-    square root of its share of the fragments (the rasterizer sets up every row of a triangle: edge crossings, a
-    run). Not counted, so the per-row term is an estimate too."""
-    front = triangles / 2.0
-    return front * math.sqrt(fragments / front)
+def _triangle_rows(scene: S.Scene) -> int:
+    """The pixel rows the scene's front-facing triangles span (each one's rows whose centres lie in its window-space
+    y range: the rasterizer sets up each such row, its edge crossings and run), counted from the vertices the draw
+    projects (float64; no clipping: the sweep's sphere lies inside the panel)."""
+    draw = scene.steps[1]
+    pos = draw.attributes["vPosition"].astype(np.float64)
+    mvp = np.asarray(draw.uniforms["projectionMatrix"]) @ np.asarray(draw.uniforms["modelViewMatrix"])
+    clip = np.c_[pos, np.ones(len(pos))] @ mvp.T
+    x = ((clip[:, 0] / clip[:, 3] + 1.0) * (scene.width / 2.0)).reshape(-1, 3)
+    y = ((clip[:, 1] / clip[:, 3] + 1.0) * (scene.height / 2.0)).reshape(-1, 3)
+    front = (x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0]) - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0]) > 0.0   # CCW
+    rows = np.ceil(y.max(axis=1) - 0.5) - np.ceil(y.min(axis=1) - 0.5)
+    return int(np.maximum(rows[front], 0).sum())
 
 
-def _least_squares(rows: list[tuple[int, int, int, float]], terms: int) -> dict:
+def _least_squares(rows: list[tuple[int, int, int, int, float]], terms: int) -> dict:
     """ms = fixed + per_triangle * triangles + per_fragment * fragments (+ per_pixel * panel pixels with ``terms``
-    4, + per_row * _estimated_rows with 5) over (triangles, fragments, pixels, ms) rows, each row weighted by 1 / ms (least squares of the relative
-    residuals: a frame's noise grows with its length, and unweighted the 20 ms points would decide the intercept of
-    the 0.2 ms ones): the coefficients with their standard errors, and the relative residuals (what the model does
-    not explain)."""
+    4, + per_row * triangle rows with 5) over (triangles, fragments, pixels, triangle rows, ms) rows, each row
+    weighted by 1 / ms (least squares of the relative residuals: a frame's noise grows with its length, and
+    unweighted the 20 ms points would decide the intercept of the 0.2 ms ones): the coefficients with their standard
+    errors, and the relative residuals (what the model does not explain)."""
     ms = np.array([m for *_, m in rows])
-    design = np.array([[1.0, t, f, p, _estimated_rows(t, f)][:terms] for t, f, p, _ in rows]) / ms[:, None]
+    design = np.array([[1.0, t, f, p, r][:terms] for t, f, p, r, _ in rows]) / ms[:, None]
     coef, *_ = np.linalg.lstsq(design, np.ones(len(rows)), rcond=None)
     residual = 1.0 - design @ coef   # (measured - modelled) / measured
     dof = max(len(rows) - terms, 1)
@@ -231,7 +237,7 @@ def _fastest_median_ms(seconds: list[float]) -> float:
 def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
     """Sweep the culled lit sphere (MODEL_LEVELS x MODEL_SIZES x MODEL_DISTANCES), each point's frames drawn as an
     animated program draws them (bench/animation.py), and fit ms per frame, triangle, fragment (and panel pixel)."""
-    rows: dict[str, list[tuple[int, int, int, float]]] = {"tinygl": [], "llvmpipe": []}
+    rows: dict[str, list[tuple[int, int, int, int, float]]] = {"tinygl": [], "llvmpipe": []}
     harness = S.TinyglRenderer()
     for width, height in MODEL_SIZES:
         for level in MODEL_LEVELS:
@@ -256,14 +262,16 @@ def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
                     animations["llvmpipe"].release()
                 covered = int((frame != 0).sum())   # culled convex sphere: one fragment per pixel
                 for name, samples in seconds.items():
-                    rows[name].append((4 * 4 ** level, covered, width * height, _fastest_median_ms(samples)))
+                    rows[name].append((4 * 4 ** level, covered, width * height, _triangle_rows(scenes[-1]),
+                                       _fastest_median_ms(samples)))
     lines = []
     for renderer, points in rows.items():
         if not points:
             continue
         line = {"model": renderer, "three_terms": _least_squares(points, 3), "four_terms": _least_squares(points, 4),
                 "five_terms": _least_squares(points, 5),
-                "sweep": [{"triangles": t, "fragments": f, "pixels": p, "ms": round(m, 3)} for t, f, p, m in points],
+                "sweep": [{"triangles": t, "fragments": f, "pixels": p, "rows": r, "ms": round(m, 3)}
+                          for t, f, p, r, m in points],
                 "frames_per_point": frames, "loadavg_1min": round(os.getloadavg()[0], 2)}
         lines.append(line)
     return lines
