@@ -90,8 +90,9 @@ class DrawCalls(ErrorState):
                 and again[3] is self._snapshot):
             target = self._bound_target()   # the framebuffer's completeness is not versioned: checked every draw
             if target is again[4]:
-                program, per_vertex, indices = again[5]
-                return self._run(program, per_vertex, self._uniform_table(program)[0], mode, indices, again[3], target)
+                program, per_vertex, indices = again[5]   # and the mode as validated (an int), not as passed
+                return self._run(program, per_vertex, self._uniform_table(program)[0], again[0][0], indices, again[3],
+                                 target)
             if target is None:
                 return None
         if not (type(mode) is int and type(first) is int and type(count) is int):
