@@ -10,7 +10,11 @@ frame. Each is warmed up first (numba compiles or loads its cache, llvmpipe JIT-
 then the median of the timed frames is reported: wall clock (``*_ms``), and for tinygl also CPU time of
 the process (``tinygl_cpu_ms``, steadier on a shared machine). ``ratio`` is compiled tinygl / llvmpipe,
 ``ratio_batch`` batch tinygl / llvmpipe. ``stages`` are the compiled run's median ms per pipeline stage
-(DrawContext.stage_times); "api" is the rest of the frame (state, buffer upload, clear, uniforms).
+(DrawContext.stage_times); "api" is the rest of the frame (state, buffer upload, clear, uniforms). These frames go
+through the conformance harness, which sets the scene's whole state before its clear and its draw and every uniform
+each frame; ``tinygl_animated_*``, ``llvmpipe_animated_*`` and ``ratio_animated`` are the same frames (compiled form)
+drawn as an animated program draws them (bench/animation.py: per frame the changed uniforms, clear, draw, the
+panel-ready frame), interleaved with the others.
 
 ``--compile`` instead measures what a program's first frame costs to compile: in a new process with a temporary numba
 cache, every case's first frame is drawn once (compiling the kernels every program shares), then the cache entries
@@ -18,9 +22,12 @@ of the programs (the generated modules and the shader functions) are deleted and
 again in a new process: its CPU seconds, and the CPU seconds of each top-level numba compilation in it.
 
 ``--model`` instead sweeps the culled lit sphere (subdivision levels MODEL_LEVELS on the panel sizes
-MODEL_SIZES, 16x16 to 480x320) and fits ms = fixed + per_triangle * triangles + per_fragment * fragments
-(least squares over the fastest frame of each point) for tinygl (compiled Gouraud) and llvmpipe, with each
-coefficient's standard error and the residuals: a large residual says the frame time is not that plane.
+MODEL_SIZES, 16x16 to 480x320, at MODEL_DISTANCES from the eye), each point's frames drawn back to back as an
+animated program draws them (bench/animation.py: uniforms, clear, draw, the panel-ready frame; no state calls),
+and fits ms = fixed + per_triangle * triangles + per_fragment * fragments, the same + per_pixel * panel pixels, and
+that + per_row * the rows the front triangles span (least squares of the relative residuals over the median of each point's
+fastest fifth of frames) for tinygl (compiled Gouraud) and llvmpipe, with each coefficient's standard error and the
+residuals: a large residual says the frame time is not that model.
 """
 from __future__ import annotations
 
@@ -46,6 +53,7 @@ from reference import scenes as S  # noqa: E402
 
 from tinygl.pipeline.draw import DrawContext  # noqa: E402
 
+import animation as A  # noqa: E402 - beside this file
 import texture_cases  # noqa: E402 - beside this file
 
 SIZE = 240
@@ -80,6 +88,19 @@ def _timed(render: Callable[[], object]) -> tuple[float, float]:
     return perf_counter() - wall, process_time() - cpu
 
 
+def _check_animations(harness: S.TinyglRenderer, animated: A.TinyglAnimation, scene: S.Scene,
+                      ref: llvmpipe.Llvmpipe | None, ref_animated: A.LlvmpipeAnimation | None,
+                      ref_scene: S.Scene) -> np.ndarray:
+    """The animations' last frames against the harness's frames of the same scenes (AssertionError if they differ: the
+    timed frames would not be the scene's); tinygl's frame."""
+    frame = animated.frame(len(animated.uniforms) - 1).copy()
+    if not np.array_equal(frame, harness.render(scene)) or (
+            ref_animated is not None and not np.array_equal(ref_animated.frame(len(ref_animated.uniforms) - 1),
+                                                             ref.render(ref_scene))):
+        raise AssertionError(f"{scene.name}: an animation's frame is not the scene's")
+    return frame
+
+
 def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int = 1) -> dict:
     """Time ``frames`` frames of one case on the three renderers (four with ``threads`` > 1: the compiled form on
     that many band threads too); the JSON-ready result."""
@@ -91,10 +112,13 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int
     compiled_scenes = twins if compiled_form else batch_scenes
     compiled, batch = S.TinyglRenderer(), S.TinyglRenderer()
     banded = S.TinyglRenderer(threads=threads) if threads > 1 else None
+    # the compiled form and llvmpipe as an animated program draws (bench/animation.py), beside the harness's frames
+    animated = A.TinyglAnimation(S.TinyglRenderer(), compiled_scenes)
+    ref_animated = A.LlvmpipeAnimation(ref, batch_scenes) if ref is not None else None
     first = batch_scenes[0]
     gl = compiled.context(first.width, first.height)
     times: dict[str, list[float]] = {k: [] for k in ("compiled", "compiled_cpu", "batch", "batch_cpu", "llvmpipe",
-                                                     "banded")}
+                                                     "banded", "animated", "llvmpipe_animated")}
     stage_samples = []
     for i in range(frames + WARMUP):  # frames alternate between the renderers, so load changes hit all three
         if gl.pipeline is None:  # kept across frames, as a program keeps its context (and the caches in it)
@@ -105,7 +129,12 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int
         b_wall, b_cpu = _timed(lambda: batch.render(batch_scenes[i]))
         r_wall = _timed(lambda: ref.render(batch_scenes[i]))[0] if ref is not None else None
         t_wall = _timed(lambda: banded.render(compiled_scenes[i]))[0] if banded is not None else None
+        a_wall = _timed(lambda: animated.frame(i))[0]
+        ra_wall = _timed(lambda: ref_animated.frame(i))[0] if ref_animated is not None else None
         if i >= WARMUP:
+            times["animated"].append(a_wall)
+            if ra_wall is not None:
+                times["llvmpipe_animated"].append(ra_wall)
             times["compiled"].append(wall)
             times["compiled_cpu"].append(cpu)
             times["batch"].append(b_wall)
@@ -127,10 +156,19 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int
             "tinygl_min_ms": round(min(times["compiled"]) * 1000.0, 3),
             "tinygl_batch_min_ms": round(min(times["batch"]) * 1000.0, 3),
             "llvmpipe_min_ms": round(min(times["llvmpipe"]) * 1000.0, 3) if times["llvmpipe"] else None,
+            "tinygl_animated_ms": _median_ms(times["animated"]),
+            "tinygl_animated_min_ms": round(min(times["animated"]) * 1000.0, 3),
+            "llvmpipe_animated_ms": _median_ms(times["llvmpipe_animated"]) if ref is not None else None,
+            "llvmpipe_animated_min_ms": round(min(times["llvmpipe_animated"]) * 1000.0, 3) if ref is not None else None,
+            "ratio_animated": (round(_median_ms(times["animated"]) / _median_ms(times["llvmpipe_animated"]), 3)
+                               if ref is not None else None),
             "stages": stages, "frames": frames, "triangles": triangles, "size": [first.width, first.height],
             "tinygl_threads": 1,
             "llvmpipe_threads": os.environ.get("LP_NUM_THREADS", f"default ({os.cpu_count()} cores)"),
             "loadavg_1min": round(os.getloadavg()[0], 2)}
+    _check_animations(compiled, animated, compiled_scenes[-1], ref, ref_animated, batch_scenes[-1])
+    if ref_animated is not None:
+        ref_animated.release()
     if banded is not None:   # the band threads' figures, beside the one-thread ones above
         banded_ms = _median_ms(times["banded"])
         result.update({"banded_threads": threads, "tinygl_banded_ms": banded_ms,
@@ -139,54 +177,104 @@ def run_case(name: str, frames: int, ref: llvmpipe.Llvmpipe | None, threads: int
     return result
 
 
-# --model's sweep: the culled lit sphere at these subdivision levels on these panel sizes. The small panels pin the
-# fixed cost (few fragments: the fit's intercept is not an extrapolation from 30,000 fragments and more).
+# --model's sweep: the culled lit sphere at these subdivision levels on these panel sizes, its centre at these
+# distances from the eye (it covers about 57 % and 13 % of a square panel: fragments and panel pixels vary apart, so
+# a fit can tell their costs apart). The small panels pin the fixed cost (the intercept is not an extrapolation from
+# 30,000 fragments and more).
 MODEL_LEVELS = (2, 3, 4, 5, 6)
 MODEL_SIZES = ((16, 16), (120, 120), (240, 240), (480, 320))
+MODEL_DISTANCES = (3.0, 6.0)
+MODEL_TERMS = {3: ("fixed_ms", "per_triangle_us", "per_fragment_us"),
+               4: ("fixed_ms", "per_triangle_us", "per_fragment_us", "per_pixel_us"),
+               5: ("fixed_ms", "per_triangle_us", "per_fragment_us", "per_pixel_us", "per_row_us")}
 
 
-def _least_squares(rows: list[tuple[int, int, float]]) -> dict:
-    """ms = fixed + per_triangle * triangles + per_fragment * fragments over (triangles, fragments, ms) rows: the
-    coefficients with their standard errors, and the residuals (what the plane does not explain)."""
-    design = np.array([[1.0, t, f] for t, f, _ in rows])
-    ms = np.array([m for _, _, m in rows])
-    coef, *_ = np.linalg.lstsq(design, ms, rcond=None)
-    residual = ms - design @ coef
-    dof = max(len(rows) - 3, 1)
+def _triangle_rows(scene: S.Scene) -> int:
+    """The pixel rows the scene's front-facing triangles span (each one's rows whose centres lie in its window-space
+    y range: the rasterizer sets up each such row, its edge crossings and run), counted from the vertices the draw
+    projects (float64; no clipping: the sweep's sphere lies inside the panel)."""
+    draw = scene.steps[1]
+    pos = draw.attributes["vPosition"].astype(np.float64)
+    mvp = np.asarray(draw.uniforms["projectionMatrix"]) @ np.asarray(draw.uniforms["modelViewMatrix"])
+    clip = np.c_[pos, np.ones(len(pos))] @ mvp.T
+    x = ((clip[:, 0] / clip[:, 3] + 1.0) * (scene.width / 2.0)).reshape(-1, 3)
+    y = ((clip[:, 1] / clip[:, 3] + 1.0) * (scene.height / 2.0)).reshape(-1, 3)
+    front = (x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0]) - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0]) > 0.0   # CCW
+    rows = np.ceil(y.max(axis=1) - 0.5) - np.ceil(y.min(axis=1) - 0.5)
+    return int(np.maximum(rows[front], 0).sum())
+
+
+def _least_squares(rows: list[tuple[int, int, int, int, float]], terms: int) -> dict:
+    """ms = fixed + per_triangle * triangles + per_fragment * fragments (+ per_pixel * panel pixels with ``terms``
+    4, + per_row * triangle rows with 5) over (triangles, fragments, pixels, triangle rows, ms) rows, each row
+    weighted by 1 / ms (least squares of the relative residuals: a frame's noise grows with its length, and
+    unweighted the 20 ms points would decide the intercept of the 0.2 ms ones): the coefficients with their standard
+    errors, and the relative residuals (what the model does not explain)."""
+    ms = np.array([m for *_, m in rows])
+    design = np.array([[1.0, t, f, p, r][:terms] for t, f, p, r, _ in rows]) / ms[:, None]
+    coef, *_ = np.linalg.lstsq(design, np.ones(len(rows)), rcond=None)
+    residual = 1.0 - design @ coef   # (measured - modelled) / measured
+    dof = max(len(rows) - terms, 1)
     stderr = np.sqrt(np.diag(float(residual @ residual) / dof * np.linalg.inv(design.T @ design)))
-    return {"fixed_ms": round(coef[0], 4), "fixed_stderr_ms": round(stderr[0], 4),
-            "per_triangle_us": round(coef[1] * 1000.0, 4), "per_triangle_stderr_us": round(stderr[1] * 1000.0, 4),
-            "per_fragment_us": round(coef[2] * 1000.0, 5), "per_fragment_stderr_us": round(stderr[2] * 1000.0, 5),
-            "residual_rms_ms": round(float(np.sqrt(np.mean(residual ** 2))), 4),
-            "residual_max_rel": round(float(np.max(np.abs(residual) / ms)), 3),
-            "sweep": [{"triangles": t, "fragments": f, "ms": round(m, 3), "residual_ms": round(float(e), 3)}
-                      for (t, f, m), e in zip(rows, residual)]}
+    fit = {}
+    for name, c, e in zip(MODEL_TERMS[terms], coef, stderr):
+        scale = 1.0 if name == "fixed_ms" else 1000.0   # ms per frame; us per triangle, fragment, pixel
+        fit[name], fit[name.replace("_ms", "_stderr_ms").replace("_us", "_stderr_us")] = (
+            round(float(c * scale), 5), round(float(e * scale), 5))
+    fit["residual_rms_rel"] = round(float(np.sqrt(np.mean(residual ** 2))), 3)
+    fit["residual_max_rel"] = round(float(np.max(np.abs(residual))), 3)
+    fit["residuals_rel"] = [round(float(e), 3) for e in residual]
+    return fit
+
+
+def _fastest_median_ms(seconds: list[float]) -> float:
+    """The median of the fastest fifth of the frames (at least 3), in ms: what the renderer does undisturbed, less
+    noisy than the single fastest frame."""
+    fastest = sorted(seconds)[:max(3, len(seconds) // 5)]
+    return statistics.median(fastest) * 1000.0
 
 
 def fit_model(frames: int, ref: llvmpipe.Llvmpipe | None) -> list[dict]:
-    """Sweep the culled lit sphere (MODEL_LEVELS x MODEL_SIZES) and fit ms per frame, triangle and fragment (least
-    squares over the fastest frame of each point, frames of the two renderers alternating)."""
-    rows: dict[str, list[tuple[int, int, float]]] = {"tinygl": [], "llvmpipe": []}
-    tiny = S.TinyglRenderer()
+    """Sweep the culled lit sphere (MODEL_LEVELS x MODEL_SIZES x MODEL_DISTANCES), each point's frames drawn as an
+    animated program draws them (bench/animation.py), and fit ms per frame, triangle, fragment (and panel pixel)."""
+    rows: dict[str, list[tuple[int, int, int, int, float]]] = {"tinygl": [], "llvmpipe": []}
+    harness = S.TinyglRenderer()
     for width, height in MODEL_SIZES:
         for level in MODEL_LEVELS:
-            scenes = [C.compiled_twin(S.sphere_scene("model", width, height, level, 3.0 * i, cull=True))
-                      for i in range(frames + WARMUP)]
-            t_ms, r_ms = [], []
-            for i, scene in enumerate(scenes):
-                t = _timed(lambda: tiny.render(scene))[0]
-                r = _timed(lambda: ref.render(scene))[0] if ref is not None else None
-                if i >= WARMUP:
-                    t_ms.append(t * 1000.0)
-                    if r is not None:
-                        r_ms.append(r * 1000.0)
-            covered = int((tiny.render(scenes[-1]) != 0).sum())   # culled convex sphere: one fragment per pixel
-            # fastest frames: on a shared machine the medians mostly measure the other jobs
-            rows["tinygl"].append((4 * 4 ** level, covered, min(t_ms)))
-            if r_ms:
-                rows["llvmpipe"].append((4 * 4 ** level, covered, min(r_ms)))
-    return [{"model": renderer, **_least_squares(points), "frames_per_point": frames,
-             "loadavg_1min": round(os.getloadavg()[0], 2)} for renderer, points in rows.items() if points]
+            for distance in MODEL_DISTANCES:
+                scenes = [C.compiled_twin(S.sphere_scene("model", width, height, level, 3.0 * i, cull=True,
+                                                         distance=distance)) for i in range(frames + WARMUP)]
+                animations = {"tinygl": A.TinyglAnimation(harness, scenes)}
+                if ref is not None:
+                    animations["llvmpipe"] = A.LlvmpipeAnimation(ref, scenes)
+                seconds: dict[str, list[float]] = {name: [] for name in animations}
+                for name, animation in animations.items():
+                    for i in range(WARMUP):
+                        animation.frame(i)
+                half = WARMUP + frames // 2
+                for lo, hi in ((WARMUP, half), (half, WARMUP + frames)):   # blocks of frames back to back
+                    for name, animation in animations.items():
+                        for i in range(lo, hi):
+                            seconds[name].append(_timed(lambda: animation.frame(i))[0])
+                frame = _check_animations(harness, animations["tinygl"], scenes[-1], ref, animations.get("llvmpipe"),
+                                          scenes[-1])
+                if ref is not None:
+                    animations["llvmpipe"].release()
+                covered = int((frame != 0).sum())   # culled convex sphere: one fragment per pixel
+                for name, samples in seconds.items():
+                    rows[name].append((4 * 4 ** level, covered, width * height, _triangle_rows(scenes[-1]),
+                                       _fastest_median_ms(samples)))
+    lines = []
+    for renderer, points in rows.items():
+        if not points:
+            continue
+        line = {"model": renderer, "three_terms": _least_squares(points, 3), "four_terms": _least_squares(points, 4),
+                "five_terms": _least_squares(points, 5),
+                "sweep": [{"triangles": t, "fragments": f, "pixels": p, "rows": r, "ms": round(m, 3)}
+                          for t, f, p, r, m in points],
+                "frames_per_point": frames, "loadavg_1min": round(os.getloadavg()[0], 2)}
+        lines.append(line)
+    return lines
 
 
 # cache entries of a program's own code: the generated modules and the modules defining the cases' shader functions
