@@ -40,7 +40,7 @@ from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
 from tinygl.pipeline.raster import _clip_rect
 
 # Bump when the generated header's form changes.
-_HEADER_VERSION = 3
+_HEADER_VERSION = 4
 _MODULES: dict[tuple, Any] = {}
 _RASTER: Any = None   # fused_raster.draw_rows' address, once known
 _DRAWER: Any = None   # fused_draw.draw_program's address, once known
@@ -221,10 +221,7 @@ def _header(vs: Any, fs: Any, varyings: list[tuple[str, int]], layout: dict[str,
         src.append(_uniform_unpacker("fs_uniforms", "FsUniforms", list(fs.uniforms), layout, recording=textured))
         rows = [_vector(columns[n][1], lambda k, c=columns[n][0]: f"vals[m, {c + k}]") for n in names]
         src.append(f"@njit(cache=CACHE, inline='always', _nrt=False)\ndef fs_varyings_row(vals, m):\n    return FsVaryings({', '.join(rows)})\n\n")
-        tri = [_vector(columns[n][1], lambda k, c=columns[n][0]:
-                       f"(q0 * t[i0, {c + k}] + q1 * t[i1, {c + k}]) + q2 * t[i2, {c + k}]") for n in names]
-        src.append("@njit(cache=CACHE, inline='always', _nrt=False)\ndef fs_varyings_tri(t, i0, i1, i2, q0, q1, q2):\n"
-                   f"    return FsVaryings({', '.join(tri)})\n\n")
+        src.append(_triangle_varyings(names, columns))
         src.append(_builtins(fs, names, columns, layout))
         if fs.discard:
             src.append("@njit(cache=CACHE, inline='always')\ndef fs_result(res):\n    c, kill = res\n"
@@ -232,6 +229,25 @@ def _header(vs: Any, fs: Any, varyings: list[tuple[str, int]], layout: dict[str,
         else:
             src.append("@njit(cache=CACHE, inline='always')\ndef fs_result(res):\n    return res[0], res[1], res[2], res[3], False\n\n")
     return "".join(src)
+
+
+def _triangle_varyings(names: list[str], columns: dict[str, tuple[int, int]]) -> str:
+    """``fs_vertex_values(t, i0, i1, i2)``: the varying table's values of a triangle's three vertices that the
+    fragment shader reads, one flat tuple (loaded once per triangle: inside the pixel loop the compiler reloads
+    them, as the stores between might change the table for all it knows); ``fs_varyings_at(a, q0, q1, q2)``: the
+    varyings at weights q0..q2 from that tuple, (q0 a0 + q1 a1) + q2 a2; ``fs_varyings_tri`` both in one."""
+    used = [columns[n][0] + k for n in names for k in range(columns[n][1])]
+    loads = [f"t[{i}, {c}]" for i in ("i0", "i1", "i2") for c in used]
+    slot = {c: j for j, c in enumerate(used)}
+    size = len(used)
+    tri = [_vector(columns[n][1], lambda k, c=columns[n][0]:
+                   f"(q0 * a[{slot[c + k]}] + q1 * a[{size + slot[c + k]}]) + q2 * a[{2 * size + slot[c + k]}]")
+           for n in names]
+    deco = "@njit(cache=CACHE, inline='always', _nrt=False)\n"
+    return (f"{deco}def fs_vertex_values(t, i0, i1, i2):\n    return ({''.join(x + ', ' for x in loads)})\n\n"
+            f"{deco}def fs_varyings_at(a, q0, q1, q2):\n    return FsVaryings({', '.join(tri)})\n\n"
+            f"{deco}def fs_varyings_tri(t, i0, i1, i2, q0, q1, q2):\n"
+            "    return fs_varyings_at(fs_vertex_values(t, i0, i1, i2), q0, q1, q2)\n\n")
 
 
 def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],

@@ -3,7 +3,7 @@
 Never imported as it is: the header fused.py writes above it binds the program's shader functions
 (``vertex_main``, ``fragment_main``) and the unpacking helpers generated from its declarations
 (``vs_uniforms``, ``vs_attributes``, ``store_varyings``, ``fs_uniforms``, ``fs_varyings_row``,
-``fs_varyings_tri``, ``fs_result``, ``fs_builtins_tri``, ``fs_builtins_row``), plus ``CACHE`` and ``UARR`` (the
+``fs_vertex_values``, ``fs_varyings_at``, ``fs_varyings_tri``, ``fs_result``, ``fs_builtins_tri``, ``fs_builtins_row``), plus ``CACHE`` and ``UARR`` (the
 numba type of the kernels' uniforms, fused_calls.uniform_type). One file per program lets numba cache
 its machine code on disk (numba keys its cache by source file).
 
@@ -93,6 +93,7 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     table, runs, wr, wd, depth, color565, sx, sy, sd, rgba, ctl = unstash(scratch, SCRATCH)
     early, func, direct, depth_write, dither, mask565, height, flip = ctl
     keep565 = 0xFFFF & ~mask565
+    vertex_values = fs_vertex_values(table, v0, v1, v2)
     nan_colors = 0
     n = 0
     for r in range(count):
@@ -107,13 +108,12 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
                 continue
             ix = lo + j
             z, sw = wr[3, k], wr[4, k]
-            v = fs_varyings_tri(table, v0, v1, v2, wr[0, k], wr[1, k], wr[2, k])
+            v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
             b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
             cr, cg, cb, ca, kill = fs_result(fragment_main(v, u, b))
             if kill:
                 continue
-            if cr != cr or cg != cg or cb != cb or ca != ca:
-                nan_colors += 1
+            nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)   # no branch (it waits on the shader)
             if direct:   # what ops.store_fragments does after the early depth test (ops.direct_565)
                 if depth_write:
                     depth[row, x] = d
