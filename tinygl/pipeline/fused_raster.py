@@ -145,7 +145,7 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
         n = 0
         count = 0
         for iy in range(iy0, iy1):
-            lo, hi = _row_run(iy, *edges)
+            lo, hi = _row_run(iy, edges)
             if lo >= hi:
                 continue
             if n + (hi - lo) > size:

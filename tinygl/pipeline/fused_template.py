@@ -14,13 +14,10 @@ compiles only its shaders, the helpers above and the fragment loop that rasteriz
 import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
-from tinygl.core import enums as E
 from tinygl.pipeline.fused_calls import stash, unstash
 from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at
 from tinygl.pipeline.ops import unblended_565
-from tinygl.pipeline.raster import DEPTH_FUNC_CODES, depth_passes
-
-_DEPTH_LESS = DEPTH_FUNC_CODES[E.LESS]   # the usual depth func, tested without a jump table
+from tinygl.pipeline.raster import depth_passes
 
 
 @njit(cache=CACHE, no_cfunc_wrapper=True)
@@ -104,7 +101,7 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
             k = np.uint64(start + j)
             x = np.uint64(lo + j)
             d = wd[k]
-            if early and not (d < depth[row, x] if func == _DEPTH_LESS else depth_passes(func, d, depth[row, x])):
+            if early and not depth_passes(func, d, depth[row, x]):
                 continue
             ix = lo + j
             z, sw = wr[3, k], wr[4, k]

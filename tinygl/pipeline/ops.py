@@ -57,17 +57,17 @@ OPS_SIZE = 38
 BAYER4 = np.array([[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]], np.int64)
 DITHER_THRESHOLDS = (2 * BAYER4 + 1) * COLOR8_MAX // 32
 ROUND_THRESHOLD = COLOR8_MAX // 2
+# dither_threshold's table [dithering][y & 3][x & 3]: exact rounding everywhere, then the Bayer thresholds
+THRESHOLDS = np.stack((np.full((4, 4), ROUND_THRESHOLD, np.int64), DITHER_THRESHOLDS))
 
 _MASK_R, _MASK_G, _MASK_B = 0xF800, 0x07E0, 0x001F
 
 
 @njit(cache=True)
 def _to8(c: float) -> int:
-    """Float colour channel -> 8 bits: clamp to [0, 1] (NaN -> 0), then round(c * 255)."""
-    if not c > 0.0:
-        return 0
-    if c >= 1.0:
-        return 255
+    """Float colour channel -> 8 bits: clamp to [0, 1] (NaN -> 0), then round(c * 255). numba's max and min are
+    selects, not branches (the fused loop runs this per fragment); max(0.0, NaN) is 0.0 there as in Python."""
+    c = min(1.0, max(0.0, c))
     return int(c * 255.0 + 0.5)  # truncation is floor for this non-negative value, and cheaper
 
 
@@ -88,8 +88,9 @@ def _pack565(r8: int, g8: int, b8: int, thr: int) -> int:
 
 @njit(cache=True)
 def dither_threshold(x: int, y: int, dither: bool) -> int:
-    """The rounding threshold of window pixel (x, y): its 4x4 Bayer entry when dithering, else exact rounding."""
-    return DITHER_THRESHOLDS[y & 3, x & 3] if dither else ROUND_THRESHOLD
+    """The rounding threshold of window pixel (x, y): its 4x4 Bayer entry when dithering, else exact rounding (one
+    table load, no branch)."""
+    return THRESHOLDS[1 if dither else 0, y & 3, x & 3]
 
 
 @njit(cache=True)

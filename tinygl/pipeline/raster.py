@@ -233,22 +233,10 @@ def _quantize_depth(z: float) -> int:
 
 @njit(cache=True)
 def depth_passes(func: int, d: int, stored: int) -> bool:
-    """4.1.5 depth comparison of an incoming depth d with the stored value (func from DEPTH_FUNC_CODES)."""
-    if func == 0:
-        return False
-    if func == 1:
-        return d < stored
-    if func == 2:
-        return d == stored
-    if func == 3:
-        return d <= stored
-    if func == 4:
-        return d > stored
-    if func == 5:
-        return d != stored
-    if func == 6:
-        return d >= stored
-    return True
+    """4.1.5 depth comparison of an incoming depth d with the stored value (func from DEPTH_FUNC_CODES). A code's
+    bits are the outcomes that pass (1: d < stored, 2: equal, 4: greater; GL's enums in that order), so the test is
+    one shift by the outcome, without a branch or jump table (the fused loop runs it per fragment)."""
+    return ((func >> (1 + int(d > stored) - int(d < stored))) & 1) != 0
 
 
 @njit(cache=True)
@@ -329,7 +317,7 @@ def _weight_planes(win, t, x0, x1, x2, y0, y1, y2):
 def _tri_prelude(X, Y, win, IW, t, clip, front_ccw, lower, offset_on, factor, units):
     """Triangle t's per-triangle set-up, shared by _tri_kernel and the fused loop (fused_template.py):
     (front, iy0, iy1, edges, g, z0, z1, z2, w0, w1, w2, offset). Its rows are [iy0, iy1) of its bounding box
-    clipped to clip; ``edges`` are what _row_run takes after the row (``_row_run(iy, *edges)``); g its weight
+    clipped to clip; ``edges`` are what _row_run takes after the row (``_row_run(iy, edges)``); g its weight
     planes (_weight_planes); z, 1/w of its vertices and its polygon offset (0.0 unless ``offset_on``)."""
     x0, x1, x2 = X[t, 0], X[t, 1], X[t, 2]
     y0, y1, y2 = Y[t, 0], Y[t, 1], Y[t, 2]
@@ -381,10 +369,10 @@ def _tri_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, 
         # Bands of q rows (q = 2: 2x2 quads at even window x, y; q = 1: single pixels). A block is emitted when
         # one of its covered pixels may pass the early depth test; its other pixels are helpers.
         for by in range(iy0 - (iy0 & (q - 1)), iy1, q):
-            lo0, hi0 = _row_run(by, *edges)
+            lo0, hi0 = _row_run(by, edges)
             lo1, hi1 = lo0, lo0
             if q == 2:
-                lo1, hi1 = _row_run(by + 1, *edges)
+                lo1, hi1 = _row_run(by + 1, edges)
             if hi0 <= lo0:
                 lo, hi = lo1, hi1
             elif hi1 <= lo1:
@@ -418,15 +406,16 @@ def _tri_kernel(X, Y, live, win, IW, clip, front_ccw, lower, offset_on, factor, 
     return T, n
 
 
-@njit(cache=True)
-def _row_run(iy, iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2, c0, c1, c2, sx0, sx1,
-             sx2, rs):
-    """The covered pixels [lo, hi) of window row iy of a triangle (empty outside its box rows [iy0, iy1)).
+@njit(cache=True, inline="always")   # per row of every triangle: a call passed its 25 arguments on the stack
+def _row_run(iy, edges):
+    """The covered pixels [lo, hi) of window row iy of a triangle (empty outside its box rows [iy0, iy1)); ``edges``
+    from _tri_prelude (a tuple, not star-arguments: numba inlines no call with those).
 
     Pixel ix0 + j is covered where every edge function E_k + c_k - sx_k j is at least 1; each edge bounds j
     on one side (_edge_span), so a row of a convex triangle is one run, found without visiting its pixels.
     rs = _steps_inverse(sx0, sx1, sx2), once per triangle.
     """
+    iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2, c0, c1, c2, sx0, sx1, sx2, rs = edges
     if iy < iy0 or iy >= iy1:
         return ix0, ix0
     py = iy << SUBPIXEL_BITS
