@@ -40,7 +40,7 @@ from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
 from tinygl.pipeline.raster import _clip_rect
 
 # Bump when the generated header's form changes.
-_HEADER_VERSION = 4
+_HEADER_VERSION = 5
 _MODULES: dict[tuple, Any] = {}
 _RASTER: Any = None   # fused_raster.draw_rows' address, once known
 _DRAWER: Any = None   # fused_draw.draw_program's address, once known
@@ -373,7 +373,7 @@ def kernel_module(vs: Any, fs: Any, varyings: list[tuple[str, int]], uniform_typ
         # in u are not reference-counted per call
         module.shader_fragment = numba.njit(inline="always")(fs.kernel_py)
     else:
-        module.fragment_main = fs.kernel if fs is not None else None
+        module.fragment_main = numba.njit(inline="always")(fs.kernel_py) if fs is not None else None
     module.fragment_name = getattr(fs, "name", None)
     module.textured_fragment = textured
     sys.modules[name] = module          # numba's cache refers to the module's functions by module name

@@ -73,7 +73,7 @@ def _eye_vectors(eye, normal, u):
     return mul(u.normalMatrix, (normal[0], normal[1], normal[2])), lvec, neg(pos)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")   # in the fragment loop: an opaque call per fragment kept that loop's reference counts
 def _blinn_phong(n, l, e, u):
     """ambient + max(L.N, 0) diffuse + (L.N < 0 ? 0 : max(N.H, 0)^shininess specular), alpha 1 (book._blinn_phong)."""
     nn, ll, ee = normalize(n), normalize(l), normalize(e)
