@@ -372,7 +372,7 @@ def kernel_module(vs: Any, fs: Any, varyings: list[tuple[str, int]], uniform_typ
         # the header's fragment_main wraps it (_quad_wrapper); both are inlined into the loop, so the sampler arrays
         # in u are not reference-counted per call
         module.shader_fragment = numba.njit(inline="always")(fs.kernel_py)
-    else:
+    else:   # inlined too: LLVM called a large shader out of line, once per fragment
         module.fragment_main = numba.njit(inline="always")(fs.kernel_py) if fs is not None else None
     module.fragment_name = getattr(fs, "name", None)
     module.textured_fragment = textured
