@@ -3,7 +3,7 @@
 Never imported as it is: the header fused.py writes above it binds the program's shader functions
 (``vertex_main``, ``fragment_main``) and the unpacking helpers generated from its declarations
 (``vs_uniforms``, ``vs_attributes``, ``store_varyings``, ``fs_uniforms``, ``fs_varyings_row``,
-``fs_varyings_tri``, ``fs_result``, ``fs_builtins_tri``, ``fs_builtins_row``), plus ``CACHE`` and ``UARR`` (the
+``fs_vertex_values``, ``fs_varyings_at``, ``fs_varyings_tri``, ``fs_result``, ``fs_builtins_tri``, ``fs_builtins_row``), plus ``CACHE`` and ``UARR`` (the
 numba type of the kernels' uniforms, fused_calls.uniform_type). One file per program lets numba cache
 its machine code on disk (numba keys its cache by source file).
 
@@ -14,13 +14,10 @@ compiles only its shaders, the helpers above and the fragment loop that rasteriz
 import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
-from tinygl.core import enums as E
 from tinygl.pipeline.fused_calls import stash, unstash
 from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at
 from tinygl.pipeline.ops import unblended_565
-from tinygl.pipeline.raster import DEPTH_FUNC_CODES, depth_passes
-
-_DEPTH_LESS = DEPTH_FUNC_CODES[E.LESS]   # the usual depth func, tested without a jump table
+from tinygl.pipeline.raster import depth_passes
 
 
 @njit(cache=CACHE, no_cfunc_wrapper=True)
@@ -93,6 +90,7 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     table, runs, wr, wd, depth, color565, sx, sy, sd, rgba, ctl = unstash(scratch, SCRATCH)
     early, func, direct, depth_write, dither, mask565, height, flip = ctl
     keep565 = 0xFFFF & ~mask565
+    vertex_values = fs_vertex_values(table, v0, v1, v2)
     nan_colors = 0
     n = 0
     for r in range(count):
@@ -103,17 +101,16 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
             k = np.uint64(start + j)
             x = np.uint64(lo + j)
             d = wd[k]
-            if early and not (d < depth[row, x] if func == _DEPTH_LESS else depth_passes(func, d, depth[row, x])):
+            if early and not depth_passes(func, d, depth[row, x]):
                 continue
             ix = lo + j
             z, sw = wr[3, k], wr[4, k]
-            v = fs_varyings_tri(table, v0, v1, v2, wr[0, k], wr[1, k], wr[2, k])
+            v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
             b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
             cr, cg, cb, ca, kill = fs_result(fragment_main(v, u, b))
             if kill:
                 continue
-            if cr != cr or cg != cg or cb != cb or ca != ca:
-                nan_colors += 1
+            nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)   # no branch (it waits on the shader)
             if direct:   # what ops.store_fragments does after the early depth test (ops.direct_565)
                 if depth_write:
                     depth[row, x] = d
