@@ -333,6 +333,50 @@ def _source_of(fn: Any) -> str:
         return repr(fn)
 
 
+def _code_names(code: Any) -> set[str]:
+    """The global and attribute names a code object and the code objects nested in it use."""
+    names = set(code.co_names)
+    for const in code.co_consts:
+        if inspect.iscode(const):
+            names |= _code_names(const)
+    return names
+
+
+def shader_code_files(fn: Any) -> list[str]:
+    """The source files of a shader function and of the numba functions it calls, transitively (through globals
+    and module attributes): a generated module inlines them all, so an edit to any of them must change its name."""
+    files: set[str] = set()
+    seen: set[int] = set()
+    stack = [fn]
+    while stack:
+        item = stack.pop()
+        f = getattr(item, "py_func", item)
+        if id(f) in seen or not hasattr(f, "__code__"):
+            continue
+        seen.add(id(f))
+        path = inspect.getsourcefile(f)
+        if path:
+            files.add(path)
+        names = _code_names(f.__code__)
+        for value in (f.__globals__.get(n) for n in names):
+            found = [value] + ([getattr(value, n, None) for n in names] if inspect.ismodule(value) else [])
+            stack.extend(v for v in found if hasattr(v, "py_func"))
+    return sorted(files)
+
+
+def _shader_code(fn: Any) -> str:
+    """What a generated module's name covers of one shader: its function's source and the files it calls into."""
+    if fn is None:
+        return ""
+    texts = []
+    for path in shader_code_files(fn):
+        try:
+            texts.append(Path(path).read_text())
+        except OSError:
+            texts.append(path)
+    return "\0".join([_source_of(fn), *texts])
+
+
 def _cache_dir() -> Path:
     """Where generated modules live: beside tinygl's own numba cache, else a per-user temporary directory."""
     here = Path(__file__).resolve().parent / "__pycache__" / "fused"
@@ -346,6 +390,16 @@ def _cache_dir() -> Path:
     raise OSError("no writable directory for tinygl's compiled shader modules")
 
 
+def module_name(source: str, vs: Any, fs: Any) -> str:
+    """A generated module's name: a digest of its source and of all the code it compiles in (the pipeline's files,
+    the shaders and the files they call into), so that an edit to any of them gives a new module."""
+    root = Path(__file__).resolve().parent.parent
+    digest = hashlib.sha256("\0".join(
+        [source, str(_HEADER_VERSION), numba.__version__, *((root / d).read_text() for d in _DEPENDENCIES),
+         _shader_code(getattr(vs, "kernel_py", None)), _shader_code(getattr(fs, "kernel_py", None))]).encode())
+    return f"tinygl_fused_{digest.hexdigest()[:24]}"
+
+
 def kernel_module(vs: Any, fs: Any, varyings: list[tuple[str, int]], uniform_types: dict[str, Any]) -> Any:
     """The compiled module of a vertex and/or fragment shader (either may be None) with this varying layout
     and these uniforms; generated, written and imported once per process, compiled once per machine."""
@@ -355,11 +409,7 @@ def kernel_module(vs: Any, fs: Any, varyings: list[tuple[str, int]], uniform_typ
         return module
     layout = uniform_layout(uniform_types)
     source = _header(vs, fs, varyings, layout) + _TEMPLATE.read_text() + _VERTEX_TEMPLATE.read_text()
-    root = Path(__file__).resolve().parent.parent
-    digest = hashlib.sha256("\0".join(
-        [source, str(_HEADER_VERSION), numba.__version__, *((root / d).read_text() for d in _DEPENDENCIES),
-         _source_of(getattr(vs, "kernel_py", None)), _source_of(getattr(fs, "kernel_py", None))]).encode())
-    name = f"tinygl_fused_{digest.hexdigest()[:24]}"
+    name = module_name(source, vs, fs)
     path = _cache_dir() / f"{name}.py"
     if not path.exists() or path.read_text() != source:
         tmp = path.with_suffix(f".{os.getpid()}.tmp")
