@@ -223,13 +223,13 @@ def test_a_block_prices_the_encodings_its_bands_had_last_frame():
 
 def test_encoder_records_each_blocks_encodings():
     """After a frame the encoder's per-block record holds the price planes of the encodings its
-    bands there were given (what the next frame prices)."""
+    bands there were given (what the next frame prices or tries)."""
     enc = Encoder(96, 80, encodings=ALL_ENCODINGS, version=2)
     for t in range(3):
         f = enc.encode(shaded_frame(80, 96, t))
     want = np.zeros_like(enc._won)
     plane = {w.ENC_RLE: prices.P_RLE, w.ENC_TDELTA: prices.P_TDELTA, w.ENC_HDELTA: prices.P_HD1}
-    for x, y, bw, bh, e, _, _ in f.table.tolist():
-        if e in plane:
-            want[y // tiles.BLOCK] |= 1 << plane[e]
+    for x, y, bw, bh, e, off, _ in f.table.tolist():
+        if e in plane:   # HDELTA: the plane of the band's predictor (its first byte, 1 or 2)
+            want[y // tiles.BLOCK] |= 1 << (plane[e] + (f.data[off] - 1 if e == w.ENC_HDELTA else 0))
     assert want.any() and enc._won.tolist() == want.tolist()

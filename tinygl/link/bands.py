@@ -152,20 +152,93 @@ def _band(frame, prev, x, y, w, r0, r1, room, est, scale, calib, out, o, tab, nb
     return nb, o, missed
 
 
+@njit(cache=True)
+def _uniform(frame, x0, y0, x1, y1):
+    """Whether every pixel of the rectangle (inclusive corners) has the colour of its first."""
+    c = frame[y0, x0]
+    for y in range(y0, y1 + 1):
+        for x in range(x0, x1 + 1):
+            if frame[y, x] != c:
+                return False
+    return True
+
+
+@njit(cache=True)
+def _tried(frame, prev, x, y, w, r0, r1, use, lag, out, o, spare, scratch):
+    """Rows r0..r1-1 of a strip encoded with each ``use``d encoding (RLE, DELTA, TDELTA over
+    ``prev``, HDELTA with predictor ``lag``, 0: the shorter of 1 and 2) for real, the smallest
+    kept at out[o:] (``spare`` holds the others while they are tried); returns (encoding, length)."""
+    n = 0
+    for yy in range(y + r0, y + r1):
+        for xx in range(x, x + w):
+            scratch[0, n] = frame[yy, xx]
+            scratch[1, n] = prev[yy, xx]
+            n += 1
+    px, sp = scratch[0, :n], scratch[1, :n]
+    best, size = ENC_RAW, 2 * n
+    for e in range(4):
+        if not use[e]:
+            continue
+        dst = out[o:] if best == ENC_RAW else spare
+        if e == 0:
+            enc, length = ENC_RLE, rle_encode_into(px, dst)
+        elif e == 1:
+            enc, length = ENC_DELTA, delta_encode_into(px, dst)
+        elif e == 2:
+            enc, length = ENC_TDELTA, tdelta_encode_into(px, sp, dst)
+        else:
+            enc, length = ENC_HDELTA, hdelta_encode_into(px, dst, lag)
+        if length < size:
+            if best != ENC_RAW:
+                out[o:o + length] = spare[:length]
+            best, size = enc, length
+    return best, size
+
+
+@njit(cache=True)
+def _tried_bands(frame, prev, x, y, w, h, room, use, lag, out, o, tab, nb, spare, scratch):
+    """Bands of one strip (2 * w <= room) whose rectangle was not priced: each band's
+    encodings tried for real (_tried), as many rows as the last band's bytes per row say fit
+    ``room`` (all rows first), fewer while it does not fit; RAW where nothing is smaller."""
+    r0 = 0
+    rows = h
+    while r0 < h:
+        r1 = min(h, r0 + rows)
+        while True:
+            enc, length = _tried(frame, prev, x, y, w, r0, r1, use, lag, out, o, spare, scratch)
+            if length <= room or r1 - r0 == 1 or enc == ENC_RAW:
+                break
+            r1 = r0 + max(1, min(r1 - r0 - 1, (r1 - r0) * room * 15 // (16 * length)))
+        if enc == ENC_RAW or length > room:
+            nb, o = _raw_bands(frame, x, y + r0, w, r1 - r0, room, out, o, tab, nb)
+        else:
+            nb = _put(tab, nb, x, y + r0, w, r1 - r0, enc, o, length)
+            o += length
+            rows = max(1, (r1 - r0) * room * 15 // (16 * max(length, 1)))
+        r0 = r1
+    return nb, o
+
+
 PLANE_OF = np.array([-1, P_RLE, -1, P_DELTA, P_TDELTA, P_HD1])   # encoding -> its price plane (HDELTA's lag 1)
 
 
 @njit(cache=True)
 def encode_priced(frame, rects, room, use_solid, out, tab, prev, block_use, block, planes, lengths, meta, scale,
-                  calib, won):
+                  calib, won, weighed):
     """encode_rects with the frame's prices already made (prices.Prices: planes over the
     rectangles, lengths, meta, scale; ``calib`` gathers the bands' priced and real bits). A
-    rectangle in rows y // ``block`` == k (each lies in one) is priced for the encodings
-    ``block_use[k]`` (RLE, DELTA, TDELTA over ``prev``, HDELTA: the planes it has), and
-    ``won[k]`` gets the bit 1 << PLANE_OF[encoding] of each band encoded there (HDELTA: P_HD1)."""
+    rectangle in rows y // ``block`` == k (each lies in one) uses the encodings ``block_use[k]``
+    (RLE, DELTA, TDELTA over ``prev``, HDELTA): priced for them (the planes it has) where
+    ``weighed[k]``, else each band tried for real (_tried_bands) with the encodings the block's
+    bands had last frame and RLE (``block_use``; HDELTA with the predictors they had: ``won[k]``
+    on entry); ``won[k]`` then gets the bit 1 << PLANE_OF[encoding] of each band
+    encoded there (HDELTA: P_HD1 + its predictor - 1)."""
     h_all, w_all = frame.shape
     rows = np.empty((h_all, 5), np.int64)
     scratch = np.empty((2, h_all * w_all), np.uint16)
+    spare = np.empty(out.shape[0], np.uint8)
+    last = won.copy()
+    won[:] = 0
     base = prev if prev.shape[0] != 0 else frame
     pr = (planes, lengths, meta, scale, calib)
     nb = 0
@@ -173,22 +246,33 @@ def encode_priced(frame, rects, room, use_solid, out, tab, prev, block_use, bloc
     for k in range(rects.shape[0]):
         x, y = rects[k, 0], rects[k, 1]
         w, h = rects[k, 2] - x + 1, rects[k, 3] - y + 1
-        if use_solid and is_solid(planes, frame, x, y, x + w - 1, y + h - 1):
+        kb = y // block
+        priced = weighed[kb]
+        if use_solid and (is_solid(planes, frame, x, y, x + w - 1, y + h - 1) if priced
+                          else _uniform(frame, x, y, x + w - 1, y + h - 1)):
             c = frame[y, x]
             out[o] = c >> 8
             out[o + 1] = c & 0xFF
             nb = _put(tab, nb, x, y, w, h, ENC_SOLID, o, 2)
             o += 2
             continue
-        use = block_use[y // block]
+        use = block_use[kb]
         start = nb
         sw = min(w, room // 2)
         for cx in range(x, x + w, sw):
-            nb, o = _strip_bands(frame, base, cx, y, min(sw, x + w - cx), h, room, use, pr, out, o,
-                                 tab, nb, rows, scratch)
+            if priced:
+                nb, o = _strip_bands(frame, base, cx, y, min(sw, x + w - cx), h, room, use, pr, out, o,
+                                     tab, nb, rows, scratch)
+            else:
+                hd = (last[kb] >> P_HD1) & 3
+                nb, o = _tried_bands(frame, base, cx, y, min(sw, x + w - cx), h, room, use, 0 if hd == 3 else hd,
+                                     out, o, tab, nb, spare, scratch)
         for b in range(start, nb):
-            if PLANE_OF[tab[b, 4]] >= 0:
-                won[y // block] |= 1 << PLANE_OF[tab[b, 4]]
+            plane = PLANE_OF[tab[b, 4]]
+            if plane == P_HD1:
+                plane += out[tab[b, 5]] - 1   # the band's predictor
+            if plane >= 0:
+                won[kb] |= 1 << plane
     return nb, o
 
 
@@ -219,7 +303,8 @@ def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=Fal
     meta = np.zeros(5, np.int64)
     price_planes(frame, prev, d, lo, hi, use, planes, lengths, meta)
     return encode_priced(frame, rects, room, use_solid, out, tab, prev, use.reshape(1, 4), h_all, planes, lengths,
-                         meta, np.full(5, SCALE_ONE, np.int64), np.zeros((5, 2), np.int64), np.zeros(1, np.int64))
+                         meta, np.full(5, SCALE_ONE, np.int64), np.zeros((5, 2), np.int64), np.zeros(1, np.int64),
+                         np.ones(1, np.bool_))
 
 
 @njit(cache=True)

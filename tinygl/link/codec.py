@@ -193,10 +193,17 @@ def table_of(hist, nib_of):
     hist[ZERO_CODE] = 0
     nib_of[:] = -1
     nib_of[ZERO_CODE] = 0
+    steps = np.empty(128, np.int64)   # the steps present, ascending: the choice scans only them
+    u = 0
+    for c in range(128):
+        if hist[c] > 0:
+            steps[u] = c
+            u += 1
     t = 0
     while t < MAX_TABLE:
         best = -1
-        for c in range(128):
+        for j in range(u):
+            c = steps[j]
             if hist[c] > 0 and (best < 0 or hist[c] > hist[best]):
                 best = c
         if best < 0:
@@ -344,15 +351,18 @@ def _huffman_depths(counts, n, depth):
 @njit(cache=True)
 def hdelta_lengths(hist, lengths):
     """numba twin of tglwire.hdelta_lengths: fills ``lengths`` (SYMBOLS int64) from ``hist``."""
-    order = np.argsort(hist * SYMBOLS + np.arange(SYMBOLS), kind="mergesort")
     counts = np.zeros(SYMBOLS, np.int64)
     syms = np.zeros(SYMBOLS, np.int64)
     n = 0
-    for k in range(SYMBOLS):
-        c = order[k]
+    for c in range(SYMBOLS):   # the symbols used, by count, then symbol (an insertion sort: few are used)
         if hist[c] > 0:
-            counts[n] = hist[c]
-            syms[n] = c
+            j = n
+            while j > 0 and counts[j - 1] > hist[c]:
+                counts[j] = counts[j - 1]
+                syms[j] = syms[j - 1]
+                j -= 1
+            counts[j] = hist[c]
+            syms[j] = c
             n += 1
     lengths[:] = 0
     if n == 1:
@@ -476,13 +486,20 @@ def hdelta_encode_into(px, out, lag=0):
 def _hdelta_write(px, sym, pos, m, lag, lengths, out):
     """The HDELTA stream of the codes sym[:m] with code ``lengths`` into ``out``; returns its length."""
     code = np.zeros(SYMBOLS, np.int64)
+    used = np.empty(SYMBOLS, np.int64)
+    u = 0
+    for c in range(SYMBOLS):
+        if lengths[c]:
+            used[u] = c
+            u += 1
     out[0] = lag
     for k in range(1, MAX_LEN + 1):
         out[k] = 0
     o = HEADER
     nxt = 0
     for k in range(1, MAX_LEN + 1):   # canonical: by length, then symbol
-        for c in range(SYMBOLS):
+        for j in range(u):
+            c = used[j]
             if lengths[c] == k:
                 code[c] = nxt
                 nxt += 1

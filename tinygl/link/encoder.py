@@ -1,9 +1,12 @@
 """Delta encoder: the host's copy of the panel, changed pixels -> rectangles -> RECT payloads.
 
 Per frame (compiled with numba): the changed pixels against the copy, covered by tight
-rectangles (tinygl/link/tiles.py) priced in one pass (tinygl/link/prices.py) for RLE and the
-encodings each 16-row block used last frame (every encoding in turn), each SOLID or cut into bands of whole rows that fit the device's max_payload, each band encoded
-once with the encoding its price makes cheapest, else RAW (tinygl/link/bands.py). With a
+rectangles (tinygl/link/tiles.py), each SOLID or cut into bands of whole rows that fit the
+device's max_payload (tinygl/link/bands.py). A 16-row block weighs its rectangles and
+encodings one frame in REPRICE_EVERY (blocks take turns) or when it has no record of them:
+every split of its rows priced in one pass (tinygl/link/prices.py), each band encoded once with
+the encoding its price makes cheapest, else RAW. The other frames it keeps last frame's split
+and tries RLE and the encodings its bands had last frame for real on each band. With a
 byte budget, bands are sent oldest-change first and the rest deferred to the next frame (the
 copy only takes what was sent), so the link never builds a backlog and every change lands
 within a bounded number of frames. FRAME_END's CRC comes from cached row CRCs (tinygl/link/crc.py).
@@ -20,9 +23,11 @@ from tinygl.firmware import tglwire
 from tinygl.link import bands, prices, tiles
 from tinygl.link.crc import FrameCRC
 
-# a block prices RLE and the encodings its bands had last frame, every encoding once in this many
-# frames (blocks take turns) or when it had none (prices.block_encodings)
-REPRICE_EVERY = 4
+# a block weighs every split of its rows and every encoding, pricing them, once in this many frames
+# (blocks take turns) or when it has no record of them (tiles.find_rects, prices.block_encodings);
+# the other frames it keeps last frame's split and tries RLE and last frame's encodings for real
+# (8 rather than 4: bytes within 1 % on the bench animations, the search about half as long)
+REPRICE_EVERY = 8
 ALL_ENCODINGS = (tglwire.ENCMASK_RAW | tglwire.ENCMASK_RLE | tglwire.ENCMASK_SOLID | tglwire.ENCMASK_DELTA
                  | tglwire.ENCMASK_TDELTA | tglwire.ENCMASK_HDELTA)
 
@@ -159,9 +164,10 @@ class Encoder:
         self._crc = FrameCRC(self.height, self.width)
         self._changes = np.empty((self.height, self.width), bool)
         blocks = -(-self.height // tiles.BLOCK)
-        self._split_hint = np.zeros(blocks, np.int64)   # each block's last split
+        self._split_hint = np.full(blocks, -1, np.int64)   # each block's last split (-1: none)
         self._won = np.zeros(blocks, np.int64)          # each block's encodings last frame (price planes' bits)
         self._block_use = np.empty((blocks, 4), bool)
+        self._weighed = np.ones(blocks, bool)           # the blocks whose rectangles were priced this frame
         self._frames = 0
         self._all_rows = (np.zeros(self.height, np.int64), np.full(self.height, self.width - 1, np.int64))
         self.stale = np.ones((self.height, self.width), bool)  # panel content unknown here
@@ -234,17 +240,18 @@ class Encoder:
         if full:
             rects = np.array([[0, 0, self.width - 1, self.height - 1]], np.int32)
             block_use[:] = use
+            self._weighed[:] = True
             p.price_all(frame, prev, changed, use, tiles.BLOCK)
         else:   # prices the rectangles it weighs: one pass over their pixels for every encoding
             prices.block_encodings(use, self._won, self._frames, REPRICE_EVERY, block_use)
             rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), block_use, prev,
                                      (p.planes, p.lengths, p.meta, p.tables, p.hist, p.thist),
-                                     p.first, p.last, self._split_hint)
+                                     p.first, p.last, self._split_hint, self._won, self._frames, REPRICE_EVERY,
+                                     self._weighed)
         self._frames += 1
-        self._won[:] = 0
         nb, used = bands.encode_priced(frame, rects, self.room, self.use_solid, self._out, self._tab, prev,
                                        block_use, self.height if full else tiles.BLOCK,
-                                       p.planes, p.lengths, p.meta, p.scale, p.calib, self._won)
+                                       p.planes, p.lengths, p.meta, p.scale, p.calib, self._won, self._weighed)
         table = self._tab[:nb].copy()
         if budget is not None and nb:
             table = table[self._within_budget(table.tolist(), budget)]

@@ -316,13 +316,13 @@ def block_encodings(use, won, frame_no, every, block_use):
     planes block k prices this frame: RLE always (the cheapest plane; without it a flat shape's
     edges, moving into blocks whose bands were TDELTA or HDELTA, cost cube_flat v2 9 % more
     bytes), the others where its bands had them last frame (``won[k]``: bits 1 << P_DELTA,
-    P_TDELTA, P_HD1), all where it had none or on its turn (block k in frame ``frame_no``
+    P_TDELTA, P_HD1 or P_HD2), all where it had none or on its turn (block k in frame ``frame_no``
     when (frame_no + k) % ``every`` == 0)."""
-    plane = (P_RLE, P_DELTA, P_TDELTA, P_HD1)
+    bits = (1 << P_RLE, 1 << P_DELTA, 1 << P_TDELTA, (1 << P_HD1) | (1 << P_HD2))
     for k in range(block_use.shape[0]):
         fresh = won[k] == 0 or (frame_no + k) % every == 0
         for e in range(4):
-            block_use[k, e] = use[e] and (fresh or e == 0 or (won[k] >> plane[e]) & 1 == 1)
+            block_use[k, e] = use[e] and (fresh or e == 0 or won[k] & bits[e] != 0)
 
 
 @njit(cache=True)

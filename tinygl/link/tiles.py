@@ -129,17 +129,22 @@ def _split_cost(planes, lengths, meta, use, frame, cand, n, room, packet_cost, b
 
 
 @njit(cache=True)
-def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, last, hint):
+def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, last, hint, won, frame_no, every,
+               weighed):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
     ``first`` and ``last`` are each row's first and last changed column (w, -1 where none:
     prices.row_extents). Per block, the rectangles every split proposes are priced (their pixels
     only, prices.price_marked: ``pr`` holds planes, lengths, meta, tables, hist, thist as
     prices.Prices does) for the encodings ``block_use`` gives the block (one row per BLOCK
     rows: RLE, DELTA, TDELTA over ``prev``, HDELTA); the planes then hold the prices of the
-    rectangles returned. The split that won a block last
-    frame (``hint``, one per block, updated) is costed first, so the others' sums stop as soon
-    as they lose; the choice is the same as costing every split whole (the cheapest, the first
-    of equals)."""
+    rectangles returned. A block keeps the split that won it last frame (``hint``, one per
+    block, updated; -1: none, as after a frame without changes there) and weighs every split,
+    pricing them, only then, when its bands had no encoding but RAW and SOLID (``won[k]`` == 0,
+    as prices.block_encodings) or on its turn (block k in frame ``frame_no`` when (frame_no + k)
+    % ``every`` == 0); ``weighed[k]`` says which blocks it priced (the others' rectangles are
+    not priced: the band encoder tries their encodings for real). Weighing, the last winner is
+    costed first, so the others' sums stop as soon as they lose (the choice is the same as
+    costing every split whole: the cheapest, the first of equals)."""
     planes, lengths, meta, tables, hist, thist = pr
     h, w = d.shape
     out = np.empty((h * w // 2 + h, 4), np.int32)
@@ -151,31 +156,39 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
     k = 0
     for b0 in range(0, h, BLOCK):
         b1 = min(b0 + BLOCK, h)
+        kb = b0 // BLOCK
+        weighed[kb] = False
         if not rows[b0:b1].any():
+            hint[kb] = -1
             continue
-        use = block_use[b0 // BLOCK]
+        use = block_use[kb]
+        weigh = hint[kb] < 0 or won[kb] == 0 or (frame_no + kb) % every == 0
+        weighed[kb] = weigh
+        best = max(hint[kb], 0)
         for si in range(len(SPLITS)):
+            if not weigh and si != best:
+                continue
             bh = (b1 - b0 + SPLITS[si] - 1) // SPLITS[si]
             n = 0
             for y in range(b0, b1, bh):
                 n = _segments(d, y, min(y + bh, b1), cand[si], n, cols, gap, packet_cost, use[2], first, last)
             counts[si] = n
-            for j in range(n):
-                need[cand[si, j, 1]:cand[si, j, 3] + 1, cand[si, j, 0]:cand[si, j, 2] + 1] = True
-        # the proposals lie within the block's changed columns
-        price_marked(frame, prev, d, need, b0, b1, first[b0:b1].min(), last[b0:b1].max(), use, tables, planes, hist,
-                     thist)
-        best = hint[b0 // BLOCK]
-        best_cost = _split_cost(planes, lengths, meta, use, frame, cand[best], counts[best], room, packet_cost,
-                                -1, False)
-        for si in range(len(SPLITS)):
-            if si != best:
-                cost = _split_cost(planes, lengths, meta, use, frame, cand[si], counts[si], room, packet_cost,
-                                   best_cost, si < best)
-                if cost >= 0:
-                    best_cost = cost
-                    best = si
-        hint[b0 // BLOCK] = best
+            if weigh:
+                for j in range(n):
+                    need[cand[si, j, 1]:cand[si, j, 3] + 1, cand[si, j, 0]:cand[si, j, 2] + 1] = True
+        if weigh:   # the proposals lie within the block's changed columns
+            price_marked(frame, prev, d, need, b0, b1, first[b0:b1].min(), last[b0:b1].max(), use, tables, planes,
+                         hist, thist)
+            best_cost = _split_cost(planes, lengths, meta, use, frame, cand[best], counts[best], room, packet_cost,
+                                    -1, False)
+            for si in range(len(SPLITS)):
+                if si != best:
+                    cost = _split_cost(planes, lengths, meta, use, frame, cand[si], counts[si], room, packet_cost,
+                                       best_cost, si < best)
+                    if cost >= 0:
+                        best_cost = cost
+                        best = si
+        hint[kb] = best
         out[k:k + counts[best]] = cand[best, :counts[best]]
         k += counts[best]
     return out[:k]
