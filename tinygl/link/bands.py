@@ -10,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from tinygl.firmware.tglwire import RECT_HEADER_SIZE
-from tinygl.link.codec import (NO_PREV, SYMBOLS, delta_encode_into, hdelta_encode_into, rle_encode_into,
+from tinygl.link.codec import (NO_PREV, SYMBOLS, delta_encode_into, hdelta_encode_into, rle_encode_into, rle_len,
                                tdelta_encode_into)
 from tinygl.link.prices import (P_DELTA, P_HD1, P_HD2, P_RLE, P_TDELTA, PLANES, SCALE_ONE, band_header_bits, is_solid,
                                 price_planes, rect_ranges, row_bits)
@@ -49,20 +49,23 @@ def _raw_bands(frame, x, y, w, h, room, out, o, tab, nb):
     return nb, o
 
 
-@njit(cache=True)
-def _encode(k, px, sp, out):
-    """Encode px with the encoding of price plane ``k`` (RLE, DELTA, TDELTA over the previous
-    pixels sp, HDELTA lag 1 or 2) into out; returns (encoding, length)."""
-    if k == P_RLE:
-        return ENC_RLE, rle_encode_into(px, out)
-    if k == P_DELTA:
-        return ENC_DELTA, delta_encode_into(px, out)
-    if k == P_TDELTA:
-        return ENC_TDELTA, tdelta_encode_into(px, sp, out)
-    return ENC_HDELTA, hdelta_encode_into(px, out, k - P_HD1 + 1)
+@njit(cache=True, inline='always')
+def _encode(enc, lag, px, sp, out):
+    """Encode px with ``enc`` (RLE, DELTA, TDELTA over the previous pixels sp, HDELTA with
+    predictor ``lag``, 0: the shorter of 1 and 2) into out; returns the length."""
+    if enc == ENC_RLE:
+        return rle_encode_into(px, out)
+    if enc == ENC_DELTA:
+        return delta_encode_into(px, out)
+    if enc == ENC_TDELTA:
+        return tdelta_encode_into(px, sp, out)
+    return hdelta_encode_into(px, out, lag)
 
 
-@njit(cache=True)
+ENC_OF_PLANE = (ENC_RLE, ENC_DELTA, ENC_TDELTA, ENC_HDELTA, ENC_HDELTA)   # price plane -> encoding
+
+
+@njit(cache=True, inline='always')
 def _strip_bands(frame, prev, x, y, w, h, room, use, pr, out, o, tab, nb, rows, scratch):
     """Bands of one strip whose rows fit a payload raw (2 * w <= room): each as many rows as fit
     ``room`` by the prices of the ``use``d encodings (``pr``: planes, lengths, meta, scale, calib
@@ -111,7 +114,7 @@ def _strip_bands(frame, prev, x, y, w, h, room, use, pr, out, o, tab, nb, rows, 
     return nb, o
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _band(frame, prev, x, y, w, r0, r1, room, est, scale, calib, out, o, tab, nb, scratch):
     """Rows r0..r1-1 of the strip as one band, encoded with the cheapest encoding by ``est``
     (priced bits per plane, -1 for the unused, times ``scale``), then the next cheapest while one
@@ -139,7 +142,8 @@ def _band(frame, prev, x, y, w, r0, r1, room, est, scale, calib, out, o, tab, nb
         if e == P_HD1 or e == P_HD2:
             est[P_HD1] = -1   # the other lag would miss as well
             est[P_HD2] = -1
-        enc, length = _encode(e, scratch[0, :n], scratch[1, :n], out[o:])
+        enc = ENC_OF_PLANE[e]
+        length = _encode(enc, e - P_HD1 + 1 if enc == ENC_HDELTA else 0, scratch[0, :n], scratch[1, :n], out[o:])
         calib[e, 0] += priced
         calib[e, 1] += 8 * length
         if length <= room and length < 2 * n:
@@ -163,11 +167,12 @@ def _uniform(frame, x0, y0, x1, y1):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _tried(frame, prev, x, y, w, r0, r1, use, lag, out, o, spare, scratch):
-    """Rows r0..r1-1 of a strip encoded with each ``use``d encoding (RLE, DELTA, TDELTA over
-    ``prev``, HDELTA with predictor ``lag``, 0: the shorter of 1 and 2) for real, the smallest
-    kept at out[o:] (``spare`` holds the others while they are tried); returns (encoding, length)."""
+    """Rows r0..r1-1 of a strip encoded with each ``use``d encoding (HDELTA with predictor
+    ``lag``, 0: the shorter of 1 and 2; TDELTA over ``prev``; DELTA; then RLE, counted only
+    until it loses) for real, the smallest kept at out[o:] (``spare`` holds the others
+    while they are tried); returns (encoding, length)."""
     n = 0
     for yy in range(y + r0, y + r1):
         for xx in range(x, x + w):
@@ -176,26 +181,22 @@ def _tried(frame, prev, x, y, w, r0, r1, use, lag, out, o, spare, scratch):
             n += 1
     px, sp = scratch[0, :n], scratch[1, :n]
     best, size = ENC_RAW, 2 * n
-    for e in range(4):
-        if not use[e]:
-            continue
-        dst = out[o:] if best == ENC_RAW else spare
-        if e == 0:
-            enc, length = ENC_RLE, rle_encode_into(px, dst)
-        elif e == 1:
-            enc, length = ENC_DELTA, delta_encode_into(px, dst)
-        elif e == 2:
-            enc, length = ENC_TDELTA, tdelta_encode_into(px, sp, dst)
-        else:
-            enc, length = ENC_HDELTA, hdelta_encode_into(px, dst, lag)
-        if length < size:
-            if best != ENC_RAW:
-                out[o:o + length] = spare[:length]
-            best, size = enc, length
+    for e in range(3, 0, -1):
+        if use[e]:
+            enc = ENC_OF_PLANE[e]
+            dst = out[o:] if best == ENC_RAW else spare
+            length = _encode(enc, lag, px, sp, dst)
+            if length < size:
+                if best != ENC_RAW:
+                    out[o:o + length] = spare[:length]
+                best, size = enc, length
+    # RLE last, counted only until it loses
+    if use[0] and rle_len(px, size - 1) < size:
+        best, size = ENC_RLE, rle_encode_into(px, out[o:])
     return best, size
 
 
-@njit(cache=True)
+@njit(cache=True, inline='always')
 def _tried_bands(frame, prev, x, y, w, h, room, use, lag, out, o, tab, nb, spare, scratch):
     """Bands of one strip (2 * w <= room) whose rectangle was not priced: each band's
     encodings tried for real (_tried), as many rows as the last band's bytes per row say fit
@@ -276,9 +277,9 @@ def encode_priced(frame, rects, room, use_solid, out, tab, prev, block_use, bloc
     return nb, o
 
 
-@njit(cache=True)
-def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=False, prev=NO_PREV,
-                 use_tdelta=False, use_hdelta=False):
+def encode_rects(frame: np.ndarray, rects: np.ndarray, room: int, use_rle: bool, use_solid: bool, out: np.ndarray,
+                 tab: np.ndarray, use_delta: bool = False, prev: np.ndarray = NO_PREV, use_tdelta: bool = False,
+                 use_hdelta: bool = False) -> tuple[int, int]:
     """Encode every rectangle (rows of ``rects``: x0, y0, x1, y1 inclusive) into bands.
 
     ``out`` must hold 3 * H * W + OUT_SLACK bytes and ``tab`` H * W + 1 rows. DELTA bands only with
@@ -287,17 +288,17 @@ def encode_rects(frame, rects, room, use_rle, use_solid, out, tab, use_delta=Fal
     ``prev``, the image the panel shows (a v2 device announcing ENCMASK_TDELTA, whose shadow
     frame holds it; codec.NO_PREV when there is none). The rectangles are priced here (the
     encoder prices a frame once for its search and its bands: encode_priced). Returns (bands,
-    bytes used). Callers pass every argument with these types, so the kernel compiles once.
+    bytes used). Python around the compiled steps, so encode_priced's code is compiled once.
     """
     h_all, w_all = frame.shape
     has_prev = prev.shape[0] != 0
-    use = np.array([use_rle, use_delta, use_tdelta and has_prev, use_hdelta])
+    use = np.array([use_rle, use_delta, use_tdelta and has_prev, use_hdelta], np.bool_)
     lo = np.empty(h_all, np.int64)
     hi = np.empty(h_all, np.int64)
     rect_ranges(rects, h_all, w_all, lo, hi)
     d = np.zeros((h_all, w_all), np.bool_)
-    for k in range(rects.shape[0]):
-        d[rects[k, 1]:rects[k, 3] + 1, rects[k, 0]:rects[k, 2] + 1] = True
+    for x0, y0, x1, y1 in rects.tolist():
+        d[y0:y1 + 1, x0:x1 + 1] = True
     planes = np.empty((PLANES, h_all, w_all + 1), np.int32)
     lengths = np.zeros((2, SYMBOLS + 1), np.int64)
     meta = np.zeros(5, np.int64)

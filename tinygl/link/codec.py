@@ -45,8 +45,9 @@ def rle_encode_into(px, out):
 
 
 @njit(cache=True)
-def rle_len(px):
-    """numba kernel: length in bytes of the RLE of the 1-D uint16 pixels ``px`` (same greedy rules)."""
+def rle_len(px, cap):
+    """numba kernel: length in bytes of the RLE of the 1-D uint16 pixels ``px`` (same greedy
+    rules), or a length past ``cap`` as soon as it passes cap (the rest left uncounted)."""
     n = px.shape[0]
     o = 0
     i = 0
@@ -58,6 +59,8 @@ def rle_len(px):
         if r >= 2:
             o += 3
             i += r
+            if o > cap:
+                return o
             continue
         j = i + 1
         while j < n and j - i < 128:
@@ -66,6 +69,8 @@ def rle_len(px):
             j += 1
         o += 1 + 2 * (j - i)
         i = j
+        if o > cap:
+            return o
     return o
 
 
@@ -563,7 +568,8 @@ def rle_encode(block: np.ndarray) -> bytes:
 
 def rle_size(block: np.ndarray) -> int:
     """Size in bytes of rle_encode(block), without building it."""
-    return int(rle_len(_flat(block)))
+    px = _flat(block)
+    return int(rle_len(px, 3 * px.size + 3))
 
 
 def delta_encode(block: np.ndarray) -> bytes:

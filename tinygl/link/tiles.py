@@ -6,8 +6,10 @@ many as a packet's cost pays for, are bridged) and each segment becomes a rectan
 the rows it changes. Per block the split with the smallest estimated wire cost wins: packet
 overhead against unchanged pixels carried along, every proposed rectangle priced from one pass
 over its pixels for the block's encodings (prices.py, block_encodings), no trial encoding; the
-split that won last frame is costed first, so the others stop once they lose. Sparse changes (a
-rotating lit sphere's shading contours) get thin rectangles, solid moving shapes get tall ones.
+split that won last frame is costed first, so the others stop once they lose. A block weighs
+its splits so one frame in a few (find_rects: ``every``) and keeps last frame's otherwise.
+Sparse changes (a rotating lit sphere's shading contours) get thin rectangles, solid moving
+shapes get tall ones.
 """
 from __future__ import annotations
 
