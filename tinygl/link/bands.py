@@ -115,17 +115,25 @@ def _strip_bands(frame, prev, x, y, w, h, room, use, pr, out, o, tab, nb, rows, 
 
 
 @njit(cache=True, inline='always')
+def _gather(frame, prev, x, y, w, h, scratch):
+    """The pixels of the rectangle (x, y, w, h) row-major into scratch[0], the previous ones into
+    scratch[1]; returns their number."""
+    n = 0
+    for yy in range(y, y + h):
+        for xx in range(x, x + w):
+            scratch[0, n] = frame[yy, xx]
+            scratch[1, n] = prev[yy, xx]
+            n += 1
+    return n
+
+
+@njit(cache=True, inline='always')
 def _band(frame, prev, x, y, w, r0, r1, room, est, scale, calib, out, o, tab, nb, scratch):
     """Rows r0..r1-1 of the strip as one band, encoded with the cheapest encoding by ``est``
     (priced bits per plane, -1 for the unused, times ``scale``), then the next cheapest while one
     does not fit ``room`` or beat RAW; appended if one does, its priced and real bits added to
     ``calib``. Returns (nb, o, length: the band's, or the smallest of the encodings that did not fit)."""
-    n = 0
-    for yy in range(y + r0, y + r1):
-        for xx in range(x, x + w):
-            scratch[0, n] = frame[yy, xx]
-            scratch[1, n] = prev[yy, xx]
-            n += 1
+    n = _gather(frame, prev, x, y + r0, w, r1 - r0, scratch)
     missed = -1
     for c in range(est.shape[0]):
         if est[c] >= 0:
@@ -173,12 +181,7 @@ def _tried(frame, prev, x, y, w, r0, r1, use, lag, out, o, spare, scratch):
     ``lag``, 0: the shorter of 1 and 2; TDELTA over ``prev``; DELTA; then RLE, counted only
     until it loses) for real, the smallest kept at out[o:] (``spare`` holds the others
     while they are tried); returns (encoding, length)."""
-    n = 0
-    for yy in range(y + r0, y + r1):
-        for xx in range(x, x + w):
-            scratch[0, n] = frame[yy, xx]
-            scratch[1, n] = prev[yy, xx]
-            n += 1
+    n = _gather(frame, prev, x, y + r0, w, r1 - r0, scratch)
     px, sp = scratch[0, :n], scratch[1, :n]
     best, size = ENC_RAW, 2 * n
     for e in range(3, 0, -1):
