@@ -115,15 +115,20 @@ def _strip_bands(frame, prev, x, y, w, h, room, use, pr, out, o, tab, nb, rows, 
 
 
 @njit(cache=True, inline='always')
-def _gather(frame, prev, x, y, w, h, scratch):
+def _gather(frame, prev, x, y, w, h, with_prev, scratch):
     """The pixels of the rectangle (x, y, w, h) row-major into scratch[0], the previous ones into
-    scratch[1]; returns their number."""
+    scratch[1] if ``with_prev`` (TDELTA's); returns their number."""
     n = 0
     for yy in range(y, y + h):
         for xx in range(x, x + w):
             scratch[0, n] = frame[yy, xx]
-            scratch[1, n] = prev[yy, xx]
             n += 1
+    if with_prev:
+        n = 0
+        for yy in range(y, y + h):
+            for xx in range(x, x + w):
+                scratch[1, n] = prev[yy, xx]
+                n += 1
     return n
 
 
@@ -133,7 +138,7 @@ def _band(frame, prev, x, y, w, r0, r1, room, est, scale, calib, out, o, tab, nb
     (priced bits per plane, -1 for the unused, times ``scale``), then the next cheapest while one
     does not fit ``room`` or beat RAW; appended if one does, its priced and real bits added to
     ``calib``. Returns (nb, o, length: the band's, or the smallest of the encodings that did not fit)."""
-    n = _gather(frame, prev, x, y + r0, w, r1 - r0, scratch)
+    n = _gather(frame, prev, x, y + r0, w, r1 - r0, est[P_TDELTA] >= 0, scratch)
     missed = -1
     for c in range(est.shape[0]):
         if est[c] >= 0:
@@ -181,7 +186,7 @@ def _tried(frame, prev, x, y, w, r0, r1, use, lag, out, o, spare, scratch):
     ``lag``, 0: the shorter of 1 and 2; TDELTA over ``prev``; DELTA; then RLE, counted only
     until it loses) for real, the smallest kept at out[o:] (``spare`` holds the others
     while they are tried); returns (encoding, length)."""
-    n = _gather(frame, prev, x, y + r0, w, r1 - r0, scratch)
+    n = _gather(frame, prev, x, y + r0, w, r1 - r0, use[2], scratch)
     px, sp = scratch[0, :n], scratch[1, :n]
     best, size = ENC_RAW, 2 * n
     for e in range(3, 0, -1):

@@ -183,11 +183,13 @@ MAX_TABLE = tglwire.TDELTA_MAX_TABLE
 
 @njit(cache=True)
 def step_histogram(px, sp, hist):
-    """Adds to ``hist`` (128 int64) the 0rrgggbb code of each step from ``sp`` to ``px``."""
+    """Adds to ``hist`` (128 int64) the 0rrgggbb code of each step from ``sp`` to ``px`` (none for
+    a pixel equal to its ``sp``: no table holds the no-change step)."""
     for i in range(px.shape[0]):
-        c = delta_code(sp[i], px[i])
-        if c >= 0:
-            hist[c] += 1
+        if px[i] != sp[i]:
+            c = delta_code(sp[i], px[i])
+            if c >= 0:
+                hist[c] += 1
 
 
 @njit(cache=True)
