@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from test_hdelta import dithered
 from tinygl.firmware import tglwire as w
-from tinygl.link import codec, prices, tiles
+from tinygl.link import codec, encoder, prices, tiles
 from tinygl.link.encoder import ALL_ENCODINGS, Encoder
 
 ALL_USED = np.array([True, True, False, True])   # RLE, DELTA, TDELTA, HDELTA
@@ -106,6 +106,33 @@ def test_a_dithered_animation_decodes_frame_by_frame_and_uses_the_delta_encoding
             apply_packets(panel, f.packets)
             assert panel.tobytes() == fb.tobytes(), (version, t)
     assert {w.ENC_HDELTA, w.ENC_TDELTA, w.ENC_SOLID} <= used
+
+
+def test_blocks_not_weighed_try_their_encodings_and_decode(monkeypatch):
+    """Between a block's weighs its bands are tried for real with last frame's encodings
+    (bands._tried_bands): over 16 frames, with payloads that force several bands per rectangle,
+    some changed blocks go unpriced, every frame decodes to the frame, and the bytes stay within
+    5 % of an encoder that weighs (prices) every block every frame."""
+    sizes = {}
+    for every in (encoder.REPRICE_EVERY, 1):
+        monkeypatch.setattr(encoder, "REPRICE_EVERY", every)
+        for version in (1, 2):
+            for max_payload in (300, 2048):
+                enc = Encoder(96, 80, max_payload=max_payload, encodings=ALL_ENCODINGS, version=version)
+                panel = np.zeros((80, 96), np.uint16)
+                total, unpriced = 0, 0
+                for t in range(16):
+                    fb = shaded_frame(80, 96, t)
+                    f = enc.encode(fb)
+                    apply_packets(panel, f.packets)
+                    assert panel.tobytes() == fb.tobytes(), (every, version, max_payload, t)
+                    assert all(len(p) <= max_payload for _, p in f.packets)
+                    total += f.wire_bytes
+                    unpriced += int(np.count_nonzero((enc._split_hint >= 0) & ~enc._weighed))
+                sizes[every, version, max_payload] = total
+                assert (unpriced > 0) == (every > 1), (every, version, max_payload)
+    for (every, version, max_payload), total in sizes.items():
+        assert total <= 1.05 * sizes[1, version, max_payload], (version, max_payload, sizes)
 
 
 def priced(frame: np.ndarray, use=ALL_USED, prev=codec.NO_PREV) -> prices.Prices:
