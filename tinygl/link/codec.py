@@ -45,8 +45,9 @@ def rle_encode_into(px, out):
 
 
 @njit(cache=True)
-def rle_len(px):
-    """numba kernel: length in bytes of the RLE of the 1-D uint16 pixels ``px`` (same greedy rules)."""
+def rle_len(px, cap):
+    """numba kernel: length in bytes of the RLE of the 1-D uint16 pixels ``px`` (same greedy
+    rules), or a length past ``cap`` as soon as it passes cap (the rest left uncounted)."""
     n = px.shape[0]
     o = 0
     i = 0
@@ -58,6 +59,8 @@ def rle_len(px):
         if r >= 2:
             o += 3
             i += r
+            if o > cap:
+                return o
             continue
         j = i + 1
         while j < n and j - i < 128:
@@ -66,6 +69,8 @@ def rle_len(px):
             j += 1
         o += 1 + 2 * (j - i)
         i = j
+        if o > cap:
+            return o
     return o
 
 
@@ -178,11 +183,13 @@ MAX_TABLE = tglwire.TDELTA_MAX_TABLE
 
 @njit(cache=True)
 def step_histogram(px, sp, hist):
-    """Adds to ``hist`` (128 int64) the 0rrgggbb code of each step from ``sp`` to ``px``."""
+    """Adds to ``hist`` (128 int64) the 0rrgggbb code of each step from ``sp`` to ``px`` (none for
+    a pixel equal to its ``sp``: no table holds the no-change step)."""
     for i in range(px.shape[0]):
-        c = delta_code(sp[i], px[i])
-        if c >= 0:
-            hist[c] += 1
+        if px[i] != sp[i]:
+            c = delta_code(sp[i], px[i])
+            if c >= 0:
+                hist[c] += 1
 
 
 @njit(cache=True)
@@ -193,10 +200,17 @@ def table_of(hist, nib_of):
     hist[ZERO_CODE] = 0
     nib_of[:] = -1
     nib_of[ZERO_CODE] = 0
+    steps = np.empty(128, np.int64)   # the steps present, ascending: the choice scans only them
+    u = 0
+    for c in range(128):
+        if hist[c] > 0:
+            steps[u] = c
+            u += 1
     t = 0
     while t < MAX_TABLE:
         best = -1
-        for c in range(128):
+        for j in range(u):
+            c = steps[j]
             if hist[c] > 0 and (best < 0 or hist[c] > hist[best]):
                 best = c
         if best < 0:
@@ -344,15 +358,18 @@ def _huffman_depths(counts, n, depth):
 @njit(cache=True)
 def hdelta_lengths(hist, lengths):
     """numba twin of tglwire.hdelta_lengths: fills ``lengths`` (SYMBOLS int64) from ``hist``."""
-    order = np.argsort(hist * SYMBOLS + np.arange(SYMBOLS), kind="mergesort")
     counts = np.zeros(SYMBOLS, np.int64)
     syms = np.zeros(SYMBOLS, np.int64)
     n = 0
-    for k in range(SYMBOLS):
-        c = order[k]
+    for c in range(SYMBOLS):   # the symbols used, by count, then symbol (an insertion sort: few are used)
         if hist[c] > 0:
-            counts[n] = hist[c]
-            syms[n] = c
+            j = n
+            while j > 0 and counts[j - 1] > hist[c]:
+                counts[j] = counts[j - 1]
+                syms[j] = syms[j - 1]
+                j -= 1
+            counts[j] = hist[c]
+            syms[j] = c
             n += 1
     lengths[:] = 0
     if n == 1:
@@ -476,13 +493,20 @@ def hdelta_encode_into(px, out, lag=0):
 def _hdelta_write(px, sym, pos, m, lag, lengths, out):
     """The HDELTA stream of the codes sym[:m] with code ``lengths`` into ``out``; returns its length."""
     code = np.zeros(SYMBOLS, np.int64)
+    used = np.empty(SYMBOLS, np.int64)
+    u = 0
+    for c in range(SYMBOLS):
+        if lengths[c]:
+            used[u] = c
+            u += 1
     out[0] = lag
     for k in range(1, MAX_LEN + 1):
         out[k] = 0
     o = HEADER
     nxt = 0
     for k in range(1, MAX_LEN + 1):   # canonical: by length, then symbol
-        for c in range(SYMBOLS):
+        for j in range(u):
+            c = used[j]
             if lengths[c] == k:
                 code[c] = nxt
                 nxt += 1
@@ -546,7 +570,8 @@ def rle_encode(block: np.ndarray) -> bytes:
 
 def rle_size(block: np.ndarray) -> int:
     """Size in bytes of rle_encode(block), without building it."""
-    return int(rle_len(_flat(block)))
+    px = _flat(block)
+    return int(rle_len(px, 3 * px.size + 3))
 
 
 def delta_encode(block: np.ndarray) -> bytes:
