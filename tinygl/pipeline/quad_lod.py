@@ -145,7 +145,7 @@ def quad_coordinates(ctx, rec, k: int, c0: float, c1: float, c2: float):
     return a0, a1, a2, b0, b1, b2, d0, d1, d2
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def quad_lod_2d(ctx, rec, levels, k: int, s: float, t: float) -> float:
     """In a final run, 2D lookup k's LOD: the quad's, as BL's recording run computed it when it could (the
     mismatch check of quad_coordinates included), else from quad_coordinates."""

@@ -22,6 +22,7 @@ Filter weights are the exact fractions of GL's formulas (llvmpipe's 8-bit weight
 from __future__ import annotations
 
 import math
+import sys
 from typing import NamedTuple
 
 import numpy as np
@@ -39,6 +40,8 @@ REPEAT, CLAMP_TO_EDGE, MIRRORED_REPEAT = 0, 1, 2
 # A LOD for "no derivative" (rho = 0) and for an infinite one; any value beyond +-(levels) acts the same.
 LOD_MAGNIFY = -1000.0
 LOD_MINIFY = 1000.0
+# The texel words' byte order (sample_image reads a texel's four bytes as one 32-bit load).
+_BIG_ENDIAN = sys.byteorder == "big"
 
 
 class BoundTexture(NamedTuple):
@@ -164,60 +167,63 @@ def _finite_coord(s: float) -> float:
 
 
 @njit(cache=True, _nrt=False, inline="always")
-def _wrap_nearest(s: float, n: int, mode: int) -> int:
-    """Texel index of NEAREST filtering along one axis of n texels."""
+def _reduce(s: float, mode: int) -> float:
+    """The wrap mode's reduction of a coordinate, shared by every level it is filtered on: REPEAT to [0, 1),
+    MIRRORED_REPEAT mirrored into [0, 1], CLAMP_TO_EDGE as it is (clamped per texel index later)."""
     s = _finite_coord(s)
-    if mode == REPEAT:  # only complete with power-of-two sizes (WebGL 1), so & (n - 1) is the modulo
-        s = s - _floor(s)
-        i = _floor_int(s * n)
-        return i & (n - 1)
+    if mode == REPEAT:
+        return s - _floor(s)
     if mode == MIRRORED_REPEAT:
-        s = _mirror(s)
+        return _mirror(s)
+    return s
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def _wrap_nearest(s: float, n: int, mode: int) -> int:
+    """Texel index of NEAREST filtering along one axis of n texels, s reduced by ``_reduce``."""
     i = _floor_int(s * n)
+    if mode == REPEAT:  # only complete with power-of-two sizes (WebGL 1), so & (n - 1) is the modulo
+        return i & (n - 1)
     return min(max(i, 0), n - 1)
 
 
 @njit(cache=True, _nrt=False, inline="always")
 def _wrap_linear(s: float, n: int, mode: int):
-    """(i0, i1, alpha) of LINEAR filtering along one axis: u = s n - 1/2, the texels floor(u) and floor(u) + 1."""
-    s = _finite_coord(s)
-    if mode == REPEAT:
-        s = s - _floor(s)
-    elif mode == MIRRORED_REPEAT:
-        s = _mirror(s)
+    """(i0, i1, alpha) of LINEAR filtering along one axis, s reduced by ``_reduce``: u = s n - 1/2, the texels
+    floor(u) and floor(u) + 1."""
     u = s * n - 0.5
     i0 = _floor_int(u)
     a = u - i0
     i1 = i0 + 1
     if mode == REPEAT:  # power-of-two n: & (n - 1) is the modulo, negative i0 included
-        i0 = i0 & (n - 1)
-        i1 = i1 & (n - 1)
-    else:
-        i0 = min(max(i0, 0), n - 1)
-        i1 = min(max(i1, 0), n - 1)
-    return i0, i1, a
+        return i0 & (n - 1), i1 & (n - 1), a
+    return min(max(i0, 0), n - 1), min(max(i1, 0), n - 1), a
 
 
 @njit(cache=True, _nrt=False, inline="always")
-def _texel(texels, off: int, w: int, i: int, j: int):
-    """Texel (i, j) of an image at texel offset off and width w, as four floats 0..255."""
-    k = (off + j * w + i) * 4
-    return float(texels[k]), float(texels[k + 1]), float(texels[k + 2]), float(texels[k + 3])
+def _channels(p):
+    """The four 0..255 channels (R, G, B, A) of a texel read as one native-endian 32-bit word, as floats."""
+    p = np.int64(p)
+    if _BIG_ENDIAN:   # a constant when compiling: one of the two forms is compiled
+        return float(p >> 24), float((p >> 16) & 0xFF), float((p >> 8) & 0xFF), float(p & 0xFF)
+    return float(p & 0xFF), float((p >> 8) & 0xFF), float((p >> 16) & 0xFF), float(p >> 24)
 
 
 @njit(cache=True, _nrt=False, inline="always")
 def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, wrap_s: int, wrap_t: int):
-    """NEAREST or LINEAR (bilinear) filtering of image ``levels[index]`` at (s, t)."""
+    """NEAREST or LINEAR (bilinear) filtering of image ``levels[index]`` at (s, t), reduced by ``_reduce``."""
+    words = texels.view(np.uint32)   # every image starts at a whole texel: one 32-bit load per texel
     off, w, h = levels[index, 0], levels[index, 1], levels[index, 2]
     if not linear:
-        r, g, b, a = _texel(texels, off, w, _wrap_nearest(s, w, wrap_s), _wrap_nearest(t, h, wrap_t))
+        r, g, b, a = _channels(words[off + _wrap_nearest(t, h, wrap_t) * w + _wrap_nearest(s, w, wrap_s)])
         return r / 255.0, g / 255.0, b / 255.0, a / 255.0
     i0, i1, a = _wrap_linear(s, w, wrap_s)
     j0, j1, b = _wrap_linear(t, h, wrap_t)
-    r00, g00, b00, a00 = _texel(texels, off, w, i0, j0)
-    r10, g10, b10, a10 = _texel(texels, off, w, i1, j0)
-    r01, g01, b01, a01 = _texel(texels, off, w, i0, j1)
-    r11, g11, b11, a11 = _texel(texels, off, w, i1, j1)
+    row0, row1 = off + j0 * w, off + j1 * w
+    r00, g00, b00, a00 = _channels(words[row0 + i0])
+    r10, g10, b10, a10 = _channels(words[row0 + i1])
+    r01, g01, b01, a01 = _channels(words[row1 + i0])
+    r11, g11, b11, a11 = _channels(words[row1 + i1])
     w00 = (1.0 - a) * (1.0 - b)
     w10 = a * (1.0 - b)
     w01 = (1.0 - a) * b
@@ -256,6 +262,7 @@ def _face_levels(params, base: int, lod: float):
 def sample_face(texels, levels, params, face: int, s: float, t: float, lod: float, wrap_s: int, wrap_t: int):
     """Filter one face's mip chain at (s, t) with level of detail lod (min/mag and mipmap selection)."""
     first, second, frac, linear = _face_levels(params, face * params[P_LEVELS], lod)
+    s, t = _reduce(s, wrap_s), _reduce(t, wrap_t)
     r0, g0, b0, a0 = sample_image(texels, levels, first, s, t, linear, wrap_s, wrap_t)
     if second < 0:
         return r0, g0, b0, a0
@@ -264,12 +271,19 @@ def sample_face(texels, levels, params, face: int, s: float, t: float, lod: floa
     return k * r0 + frac * r1, k * g0 + frac * g1, k * b0 + frac * b1, k * a0 + frac * a1
 
 
-@njit(cache=True, _nrt=False)
-def sample_2d(texels, levels, params, s: float, t: float, lod: float):
-    """texture2D: RGBA in [0, 1] of a 2D texture at (s, t) with level of detail lod; (0, 0, 0, 1) if incomplete."""
+@njit(cache=True, _nrt=False, inline="always")
+def filter_2d(texels, levels, params, s: float, t: float, lod: float):
+    """sample_2d inlined, for a caller that makes a whole lookup one call (a call passing the three arrays costs
+    about as much as a bilinear filter: numba hands every array field over on the stack)."""
     if params[P_KIND] != KIND_2D:
         return 0.0, 0.0, 0.0, 1.0
     return sample_face(texels, levels, params, 0, s, t, lod, params[P_WRAP_S], params[P_WRAP_T])
+
+
+@njit(cache=True, _nrt=False)
+def sample_2d(texels, levels, params, s: float, t: float, lod: float):
+    """texture2D: RGBA in [0, 1] of a 2D texture at (s, t) with level of detail lod; (0, 0, 0, 1) if incomplete."""
+    return filter_2d(texels, levels, params, s, t, lod)
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -380,7 +394,7 @@ def pixel_lods_cube(levels, dirs, out):
 def sample_2d_rows(texels, levels, params, coords, lods, out):
     """out[m] = sample_2d(coords[m], lods[m]) for every row."""
     for m in range(coords.shape[0]):
-        r, g, b, a = sample_2d(texels, levels, params, coords[m, 0], coords[m, 1], lods[m])
+        r, g, b, a = filter_2d(texels, levels, params, coords[m, 0], coords[m, 1], lods[m])
         out[m, 0] = r
         out[m, 1] = g
         out[m, 2] = b

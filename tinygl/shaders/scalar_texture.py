@@ -33,13 +33,13 @@ def _quotient(a: float, b: float) -> float:
 @njit(cache=True, _nrt=False)
 def _implicit_2d(texels, levels, params, ctx, rec, s: float, t: float, use_bias: bool, bias: float):
     """A 2D lookup at (s, t) with the quad's LOD (quad_lods_2d's formula) + bias in a fragment shader's final run,
-    LOD 0 in a vertex shader."""
+    LOD 0 in a vertex shader; one call with the LOD and the filtering inlined (each call costs)."""
     lod = 0.0
     if ctx[Q.C_MODE] != Q.MODE_VERTEX:
         lod = Q.quad_lod_2d(ctx, rec, levels, Q.next_lookup(ctx), s, t)
     if use_bias:
         lod = lod + bias
-    return S.sample_2d(texels, levels, params, s, t, lod)
+    return S.filter_2d(texels, levels, params, s, t, lod)
 
 
 @njit(cache=True, _nrt=False)
