@@ -1,7 +1,7 @@
 """Run a Python script with a perf map of numba's machine code, so `perf report` names the compiled functions.
 
 numba's JIT code shows in perf as anonymous addresses. This runs a script (``runpy``) after hooking numba's code
-libraries: each keeps the ELF object it was compiled or loaded from its disk cache into, and at exit the function
+libraries: each keeps the ELF object it was loaded from numba's disk cache (or compiled into), and at exit the function
 symbols of those objects, at the addresses numba's engine gave them, are written to /tmp/perf-<pid>.map, which
 perf reads when reporting. Functions numba inlined show under their caller. Usage:
 
@@ -13,12 +13,14 @@ It hooks numba's private CPUCodeLibrary._set_compiled_object (numba 0.68): a pro
 from __future__ import annotations
 
 import atexit
+import gc
 import os
 import runpy
 import struct
 import sys
 
 from numba.core import codegen
+from numba.core.dispatcher import Dispatcher
 
 _OBJECTS: list[tuple[object, bytes]] = []
 _SHT_SYMTAB, _STT_FUNC = 2, 2
@@ -52,10 +54,27 @@ def elf_functions(obj: bytes) -> list[tuple[str, int]]:
     return found
 
 
+def _compiled_here() -> list[tuple[object, bytes]]:
+    """(library, object code) of the cache=True functions this process compiled: numba keeps their object until
+    it saves it to the cache (functions without a disk cache keep none and stay unnamed)."""
+    found = []
+    for value in gc.get_objects():
+        try:
+            is_dispatcher = isinstance(value, Dispatcher)
+        except ReferenceError:   # a dead weak proxy
+            continue
+        if is_dispatcher:
+            for result in list(value.overloads.values()):
+                obj = getattr(result.library, "_compiled_object", None)
+                if obj:
+                    found.append((result.library, bytes(obj)))
+    return found
+
+
 def write_map(path: str | None = None) -> int:
-    """Write the perf map of every kept library's functions; returns how many it names."""
+    """Write the perf map of every kept or freshly compiled library's functions; returns how many it names."""
     rows = set()
-    for library, obj in _OBJECTS:
+    for library, obj in _OBJECTS + _compiled_here():
         for name, size in elf_functions(obj):
             try:
                 address = library._codegen._engine.get_function_address(name)
