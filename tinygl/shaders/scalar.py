@@ -12,7 +12,10 @@ from __future__ import annotations
 
 import math
 
+from llvmlite import ir
 from numba import njit
+from numba.core import types
+from numba.extending import intrinsic, overload
 
 from tinygl.shaders import libm
 from tinygl.shaders.scalar_texture import (texture2D, texture2DLod, texture2DProj, texture2DProjLod, textureCube,
@@ -97,17 +100,52 @@ def length(a):
     return math.sqrt(dot(a, a))
 
 
+def _div2(x, y, d):
+    """(x / d, y / d); compiled, for float64s, one packed SIMD division (IEEE per lane: the bits of two divisions,
+    in half the divider's time: what normalize spends most of its time on)."""
+    return (x / d, y / d)
+
+
+@intrinsic
+def _packed_div2(typingctx, x, y, d):
+    """fdiv <2 x double> (x, y) / (d, d), no zero check (the caller has one)."""
+    if not (x == y == d == types.float64):
+        return None
+
+    def codegen(context, builder, sig, args):
+        lanes = ir.VectorType(ir.DoubleType(), 2)
+        lane = [ir.Constant(ir.IntType(32), i) for i in range(2)]
+        num = builder.insert_element(builder.insert_element(ir.Constant(lanes, ir.Undefined), args[0], lane[0]),
+                                     args[1], lane[1])
+        den = builder.insert_element(builder.insert_element(ir.Constant(lanes, ir.Undefined), args[2], lane[0]),
+                                     args[2], lane[1])
+        q = builder.fdiv(num, den)
+        out = ir.Constant(context.get_value_type(sig.return_type), ir.Undefined)
+        return builder.insert_value(builder.insert_value(out, builder.extract_element(q, lane[0]), 0),
+                                    builder.extract_element(q, lane[1]), 1)
+    return types.UniTuple(types.float64, 2)(x, y, d), codegen
+
+
+@overload(_div2, inline="always", jit_options={"cache": True})
+def _div2_compiled(x, y, d):
+    if x == y == d == types.float64:
+        return lambda x, y, d: _packed_div2(x, y, d)
+    return lambda x, y, d: (x / d, y / d)
+
+
 @_njit
 def normalize(a):
     """a / length(a); a zero (or NaN-length) vector gives zeros, as glsl.normalize."""
     n = math.sqrt(dot(a, a))
     if not n > 0.0:
         return _zeros_like(a)
+    x, y = _div2(a[0], a[1], n)
     if len(a) == 2:
-        return (a[0] / n, a[1] / n)
+        return (x, y)
     if len(a) == 3:
-        return (a[0] / n, a[1] / n, a[2] / n)
-    return (a[0] / n, a[1] / n, a[2] / n, a[3] / n)
+        return (x, y, a[2] / n)
+    z, w = _div2(a[2], a[3], n)
+    return (x, y, z, w)
 
 
 @_njit
@@ -212,17 +250,23 @@ def pow(x, y):  # noqa: A001 - GLSL's name
         n = int(math.fabs(y))
         if n == 0:
             return 1.0
-        result = 0.0
-        first = True
+        # glsl.pow's products in its order: the squares x^(2^k) up to the exponent's lowest set bit, that square
+        # as the first factor (as is), then one more factor per higher set bit; no flag for "first" in the loop
         square = x
-        while n:
-            if n & 1:
-                result = square if first else result * square
-                first = False
+        while not n & 1:
+            square = square * square
             n >>= 1
-            if n:
-                square = square * square
-        return 1.0 / result if y < 0 else result
+        result = square
+        n >>= 1
+        while n:
+            square = square * square
+            if n & 1:
+                result = result * square
+            n >>= 1
+        if y > 0:
+            return result
+        # 1 / result, IEEE's (glsl.pow's) infinity for a zero result rather than Python's ZeroDivisionError
+        return 1.0 / result if result != 0.0 else math.copysign(math.inf, result)
     return libm.pow(x, y)
 
 
