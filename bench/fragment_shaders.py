@@ -18,6 +18,7 @@ import statistics
 import sys
 import zlib
 from pathlib import Path
+from typing import Any
 from time import perf_counter
 
 import numpy as np
@@ -47,7 +48,7 @@ def sphere_varyings(rows: int) -> np.ndarray:
     return np.ascontiguousarray(np.concatenate([n, np.array([1.0, 1.0, 2.0]) - eye, -eye], axis=1))
 
 
-def time_shader(fs, values: np.ndarray, uniforms: dict, runs: int) -> dict:
+def time_shader(fs: Any, values: np.ndarray, uniforms: dict, runs: int) -> dict:
     """min / median ns per fragment of ``fs`` over the rows ``values`` (after one warm-up call), colours' CRC."""
     layout = [(n, PER_VERTEX_WIDTHS[t]) for n, t in fs.varyings.items()]
     types = {n: glsl_type(t) for n, t in fs.uniforms.items()}
