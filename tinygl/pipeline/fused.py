@@ -42,9 +42,7 @@ from tinygl.pipeline.raster import _clip_rect
 # Bump when the generated header's form changes.
 _HEADER_VERSION = 5
 _MODULES: dict[tuple, Any] = {}
-_RASTER: Any = None   # fused_raster.draw_rows' address, once known
-_DRAWER: Any = None   # fused_draw.draw_program's address, once known
-_BANDED: Any = None   # fused_draw.draw_banded's address, once known
+_SHARED_ADDRESSES: dict[int, Any] = {}   # id of a kernel compiled once for every program -> its address
 _TEMPLATE = Path(__file__).resolve().parent / "fused_template.py"
 _VERTEX_TEMPLATE = Path(__file__).resolve().parent / "vertex_template.py"   # the compiled vertex stage
 # The code a generated module compiles in (numba's cache does not notice when these change; the file name does).
@@ -501,28 +499,18 @@ def read_only(prims: np.ndarray) -> np.ndarray:
     return view
 
 
-def _raster_address() -> Any:
-    """fused_raster.draw_rows' address (compiled, or loaded from numba's cache, on the first draw)."""
-    global _RASTER
-    if _RASTER is None:
-        _RASTER = jit_address(fused_raster.draw_rows, fused_raster.DRAW_ROWS)
-    return _RASTER
+def _shared_address(kernel: Any, signature: Any) -> Any:
+    """The address of a kernel compiled once for every program (fused_raster.draw_rows, fused_draw.draw_program or
+    draw_banded), compiled or loaded from numba's cache on its first use."""
+    address = _SHARED_ADDRESSES.get(id(kernel))
+    if address is None:
+        address = _SHARED_ADDRESSES[id(kernel)] = jit_address(kernel, signature)
+    return address
 
 
-def _drawer_address() -> Any:
-    """fused_draw.draw_program's address (compiled, or loaded from numba's cache, on the first draw)."""
-    global _DRAWER
-    if _DRAWER is None:
-        _DRAWER = jit_address(fused_draw.draw_program, fused_draw.DRAW_PROGRAM)
-    return _DRAWER
-
-
-def _banded_address() -> Any:
-    """fused_draw.draw_banded's address (compiled, or loaded from numba's cache, on the first banded draw)."""
-    global _BANDED
-    if _BANDED is None:
-        _BANDED = jit_address(fused_draw.draw_banded, fused_draw.DRAW_PROGRAM)
-    return _BANDED
+def _rows_address() -> Any:
+    """fused_raster.draw_rows' address."""
+    return _shared_address(fused_raster.draw_rows, fused_raster.DRAW_ROWS)
 
 
 def _vertices_address(module: Any) -> Any:
@@ -580,7 +568,7 @@ def _draw_band(module: Any, args: tuple, params: np.ndarray, offsets: np.ndarray
     context, so bands never share one); the kept fragments' NaN colour count."""
     kernel_uarr = kernel_uniforms(uarr, columns)
     with quiet_under_python():   # per thread: numpy's error state is each thread's own
-        nan_colors = int(module.draw_triangles(_raster_address(), _shader_address(module), *args, params, offsets,
+        nan_colors = int(module.draw_triangles(_rows_address(), _shader_address(module), *args, params, offsets,
                                                codes, *target, kernel_uarr))
     if module.textured_fragment:
         _lookup_errors(module, kernel_uarr[2])
@@ -601,11 +589,11 @@ def program_draw_args(module: Any, table: np.ndarray, prims: np.ndarray, width: 
     band threads), fused_draw.draw_banded's, else fused_draw.draw_program's. The target's kernel_args come last."""
     codes, (params, offsets), target = plan
     planes, view = clip_inputs
-    drawer = _drawer_address()
+    drawer = _shared_address(fused_draw.draw_program if bands is None else fused_draw.draw_banded,
+                             fused_draw.DRAW_PROGRAM)
     if bands is not None:
-        drawer = _banded_address()
         params = np.append(params, np.int64(bands.threads))   # at band_threads.P_BANDS
-    return (drawer, _vertices_address(module), _raster_address(), _shader_address(module), width, table,
+    return (drawer, _vertices_address(module), _rows_address(), _shader_address(module), width, table,
             prims, view, max_coord, planes, params, offsets, codes, *target)
 
 
