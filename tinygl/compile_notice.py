@@ -14,7 +14,7 @@ from typing import Iterator, TextIO
 from numba.core import event
 
 # The demo's first run from a clean cache on a 2-core machine (bench/README.md has the measurement).
-FIRST_RUN_SECONDS = 140
+FIRST_RUN_SECONDS = 100
 _active = False
 
 
