@@ -29,7 +29,9 @@ def bits(values) -> list[int | str]:
 def test_normalize_is_glsl_normalize_bit_for_bit(v):
     got = scalar.normalize(tuple(v))
     assert len(got) == len(v)
-    assert bits(got) == bits(glsl.normalize(np.array([v]))[0])
+    with np.errstate(over="ignore", invalid="ignore"):     # huge components overflow the batch form's sum, as meant
+        want = glsl.normalize(np.array([v]))[0]
+    assert bits(got) == bits(want)
 
 
 def test_normalize_of_integer_tuples():

@@ -262,10 +262,10 @@ def clip_lines(position: np.ndarray, varyings: np.ndarray, lines: np.ndarray, vi
                  & np.isfinite(d1).all(axis=1))
         e0 = p0 + t0[:, None] * (p1 - p0)
         e1 = p1 + t1[:, None] * (p0 - p1)
-    v0, v1 = varyings[sub[:, 0]], varyings[sub[:, 1]]
-    t0_64, t1_64 = t0.astype(np.float64)[:, None], t1.astype(np.float64)[:, None]
-    f0 = v0 + t0_64 * (v1 - v0)
-    f1 = v1 + t1_64 * (v0 - v1)
+        v0, v1 = varyings[sub[:, 0]], varyings[sub[:, 1]]     # a dropped line's t may be NaN: its ends are unused
+        t0_64, t1_64 = t0.astype(np.float64)[:, None], t1.astype(np.float64)[:, None]
+        f0 = v0 + t0_64 * (v1 - v0)
+        f1 = v1 + t1_64 * (v0 - v1)
     n = position.shape[0]
     m = idx.shape[0]
     new_ids = n + np.arange(2 * m, dtype=np.int64).reshape(m, 2)
