@@ -338,6 +338,9 @@ def _solid565(rgba: tuple) -> int:
 def _fill(plane: np.ndarray, flip_y: bool, bounds: tuple[int, ...], value: int) -> None:
     """Set every pixel of the window rectangle bounds (x0, y0, x1, y1, inside the plane) to value."""
     x0, y0, x1, y1 = bounds
+    if x0 == 0 and y0 == 0 and (y1, x1) == plane.shape:
+        plane.fill(value)   # the whole plane: no slicing (a third of the cost of a small clear)
+        return
     if flip_y:
         height = plane.shape[0]
         y0, y1 = height - y1, height - y0
@@ -451,22 +454,16 @@ def clear(target: RenderTarget, state: RenderState, color: tuple | None, depth: 
     Honours the scissor test, the colour mask, dithering, the depth mask and the front stencil write mask,
     as ES 2.0 section 4.2.3 says; a plane the target lacks is left alone.
     """
-    whole = not state.scissor_test   # the whole target: each plane filled as a whole (no slicing: a third of the cost)
-    bounds = (0, 0, target.width, target.height) if whole else tuple(_scissor_bounds(state, target.width,
-                                                                                     target.height))
+    bounds = ((0, 0, target.width, target.height) if not state.scissor_test
+              else tuple(_scissor_bounds(state, target.width, target.height)))
     if bounds[0] == bounds[2] or bounds[1] == bounds[3]:
         return  # an empty rectangle: nothing to write
-    if whole:
-        def fill(plane: np.ndarray, _flip_y: bool, _bounds: tuple, value: int) -> None:
-            plane.fill(value)
-    else:
-        fill = _fill
     color = None if color is None else tuple(color)
     if color is not None and target.color565.size:
         r, g, b, _a = state.color_mask
         mask = (_MASK_R if r else 0) | (_MASK_G if g else 0) | (_MASK_B if b else 0)
         if mask == 0xFFFF and not state.dither:  # one word everywhere (_clear_565 would write the same)
-            fill(target.color565, True, bounds, _solid565(color))
+            _fill(target.color565, True, bounds, _solid565(color))
         elif mask:
             _clear_565(target.color565, _clip_of(bounds), _const8_of(color), bool(state.dither), mask)
     elif color is not None and target.color8.size:
@@ -475,10 +472,10 @@ def clear(target: RenderTarget, state: RenderState, color: tuple | None, depth: 
     if depth is not None and state.depth_mask and target.depth.size:
         d = float(depth)
         d = 0.0 if not d > 0.0 else min(d, 1.0)
-        fill(target.depth, target.flip_y, bounds, math.floor(d * DEPTH_MAX + 0.5))  # every bit of the word
+        _fill(target.depth, target.flip_y, bounds, math.floor(d * DEPTH_MAX + 0.5))  # every bit of the word
     if stencil is not None and target.stencil.size:
         write_mask = int(state.stencil_front.write_mask) & STENCIL_MAX
         if write_mask == STENCIL_MAX:
-            fill(target.stencil, target.flip_y, bounds, int(stencil) & STENCIL_MAX)
+            _fill(target.stencil, target.flip_y, bounds, int(stencil) & STENCIL_MAX)
         else:
             _clear_plane(target.stencil, target.flip_y, _clip_of(bounds), int(stencil) & STENCIL_MAX, write_mask)
