@@ -26,7 +26,10 @@ import sys
 from typing import NamedTuple
 
 import numpy as np
+from llvmlite import ir
 from numba import njit
+from numba.core import types
+from numba.extending import intrinsic, overload
 
 # params layout
 P_KIND, P_LEVELS, P_MIN, P_MAG, P_WRAP_S, P_WRAP_T = 0, 1, 2, 3, 4, 5
@@ -139,22 +142,13 @@ def lod_2d(levels, dsdx: float, dtdx: float, dsdy: float, dtdy: float) -> float:
 @njit(cache=True, _nrt=False, inline="always")
 def _floor_int(u: float) -> int:
     """floor(u) as an int, for |u| < 2**62 (callers reduce larger values first)."""
-    i = int(u)
-    return i - 1 if i > u else i
-
-
-@njit(cache=True, _nrt=False, inline="always")
-def _floor(u: float) -> float:
-    """floor(u) as a float for |u| < 2**52 (coordinates are bounded first): the value of math.floor, without
-    its int result, which costs numba 60 ns a call."""
-    f = float(int(u))
-    return f - 1.0 if f > u else f
+    return int(np.floor(u))
 
 
 @njit(cache=True, _nrt=False, inline="always")
 def _mirror(s: float) -> float:
     """GL's mirror: frac(s) when floor(s) is even, 1 - frac(s) when odd."""
-    f = s - 2.0 * _floor(0.5 * s)  # in [0, 2)
+    f = s - 2.0 * np.floor(0.5 * s)  # in [0, 2)
     return 2.0 - f if f > 1.0 else f
 
 
@@ -172,7 +166,7 @@ def _reduce(s: float, mode: int) -> float:
     MIRRORED_REPEAT mirrored into [0, 1], CLAMP_TO_EDGE as it is (clamped per texel index later)."""
     s = _finite_coord(s)
     if mode == REPEAT:
-        return s - _floor(s)
+        return s - np.floor(s)
     if mode == MIRRORED_REPEAT:
         return _mirror(s)
     return s
@@ -192,8 +186,9 @@ def _wrap_linear(s: float, n: int, mode: int):
     """(i0, i1, alpha) of LINEAR filtering along one axis, s reduced by ``_reduce``: u = s n - 1/2, the texels
     floor(u) and floor(u) + 1."""
     u = s * n - 0.5
-    i0 = _floor_int(u)
-    a = u - i0
+    f = np.floor(u)
+    i0 = int(f)
+    a = u - f
     i1 = i0 + 1
     if mode == REPEAT:  # power-of-two n: & (n - 1) is the modulo, negative i0 included
         return i0 & (n - 1), i1 & (n - 1), a
@@ -209,21 +204,24 @@ def _channels(p):
     return float(p & 0xFF), float((p >> 8) & 0xFF), float((p >> 16) & 0xFF), float(p >> 24)
 
 
-@njit(cache=True, _nrt=False, inline="always")
-def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, wrap_s: int, wrap_t: int):
-    """NEAREST or LINEAR (bilinear) filtering of image ``levels[index]`` at (s, t), reduced by ``_reduce``."""
-    words = texels.view(np.uint32)   # every image starts at a whole texel: one 32-bit load per texel
-    off, w, h = levels[index, 0], levels[index, 1], levels[index, 2]
-    if not linear:
-        r, g, b, a = _channels(words[off + _wrap_nearest(t, h, wrap_t) * w + _wrap_nearest(s, w, wrap_s)])
-        return r / 255.0, g / 255.0, b / 255.0, a / 255.0
-    i0, i1, a = _wrap_linear(s, w, wrap_s)
-    j0, j1, b = _wrap_linear(t, h, wrap_t)
-    row0, row1 = off + j0 * w, off + j1 * w
-    r00, g00, b00, a00 = _channels(words[row0 + i0])
-    r10, g10, b10, a10 = _channels(words[row0 + i1])
-    r01, g01, b01, a01 = _channels(words[row1 + i0])
-    r11, g11, b11, a11 = _channels(words[row1 + i1])
+# -- the four channels as one 4-lane vector ------------------------------------------------------------------
+# Each function below is plain Python (it runs as is under NUMBA_DISABLE_JIT=1); compiled, it is one numba
+# intrinsic doing its RGBA arithmetic in <4 x double> lanes (numba runs LLVM without its SLP vectoriser, which would
+# otherwise be what packs four channels). Every lane does the scalar form's IEEE operations in the same order, so
+# both give the same bits.
+
+def _unorm4(p):
+    """The four channels of texel word p (R, G, B, A) as floats in [0, 1]: each byte / 255."""
+    r, g, b, a = _channels(p)
+    return r / 255.0, g / 255.0, b / 255.0, a / 255.0
+
+
+def _bilerp(p00, p10, p01, p11, a: float, b: float):
+    """GL's bilinear blend of four texel words (i0 j0, i1 j0, i0 j1, i1 j1) with fractions (a, b), in [0, 1]."""
+    r00, g00, b00, a00 = _channels(p00)
+    r10, g10, b10, a10 = _channels(p10)
+    r01, g01, b01, a01 = _channels(p01)
+    r11, g11, b11, a11 = _channels(p11)
     w00 = (1.0 - a) * (1.0 - b)
     w10 = a * (1.0 - b)
     w01 = (1.0 - a) * b
@@ -232,6 +230,124 @@ def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, w
             (((w00 * g00 + w10 * g10) + w01 * g01) + w11 * g11) / 255.0,
             (((w00 * b00 + w10 * b10) + w01 * b01) + w11 * b11) / 255.0,
             (((w00 * a00 + w10 * a10) + w01 * a01) + w11 * a11) / 255.0)
+
+
+def _lerp4(c0, c1, frac: float):
+    """(1 - frac) c0 + frac c1 per channel: the blend of two mip levels' colours."""
+    k = 1.0 - frac
+    return k * c0[0] + frac * c1[0], k * c0[1] + frac * c1[1], k * c0[2] + frac * c1[2], k * c0[3] + frac * c1[3]
+
+
+_F64X4 = ir.VectorType(ir.DoubleType(), 4)
+_RGBA = types.UniTuple(types.float64, 4)
+
+
+def _splat(builder, x):
+    """A <4 x double> with x in every lane."""
+    one = builder.insert_element(ir.Constant(_F64X4, ir.Undefined), x, ir.Constant(ir.IntType(32), 0))
+    return builder.shuffle_vector(one, one, ir.Constant(ir.VectorType(ir.IntType(32), 4), [0, 0, 0, 0]))
+
+
+def _texel_lanes(builder, word):
+    """A texel word's four bytes in memory order (R, G, B, A on either byte order: LLVM's bitcast is a memory
+    reinterpretation) as <4 x double>, 0..255."""
+    if word.type.width != 32:
+        word = builder.trunc(word, ir.IntType(32))
+    return builder.uitofp(builder.bitcast(word, ir.VectorType(ir.IntType(8), 4)), _F64X4)
+
+
+def _lanes(builder, rgba):
+    """A UniTuple(float64, 4) as <4 x double>."""
+    vec = ir.Constant(_F64X4, ir.Undefined)
+    for i in range(4):
+        vec = builder.insert_element(vec, builder.extract_value(rgba, i), ir.Constant(ir.IntType(32), i))
+    return vec
+
+
+def _tuple(context, builder, vec):
+    """A <4 x double> as UniTuple(float64, 4)."""
+    out = ir.Constant(context.get_value_type(_RGBA), ir.Undefined)
+    for i in range(4):
+        out = builder.insert_value(out, builder.extract_element(vec, ir.Constant(ir.IntType(32), i)), i)
+    return out
+
+
+def _unorm(builder, vec):
+    """vec / 255 per lane (an IEEE division, as the scalar form's)."""
+    return builder.fdiv(vec, _splat(builder, ir.Constant(ir.DoubleType(), 255.0)))
+
+
+@intrinsic
+def _unorm4_lanes(typingctx, p):
+    """_unorm4 in <4 x double> lanes."""
+    if not isinstance(p, types.Integer):
+        return None
+
+    def codegen(context, builder, sig, args):
+        return _tuple(context, builder, _unorm(builder, _texel_lanes(builder, args[0])))
+    return _RGBA(p), codegen
+
+
+@intrinsic
+def _bilerp_lanes(typingctx, p00, p10, p01, p11, a, b):
+    """_bilerp in <4 x double> lanes."""
+    if not all(isinstance(p, types.Integer) for p in (p00, p10, p01, p11)) or not a == b == types.float64:
+        return None
+
+    def codegen(context, builder, sig, args):
+        texels = [_texel_lanes(builder, p) for p in args[:4]]
+        a, b = args[4], args[5]
+        one = ir.Constant(ir.DoubleType(), 1.0)
+        na, nb = builder.fsub(one, a), builder.fsub(one, b)
+        weights = [builder.fmul(na, nb), builder.fmul(a, nb), builder.fmul(na, b), builder.fmul(a, b)]
+        acc = builder.fmul(_splat(builder, weights[0]), texels[0])
+        for w, texel in zip(weights[1:], texels[1:]):
+            acc = builder.fadd(acc, builder.fmul(_splat(builder, w), texel))
+        return _tuple(context, builder, _unorm(builder, acc))
+    return _RGBA(p00, p10, p01, p11, a, b), codegen
+
+
+@intrinsic
+def _lerp4_lanes(typingctx, c0, c1, frac):
+    """_lerp4 in <4 x double> lanes."""
+    if not (c0 == c1 == _RGBA and frac == types.float64):
+        return None
+
+    def codegen(context, builder, sig, args):
+        frac = args[2]
+        k = builder.fsub(ir.Constant(ir.DoubleType(), 1.0), frac)
+        mixed = builder.fadd(builder.fmul(_splat(builder, k), _lanes(builder, args[0])),
+                             builder.fmul(_splat(builder, frac), _lanes(builder, args[1])))
+        return _tuple(context, builder, mixed)
+    return _RGBA(c0, c1, frac), codegen
+
+
+@overload(_unorm4, inline="always", jit_options={"cache": True})
+def _unorm4_compiled(p):
+    return lambda p: _unorm4_lanes(p)
+
+
+@overload(_bilerp, inline="always", jit_options={"cache": True})
+def _bilerp_compiled(p00, p10, p01, p11, a, b):
+    return lambda p00, p10, p01, p11, a, b: _bilerp_lanes(p00, p10, p01, p11, a, b)
+
+
+@overload(_lerp4, inline="always", jit_options={"cache": True})
+def _lerp4_compiled(c0, c1, frac):
+    return lambda c0, c1, frac: _lerp4_lanes(c0, c1, frac)
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, wrap_s: int, wrap_t: int):
+    """NEAREST or LINEAR (bilinear) filtering of image ``levels[index]`` at (s, t), reduced by ``_reduce``."""
+    words = texels.view(np.uint32)   # every image starts at a whole texel: one 32-bit load per texel
+    off, w, h = levels[index, 0], levels[index, 1], levels[index, 2]
+    if not linear:
+        return _unorm4(words[off + _wrap_nearest(t, h, wrap_t) * w + _wrap_nearest(s, w, wrap_s)])
+    i0, i1, a = _wrap_linear(s, w, wrap_s)
+    j0, j1, b = _wrap_linear(t, h, wrap_t)
+    row0, row1 = off + j0 * w, off + j1 * w
+    return _bilerp(words[row0 + i0], words[row0 + i1], words[row1 + i0], words[row1 + i1], a, b)
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -263,12 +379,10 @@ def sample_face(texels, levels, params, face: int, s: float, t: float, lod: floa
     """Filter one face's mip chain at (s, t) with level of detail lod (min/mag and mipmap selection)."""
     first, second, frac, linear = _face_levels(params, face * params[P_LEVELS], lod)
     s, t = _reduce(s, wrap_s), _reduce(t, wrap_t)
-    r0, g0, b0, a0 = sample_image(texels, levels, first, s, t, linear, wrap_s, wrap_t)
+    c0 = sample_image(texels, levels, first, s, t, linear, wrap_s, wrap_t)
     if second < 0:
-        return r0, g0, b0, a0
-    r1, g1, b1, a1 = sample_image(texels, levels, second, s, t, linear, wrap_s, wrap_t)
-    k = 1.0 - frac
-    return k * r0 + frac * r1, k * g0 + frac * g1, k * b0 + frac * b1, k * a0 + frac * a1
+        return c0
+    return _lerp4(c0, sample_image(texels, levels, second, s, t, linear, wrap_s, wrap_t), frac)
 
 
 @njit(cache=True, _nrt=False, inline="always")
