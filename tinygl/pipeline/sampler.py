@@ -140,12 +140,6 @@ def lod_2d(levels, dsdx: float, dtdx: float, dsdy: float, dtdy: float) -> float:
 
 
 @njit(cache=True, _nrt=False, inline="always")
-def _floor_int(u: float) -> int:
-    """floor(u) as an int, for |u| < 2**62 (callers reduce larger values first)."""
-    return int(np.floor(u))
-
-
-@njit(cache=True, _nrt=False, inline="always")
 def _mirror(s: float) -> float:
     """GL's mirror: frac(s) when floor(s) is even, 1 - frac(s) when odd."""
     f = s - 2.0 * np.floor(0.5 * s)  # in [0, 2)
@@ -174,8 +168,9 @@ def _reduce(s: float, mode: int) -> float:
 
 @njit(cache=True, _nrt=False, inline="always")
 def _wrap_nearest(s: float, n: int, mode: int) -> int:
-    """Texel index of NEAREST filtering along one axis of n texels, s reduced by ``_reduce``."""
-    i = _floor_int(s * n)
+    """Texel index of NEAREST filtering along one axis of n texels, s reduced by ``_reduce``. int() truncates: the
+    floor for s >= 0 (REPEAT and MIRRORED_REPEAT reduce into [0, 1]); below, a CLAMP_TO_EDGE index <= 0 either way."""
+    i = int(s * n)
     if mode == REPEAT:  # only complete with power-of-two sizes (WebGL 1), so & (n - 1) is the modulo
         return i & (n - 1)
     return min(max(i, 0), n - 1)
@@ -184,11 +179,12 @@ def _wrap_nearest(s: float, n: int, mode: int) -> int:
 @njit(cache=True, _nrt=False, inline="always")
 def _wrap_linear(s: float, n: int, mode: int):
     """(i0, i1, alpha) of LINEAR filtering along one axis, s reduced by ``_reduce``: u = s n - 1/2, the texels
-    floor(u) and floor(u) + 1."""
+    floor(u) and floor(u) + 1. i0 is truncation less one below 0 (shorter than a float floor before the int):
+    floor(u) for u > -1, which REPEAT and MIRRORED_REPEAT guarantee; below -1 (CLAMP_TO_EDGE) it may be one less
+    than the floor, both indices clamping to 0 either way. alpha is exact: u - floor(u)."""
     u = s * n - 0.5
-    f = np.floor(u)
-    i0 = int(f)
-    a = u - f
+    i0 = int(u) - (u < 0.0)
+    a = u - np.floor(u)
     i1 = i0 + 1
     if mode == REPEAT:  # power-of-two n: & (n - 1) is the modulo, negative i0 included
         return i0 & (n - 1), i1 & (n - 1), a
@@ -341,13 +337,16 @@ def _lerp4_compiled(c0, c1, frac):
 def sample_image(texels, levels, index: int, s: float, t: float, linear: bool, wrap_s: int, wrap_t: int):
     """NEAREST or LINEAR (bilinear) filtering of image ``levels[index]`` at (s, t), reduced by ``_reduce``."""
     words = texels.view(np.uint32)   # every image starts at a whole texel: one 32-bit load per texel
-    off, w, h = levels[index, 0], levels[index, 1], levels[index, 2]
+    # The indices are never negative: as uint64 they index without numba's negative-index wraparound.
+    row = np.uint64(index)
+    off, w, h = levels[row, 0], levels[row, 1], levels[row, 2]
     if not linear:
-        return _unorm4(words[off + _wrap_nearest(t, h, wrap_t) * w + _wrap_nearest(s, w, wrap_s)])
+        return _unorm4(words[np.uint64(off + _wrap_nearest(t, h, wrap_t) * w + _wrap_nearest(s, w, wrap_s))])
     i0, i1, a = _wrap_linear(s, w, wrap_s)
     j0, j1, b = _wrap_linear(t, h, wrap_t)
     row0, row1 = off + j0 * w, off + j1 * w
-    return _bilerp(words[row0 + i0], words[row0 + i1], words[row1 + i0], words[row1 + i1], a, b)
+    return _bilerp(words[np.uint64(row0 + i0)], words[np.uint64(row0 + i1)], words[np.uint64(row1 + i0)],
+                   words[np.uint64(row1 + i1)], a, b)
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -362,13 +361,17 @@ def _face_levels(params, base: int, lod: float):
         return base, -1, 0.0, mode == LINEAR
     linear = mode == LINEAR_MIPMAP_NEAREST or mode == LINEAR_MIPMAP_LINEAR
     last = nlev - 1
+    # lod > 0 here, so int() (truncation) is the floor; the ends of the chain are compared first (no clamp of lod
+    # on the way to the level, whose sizes every later step waits for)
     if mode <= LINEAR_MIPMAP_NEAREST:
-        return base + min(_floor_int(min(lod, 1e6) + 0.5), last), -1, 0.0, linear
-    lod = min(lod, 1e6)
-    level = _floor_int(lod)
-    frac = lod - level
-    if level >= last:
+        nearest = lod + 0.5
+        if nearest >= last:
+            return base + last, -1, 0.0, linear
+        return base + int(nearest), -1, 0.0, linear
+    if lod >= last:
         return base + last, -1, 0.0, linear
+    level = int(lod)
+    frac = lod - np.floor(lod)
     if frac == 0.0:
         return base + level, -1, 0.0, linear
     return base + level, base + level + 1, frac, linear
