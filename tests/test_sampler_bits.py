@@ -234,13 +234,18 @@ def _cases_2d(seed: int, rows: int):
             yield texels, levels, params, _coords(rng, rows, (w, h)), _lods(rng, rows)
 
 
+def _outputs(rows_form, texels, levels, params, inputs, lods) -> np.ndarray:
+    """The (n, 4) colours an array form (sampler's or the reference's) gives for the rows of inputs."""
+    out = np.empty((len(lods), 4))
+    rows_form(texels, levels, params, inputs, lods, out)
+    return out
+
+
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_filter_2d_bits_match_the_scalar_form(seed):
     for texels, levels, params, coords, lods in _cases_2d(seed, 3000):
-        got = np.empty((len(lods), 4))
-        want = np.empty((len(lods), 4))
-        S.sample_2d_rows(texels, levels, params, coords, lods, got)
-        reference_2d_rows(texels, levels, params, coords, lods, want)
+        got = _outputs(S.sample_2d_rows, texels, levels, params, coords, lods)
+        want = _outputs(reference_2d_rows, texels, levels, params, coords, lods)
         bad = np.flatnonzero((_bits(got) != _bits(want)).any(axis=1))
         assert bad.size == 0, (params.tolist(), levels[0].tolist(), coords[bad[:3]].tolist(), lods[bad[:3]].tolist(),
                                got[bad[:3]].tolist(), want[bad[:3]].tolist())
@@ -269,10 +274,8 @@ def _cases_cube(seed: int, rows: int):
 @pytest.mark.parametrize("seed", [5, 6])
 def test_sample_cube_bits_match_the_scalar_form(seed):
     for texels, levels, params, dirs, lods in _cases_cube(seed, 3000):
-        got = np.empty((len(lods), 4))
-        want = np.empty((len(lods), 4))
-        S.sample_cube_rows(texels, levels, params, dirs, lods, got)
-        reference_cube_rows(texels, levels, params, dirs, lods, want)
+        got = _outputs(S.sample_cube_rows, texels, levels, params, dirs, lods)
+        want = _outputs(reference_cube_rows, texels, levels, params, dirs, lods)
         assert (_bits(got) == _bits(want)).all(), params.tolist()
 
 
@@ -285,23 +288,19 @@ def test_incomplete_and_mismatched_kinds_are_opaque_black():
     assert (got == (0.0, 0.0, 0.0, 1.0)).all()
 
 
+def lookup_bits(sample_2d_rows, sample_cube_rows) -> list:
+    """The output bits of the two array forms given over the JIT-less test's cases (seeds 8 and 9, 40 rows each)."""
+    return ([_bits(_outputs(sample_2d_rows, *case)).tolist() for case in _cases_2d(8, 40)] +
+            [_bits(_outputs(sample_cube_rows, *case)).tolist() for case in _cases_cube(9, 40)])
+
+
 # The same lookups with the JIT disabled (every sampler function runs as plain Python), in a child process.
 _PLAIN_PYTHON = """
 import json, sys
-import numpy as np
 sys.path.insert(0, {tests!r})
-from test_sampler_bits import _cases_2d, _cases_cube
+from test_sampler_bits import lookup_bits
 from tinygl.pipeline import sampler as S
-out = []
-for texels, levels, params, coords, lods in _cases_2d(8, 40):
-    got = np.empty((len(lods), 4))
-    S.sample_2d_rows(texels, levels, params, coords, lods, got)
-    out.append(got.view(np.uint64).tolist())
-for texels, levels, params, dirs, lods in _cases_cube(9, 40):
-    got = np.empty((len(lods), 4))
-    S.sample_cube_rows(texels, levels, params, dirs, lods, got)
-    out.append(got.view(np.uint64).tolist())
-print(json.dumps(out))
+print(json.dumps(lookup_bits(S.sample_2d_rows, S.sample_cube_rows)))
 """
 
 
@@ -309,14 +308,4 @@ def test_plain_python_gives_the_same_bits():
     tests = os.path.dirname(os.path.abspath(__file__))
     child = subprocess.run([sys.executable, "-c", _PLAIN_PYTHON.format(tests=tests)], capture_output=True, text=True,
                            env={**os.environ, "NUMBA_DISABLE_JIT": "1"}, timeout=600, check=True)
-    got = json.loads(child.stdout)
-    want = []
-    for texels, levels, params, coords, lods in _cases_2d(8, 40):
-        rows = np.empty((len(lods), 4))
-        reference_2d_rows(texels, levels, params, coords, lods, rows)
-        want.append(rows.view(np.uint64).tolist())
-    for texels, levels, params, dirs, lods in _cases_cube(9, 40):
-        rows = np.empty((len(lods), 4))
-        reference_cube_rows(texels, levels, params, dirs, lods, rows)
-        want.append(rows.view(np.uint64).tolist())
-    assert got == want
+    assert json.loads(child.stdout) == lookup_bits(reference_2d_rows, reference_cube_rows)

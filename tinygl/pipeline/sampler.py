@@ -5,7 +5,9 @@ flattened into one uint8 array; ``levels`` (faces * level count, 3) int64 rows (
 face-major (a 2D texture has one face; a cube map six, in TEXTURE_CUBE_MAP_POSITIVE_X.. order); and
 ``params`` int64 (kind, level count, min filter, mag filter, wrap s, wrap t) as the codes below. The
 batch form (``tinygl.shaders.glsl.texture2D``) and the compiled form call the same scalar functions,
-so both give the same bits. Arithmetic is float64 without fastmath.
+so both give the same bits. Arithmetic is float64 without fastmath; a texel's four
+channels are blended in one <4 x double> vector (numba intrinsics, each lane the scalar operations in their
+order: the same bits).
 
 Where GL leaves latitude, tinygl follows Mesa llvmpipe's defaults (gallivm, no GALLIVM_PERF flags):
 - the LOD is computed per 2x2 quad from the coarse derivatives (dFdx = right - left, dFdy = upper - lower
