@@ -149,3 +149,9 @@ def test_array_forms_match_scalar_calls():
         lod = S.lod_2d(levels, *(coords[q + 1] - coords[q]), *(coords[q + 2] - coords[q]))
         assert lods[m] == lod
         assert tuple(out[m]) == S.sample_2d(texels, levels, params, coords[m, 0], coords[m, 1], lod)
+
+
+def test_pack_refuses_an_empty_image():
+    """The sampler indexes without checks (its indices are in range for any image of at least one texel)."""
+    with pytest.raises(ValueError, match="empty 0x2 image"):
+        S.pack([[np.zeros((2, 0, 4), np.uint8)]], S.KIND_2D, S.NEAREST, S.NEAREST, S.CLAMP_TO_EDGE, S.CLAMP_TO_EDGE)

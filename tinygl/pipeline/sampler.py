@@ -77,8 +77,13 @@ def pack(images: list[list[np.ndarray]], kind: int, min_filter: int, mag_filter:
     """(texels, levels, params) of a complete texture: images[face][level] are (h, w, 4) uint8, row 0 = t = 0.
 
     Returns the packed texels; callers may replace their images by views of it (``level_views``). REPEAT needs
-    power-of-two sizes (WebGL 1 makes other sizes incomplete), which the sampler's wrap relies on.
+    power-of-two sizes (WebGL 1 makes other sizes incomplete), which the sampler's wrap relies on; every image needs
+    a texel (GL calls an empty one incomplete), which its unchecked indices rely on.
     """
+    for face in images:
+        for img in face:
+            if img.shape[0] < 1 or img.shape[1] < 1:
+                raise ValueError(f"an empty {img.shape[1]}x{img.shape[0]} image is incomplete")
     if REPEAT in (wrap_s, wrap_t) and kind == KIND_2D:
         for img in images[0]:
             if img.shape[0] & (img.shape[0] - 1) or img.shape[1] & (img.shape[1] - 1):
