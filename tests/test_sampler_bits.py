@@ -2,7 +2,7 @@
 vector lanes and float floors) for every filter, wrap, size and LOD, compiled and with NUMBA_DISABLE_JIT=1.
 
 The reference below is that scalar form, kept here as the independent check (the sampler's own docstring states the
-formulas: GL ES 2.0 3.7.7-3.7.9 with llvmpipe's choices); bench/texture_cases.py times it beside the sampler.
+formulas: GL ES 2.0 3.7.7-3.7.9 with llvmpipe's choices); bench/sampler_filter.py times it beside the sampler.
 """
 from __future__ import annotations
 
@@ -18,6 +18,8 @@ from numba import njit
 from tinygl.pipeline import sampler as S
 
 # -- the reference: the scalar filter as it was -----------------------------------------------------------------
+
+_BIG_ENDIAN = sys.byteorder == "big"   # a texel word's byte order
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -72,7 +74,7 @@ def _wrap_linear(s, n, mode):
 @njit(cache=True, _nrt=False, inline="always")
 def _channels(p):
     p = np.int64(p)
-    if S._BIG_ENDIAN:
+    if _BIG_ENDIAN:
         return float(p >> 24), float((p >> 16) & 0xFF), float((p >> 8) & 0xFF), float(p & 0xFF)
     return float(p & 0xFF), float((p >> 8) & 0xFF), float((p >> 16) & 0xFF), float(p >> 24)
 
