@@ -415,7 +415,8 @@ def kernel_module(vs: Any, fs: Any, varyings: list[tuple[str, int]], uniform_typ
         os.replace(tmp, path)
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
-    module.vertex_main = vs.kernel if vs is not None else None
+    # inlined into run_vertices' loop: called, the shader took its uniforms by value (a copy of each per vertex)
+    module.vertex_main = numba.njit(inline="always")(vs.kernel_py) if vs is not None else None
     textured = fs is not None and any(n in fs.uniforms for n in _samplers(layout))
     if textured:
         # the header's fragment_main wraps it (_quad_wrapper); both are inlined into the loop, so the sampler arrays
