@@ -50,7 +50,7 @@ class CompiledDraw:
     target_size: tuple       # (width, height, flip_y, bits)
     module: Any
     layout: dict
-    args: tuple              # fused.program_draw_args: the target's kernel_args last
+    args: fused.ProgramDraw  # fused.program_draw_args'
     bands: BandPool | None   # the context's band threads when args are fused_draw.draw_banded's
 
     def fits(self, program: Program, attributes: dict, mode: int, indices: np.ndarray, state: RenderState,
@@ -63,7 +63,7 @@ class CompiledDraw:
         for name, array in self.attributes:
             if attributes.get(name) is not array:
                 return False
-        return _same_target(target, self.target_size, self.args[-5:])
+        return _same_target(target, self.target_size, self.args.target)
 
 
 def _same_target(target: RenderTarget, size: tuple, kargs: tuple) -> bool:

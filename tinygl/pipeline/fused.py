@@ -25,7 +25,7 @@ import sys
 import tempfile
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numba
 import numpy as np
@@ -581,38 +581,51 @@ def _columns(target: tuple) -> int:
     return int(target[4][INFO_WIDTH]) // 2 + 1
 
 
+class ProgramDraw(NamedTuple):
+    """A draw of triangles by a program of compiled shaders, as program_draw_args derives it: ``call``, what the
+    module's draw_program (vertex_template.py) takes after the uniforms; ``plan``, the draw's (ops codes,
+    (triangle_params, offsets), core.targets.kernel_args of the target) as draw_triangles takes it."""
+
+    call: tuple
+    plan: tuple
+
+    @property
+    def target(self) -> tuple:
+        """The target's kernel_args (its planes and info)."""
+        return self.plan[2]
+
+
 def program_draw_args(module: Any, table: np.ndarray, prims: np.ndarray, width: int, plan: tuple, clip_inputs: tuple,
-                      max_coord: float, bands: BandPool | None = None) -> tuple:
-    """What the module's draw_program (vertex_template.py) takes after the uniforms, for a draw of triangles prims
-    (T, 3) (int64 C-contiguous and writable: numba compiles a kernel once per writability), rows of the attribute
-    table (N, A), ``width`` floats of varyings per vertex: plan as for draw_triangles, clip_inputs = (the viewport's
-    clip planes as float32, its kernel_params), max_coord = vertex.MAX_CLIP_COORD; with ``bands`` (a context's
-    band threads), fused_draw.draw_banded's, else fused_draw.draw_program's. The target's kernel_args come last."""
+                      max_coord: float, bands: BandPool | None = None) -> ProgramDraw:
+    """The ProgramDraw of a draw of triangles prims (T, 3) (int64 C-contiguous and writable: numba compiles a kernel
+    once per writability), rows of the attribute table (N, A), ``width`` floats of varyings per vertex: plan as for
+    draw_triangles, clip_inputs = (the viewport's clip planes as float32, its kernel_params), max_coord =
+    vertex.MAX_CLIP_COORD; with ``bands`` (a context's band threads) its call is fused_draw.draw_banded's, else
+    fused_draw.draw_program's."""
     codes, (params, offsets), target = plan
     planes, view = clip_inputs
     drawer = _shared_address(fused_draw.draw_program if bands is None else fused_draw.draw_banded,
                              fused_draw.DRAW_PROGRAM)
     if bands is not None:
         params = np.append(params, np.int64(bands.threads))   # at band_threads.P_BANDS
-    return (drawer, _vertices_address(module), _rows_address(), _shader_address(module), width, table,
-            prims, view, max_coord, planes, params, offsets, codes, *target)
+    return ProgramDraw((drawer, _vertices_address(module), _rows_address(), _shader_address(module), width, table,
+                        prims, view, max_coord, planes, params, offsets, codes, *target), plan)
 
 
-def draw_program(module: Any, uarr: np.ndarray | tuple, args: tuple, bands: BandPool | None = None) -> int:
+def draw_program(module: Any, uarr: np.ndarray | tuple, draw: ProgramDraw, bands: BandPool | None = None) -> int:
     """A whole draw of triangles by a program whose shaders are both compiled, in one call of the module's
-    draw_program: vertices, clipping, rasterizing, shading and stores. ``args``: program_draw_args (with ``bands``
+    draw_program: vertices, clipping, rasterizing, shading and stores. ``draw``: program_draw_args' (with ``bands``
     when it got them: the bands are drawn on that pool, from inside the call). Returns how many kept fragments had
     a NaN colour."""
     kernel_uarr = uarr
     if type(uarr) is tuple:   # samplers: a fresh quad_lod context as wide as the target
-        kernel_uarr = kernel_uniforms(uarr, _columns(args[-5:]))
+        kernel_uarr = kernel_uniforms(uarr, _columns(draw.target))
     with quiet_under_python():   # invalid vertices overflow float32 (they are unused); so can clipping (as in Mesa)
         if bands is None:
-            nan_colors = module.draw_program(kernel_uarr, *args)
+            nan_colors = module.draw_program(kernel_uarr, *draw.call)
         else:
-            plan = (args[12], (args[10], args[11]), args[13:])
-            with band_threads.bands_job(partial(_draw_bands, module, uarr, plan, bands)) as raised:
-                nan_colors = module.draw_program(kernel_uarr, *args)
+            with band_threads.bands_job(partial(_draw_bands, module, uarr, draw.plan, bands)) as raised:
+                nan_colors = module.draw_program(kernel_uarr, *draw.call)
             if raised:
                 raise raised[0]
     if module.textured_fragment:
