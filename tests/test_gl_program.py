@@ -387,6 +387,27 @@ def test_shader_and_program_object_lifecycle():
     assert gl.getError() == gl.NO_ERROR
 
 
+def test_float32_vector_uniforms_store_what_a_list_of_the_same_numbers_stores():
+    gl = tinygl.create_context(4, 4)
+    program = tinygl.create_program(gl, uniform_vshader, uniform_fshader)
+    gl.useProgram(program)
+    loc = lambda name: gl.getUniformLocation(program, name)  # noqa: E731
+    values = [0.1, -2.5e38, float("nan")]   # rounded to float32 from a list; a float32 array already is
+    gl.uniform3fv(loc("tint"), values)
+    from_list = program.uniform_values["tint"]
+    gl.uniform3fv(loc("tint"), np.array(values, np.float32))
+    from_f32 = program.uniform_values["tint"]
+    assert from_f32.dtype == np.float64 and from_f32.shape == (3,) and not from_f32.flags.writeable
+    assert from_f32.view(np.int64).tolist() == from_list.view(np.int64).tolist()
+    gl.uniform1fv(loc("s"), np.array([0.1], np.float32))
+    assert program.uniform_values["s"] == float(np.float32(0.1)) and type(program.uniform_values["s"]) is float
+    assert gl.getError() == gl.NO_ERROR
+    gl.uniform2fv(loc("ib"), np.array([1, 2], np.float32))   # a float setter on an ivec2: as WebGL
+    assert gl.getError() == gl.INVALID_OPERATION
+    gl.uniform2fv(loc("bv"), np.array([0, 3], np.float32))   # bools take either setter
+    assert gl.getError() == gl.NO_ERROR and gl.getUniform(program, loc("bv")) == [False, True]
+
+
 def test_get_uniform_return_types():
     gl = tinygl.create_context(4, 4)
     program = tinygl.create_program(gl, uniform_vshader, uniform_fshader)

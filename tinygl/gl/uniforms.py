@@ -58,6 +58,13 @@ class UniformCalls(ErrorState):
 
     def _set_values(self, location: UniformLocation | None, kind: str, n: int, values: Any) -> None:
         """_set_uniform through numpy: any array-like of values (also several elements of an array uniform)."""
+        if type(values) is np.ndarray and values.dtype == np.float32 and values.shape == (n,) and kind == "f":
+            target = self._uniform_target(location)   # one Float32Array vector (what a program sets): nothing to round
+            if target is None:
+                return None
+            gtype = target.type
+            if gtype.kind == "float" and gtype.setter_size == n and not gtype.length:
+                return self._store(target, values.astype(np.float64) if n > 1 else float(values[0]))
         flat = as_float_array(values)
         location = self._uniform_target(location)
         if location is None:
