@@ -34,24 +34,6 @@ def test_normalize_is_glsl_normalize_bit_for_bit(v):
     assert bits(got) == bits(want)
 
 
-vec3 = st.lists(anything, min_size=3, max_size=3).map(tuple)
-
-
-@given(vec3, vec3, vec3)
-def test_normalize_each_is_three_glsl_normalizes_bit_for_bit(a, b, c):
-    got = scalar.normalize_each(a, b, c)
-    with np.errstate(over="ignore", invalid="ignore"):     # huge components overflow the batch form's sum, as meant
-        want = glsl.normalize(np.array([a, b, c]))
-    assert [bits(v) for v in got] == [bits(v) for v in want]
-
-
-def test_normalize_each_of_other_lengths_normalizes_each():
-    assert scalar.normalize_each((3.0, 4.0), (0.0, 0.0, 0.0, 2.0), (0.0, 0.0, 5.0)) == (
-        (0.6, 0.8), (0.0, 0.0, 0.0, 1.0), (0.0, 0.0, 1.0))
-    assert scalar.normalize_each((0.0, 0.0, 0.0), (math.nan, 1.0, 1.0), (0.0, 3.0, 4.0)) == (
-        (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.6, 0.8))
-
-
 def test_normalize_of_integer_tuples():
     assert scalar.normalize((3, 0, 4)) == (0.6, 0.0, 0.8)
     assert scalar.normalize((0, 0)) == (0.0, 0.0)

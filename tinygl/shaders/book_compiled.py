@@ -11,8 +11,7 @@ from numba import njit
 from tinygl.shaders.book import (_LIGHT_UNIFORMS, _MATRIX_UNIFORMS, TOON_DARK, TOON_EDGE, TOON_LIGHT, TOON_SILHOUETTE,
                                  TOON_THRESHOLD, ShaderPair)
 from tinygl.shaders.compiled import compiled_fragment_shader, compiled_vertex_shader
-from tinygl.shaders.scalar import (add, dot, max, mul, neg, normalize, normalize_each, pow, reflect, sub, texture2D,
-                                   textureCube, vmul)
+from tinygl.shaders.scalar import add, dot, max, mul, neg, normalize, pow, reflect, sub, texture2D, textureCube, vmul
 
 __all__ = ["color_passthrough", "uniform_color", "gasket3_position_colour", "transform_color",
            "gouraud_blinn_phong", "phong_per_fragment", "toon", "shadow", "texture_color", "texture_replace",
@@ -77,7 +76,7 @@ def _eye_vectors(eye, normal, u):
 @njit(cache=True, inline="always")   # in the fragment loop: an opaque call per fragment kept that loop's reference counts
 def _blinn_phong(n, l, e, u):
     """ambient + max(L.N, 0) diffuse + (L.N < 0 ? 0 : max(N.H, 0)^shininess specular), alpha 1 (book._blinn_phong)."""
-    nn, ll, ee = normalize_each(n, l, e)
+    nn, ll, ee = normalize(n), normalize(l), normalize(e)
     h = normalize(add(ll, ee))
     ln = dot(ll, nn)
     d = max(ln, 0.0)
@@ -118,7 +117,7 @@ def _phong_fs(v, u, b):
 @compiled_fragment_shader(varyings={"N": "vec3", "L": "vec3", "E": "vec3"})
 def _toon_fs(v, u, b):
     """Two-tone shading with black silhouettes (6.11): yellow where L.N > 0.5, else red; black where |E.N| < 0.01."""
-    n, l, e = normalize_each(v.N, v.L, v.E)
+    n, l, e = normalize(v.N), normalize(v.L), normalize(v.E)
     if abs(dot(e, n)) < TOON_SILHOUETTE:
         return _TOON_EDGE
     return _TOON_LIGHT if dot(l, n) > TOON_THRESHOLD else _TOON_DARK

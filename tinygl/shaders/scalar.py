@@ -14,15 +14,15 @@ import math
 
 from llvmlite import ir
 from numba import njit
-from numba.core import cgutils, types
+from numba.core import types
 from numba.extending import intrinsic, overload
 
 from tinygl.shaders import libm
 from tinygl.shaders.scalar_texture import (texture2D, texture2DLod, texture2DProj, texture2DProjLod, textureCube,
                                            textureCubeLod)
 
-__all__ = ["add", "sub", "neg", "scale", "vmul", "dot", "length", "normalize", "normalize_each", "mul", "max", "min",
-           "clamp", "mix", "pow", "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "exp2",
+__all__ = ["add", "sub", "neg", "scale", "vmul", "dot", "length", "normalize", "mul", "max", "min", "clamp",
+           "mix", "pow", "sqrt", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log", "exp2",
            "log2", "floor", "fract", "mod", "step", "reflect", "abs", "texture2D", "texture2DProj", "texture2DLod",
            "texture2DProjLod", "textureCube", "textureCubeLod"]
 
@@ -100,70 +100,37 @@ def length(a):
     return math.sqrt(dot(a, a))
 
 
-def _div2(x, y, dx, dy):
-    """(x / dx, y / dy); compiled, for float64s, one packed SIMD division (IEEE per lane: the bits of two divisions,
+def _div2(x, y, d):
+    """(x / d, y / d); compiled, for float64s, one packed SIMD division (IEEE per lane: the bits of two divisions,
     in half the divider's time: what normalize spends most of its time on)."""
-    return (x / dx, y / dy)
-
-
-def _sqrt2(x, y):
-    """(sqrt(x), sqrt(y)) of two sums of squares (never below 0); compiled, for float64s, one packed SIMD square
-    root (IEEE per lane, as the scalar one: the same bits in half the time)."""
-    return (math.sqrt(x), math.sqrt(y))
-
-
-def _two_lanes(builder, x, y):
-    """The <2 x double> vector (x, y)."""
-    lanes = ir.VectorType(ir.DoubleType(), 2)
-    vector = builder.insert_element(ir.Constant(lanes, ir.Undefined), x, ir.Constant(ir.IntType(32), 0))
-    return builder.insert_element(vector, y, ir.Constant(ir.IntType(32), 1))
-
-
-def _lanes_tuple(context, builder, sig, vector):
-    """A <2 x double> vector as the UniTuple(float64, 2) numba returns."""
-    out = ir.Constant(context.get_value_type(sig.return_type), ir.Undefined)
-    for i in range(2):
-        out = builder.insert_value(out, builder.extract_element(vector, ir.Constant(ir.IntType(32), i)), i)
-    return out
+    return (x / d, y / d)
 
 
 @intrinsic
-def _packed_div2(typingctx, x, y, dx, dy):
-    """fdiv <2 x double> (x, y) / (dx, dy), no zero check (the callers have one)."""
-    if not (x == y == dx == dy == types.float64):
-        return None
-
-    def codegen(context, builder, sig, args):
-        q = builder.fdiv(_two_lanes(builder, args[0], args[1]), _two_lanes(builder, args[2], args[3]))
-        return _lanes_tuple(context, builder, sig, q)
-    return types.UniTuple(types.float64, 2)(x, y, dx, dy), codegen
-
-
-@intrinsic
-def _packed_sqrt2(typingctx, x, y):
-    """llvm.sqrt.v2f64 of (x, y): one sqrtpd."""
-    if not (x == y == types.float64):
+def _packed_div2(typingctx, x, y, d):
+    """fdiv <2 x double> (x, y) / (d, d), no zero check (the caller has one)."""
+    if not (x == y == d == types.float64):
         return None
 
     def codegen(context, builder, sig, args):
         lanes = ir.VectorType(ir.DoubleType(), 2)
-        sqrt = cgutils.get_or_insert_function(builder.module, ir.FunctionType(lanes, [lanes]), "llvm.sqrt.v2f64")
-        return _lanes_tuple(context, builder, sig, builder.call(sqrt, [_two_lanes(builder, args[0], args[1])]))
-    return types.UniTuple(types.float64, 2)(x, y), codegen
+        lane = [ir.Constant(ir.IntType(32), i) for i in range(2)]
+        num = builder.insert_element(builder.insert_element(ir.Constant(lanes, ir.Undefined), args[0], lane[0]),
+                                     args[1], lane[1])
+        den = builder.insert_element(builder.insert_element(ir.Constant(lanes, ir.Undefined), args[2], lane[0]),
+                                     args[2], lane[1])
+        q = builder.fdiv(num, den)
+        out = ir.Constant(context.get_value_type(sig.return_type), ir.Undefined)
+        return builder.insert_value(builder.insert_value(out, builder.extract_element(q, lane[0]), 0),
+                                    builder.extract_element(q, lane[1]), 1)
+    return types.UniTuple(types.float64, 2)(x, y, d), codegen
 
 
 @overload(_div2, inline="always", jit_options={"cache": True})
-def _div2_compiled(x, y, dx, dy):
-    if x == y == dx == dy == types.float64:
-        return lambda x, y, dx, dy: _packed_div2(x, y, dx, dy)
-    return lambda x, y, dx, dy: (x / dx, y / dy)
-
-
-@overload(_sqrt2, inline="always", jit_options={"cache": True})
-def _sqrt2_compiled(x, y):
-    if x == y == types.float64:
-        return lambda x, y: _packed_sqrt2(x, y)
-    return lambda x, y: (math.sqrt(x), math.sqrt(y))
+def _div2_compiled(x, y, d):
+    if x == y == d == types.float64:
+        return lambda x, y, d: _packed_div2(x, y, d)
+    return lambda x, y, d: (x / d, y / d)
 
 
 @_njit
@@ -172,35 +139,13 @@ def normalize(a):
     n = math.sqrt(dot(a, a))
     if not n > 0.0:
         return _zeros_like(a)
-    x, y = _div2(a[0], a[1], n, n)
+    x, y = _div2(a[0], a[1], n)
     if len(a) == 2:
         return (x, y)
     if len(a) == 3:
         return (x, y, a[2] / n)
-    z, w = _div2(a[2], a[3], n, n)
+    z, w = _div2(a[2], a[3], n)
     return (x, y, z, w)
-
-
-@_njit
-def normalize_each(a, b, c):
-    """(normalize(a), normalize(b), normalize(c)), the same bits; for three vec3s (a lighting shader's N, L, E) their
-    square roots and divisions go two at a time in packed SIMD lanes: 2 square roots and 5 divisions where three
-    normalizes issue 3 and 6 (the divider's time is most of such a shader's)."""
-    if len(a) != 3:
-        return normalize(a), normalize(b), normalize(c)
-    if len(b) != 3:
-        return normalize(a), normalize(b), normalize(c)
-    if len(c) != 3:
-        return normalize(a), normalize(b), normalize(c)
-    na, nb = _sqrt2(dot(a, a), dot(b, b))
-    nc = math.sqrt(dot(c, c))
-    if not (na > 0.0 and nb > 0.0 and nc > 0.0):   # some zero (or NaN) length: those give zeros, as normalize
-        return normalize(a), normalize(b), normalize(c)
-    a0, a1 = _div2(a[0], a[1], na, na)
-    a2, b0 = _div2(a[2], b[0], na, nb)
-    b1, b2 = _div2(b[1], b[2], nb, nb)
-    c0, c1 = _div2(c[0], c[1], nc, nc)
-    return (a0, a1, a2), (b0, b1, b2), (c0, c1, c[2] / nc)
 
 
 @_njit
