@@ -1,8 +1,8 @@
 """Source text of one program's compiled vertex stage; tinygl.pipeline.fused copies it below fused_template.py.
 
 Never imported as it is: fused_template.py's ``run_vertices`` (the program's vertex shader, inlined, over the
-distinct vertices) is the program's own compiled code; the rest of what the batch path does in numpy passes with the same
-arithmetic (the validity test, gl_Position rounded to float32, clip.project_vertex) is
+distinct vertices) is the program's own compiled code; the rest of what the batch path does in numpy passes with the
+same arithmetic (the validity test, gl_Position rounded to float32, clip.project_vertex) is
 fused_raster.project_vertices, compiled once for every program. A whole draw of triangles is one call of
 ``draw_program``, which hands the uniforms to fused_draw.draw_program (compiled once for every program).
 """
