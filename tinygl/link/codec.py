@@ -182,82 +182,70 @@ MAX_TABLE = tglwire.TDELTA_MAX_TABLE
 
 
 @njit(cache=True)
-def step_histogram(px, sp, hist):
-    """Adds to ``hist`` (128 int64) the 0rrgggbb code of each step from ``sp`` to ``px`` (none for
-    a pixel equal to its ``sp``: no table holds the no-change step)."""
-    for i in range(px.shape[0]):
-        if px[i] != sp[i]:
-            c = delta_code(sp[i], px[i])
-            if c >= 0:
-                hist[c] += 1
-
-
-@njit(cache=True)
 def table_of(hist, nib_of):
     """TDELTA's table from a step histogram (tglwire.tdelta_table's choice: the up to 15 most
     frequent steps but none, by count, then by code): fills ``nib_of`` (128 int64: code ->
-    nibble, -1 if none; no change -> 0) and returns the table size. Consumes ``hist``."""
+    nibble, -1 if none; no change -> 0) and returns the table size. Clears hist[ZERO_CODE]."""
     hist[ZERO_CODE] = 0
     nib_of[:] = -1
     nib_of[ZERO_CODE] = 0
-    steps = np.empty(128, np.int64)   # the steps present, ascending: the choice scans only them
-    u = 0
-    for c in range(128):
-        if hist[c] > 0:
-            steps[u] = c
-            u += 1
+    top = np.empty(MAX_TABLE, np.int64)   # the steps chosen so far, best first (an insertion sort)
     t = 0
-    while t < MAX_TABLE:
-        best = -1
-        for j in range(u):
-            c = steps[j]
-            if hist[c] > 0 and (best < 0 or hist[c] > hist[best]):
-                best = c
-        if best < 0:
-            break
-        t += 1
-        nib_of[best] = t
-        hist[best] = 0
+    for c in range(128):
+        h = hist[c]
+        if h == 0 or (t == MAX_TABLE and h <= hist[top[t - 1]]):
+            continue
+        j = min(t, MAX_TABLE - 1)
+        while j > 0 and hist[top[j - 1]] < h:   # after the equals: they have smaller codes
+            top[j] = top[j - 1]
+            j -= 1
+        top[j] = c
+        t = min(t + 1, MAX_TABLE)
+    for k in range(t):
+        nib_of[top[k]] = k + 1
     return t
-
-
-@njit(cache=True)
-def tdelta_table(px, sp, nib_of):
-    """numba twin of tglwire.tdelta_table: fills ``nib_of`` and returns the table size."""
-    hist = np.zeros(128, np.int64)
-    step_histogram(px, sp, hist)
-    return table_of(hist, nib_of)
-
-
-@njit(cache=True)
-def _tnib(nib_of, a, b):
-    c = delta_code(a, b)
-    return nib_of[c] if c >= 0 else -1
 
 
 @njit(cache=True)
 def _tdelta(px, sp, out, write):
     """TDELTA of the 1-D uint16 pixels ``px`` over the shadow pixels ``sp`` (tglwire.tdelta_encode's
-    rules); writes ``out`` if ``write``; returns the length."""
-    nib_of = np.empty(128, np.int64)
-    t = tdelta_table(px, sp, nib_of)
+    rules); writes ``out`` if ``write``; returns the length. Each pixel's step code is found
+    first (step_code, no branch: the pass vectorises), then the table from their histogram (four
+    interleaved counts, so consecutive equal codes do not wait on each other), then the operations."""
+    n = px.shape[0]
+    codes = np.empty(n + REPEAT_BREAK, np.uint8)
+    for i in range(n):
+        codes[i] = step_code(sp[i], px[i])
+    codes[n:] = ESCAPE   # past the end: no stretch of unchanged pixels runs on
+    counts = np.zeros((4, ESCAPE + 1), np.int64)
+    for i in range(0, n - 3, 4):
+        counts[0, codes[i]] += 1
+        counts[1, codes[i + 1]] += 1
+        counts[2, codes[i + 2]] += 1
+        counts[3, codes[i + 3]] += 1
+    for i in range(n - n % 4, n):
+        counts[0, codes[i]] += 1
+    hist = counts[0] + counts[1] + counts[2] + counts[3]
+    nib_of = np.full(ESCAPE + 1, -1, np.int64)   # code -> nibble (-1: none; ESCAPE: none)
+    t = table_of(hist[:128], nib_of[:128])
     if write:
         out[0] = t
         for c in range(128):
             if nib_of[c] > 0:
                 out[nib_of[c]] = c
-    return tdelta_ops(px, sp, nib_of, out, 1 + t, write)
+    return tdelta_ops(px, codes, nib_of, out, 1 + t, write)
 
 
 @njit(cache=True)
-def tdelta_ops(px, sp, nib_of, out, o, write):
-    """TDELTA's operations for ``px`` over ``sp`` with the table ``nib_of``, from out[o] (written
-    if ``write``); returns the end offset. With o = 0 and write False: the size without the table."""
+def tdelta_ops(px, codes, nib_of, out, o, write):
+    """TDELTA's operations for ``px`` from out[o] (written if ``write``), given each pixel's step
+    code from its shadow pixel (``codes``, ESCAPE where none, REPEAT_BREAK ESCAPEs past the end)
+    and the table (``nib_of``: code -> nibble, -1 if none); returns the end offset."""
     n = px.shape[0]
     i = 0
     while i < n:
         r = 0
-        while i + r < n and r < MAX_REPEAT and px[i + r] == sp[i + r]:
+        while r < MAX_REPEAT and codes[i + r] == ZERO_CODE:
             r += 1
         if r >= 2:
             if write:
@@ -266,33 +254,28 @@ def tdelta_ops(px, sp, nib_of, out, o, write):
             i += r
             continue
         run = 0
-        while i + run < n and run < 2 * MAX_PAIRS and _tnib(nib_of, sp[i + run], px[i + run]) >= 0:
-            if run and px[i + run] == sp[i + run]:
-                k = 1
-                while k < REPEAT_BREAK and i + run + k < n and px[i + run + k] == sp[i + run + k]:
-                    k += 1
-                if k >= REPEAT_BREAK:
-                    break
+        while i + run < n and run < 2 * MAX_PAIRS and nib_of[codes[i + run]] >= 0:
+            if run and _unchanged_stretch(codes, i + run):
+                break
             run += 1
         if run >= NIBBLE_MIN:
             pairs = run // 2
             if write:
                 out[o] = 0xE0 | (pairs - 1)
                 for k in range(pairs):
-                    j = i + 2 * k
-                    out[o + 1 + k] = (_tnib(nib_of, sp[j], px[j]) << 4) | _tnib(nib_of, sp[j + 1], px[j + 1])
+                    out[o + 1 + k] = (nib_of[codes[i + 2 * k]] << 4) | nib_of[codes[i + 2 * k + 1]]
             o += 1 + pairs
             i += 2 * pairs
             continue
-        c = delta_code(sp[i], px[i])
-        if c >= 0:
+        c = codes[i]
+        if c != ESCAPE:
             if write:
                 out[o] = c
             o += 1
             i += 1
             continue
         k = i + 1
-        while k < n and k - i < MAX_LITERAL and delta_code(sp[k], px[k]) < 0:
+        while k < n and k - i < MAX_LITERAL and codes[k] == ESCAPE:
             k += 1
         if write:
             out[o] = 0xC0 | (k - i - 1)
@@ -302,6 +285,15 @@ def tdelta_ops(px, sp, nib_of, out, o, write):
         o += 1 + 2 * (k - i)
         i = k
     return o
+
+
+@njit(cache=True, inline='always')
+def _unchanged_stretch(codes, i):
+    """Whether REPEAT_BREAK pixels from i on are unchanged (where a nibble run stops)."""
+    for k in range(REPEAT_BREAK):
+        if codes[i + k] != ZERO_CODE:
+            return False
+    return True
 
 
 @njit(cache=True)
