@@ -63,6 +63,7 @@ def _encode(enc, lag, px, sp, out):
 
 
 ENC_OF_PLANE = (ENC_RLE, ENC_DELTA, ENC_TDELTA, ENC_HDELTA, ENC_HDELTA)   # price plane -> encoding
+ENC_OF_USE = (ENC_RLE, ENC_DELTA, ENC_TDELTA, ENC_HDELTA)   # a ``use`` flag's index (block_use's order) -> encoding
 
 
 @njit(cache=True, inline='always')
@@ -191,7 +192,7 @@ def _tried(frame, prev, x, y, w, r0, r1, use, lag, out, o, spare, scratch):
     best, size = ENC_RAW, 2 * n
     for e in range(3, 0, -1):
         if use[e]:
-            enc = ENC_OF_PLANE[e]
+            enc = ENC_OF_USE[e]
             dst = out[o:] if best == ENC_RAW else spare
             length = _encode(enc, lag, px, sp, dst)
             if length < size:
@@ -228,12 +229,19 @@ def _tried_bands(frame, prev, x, y, w, h, room, use, lag, out, o, tab, nb, spare
     return nb, o
 
 
+def band_work(height: int, width: int, out_size: int) -> tuple:
+    """encode_priced's buffers, kept from frame to frame (allocating them each frame cost page
+    faults): each row's priced bits, a band's pixels and previous pixels, a spare output of
+    ``out_size`` bytes (the output's)."""
+    return np.empty((height, 5), np.int64), np.empty((2, height * width), np.uint16), np.empty(out_size, np.uint8)
+
+
 PLANE_OF = np.array([-1, P_RLE, -1, P_DELTA, P_TDELTA, P_HD1])   # encoding -> its price plane (HDELTA's lag 1)
 
 
 @njit(cache=True)
 def encode_priced(frame, rects, room, use_solid, out, tab, prev, block_use, block, planes, lengths, meta, scale,
-                  calib, won, weighed):
+                  calib, won, weighed, work):
     """encode_rects with the frame's prices already made (prices.Prices: planes over the
     rectangles, lengths, meta, scale; ``calib`` gathers the bands' priced and real bits). A
     rectangle in rows y // ``block`` == k (each lies in one) uses the encodings ``block_use[k]``
@@ -241,11 +249,8 @@ def encode_priced(frame, rects, room, use_solid, out, tab, prev, block_use, bloc
     ``weighed[k]``, else each band tried for real (_tried_bands) with the encodings the block's
     bands had last frame and RLE (``block_use``; HDELTA with the predictors they had: ``won[k]``
     on entry); ``won[k]`` then gets the bit 1 << PLANE_OF[encoding] of each band
-    encoded there (HDELTA: P_HD1 + its predictor - 1)."""
-    h_all, w_all = frame.shape
-    rows = np.empty((h_all, 5), np.int64)
-    scratch = np.empty((2, h_all * w_all), np.uint16)
-    spare = np.empty(out.shape[0], np.uint8)
+    encoded there (HDELTA: P_HD1 + its predictor - 1). ``work``: band_work's buffers."""
+    rows, scratch, spare = work
     last = won.copy()
     won[:] = 0
     base = prev if prev.shape[0] != 0 else frame
@@ -313,7 +318,7 @@ def encode_rects(frame: np.ndarray, rects: np.ndarray, room: int, use_rle: bool,
     price_planes(frame, prev, d, lo, hi, use, planes, lengths, meta)
     return encode_priced(frame, rects, room, use_solid, out, tab, prev, use.reshape(1, 4), h_all, planes, lengths,
                          meta, np.full(5, SCALE_ONE, np.int64), np.zeros((5, 2), np.int64), np.zeros(1, np.int64),
-                         np.ones(1, np.bool_))
+                         np.ones(1, np.bool_), band_work(h_all, w_all, out.shape[0]))
 
 
 @njit(cache=True)

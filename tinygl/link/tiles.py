@@ -21,7 +21,6 @@ from tinygl.link.prices import is_solid, price_marked, rect_bits, row_extent
 
 BLOCK = 16
 SPLITS = (1, 2, 4)             # bands per block tried (8 as well: bytes -0.5 % at most, the search 10-25 % slower)
-SETTLED = 2                    # a block is weighed every frame until this many weighs in a row kept its split
 GAP = 4                        # unchanged columns bridged inside a band
 PACKET_COST = tglwire.OVERHEAD + tglwire.RECT_HEADER_SIZE   # bytes a rectangle costs besides its pixels
 
@@ -131,9 +130,18 @@ def _split_cost(planes, lengths, meta, use, frame, cand, n, room, packet_cost, b
     return cost
 
 
+def rect_work(height: int, width: int) -> tuple:
+    """find_rects' buffers, kept from frame to frame (allocating them each frame cost page
+    faults): rectangles out, each split's proposals, the pixels to price (all False between
+    calls), a band's changed columns."""
+    return (np.empty((height * width // 2 + height, 4), np.int32),
+            np.empty((len(SPLITS), BLOCK * (width // 2 + 1), 4), np.int32),
+            np.zeros((height, width), np.bool_), np.empty(width, np.bool_))
+
+
 @njit(cache=True)
 def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, last, hint, won, frame_no, every,
-               weighed, settled):
+               weighed, work):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
     ``first`` and ``last`` are each row's first and last changed column (w, -1 where none:
     prices.row_extents). Per block, the rectangles every split proposes are priced (their pixels
@@ -143,19 +151,16 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
     rectangles returned. A block keeps the split that won it last frame (``hint``, one per
     block, updated; -1: none, as after a frame without changes there) and weighs every split,
     pricing them, only then, when its bands had no encoding but RAW and SOLID (``won[k]`` == 0,
-    as prices.block_encodings), until SETTLED weighs in a row kept its split (``settled[k]``,
-    updated), or on its turn (block k in frame ``frame_no`` when (frame_no + k) % ``every`` ==
-    0); ``weighed[k]`` says which blocks it priced (the others' rectangles are
+    as prices.block_encodings), or on its turn (block k in frame ``frame_no`` when (frame_no +
+    k) % ``every`` == 0); ``weighed[k]`` says which blocks it priced (the others' rectangles are
     not priced: the band encoder tries their encodings for real). Weighing, the last winner is
     costed first, so the others' sums stop as soon as they lose (the choice is the same as
-    costing every split whole: the cheapest, the first of equals)."""
+    costing every split whole: the cheapest, the first of equals). ``work``: rect_work's buffers
+    (the rectangles returned are a view of its first)."""
     planes, lengths, meta, tables, hist, thist = pr
-    h, w = d.shape
-    out = np.empty((h * w // 2 + h, 4), np.int32)
-    cand = np.empty((len(SPLITS), BLOCK * (w // 2 + 1), 4), np.int32)
+    out, cand, need, cols = work
+    h = d.shape[0]
     counts = np.zeros(len(SPLITS), np.int64)
-    need = np.zeros((h, w), np.bool_)
-    cols = np.empty(w, np.bool_)
     rows = last >= 0
     k = 0
     for b0 in range(0, h, BLOCK):
@@ -164,10 +169,9 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
         weighed[kb] = False
         if not rows[b0:b1].any():
             hint[kb] = -1
-            settled[kb] = 0
             continue
         use = block_use[kb]
-        weigh = hint[kb] < 0 or won[kb] == 0 or settled[kb] < SETTLED or (frame_no + kb) % every == 0
+        weigh = hint[kb] < 0 or won[kb] == 0 or (frame_no + kb) % every == 0
         weighed[kb] = weigh
         best = max(hint[kb], 0)
         for si in range(len(SPLITS)):
@@ -182,8 +186,9 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
                 for j in range(n):
                     need[cand[si, j, 1]:cand[si, j, 3] + 1, cand[si, j, 0]:cand[si, j, 2] + 1] = True
         if weigh:   # the proposals lie within the block's changed columns
-            price_marked(frame, prev, d, need, b0, b1, first[b0:b1].min(), last[b0:b1].max(), use, tables, planes,
-                         hist, thist)
+            a, z = first[b0:b1].min(), last[b0:b1].max()
+            price_marked(frame, prev, d, need, b0, b1, a, z, use, tables, planes, hist, thist)
+            need[b0:b1, a:z + 1] = False
             best_cost = _split_cost(planes, lengths, meta, use, frame, cand[best], counts[best], room, packet_cost,
                                     -1, False)
             for si in range(len(SPLITS)):
@@ -193,8 +198,6 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
                     if cost >= 0:
                         best_cost = cost
                         best = si
-        if weigh:
-            settled[kb] = settled[kb] + 1 if best == hint[kb] else 0
         hint[kb] = best
         out[k:k + counts[best]] = cand[best, :counts[best]]
         k += counts[best]
