@@ -72,6 +72,15 @@ def rect_cost(planes, lengths, meta, use, frame, x0, y0, x1, y1, room, packet_co
     return data + packet_cost * (data // room + 1)
 
 
+@njit(cache=True, inline='always')
+def _row_changes(d, y, a, b):
+    """Whether row y of the changed mask has a change in columns a..b."""
+    for x in range(a, b + 1):
+        if d[y, x]:
+            return True
+    return False
+
+
 @njit(cache=True)
 def _segments(d, y0, y1, out, k, cols, gap, packet_cost, tdelta, first, last):
     """Rectangles of the changes in rows y0..y1-1 (``first``, ``last``: each row's changed
@@ -100,15 +109,12 @@ def _segments(d, y0, y1, out, k, cols, gap, packet_cost, tdelta, first, last):
             if cols[x]:
                 e = x
             x += 1
-        r0 = -1
-        r1 = -1
-        for y in range(y0, y1):
-            for xx in range(max(s, first[y]), min(e, last[y]) + 1):
-                if d[y, xx]:
-                    if r0 < 0:
-                        r0 = y
-                    r1 = y
-                    break
+        r0 = y0   # the first and last rows changing in columns s..e (some row does)
+        while not _row_changes(d, r0, max(s, first[r0]), min(e, last[r0])):
+            r0 += 1
+        r1 = y1 - 1
+        while r1 > r0 and not _row_changes(d, r1, max(s, first[r1]), min(e, last[r1])):
+            r1 -= 1
         out[k, 0] = s
         out[k, 1] = r0
         out[k, 2] = e
