@@ -168,6 +168,7 @@ class Encoder:
         self._won = np.zeros(blocks, np.int64)          # each block's encodings last frame (price planes' bits)
         self._block_use = np.empty((blocks, 4), bool)
         self._weighed = np.ones(blocks, bool)           # the blocks whose rectangles were priced this frame
+        self._settled = np.zeros(blocks, np.int64)      # weighs in a row that kept each block's split
         self._frames = 0
         self._all_rows = (np.zeros(self.height, np.int64), np.full(self.height, self.width - 1, np.int64))
         self.stale = np.ones((self.height, self.width), bool)  # panel content unknown here
@@ -249,7 +250,7 @@ class Encoder:
             rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), block_use, prev,
                                      (p.planes, p.lengths, p.meta, p.tables, p.hist, p.thist),
                                      p.first, p.last, self._split_hint, self._won, self._frames, REPRICE_EVERY,
-                                     self._weighed, self._rect_work)
+                                     self._weighed, self._settled, self._rect_work)
         self._frames += 1
         nb, used = bands.encode_priced(frame, rects, self.room, self.use_solid, self._out, self._tab, prev,
                                        block_use, self.height if full else tiles.BLOCK,

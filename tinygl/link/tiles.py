@@ -21,6 +21,7 @@ from tinygl.link.prices import is_solid, price_marked, rect_bits, row_extent
 
 BLOCK = 16
 SPLITS = (1, 2, 4)             # bands per block tried (8 as well: bytes -0.5 % at most, the search 10-25 % slower)
+SETTLED = 2                    # a block is weighed every frame until this many weighs in a row kept its split
 GAP = 4                        # unchanged columns bridged inside a band
 PACKET_COST = tglwire.OVERHEAD + tglwire.RECT_HEADER_SIZE   # bytes a rectangle costs besides its pixels
 
@@ -147,7 +148,7 @@ def rect_work(height: int, width: int) -> tuple:
 
 @njit(cache=True)
 def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, last, hint, won, frame_no, every,
-               weighed, work):
+               weighed, settled, work):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
     ``first`` and ``last`` are each row's first and last changed column (w, -1 where none:
     prices.row_extents). Per block, the rectangles every split proposes are priced (their pixels
@@ -157,8 +158,9 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
     rectangles returned. A block keeps the split that won it last frame (``hint``, one per
     block, updated; -1: none, as after a frame without changes there) and weighs every split,
     pricing them, only then, when its bands had no encoding but RAW and SOLID (``won[k]`` == 0,
-    as prices.block_encodings), or on its turn (block k in frame ``frame_no`` when (frame_no +
-    k) % ``every`` == 0); ``weighed[k]`` says which blocks it priced (the others' rectangles are
+    as prices.block_encodings), until SETTLED weighs in a row kept its split (``settled[k]``,
+    updated), or on its turn (block k in frame ``frame_no`` when (frame_no + k) % ``every`` ==
+    0); ``weighed[k]`` says which blocks it priced (the others' rectangles are
     not priced: the band encoder tries their encodings for real). Weighing, the last winner is
     costed first, so the others' sums stop as soon as they lose (the choice is the same as
     costing every split whole: the cheapest, the first of equals). ``work``: rect_work's buffers
@@ -175,9 +177,10 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
         weighed[kb] = False
         if not rows[b0:b1].any():
             hint[kb] = -1
+            settled[kb] = 0
             continue
         use = block_use[kb]
-        weigh = hint[kb] < 0 or won[kb] == 0 or (frame_no + kb) % every == 0
+        weigh = hint[kb] < 0 or won[kb] == 0 or settled[kb] < SETTLED or (frame_no + kb) % every == 0
         weighed[kb] = weigh
         best = max(hint[kb], 0)
         for si in range(len(SPLITS)):
@@ -204,6 +207,8 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
                     if cost >= 0:
                         best_cost = cost
                         best = si
+        if weigh:
+            settled[kb] = settled[kb] + 1 if best == hint[kb] else 0
         hint[kb] = best
         out[k:k + counts[best]] = cand[best, :counts[best]]
         k += counts[best]
