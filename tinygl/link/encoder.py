@@ -175,6 +175,8 @@ class Encoder:
         self.age = np.zeros((-(-self.height // self.tile_h), -(-self.width // self.tile_w)), np.int64)
         self._out = np.empty(3 * self.width * self.height + bands.OUT_SLACK, np.uint8)
         self._tab = np.empty((self.width * self.height + 1, 7), np.int64)
+        self._rect_work = tiles.rect_work(self.height, self.width)
+        self._band_work = bands.band_work(self.height, self.width, self._out.shape[0])
         self.prices = prices.Prices(self.height, self.width)
 
     def set_max_payload(self, max_payload: int) -> None:
@@ -248,11 +250,12 @@ class Encoder:
             rects = tiles.find_rects(changed, frame, self.room, tiles.GAP, int(self.packet_cost), block_use, prev,
                                      (p.planes, p.lengths, p.meta, p.tables, p.hist, p.thist),
                                      p.first, p.last, self._split_hint, self._won, self._frames, REPRICE_EVERY,
-                                     self._weighed, self._settled)
+                                     self._weighed, self._settled, self._rect_work)
         self._frames += 1
         nb, used = bands.encode_priced(frame, rects, self.room, self.use_solid, self._out, self._tab, prev,
                                        block_use, self.height if full else tiles.BLOCK,
-                                       p.planes, p.lengths, p.meta, p.scale, p.calib, self._won, self._weighed)
+                                       p.planes, p.lengths, p.meta, p.scale, p.calib, self._won, self._weighed,
+                                       self._band_work)
         table = self._tab[:nb].copy()
         if budget is not None and nb:
             table = table[self._within_budget(table.tolist(), budget)]

@@ -73,6 +73,15 @@ def rect_cost(planes, lengths, meta, use, frame, x0, y0, x1, y1, room, packet_co
     return data + packet_cost * (data // room + 1)
 
 
+@njit(cache=True, inline='always')
+def _row_changes(d, y, a, b):
+    """Whether row y of the changed mask has a change in columns a..b."""
+    for x in range(a, b + 1):
+        if d[y, x]:
+            return True
+    return False
+
+
 @njit(cache=True)
 def _segments(d, y0, y1, out, k, cols, gap, packet_cost, tdelta, first, last):
     """Rectangles of the changes in rows y0..y1-1 (``first``, ``last``: each row's changed
@@ -101,15 +110,12 @@ def _segments(d, y0, y1, out, k, cols, gap, packet_cost, tdelta, first, last):
             if cols[x]:
                 e = x
             x += 1
-        r0 = -1
-        r1 = -1
-        for y in range(y0, y1):
-            for xx in range(max(s, first[y]), min(e, last[y]) + 1):
-                if d[y, xx]:
-                    if r0 < 0:
-                        r0 = y
-                    r1 = y
-                    break
+        r0 = y0   # the first and last rows changing in columns s..e (some row does)
+        while not _row_changes(d, r0, max(s, first[r0]), min(e, last[r0])):
+            r0 += 1
+        r1 = y1 - 1
+        while r1 > r0 and not _row_changes(d, r1, max(s, first[r1]), min(e, last[r1])):
+            r1 -= 1
         out[k, 0] = s
         out[k, 1] = r0
         out[k, 2] = e
@@ -131,9 +137,18 @@ def _split_cost(planes, lengths, meta, use, frame, cand, n, room, packet_cost, b
     return cost
 
 
+def rect_work(height: int, width: int) -> tuple:
+    """find_rects' buffers, kept from frame to frame (allocating them each frame cost page
+    faults): rectangles out, each split's proposals, the pixels to price (all False between
+    calls), a band's changed columns."""
+    return (np.empty((height * width // 2 + height, 4), np.int32),
+            np.empty((len(SPLITS), BLOCK * (width // 2 + 1), 4), np.int32),
+            np.zeros((height, width), np.bool_), np.empty(width, np.bool_))
+
+
 @njit(cache=True)
 def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, last, hint, won, frame_no, every,
-               weighed, settled):
+               weighed, settled, work):
     """Changed mask -> disjoint rectangles (K, 4) int32 [x0, y0, x1, y1], inclusive corners.
     ``first`` and ``last`` are each row's first and last changed column (w, -1 where none:
     prices.row_extents). Per block, the rectangles every split proposes are priced (their pixels
@@ -148,14 +163,12 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
     0); ``weighed[k]`` says which blocks it priced (the others' rectangles are
     not priced: the band encoder tries their encodings for real). Weighing, the last winner is
     costed first, so the others' sums stop as soon as they lose (the choice is the same as
-    costing every split whole: the cheapest, the first of equals)."""
+    costing every split whole: the cheapest, the first of equals). ``work``: rect_work's buffers
+    (the rectangles returned are a view of its first)."""
     planes, lengths, meta, tables, hist, thist = pr
-    h, w = d.shape
-    out = np.empty((h * w // 2 + h, 4), np.int32)
-    cand = np.empty((len(SPLITS), BLOCK * (w // 2 + 1), 4), np.int32)
+    out, cand, need, cols = work
+    h = d.shape[0]
     counts = np.zeros(len(SPLITS), np.int64)
-    need = np.zeros((h, w), np.bool_)
-    cols = np.empty(w, np.bool_)
     rows = last >= 0
     k = 0
     for b0 in range(0, h, BLOCK):
@@ -182,8 +195,9 @@ def find_rects(d, frame, room, gap, packet_cost, block_use, prev, pr, first, las
                 for j in range(n):
                     need[cand[si, j, 1]:cand[si, j, 3] + 1, cand[si, j, 0]:cand[si, j, 2] + 1] = True
         if weigh:   # the proposals lie within the block's changed columns
-            price_marked(frame, prev, d, need, b0, b1, first[b0:b1].min(), last[b0:b1].max(), use, tables, planes,
-                         hist, thist)
+            a, z = first[b0:b1].min(), last[b0:b1].max()
+            price_marked(frame, prev, d, need, b0, b1, a, z, use, tables, planes, hist, thist)
+            need[b0:b1, a:z + 1] = False
             best_cost = _split_cost(planes, lengths, meta, use, frame, cand[best], counts[best], room, packet_cost,
                                     -1, False)
             for si in range(len(SPLITS)):
