@@ -15,7 +15,7 @@ import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
 from tinygl.pipeline.fused_calls import stash, unstash
-from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at
+from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at, span_passes, store_span
 from tinygl.pipeline.ops import unblended_565
 from tinygl.pipeline.raster import depth_passes
 
@@ -89,8 +89,16 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     u = fs_uniforms(unstash(uniforms, UARR))
     table, runs, wr, wd, depth, color565, sx, sy, sd, rgba, ctl = unstash(scratch, SCRATCH)
     early, func, direct, depth_write, dither, mask565, height, flip = ctl
-    keep565 = 0xFFFF & ~mask565
     vertex_values = fs_vertex_values(table, v0, v1, v2)
+    # KERNEL_NRT (header) is False exactly for a textured fragment shader, whose lookups keep per-quad state
+    if KERNEL_NRT and direct:
+        pixels = runs[count - 1, 3] + runs[count - 1, 2]
+        if span_passes(runs, count, wd, depth, sx, sy, early, func, height, flip) == pixels:
+            nan_colors = shade_span(u, vertex_values, table, wr, wd, sx, sy, v0, v1, v2, g, w0, w1, w2, front, dither,
+                                    pixels)
+            store_span(runs, count, wd, depth, color565, depth_write, mask565, height, flip)
+            return nan_colors, 0
+    keep565 = 0xFFFF & ~mask565
     nan_colors = 0
     n = 0
     for r in range(count):
@@ -129,3 +137,22 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
             rgba[n, 3] = ca
             n += 1
     return nan_colors, n
+
+
+@njit(cache=CACHE, inline="always")
+def shade_span(u, vertex_values, table, wr, wd, sx, sy, v0, v1, v2, g, w0, w1, w2, front, dither, pixels):
+    """The fragment shader over the gathered pixels of one triangle when every one of them passes the early depth
+    test (shade_run): one loop over the scratch columns without branches, across the triangle's rows, which the
+    compiler vectorises; each pixel's depth, RGB565 colour and discard bit are left packed in wd for
+    fused_raster.store_span. The same operations per pixel as shade_run's loop. Returns the NaN colour count."""
+    nan_colors = 0
+    for m in range(pixels):
+        k = np.uint64(m)
+        ix = np.int64(sx[k])
+        iy = np.int64(sy[k])
+        v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
+        b = fs_builtins_tri((ix + 0.5, iy + 0.5, wr[3, k], wr[4, k]), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
+        cr, cg, cb, ca, kill = fs_result(fragment_main(v, u, b))
+        nan_colors += ((cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)) & (not kill)
+        wd[k] = wd[k] | (unblended_565(cr, cg, cb, ix, iy, dither) << 16) | (np.int64(kill) << 32)
+    return nan_colors
