@@ -204,39 +204,14 @@ def flush(shade, uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count, tar
 
 
 @njit(cache=True, _nrt=False, inline="always")
-def span_passes(runs, count, wd, depth, sx, sy, early, func, height, flip):
-    """How many of the ``count`` gathered runs' pixels pass the early depth test (all of them with ``early`` off),
-    each pixel's window x and y noted in sx, sy at its scratch column: what the program's span loop
-    (fused_template.shade_span) needs when every pixel passes. A loop without branches (selects only)."""
+def passing_pixels(runs, count, wd, depth, func, height, flip):
+    """How many pixels of the ``count`` gathered runs (row_loop) pass the depth test ``func`` against ``depth``, in a
+    loop without branches: when all do, the program's fragment loop may shade them without a test
+    (fused_template.shade_span)."""
     passes = 0
     for r in range(count):
         iy, lo, width, start = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
         row = np.uint64(height - 1 - iy if flip else iy)
         for j in range(width):
-            k = np.uint64(start + j)
-            sx[k] = lo + j
-            sy[k] = iy
-            passes += depth_passes(func, wd[k], depth[row, np.uint64(lo + j)]) | (early == 0)
+            passes += depth_passes(func, wd[np.uint64(start + j)], depth[row, np.uint64(lo + j)])
     return passes
-
-
-@njit(cache=True, _nrt=False, inline="always")
-def store_span(runs, count, wd, depth, color565, depth_write, mask565, height, flip):
-    """The stores of the span loop's kept fragments (fused_template.shade_span left each pixel's depth, RGB565 colour
-    and a discard bit packed in wd: bits 0-15, 16-31, 32) into the planes, as ops.store_fragments does after a
-    passed depth test for a 565 target without stencil or blending: the depth when ``depth_write``, the colour
-    through the mask. Every pixel of the runs is written, a discarded one with its old values (selects, no
-    branches: a triangle's pixels are distinct, so no pixel sees another's store)."""
-    keep565 = 0xFFFF & ~mask565
-    for r in range(count):
-        iy, lo, width, start = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
-        row = np.uint64(height - 1 - iy if flip else iy)
-        for j in range(width):
-            k = np.uint64(start + j)
-            x = np.uint64(lo + j)
-            packed = wd[k]
-            kept = (packed >> 32) == 0
-            old_depth = np.int64(depth[row, x])
-            depth[row, x] = (packed & 0xFFFF) if kept & (depth_write != 0) else old_depth
-            old_color = np.int64(color565[row, x])
-            color565[row, x] = ((old_color & keep565) | ((packed >> 16) & mask565)) if kept else old_color

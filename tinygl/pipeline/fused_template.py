@@ -15,9 +15,13 @@ import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
 from tinygl.pipeline.fused_calls import stash, unstash
-from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at, span_passes, store_span
+from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at, passing_pixels
 from tinygl.pipeline.ops import unblended_565
 from tinygl.pipeline.raster import depth_passes
+
+# The fewest pixels of a triangle shade_span takes (fewer: shade_run's other loop, as fast there and without the
+# test of every pixel first).
+SPAN_PIXELS = 32
 
 
 @njit(cache=CACHE, no_cfunc_wrapper=True)
@@ -90,69 +94,85 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     table, runs, wr, wd, depth, color565, sx, sy, sd, rgba, ctl = unstash(scratch, SCRATCH)
     early, func, direct, depth_write, dither, mask565, height, flip = ctl
     vertex_values = fs_vertex_values(table, v0, v1, v2)
-    # KERNEL_NRT (header) is False exactly for a textured fragment shader, whose lookups keep per-quad state
-    if KERNEL_NRT and direct:
-        pixels = runs[count - 1, 3] + runs[count - 1, 2]
-        if span_passes(runs, count, wd, depth, sx, sy, early, func, height, flip) == pixels:
-            nan_colors = shade_span(u, vertex_values, table, wr, wd, sx, sy, v0, v1, v2, g, w0, w1, w2, front, dither,
-                                    pixels)
-            store_span(runs, count, wd, depth, color565, depth_write, mask565, height, flip)
-            return nan_colors, 0
     keep565 = 0xFFFF & ~mask565
     nan_colors = 0
     n = 0
-    for r in range(count):
-        iy, lo, width, start = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
-        # the planes' and scratch's indices unsigned (all are >= 0): no negative-index wrap-around per pixel
-        row = np.uint64(height - 1 - iy if flip else iy)
-        for j in range(width):
-            k = np.uint64(start + j)
-            x = np.uint64(lo + j)
-            d = wd[k]
-            if early and not depth_passes(func, d, depth[row, x]):
-                continue
-            ix = lo + j
-            z, sw = wr[3, k], wr[4, k]
-            v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
-            b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
-            cr, cg, cb, ca, kill = fs_result(fragment_main(v, u, b))
-            if kill:
-                continue
-            nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)   # no branch (it waits on the shader)
-            if direct:   # what ops.store_fragments does after the early depth test (ops.direct_565)
-                if depth_write:
-                    depth[row, x] = d
-                if keep565 == 0:
-                    color565[row, x] = unblended_565(cr, cg, cb, ix, iy, dither)
-                elif mask565 != 0:
-                    color565[row, x] = ((np.int64(color565[row, x]) & keep565)
-                                        | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
-                continue
-            sx[n] = ix
-            sy[n] = iy
-            sd[n] = d
-            rgba[n, 0] = cr
-            rgba[n, 1] = cg
-            rgba[n, 2] = cb
-            rgba[n, 3] = ca
-            n += 1
+    span = False
+    # the span loop (a direct store, every pixel passing the depth test); KERNEL_NRT (header) is False exactly for a
+    # textured fragment shader, whose lookups keep per-quad state: numba drops this branch from its loop
+    if KERNEL_NRT:
+        pixels = runs[count - 1, 3] + runs[count - 1, 2]
+        if direct and pixels >= SPAN_PIXELS and (not early or passing_pixels(runs, count, wd, depth, func, height,
+                                                                              flip) == pixels):
+            span = True
+            nan_colors = shade_span(u, vertex_values, table, runs, wr, wd, depth, color565, v0, v1, v2, g, w0, w1, w2,
+                                    front, count, ctl)
+    # one return, the scalar loop below (with two, numba kept the reference counts of the arrays above)
+    if not span:
+        for r in range(count):
+            iy, lo, width, start = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
+            # the planes' and scratch's indices unsigned (all are >= 0): no negative-index wrap-around per pixel
+            row = np.uint64(height - 1 - iy if flip else iy)
+            for j in range(width):
+                k = np.uint64(start + j)
+                x = np.uint64(lo + j)
+                d = wd[k]
+                if early and not depth_passes(func, d, depth[row, x]):
+                    continue
+                ix = lo + j
+                z, sw = wr[3, k], wr[4, k]
+                v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
+                b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
+                cr, cg, cb, ca, kill = fs_result(fragment_main(v, u, b))
+                if kill:
+                    continue
+                nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)   # no branch (it waits on the shader)
+                if direct:   # what ops.store_fragments does after the early depth test (ops.direct_565)
+                    if depth_write:
+                        depth[row, x] = d
+                    if keep565 == 0:
+                        color565[row, x] = unblended_565(cr, cg, cb, ix, iy, dither)
+                    elif mask565 != 0:
+                        color565[row, x] = ((np.int64(color565[row, x]) & keep565)
+                                            | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
+                    continue
+                sx[n] = ix
+                sy[n] = iy
+                sd[n] = d
+                rgba[n, 0] = cr
+                rgba[n, 1] = cg
+                rgba[n, 2] = cb
+                rgba[n, 3] = ca
+                n += 1
     return nan_colors, n
 
 
 @njit(cache=CACHE, inline="always")
-def shade_span(u, vertex_values, table, wr, wd, sx, sy, v0, v1, v2, g, w0, w1, w2, front, dither, pixels):
-    """The fragment shader over the gathered pixels of one triangle when every one of them passes the early depth
-    test (shade_run): one loop over the scratch columns without branches, across the triangle's rows, which the
-    compiler vectorises; each pixel's depth, RGB565 colour and discard bit are left packed in wd for
-    fused_raster.store_span. The same operations per pixel as shade_run's loop. Returns the NaN colour count."""
+def shade_span(u, vertex_values, table, runs, wr, wd, depth, color565, v0, v1, v2, g, w0, w1, w2, front, count, ctl):
+    """shade_run's loop when its store is direct and every pixel passes the early depth test (row_loop counted them):
+    the fragment shader over each run in a loop without branches, which the compiler vectorises, and stores by
+    select (a discarded pixel gets its old depth and colour back: a triangle's pixels are distinct, so no pixel
+    sees another's store). The same operations per pixel as shade_run's other loop. Returns the NaN colour count."""
+    _, _, _, depth_write, dither, mask565, height, flip = ctl
+    keep565 = 0xFFFF & ~mask565
+    write = depth_write != 0
     nan_colors = 0
-    for m in range(pixels):
-        k = np.uint64(m)
-        ix = np.int64(sx[k])
-        iy = np.int64(sy[k])
-        v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
-        b = fs_builtins_tri((ix + 0.5, iy + 0.5, wr[3, k], wr[4, k]), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
-        cr, cg, cb, ca, kill = fs_result(fragment_main(v, u, b))
-        nan_colors += ((cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)) & (not kill)
-        wd[k] = wd[k] | (unblended_565(cr, cg, cb, ix, iy, dither) << 16) | (np.int64(kill) << 32)
+    for r in range(count):
+        iy, lo, width, start = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
+        row = np.uint64(height - 1 - iy if flip else iy)
+        for j in range(width):
+            k = np.uint64(start + j)
+            x = np.uint64(lo + j)
+            ix = lo + j
+            v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
+            b = fs_builtins_tri((ix + 0.5, iy + 0.5, wr[3, k], wr[4, k]), front, table, v0, v1, v2, g, w0, w1, w2, ix,
+                                iy)
+            cr, cg, cb, ca, kill = fs_result(fragment_main(v, u, b))
+            kept = not kill
+            nan_colors += ((cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)) & kept
+            old_depth = np.int64(depth[row, x])
+            depth[row, x] = wd[k] if kept & write else old_depth
+            old_color = np.int64(color565[row, x])
+            color565[row, x] = (((old_color & keep565) | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
+                                if kept else old_color)
     return nan_colors
