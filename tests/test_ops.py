@@ -8,7 +8,7 @@ import pytest
 
 from tinygl.core import enums as E
 from tinygl.gl.framebuffer import Framebuffer
-from tinygl.pipeline.ops import BAYER4, clear, write_fragments
+from tinygl.pipeline.ops import BAYER4, clear, dither_threshold, write_fragments
 from tinygl.pipeline.raster import Fragments
 from tinygl.core.state import RenderState
 
@@ -177,6 +177,15 @@ def test_dither_is_a_stateless_4x4_bayer_pattern():
     fb2 = Framebuffer(16, 8)
     clear(fb2, s, (128 / 255, 0.0, 1.0, 1.0), None)
     np.testing.assert_array_equal(fb.color, fb2.color)
+
+
+def test_dither_threshold_is_the_bayer_tables_entry():
+    # dither_threshold builds the entry from bits; the table is BAYER4 as written, (2b + 1) * 255 // 32 by hand
+    for y in range(-8, 9):
+        for x in range(-8, 9):
+            assert dither_threshold(x, y, True) == (2 * BAYER4[y & 3, x & 3] + 1) * 255 // 32
+            assert dither_threshold(x, y, False) == 127
+    assert [dither_threshold(x, 0, True) for x in range(4)] == [7, 135, 39, 167]
 
 
 def test_dither_on_fragments_matches_dithered_clear():

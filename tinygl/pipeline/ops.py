@@ -57,8 +57,6 @@ OPS_SIZE = 38
 BAYER4 = np.array([[0, 8, 2, 10], [12, 4, 14, 6], [3, 11, 1, 9], [15, 7, 13, 5]], np.int64)
 DITHER_THRESHOLDS = (2 * BAYER4 + 1) * COLOR8_MAX // 32
 ROUND_THRESHOLD = COLOR8_MAX // 2
-# dither_threshold's table [dithering][y & 3][x & 3]: exact rounding everywhere, then the Bayer thresholds
-THRESHOLDS = np.stack((np.full((4, 4), ROUND_THRESHOLD, np.int64), DITHER_THRESHOLDS))
 
 _MASK_R, _MASK_G, _MASK_B = 0xF800, 0x07E0, 0x001F
 
@@ -88,9 +86,12 @@ def _pack565(r8: int, g8: int, b8: int, thr: int) -> int:
 
 @njit(cache=True)
 def dither_threshold(x: int, y: int, dither: bool) -> int:
-    """The rounding threshold of window pixel (x, y): its 4x4 Bayer entry when dithering, else exact rounding (one
-    table load, no branch)."""
-    return THRESHOLDS[1 if dither else 0, y & 3, x & 3]
+    """The rounding threshold of window pixel (x, y): DITHER_THRESHOLDS[y & 3, x & 3] when dithering, else exact
+    rounding. The Bayer entry is built from the bits of x ^ y and y (the matrix's recursive form) rather than
+    loaded: no table index, which kept LLVM from vectorising the fused span loop along a row (shade_span)."""
+    s = x ^ y
+    entry = ((s & 1) << 3) | ((y & 1) << 2) | (s & 2) | ((y >> 1) & 1)
+    return ((2 * entry + 1) * COLOR8_MAX) >> 5 if dither else ROUND_THRESHOLD   # // 32 of a value >= 0
 
 
 @njit(cache=True)
