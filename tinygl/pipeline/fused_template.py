@@ -89,7 +89,8 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     (rows v0, v1, v2 of the varying table) and the fragment shader; a kept fragment is stored into the panel planes
     at once when ``ctl`` says direct, else appended to sx, sy, sd, rgba for ops.store_fragments. ``ctl``
     (fused_raster.row_loop): early depth test, depth func, direct, depth write, dither, colour mask 565, height, flip.
-    Returns (kept fragments with a NaN colour, fragments appended)."""
+    A direct store of at least SPAN_PIXELS pixels that all pass the depth test goes through shade_span instead (a
+    fragment shader without samplers). Returns (kept fragments with a NaN colour, fragments appended)."""
     u = fs_uniforms(unstash(uniforms, UARR))
     table, runs, wr, wd, depth, color565, sx, sy, sd, rgba, ctl = unstash(scratch, SCRATCH)
     early, func, direct, depth_write, dither, mask565, height, flip = ctl
