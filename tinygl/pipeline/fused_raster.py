@@ -210,8 +210,15 @@ def passing_pixels(runs, count, wd, depth, func, height, flip):
     (fused_template.shade_span)."""
     passes = 0
     for r in range(count):
-        iy, lo, width, start = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
-        row = np.uint64(height - 1 - iy if flip else iy)
+        iy, lo, width, start, row = run_at(runs, r, height, flip)
         for j in range(width):
             passes += depth_passes(func, wd[np.uint64(start + j)], depth[row, np.uint64(lo + j)])
     return passes
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def run_at(runs, r, height, flip):
+    """Gathered run r of row_loop's ``runs``: (window row, first pixel, pixels, first scratch column, the planes' row
+    index). The row index is unsigned (>= 0): indexing with it has no negative-index wrap-around per pixel."""
+    iy = runs[r, 0]
+    return iy, runs[r, 1], runs[r, 2], runs[r, 3], np.uint64(height - 1 - iy if flip else iy)

@@ -15,7 +15,7 @@ import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
 from tinygl.pipeline.fused_calls import stash, unstash
-from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at, passing_pixels
+from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at, passing_pixels, run_at
 from tinygl.pipeline.ops import unblended_565
 from tinygl.pipeline.raster import depth_passes
 
@@ -111,9 +111,8 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     # one return, the scalar loop below (with two, numba kept the reference counts of the arrays above)
     if not span:
         for r in range(count):
-            iy, lo, width, start = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
             # the planes' and scratch's indices unsigned (all are >= 0): no negative-index wrap-around per pixel
-            row = np.uint64(height - 1 - iy if flip else iy)
+            iy, lo, width, start, row = run_at(runs, r, height, flip)
             for j in range(width):
                 k = np.uint64(start + j)
                 x = np.uint64(lo + j)
@@ -121,10 +120,8 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
                 if early and not depth_passes(func, d, depth[row, x]):
                     continue
                 ix = lo + j
-                z, sw = wr[3, k], wr[4, k]
-                v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
-                b = fs_builtins_tri((ix + 0.5, iy + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
-                cr, cg, cb, ca, kill = fs_result(fragment_main(v, u, b))
+                cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w2,
+                                                   front)
                 if kill:
                     continue
                 nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)   # no branch (it waits on the shader)
@@ -149,8 +146,17 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
 
 
 @njit(cache=CACHE, inline="always")
+def shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w2, front):
+    """The fragment shader at window pixel (ix, iy), scratch column k of wr (its weights, z and 1/w): its colour and
+    whether it discards, (r, g, b, a, kill)."""
+    v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
+    b = fs_builtins_tri((ix + 0.5, iy + 0.5, wr[3, k], wr[4, k]), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
+    return fs_result(fragment_main(v, u, b))
+
+
+@njit(cache=CACHE, inline="always")
 def shade_span(u, vertex_values, table, runs, wr, wd, depth, color565, v0, v1, v2, g, w0, w1, w2, front, count, ctl):
-    """shade_run's loop when its store is direct and every pixel passes the early depth test (row_loop counted them):
+    """shade_run's loop when its store is direct and every pixel passes the early depth test (passing_pixels counted them):
     the fragment shader over each run in a loop without branches, which the compiler vectorises, and stores by
     select (a discarded pixel gets its old depth and colour back: a triangle's pixels are distinct, so no pixel
     sees another's store). The same operations per pixel as shade_run's other loop. Returns the NaN colour count."""
@@ -159,16 +165,12 @@ def shade_span(u, vertex_values, table, runs, wr, wd, depth, color565, v0, v1, v
     write = depth_write != 0
     nan_colors = 0
     for r in range(count):
-        iy, lo, width, start = runs[r, 0], runs[r, 1], runs[r, 2], runs[r, 3]
-        row = np.uint64(height - 1 - iy if flip else iy)
+        iy, lo, width, start, row = run_at(runs, r, height, flip)
         for j in range(width):
             k = np.uint64(start + j)
             x = np.uint64(lo + j)
             ix = lo + j
-            v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
-            b = fs_builtins_tri((ix + 0.5, iy + 0.5, wr[3, k], wr[4, k]), front, table, v0, v1, v2, g, w0, w1, w2, ix,
-                                iy)
-            cr, cg, cb, ca, kill = fs_result(fragment_main(v, u, b))
+            cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w2, front)
             kept = not kill
             nan_colors += ((cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)) & kept
             old_depth = np.int64(depth[row, x])
