@@ -201,3 +201,24 @@ def flush(shade, uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count, tar
             sf[k] = front
         store_fragments(target, ops, sx, sy, sd, sf, srgba, sf, False, 0, n)
     return nan_colors
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def passing_pixels(runs, count, wd, depth, func, height, flip):
+    """How many pixels of the ``count`` gathered runs (row_loop) pass the depth test ``func`` against ``depth``, in a
+    loop without branches: when all do, the program's fragment loop may shade them without a test
+    (fused_template.shade_span)."""
+    passes = 0
+    for r in range(count):
+        iy, lo, width, start, row = run_at(runs, r, height, flip)
+        for j in range(width):
+            passes += depth_passes(func, wd[np.uint64(start + j)], depth[row, np.uint64(lo + j)])
+    return passes
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def run_at(runs, r, height, flip):
+    """Gathered run r of row_loop's ``runs``: (window row, first pixel, pixels, first scratch column, the planes' row
+    index). The row index is unsigned (>= 0): indexing with it has no negative-index wrap-around per pixel."""
+    iy = runs[r, 0]
+    return iy, runs[r, 1], runs[r, 2], runs[r, 3], np.uint64(height - 1 - iy if flip else iy)
