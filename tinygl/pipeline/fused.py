@@ -12,7 +12,8 @@ mathematical (i, j) matrix row-major); varyings are the (N, K) float64 vertex ta
 A program with sampler uniforms gets, in place of that array, the tuple (floats, textures, fragment ctx, rec,
 vertex ctx): textures holds each sampler's (texels, levels, params) in declaration order, and the ctx / rec
 arrays are tinygl.pipeline.quad_lod's, through which a compiled fragment shader's lookups find their level of
-detail (the header then wraps the fragment shader in ``fragment_main``, which runs the quad's recording runs).
+detail; such a program's triangles take the fragment loop of fused_quad_template.py (``shade_quads``, which runs
+each 2x2 quad's recording runs before its fragments) in place of fused_template.py's ``shade_run``.
 """
 from __future__ import annotations
 
@@ -40,10 +41,11 @@ from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
 from tinygl.pipeline.raster import _clip_rect
 
 # Bump when the generated header's form changes.
-_HEADER_VERSION = 5
+_HEADER_VERSION = 6
 _MODULES: dict[tuple, Any] = {}
 _SHARED_ADDRESSES: dict[int, Any] = {}   # id of a kernel compiled once for every program -> its address
 _TEMPLATE = Path(__file__).resolve().parent / "fused_template.py"
+_QUAD_TEMPLATE = Path(__file__).resolve().parent / "fused_quad_template.py"   # a textured program's fragment loop
 _VERTEX_TEMPLATE = Path(__file__).resolve().parent / "vertex_template.py"   # the compiled vertex stage
 # The code a generated module compiles in (numba's cache does not notice when these change; the file name does).
 _DEPENDENCIES = ("pipeline/raster.py", "pipeline/ops.py", "pipeline/fixed.py", "pipeline/clip.py", "core/targets.py",
@@ -101,12 +103,12 @@ def _samplers(layout: dict[str, tuple[int, Any]]) -> list[str]:
     return [name for name, (_, gtype) in layout.items() if gtype.kind == "sampler"]
 
 
-def kernel_uniforms(uarr: np.ndarray | tuple, columns: int = 0, stage: float = Q.STAGE_TRIANGLES) -> Any:
+def kernel_uniforms(uarr: np.ndarray | tuple, columns: int = 0) -> Any:
     """What a kernel's ``uarr`` argument gets: the packed array as it is, or for a program with samplers the
     tuple (floats, textures, fragment ctx, rec, vertex ctx) with a fresh quad_lod context of ``columns``."""
     if not isinstance(uarr, tuple):
         return uarr
-    ctx, rec = Q.new_context(max(columns, 1), stage)
+    ctx, rec = Q.new_context(max(columns, 1))
     vctx, _ = Q.vertex_context()
     return (uarr[0], uarr[1], ctx, rec, vctx)
 
@@ -254,23 +256,16 @@ def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],
     """Builtins and how the template builds them: with ``derivatives``, dFdx / dFdy of every varying over the
     fragment's 2x2 quad, coarse as llvmpipe's: the values at window pixels (x0 + 1, y0) and (x0, y0 + 1) minus
     those at the quad's origin (x0, y0), x0 and y0 even, each evaluated as if that pixel were covered.
-    A fragment shader with samplers also gets ``quad`` (what its quad's recording runs need) and the wrapper."""
+    A fragment shader with samplers also gets _quad_wrapper's helpers."""
     derivatives = getattr(fs, "derivatives", False)
     samplers = [n for n in _samplers(layout) if n in fs.uniforms]
     fields = ["FragCoord", "FrontFacing", "PointCoord"] + (["dFdx", "dFdy"] if derivatives else [])
-    quad_tri = quad_row = ""
     tri_deco, row_deco = "@njit(cache=CACHE, inline='always', _nrt=False)", "@njit(cache=CACHE, inline='always')"
-    if samplers:
-        # they return the vertex table inside ``quad`` to kernels that count no references (KERNEL_NRT)
-        row_deco = tri_deco
-        fields.append("quad")
-        quad_tri = ", (t, i0, i1, i2, g, w0, w1, w2, ix, iy)"
-        quad_row = ", (_NO_TABLE, 0, 0, 0, _NO_PLANES, 0.0, 0.0, 0.0, 0, 0)"
     src = _tuple_class("Builtins", fields)
     if not derivatives:
         src += (f"{tri_deco}\ndef fs_builtins_tri(fc, ff, t, i0, i1, i2, g, w0, w1, w2, ix, iy):\n"
-                f"    return Builtins(fc, ff, (0.0, 0.0){quad_tri})\n\n"
-                f"{row_deco}\ndef fs_builtins_row(fc, ff, pc):\n    return Builtins(fc, ff, pc{quad_row})\n\n")
+                "    return Builtins(fc, ff, (0.0, 0.0))\n\n"
+                f"{row_deco}\ndef fs_builtins_row(fc, ff, pc):\n    return Builtins(fc, ff, pc)\n\n")
     else:
         diffs = [_vector(columns[n][1], lambda k, n=n: f"a.{n}[{k}] - b.{n}[{k}]") if columns[n][1] > 1
                  else f"a.{n} - b.{n}" for n in names]
@@ -284,44 +279,24 @@ def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],
                 "    tl = fs_varyings_tri(t, i0, i1, i2, a0, a1, a2)\n"
                 "    dx = fs_diff(fs_varyings_tri(t, i0, i1, i2, b0, b1, b2), tl)\n"
                 "    dy = fs_diff(fs_varyings_tri(t, i0, i1, i2, c0, c1, c2), tl)\n"
-                f"    return Builtins(fc, ff, (0.0, 0.0), dx, dy{quad_tri})\n\n"
+                "    return Builtins(fc, ff, (0.0, 0.0), dx, dy)\n\n"
                 f"{row_deco}\ndef fs_builtins_row(fc, ff, pc):\n"
-                f"    zero = FsVaryings({', '.join(zeros)})\n    return Builtins(fc, ff, pc, zero, zero{quad_row})\n\n")
+                f"    zero = FsVaryings({', '.join(zeros)})\n    return Builtins(fc, ff, pc, zero, zero)\n\n")
     if samplers:
-        src += _quad_wrapper(samplers[0], derivatives)
+        src += _quad_wrapper(samplers[0])
     return src
 
 
-def _quad_wrapper(sampler: str, derivatives: bool) -> str:
-    """``fragment_main``: the program's fragment shader (``shader_fragment``) preceded, at the first of a quad's
-    pixels the loop shades, by the recording runs at its TL, TR and BL pixels (tinygl.pipeline.quad_lod), with
-    the varyings, gl_FragCoord x, y, w and gl_FrontFacing those pixels have (gl_FragCoord.z: this fragment's).
-    ``uu`` is fs_uniforms' pair: the uniforms, and the same with the recording runs' samplers."""
-    rest = "b.FrontFacing, b.PointCoord" + (", b.dFdx, b.dFdy" if derivatives else "") + ", b.quad"
-    return ("_NO_TABLE = np.zeros((1, 1))\n_NO_PLANES = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)\n\n"
-            "@njit(cache=CACHE, inline='always')\ndef quad_pixel(g, w0, w1, w2, x, y):\n"
-            "    \"\"\"The weights and 1/w of pixel (x, y), as raster._tri_fragment computes them.\"\"\"\n"
-            "    b0 = g[0] * x + (g[1] * y + g[2])\n    b1 = g[3] * x + (g[4] * y + g[5])\n"
-            "    b2 = g[6] * x + (g[7] * y + g[8])\n    p0, p1, p2 = b0 * w0, b1 * w1, b2 * w2\n"
-            "    sw = p0 + p1 + p2\n    if sw > 0.0 and sw < np.inf:\n        r = 1.0 / sw\n"
-            "        return p0 * r, p1 * r, p2 * r, sw\n    return b0, b1, b2, sw\n\n"
-            "@njit(cache=CACHE, inline=\"always\")\ndef fragment_main(v, uu, b):\n"
+def _quad_wrapper(sampler: str) -> str:
+    """``fragment_main`` of the row form (fused_template.shade_rows: rows in whole 2x2 quads, a recording pass and a
+    final one, tinygl.pipeline.quad_lod.begin_row), and for the quad loop (fused_quad_template.shade_quads)
+    ``quad_context(u)``, the quad_lod ctx of the samplers. The program's fragment shader is ``shader_fragment``; ``uu``
+    is fs_uniforms' pair: the uniforms, and the same with the recording runs' samplers."""
+    return ("@njit(cache=CACHE, inline='always')\ndef fragment_main(v, uu, b):\n"
             "    u, recording = uu\n"
-            f"    ctx = u.{sampler}.ctx\n"
-            "    if ctx[Q.C_STAGE] == Q.STAGE_ROWS:\n"
-            "        if Q.begin_row(ctx):\n            return shader_fragment(v, recording, b)\n"
-            "        return shader_fragment(v, u, b)\n"
-            "    t, i0, i1, i2, g, w0, w1, w2, ix, iy = b.quad\n"
-            "    qx, qy = ix - (ix & 1), iy - (iy & 1)\n    column = qx >> 1\n"
-            "    if not Q.quad_is_recorded(ctx, column, qy, i0, i1, i2, g, w0, w1, w2):\n"
-            "        for p in range(3):\n"
-            "            x, y = qx + (p & 1), qy + (p >> 1)\n"
-            "            a0, a1, a2, sw = quad_pixel(g, w0, w1, w2, x, y)\n"
-            "            Q.begin_record(ctx, Q.SLOTS * column + p)\n"
-            "            shader_fragment(fs_varyings_tri(t, i0, i1, i2, a0, a1, a2), recording,\n"
-            f"                            Builtins((x + 0.5, y + 0.5, b.FragCoord[2], sw), {rest}))\n"
-            "    Q.begin_final(ctx, column, (ix & 1) + 2 * (iy & 1))\n"
-            "    return shader_fragment(v, u, b)\n\n")
+            f"    if Q.begin_row(u.{sampler}.ctx):\n        return shader_fragment(v, recording, b)\n"
+            "    return shader_fragment(v, u, b)\n\n"
+            f"@njit(cache=CACHE, inline='always', _nrt=False)\ndef quad_context(u):\n    return u.{sampler}.ctx\n\n")
 
 
 def _source_of(fn: Any) -> str:
@@ -406,7 +381,9 @@ def kernel_module(vs: Any, fs: Any, varyings: list[tuple[str, int]], uniform_typ
     if module is not None:
         return module
     layout = uniform_layout(uniform_types)
-    source = _header(vs, fs, varyings, layout) + _TEMPLATE.read_text() + _VERTEX_TEMPLATE.read_text()
+    textured = fs is not None and any(n in fs.uniforms for n in _samplers(layout))
+    source = (_header(vs, fs, varyings, layout) + _TEMPLATE.read_text() + _VERTEX_TEMPLATE.read_text()
+              + (_QUAD_TEMPLATE.read_text() if textured else ""))
     name = module_name(source, vs, fs)
     path = _cache_dir() / f"{name}.py"
     if not path.exists() or path.read_text() != source:
@@ -416,10 +393,9 @@ def kernel_module(vs: Any, fs: Any, varyings: list[tuple[str, int]], uniform_typ
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
     module.vertex_main = vs.kernel if vs is not None else None
-    textured = fs is not None and any(n in fs.uniforms for n in _samplers(layout))
     if textured:
-        # the header's fragment_main wraps it (_quad_wrapper); both are inlined into the loop, so the sampler arrays
-        # in u are not reference-counted per call
+        # called by shade_quads and the header's fragment_main (_quad_wrapper), inlined into the loops, so the
+        # sampler arrays in u are not reference-counted per call
         module.shader_fragment = numba.njit(inline="always")(fs.kernel_py)
     else:   # inlined too: LLVM called a large shader out of line, once per fragment
         module.fragment_main = numba.njit(inline="always")(fs.kernel_py) if fs is not None else None
@@ -467,7 +443,7 @@ def shade_rows(module: Any, values: np.ndarray, coord: np.ndarray, front: np.nda
     if m % 4:
         raise ValueError(f"fragment shader '{module.fragment_name}': texture lookups need rows in whole 2x2 quads, "
                          f"got {m} rows")
-    kernel_uarr = kernel_uniforms(uarr, min(m, Q.ROW_CHUNK) // 4, Q.STAGE_ROWS)
+    kernel_uarr = kernel_uniforms(uarr, min(m, Q.ROW_CHUNK) // 4)
     ctx = kernel_uarr[2]
     for lo in range(0, m, Q.ROW_CHUNK):   # per chunk: the recording pass, then the final one (quad_lod)
         hi = min(lo + Q.ROW_CHUNK, m)
@@ -522,10 +498,12 @@ def _vertices_address(module: Any) -> Any:
 
 
 def _shader_address(module: Any) -> Any:
-    """The address of a module's row shader (compiled, or loaded from numba's cache, on its first draw)."""
+    """The address of a module's fragment loop over a triangle's row runs (shade_run, or shade_quads for a textured
+    fragment shader), compiled or loaded from numba's cache on its first draw."""
     address = getattr(module, "shade_run_address", None)
     if address is None:
-        address = module.shade_run_address = jit_address(module.shade_run, fused_raster.SHADE_RUN)
+        loop = module.shade_quads if module.textured_fragment else module.shade_run
+        address = module.shade_run_address = jit_address(loop, fused_raster.SHADE_RUN)
     return address
 
 

@@ -36,7 +36,7 @@ def _implicit_2d(texels, levels, params, ctx, rec, s: float, t: float, use_bias:
     LOD 0 in a vertex shader; one call with the LOD and the filtering inlined (each call costs)."""
     lod = 0.0
     if ctx[Q.C_MODE] != Q.MODE_VERTEX:
-        lod = Q.quad_lod_2d(ctx, rec, levels, Q.next_lookup(ctx), s, t)
+        lod = Q.quad_lod_2d(ctx, rec, levels, Q.next_lookup(ctx, rec, s, t, 0.0), s, t)
     if use_bias:
         lod = lod + bias
     return S.filter_2d(texels, levels, params, s, t, lod)
@@ -47,7 +47,7 @@ def _implicit_cube(texels, levels, params, ctx, rec, x: float, y: float, z: floa
     """A cube lookup with its own pixel's LOD from the quad's coarse derivatives (pixel_lods_cube's formula)."""
     lod = 0.0
     if ctx[Q.C_MODE] != Q.MODE_VERTEX:
-        x0, y0, z0, x1, y1, z1, x2, y2, z2 = Q.quad_coordinates(ctx, rec, Q.next_lookup(ctx), x, y, z)
+        x0, y0, z0, x1, y1, z1, x2, y2, z2 = Q.quad_coordinates(ctx, rec, Q.next_lookup(ctx, rec, x, y, z), x, y, z)
         lod = S.lod_cube(levels, x, y, z, x1 - x0, y1 - y0, z1 - z0, x2 - x0, y2 - y0, z2 - z0)
     if use_bias:
         lod = lod + bias
