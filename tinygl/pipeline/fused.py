@@ -150,7 +150,8 @@ def _tuple_class(name: str, fields: list[str]) -> str:
 def _uniform_unpacker(fn_name: str, cls: str, names: list[str], layout: dict[str, tuple[int, Any]],
                       ctx: int = 2, recording: bool = False) -> str:
     """``fn_name(uarr)``: the named tuple of a shader's uniforms; with samplers in the program, uarr is the tuple
-    of ``kernel_uniforms`` and each sampler a Sampler over its texture and the ctx at ``uarr[ctx]``. With
+    of ``kernel_uniforms`` and each sampler a Sampler over its texture and the ctx at ``uarr[ctx]`` (its ``arrays``
+    pointer to a copy of them in the kernel's frame: the unpacker is inlined into kernels only). With
     ``recording`` (a fragment shader's), the pair (uniforms, the same with recording samplers: quad_lod)."""
     samplers = _samplers(layout)
     if not samplers:
@@ -162,9 +163,10 @@ def _uniform_unpacker(fn_name: str, cls: str, names: list[str], layout: dict[str
         for n in names:
             offset, gtype = layout[n]
             j = samplers.index(n) if n in samplers else -1
-            exprs.append(_uniform_expr(offset, gtype, f"Sampler(uarr[1][{j}][0], uarr[1][{j}][1], uarr[1][{j}][2], "
-                                                      f"{gtype.name == 'samplerCube'}, uarr[{ctx}], uarr[3], "
-                                                      f"{recorder})"))
+            arrays = f"uarr[1][{j}][0], uarr[1][{j}][1], uarr[1][{j}][2]"
+            exprs.append(_uniform_expr(offset, gtype, f"Sampler({arrays}, {gtype.name == 'samplerCube'}, uarr[{ctx}], "
+                                                      f"uarr[3], {recorder}, fused_calls.stash(({arrays}, uarr[{ctx}], "
+                                                      "uarr[3]), ST.LOOKUP_ARRAYS))"))
         return f"{cls}({', '.join(exprs)})"
     value = f"({unpacked('None')}, {unpacked('0')})" if recording else unpacked("None")
     deco = "@njit(cache=CACHE, inline='always', _nrt=False)" if recording else "@njit(cache=CACHE, inline='always')"   # see KERNEL_NRT
@@ -188,7 +190,8 @@ def _header(vs: Any, fs: Any, varyings: list[tuple[str, int]], layout: dict[str,
            "from numba import njit\n", "from tinygl.pipeline import fused_calls, fused_types\n", "CACHE = True\n",
            f"UARR = fused_calls.uniform_type({len(_samplers(layout))})\n"]
     if _samplers(layout):
-        src.append("import numpy as np\nfrom tinygl.pipeline import quad_lod as Q\n")
+        src.append("import numpy as np\nfrom tinygl.pipeline import quad_lod as Q\n"
+                   "from tinygl.shaders import scalar_texture as ST\n")
         src.append(_tuple_class("Sampler", fused_types.SAMPLER_FIELDS))
     if vs is not None:
         attrs = list(vs.attributes)

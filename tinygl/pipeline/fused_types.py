@@ -29,7 +29,8 @@ def __getattr__(name: str) -> type:
 
 
 # The fields of a sampler uniform's value in a compiled shader (tinygl.shaders.scalar_texture reads them): the
-# texture as tinygl.pipeline.sampler packs it, whether the uniform is a samplerCube, quad_lod's ctx and rec, and
+# texture as tinygl.pipeline.sampler packs it, whether the uniform is a samplerCube, quad_lod's ctx and rec,
 # ``recorder``: None, or 0 in the samplers of a fragment shader's recording runs (a type, so numba compiles that
-# run apart and drops what does not feed a lookup's coordinate).
-SAMPLER_FIELDS = ["texels", "levels", "params", "cube", "ctx", "rec", "recorder"]
+# run apart and drops what does not feed a lookup's coordinate), and ``arrays``: texels, levels, params, ctx and rec
+# behind one pointer (scalar_texture.LOOKUP_ARRAYS), which a lookup's call passes in place of their fields.
+SAMPLER_FIELDS = ["texels", "levels", "params", "cube", "ctx", "rec", "recorder", "arrays"]

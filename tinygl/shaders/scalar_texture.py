@@ -6,18 +6,26 @@ the sampler's scalar filtering code with the level of detail the batch form (tin
 — per 2x2 quad from the coarse derivatives in a fragment shader, 0 in a vertex shader — so both forms give the same
 bits. As in GLSL ES 1.00 without EXT_shader_texture_lod, the Lod functions are for vertex shaders and the bias for
 fragment shaders. The public functions are inlined into the shader (``inline="always"``) and hand the sampler's
-arrays to leaf functions without reference counting, so a lookup costs no per-call bookkeeping.
+arrays to leaf functions without reference counting, so a lookup costs no per-call bookkeeping; a fragment shader's
+lookup is one call taking them behind one pointer (the sampler's ``arrays``): numba passes every field of an array
+argument on the stack, about 40 words for the five arrays a lookup uses.
 """
 from __future__ import annotations
 
 import math
 
-from numba import njit
+from numba import njit, types
 
 from tinygl.pipeline import quad_lod as Q
 from tinygl.pipeline import sampler as S
+from tinygl.pipeline.fused_calls import unstash
 
 __all__ = ["texture2D", "texture2DProj", "texture2DLod", "texture2DProjLod", "textureCube", "textureCubeLod"]
+
+# What a sampler's ``arrays`` points to: its texels, levels and params (tinygl.pipeline.sampler.pack) and quad_lod's
+# ctx and rec.
+LOOKUP_ARRAYS = types.Tuple((types.uint8[::1], types.int64[:, ::1], types.int64[::1], types.float64[::1],
+                             types.float64[:, :, ::1]))
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -31,9 +39,10 @@ def _quotient(a: float, b: float) -> float:
 
 
 @njit(cache=True, _nrt=False)
-def _implicit_2d(texels, levels, params, ctx, rec, s: float, t: float, use_bias: bool, bias: float):
+def _implicit_2d(arrays, s: float, t: float, use_bias: bool, bias: float):
     """A 2D lookup at (s, t) with the quad's LOD (quad_lods_2d's formula) + bias in a fragment shader's final run,
     LOD 0 in a vertex shader; one call with the LOD and the filtering inlined (each call costs)."""
+    texels, levels, params, ctx, rec = unstash(arrays, LOOKUP_ARRAYS)
     lod = 0.0
     if ctx[Q.C_MODE] != Q.MODE_VERTEX:
         lod = Q.quad_lod_2d(ctx, rec, levels, Q.next_lookup(ctx, rec, s, t, 0.0), s, t)
@@ -43,8 +52,9 @@ def _implicit_2d(texels, levels, params, ctx, rec, s: float, t: float, use_bias:
 
 
 @njit(cache=True, _nrt=False)
-def _implicit_cube(texels, levels, params, ctx, rec, x: float, y: float, z: float, use_bias: bool, bias: float):
+def _implicit_cube(arrays, x: float, y: float, z: float, use_bias: bool, bias: float):
     """A cube lookup with its own pixel's LOD from the quad's coarse derivatives (pixel_lods_cube's formula)."""
+    texels, levels, params, ctx, rec = unstash(arrays, LOOKUP_ARRAYS)
     lod = 0.0
     if ctx[Q.C_MODE] != Q.MODE_VERTEX:
         x0, y0, z0, x1, y1, z1, x2, y2, z2 = Q.quad_coordinates(ctx, rec, Q.next_lookup(ctx, rec, x, y, z), x, y, z)
@@ -75,10 +85,10 @@ def _lookup_2d(sampler, s: float, t: float, bias):
     if sampler.recorder is not None:   # known when compiling: the run's other work is dead code there
         return _record_2d(sampler.ctx, sampler.rec, sampler.levels, s, t)
     if bias is None:
-        return _implicit_2d(sampler.texels, sampler.levels, sampler.params, sampler.ctx, sampler.rec, s, t, False, 0.0)
+        return _implicit_2d(sampler.arrays, s, t, False, 0.0)
     if sampler.ctx[Q.C_MODE] == Q.MODE_VERTEX:
         raise ValueError("texture2D: the bias argument is not accepted in a vertex shader (GLSL ES 1.00 8.7)")
-    return _implicit_2d(sampler.texels, sampler.levels, sampler.params, sampler.ctx, sampler.rec, s, t, True, bias)
+    return _implicit_2d(sampler.arrays, s, t, True, bias)
 
 
 @njit(cache=True, inline="always")
@@ -126,12 +136,10 @@ def textureCube(sampler, direction, bias=None):
     if sampler.recorder is not None:
         return _record_cube(sampler.ctx, sampler.rec, x, y, z)
     if bias is None:
-        return _implicit_cube(sampler.texels, sampler.levels, sampler.params, sampler.ctx, sampler.rec, x, y, z,
-                              False, 0.0)
+        return _implicit_cube(sampler.arrays, x, y, z, False, 0.0)
     if sampler.ctx[Q.C_MODE] == Q.MODE_VERTEX:
         raise ValueError("textureCube: the bias argument is not accepted in a vertex shader (GLSL ES 1.00 8.7)")
-    return _implicit_cube(sampler.texels, sampler.levels, sampler.params, sampler.ctx, sampler.rec, x, y, z, True,
-                          bias)
+    return _implicit_cube(sampler.arrays, x, y, z, True, bias)
 
 
 @njit(cache=True, inline="always")
