@@ -64,28 +64,13 @@ def _implicit_cube(arrays, x: float, y: float, z: float, use_bias: bool, bias: f
     return S.sample_cube(texels, levels, params, x, y, z, lod)
 
 
-@njit(cache=True, _nrt=False)
-def _record_2d(arrays, s: float, t: float):
-    """A 2D lookup in a recording run: its coordinate noted (quad_lod), (0, 0, 0, 1) returned without sampling."""
-    _, levels, _, ctx, rec = unstash(arrays, LOOKUP_ARRAYS)
-    Q.record_lookup_2d(ctx, rec, levels, s, t)
-    return 0.0, 0.0, 0.0, 1.0
-
-
-@njit(cache=True, _nrt=False)
-def _record_cube(arrays, x: float, y: float, z: float):
-    """A cube lookup in a recording run (its LOD is each pixel's own: nothing to compute per quad)."""
-    _, _, _, ctx, rec = unstash(arrays, LOOKUP_ARRAYS)
-    Q.record_lookup(ctx, rec, x, y, z)
-    return 0.0, 0.0, 0.0, 1.0
-
-
 @njit(cache=True, inline="always")
 def _lookup_2d(sampler, s: float, t: float, bias):
     if sampler.cube:
         raise TypeError("texture2D needs a sampler2D uniform")
     if sampler.recorder is not None:   # known when compiling: the run's other work is dead code there
-        return _record_2d(sampler.arrays, s, t)
+        Q.record_lookup_2d(sampler.ctx, sampler.rec, sampler.levels, s, t)   # (0, 0, 0, 1): nothing sampled
+        return 0.0, 0.0, 0.0, 1.0
     if bias is None:
         return _implicit_2d(sampler.arrays, s, t, False, 0.0)
     if sampler.ctx[Q.C_MODE] == Q.MODE_VERTEX:
@@ -136,7 +121,8 @@ def textureCube(sampler, direction, bias=None):
         raise TypeError("textureCube needs a samplerCube uniform")
     x, y, z = direction[0], direction[1], direction[2]
     if sampler.recorder is not None:
-        return _record_cube(sampler.arrays, x, y, z)
+        Q.record_lookup(sampler.ctx, sampler.rec, x, y, z)   # its LOD is each pixel's own: nothing per quad
+        return 0.0, 0.0, 0.0, 1.0
     if bias is None:
         return _implicit_cube(sampler.arrays, x, y, z, False, 0.0)
     if sampler.ctx[Q.C_MODE] == Q.MODE_VERTEX:
