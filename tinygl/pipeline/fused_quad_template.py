@@ -48,6 +48,12 @@ def run_column(runs, run, x):
 
 
 @njit(cache=CACHE, inline="always")
+def first_pixel(mask):
+    """The lowest set bit's number of a nonzero mask of a quad's pixels (bit p: pixel p, 0 TL, 1 TR, 2 BL, 3 BR)."""
+    return 0 if mask & 1 else (1 if mask & 2 else (2 if mask & 4 else 3))
+
+
+@njit(cache=CACHE, inline="always")
 def plane_row(y, height, flip):
     """The panel planes' row of window row y (unsigned: no negative-index wrap-around per pixel)."""
     return np.uint64(height - 1 - y if flip else y)
@@ -95,10 +101,12 @@ def shade_quads(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
             column = qx >> 1
             own = False   # TL's final run records its own coordinates
             if not Q.quad_is_recorded(ctx, column, serial, qy):
-                first = 0 if kept & 1 else (1 if kept & 2 else (2 if kept & 4 else 3))
-                z = wr[3, np.uint64(covered[first])]
-                own = first == 0
-                for p in range(1 if own else 0, 3):
+                z = wr[3, np.uint64(covered[first_pixel(kept)])]
+                own = (kept & 1) != 0
+                todo = 6 if own else 7   # the pixels to record: TR and BL, and TL unless its final run records
+                while todo:
+                    p = first_pixel(todo)
+                    todo &= todo - 1
                     x, y = qx + (p & 1), qy + (p >> 1)
                     if covered[p] >= 0:   # row_loop computed its weights
                         k = np.uint64(covered[p])
@@ -109,9 +117,9 @@ def shade_quads(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
                     shader_fragment(fs_varyings_at(vertex_values, a0, a1, a2), recording,
                                     fs_builtins_tri((x + 0.5, y + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1,
                                                     w2, x, y))
-            for p in range(4):
-                if not kept & (1 << p):
-                    continue
+            while kept:   # over the mask's bits, not an unrolled loop of four: the shader compiles once
+                p = first_pixel(kept)
+                kept &= kept - 1
                 k = np.uint64(covered[p])
                 ix, y = qx + (p & 1), qy + (p >> 1)
                 row, x = plane_row(y, height, flip), np.uint64(ix)
