@@ -3,12 +3,14 @@
 Never imported as it is: the header fused.py writes above it binds the program's shader functions
 (``vertex_main``, ``fragment_main``) and the unpacking helpers generated from its declarations
 (``vs_uniforms``, ``vs_attributes``, ``store_varyings``, ``fs_uniforms``, ``fs_varyings_row``,
-``fs_vertex_values``, ``fs_varyings_at``, ``fs_varyings_tri``, ``fs_result``, ``fs_builtins_tri``, ``fs_builtins_row``), plus ``CACHE`` and ``UARR`` (the
-numba type of the kernels' uniforms, fused_calls.uniform_type). One file per program lets numba cache
+``fs_vertex_values``, ``fs_varyings_at``, ``fs_varyings_tri``, ``fs_result``, ``fs_builtins_tri``,
+``fs_builtins_row``), plus ``CACHE`` and ``UARR`` (the numba type of the kernels' uniforms, fused_calls.uniform_type). One file per program lets numba cache
 its machine code on disk (numba keys its cache by source file).
 
 Triangles are rasterized and stored by tinygl.pipeline.fused_raster, compiled once for every program; a program
-compiles only its shaders, the helpers above and the fragment loop that rasterizer calls (shade_run).
+compiles only its shaders, the helpers above and the fragment loop that rasterizer calls (shade_run; for a fragment
+shader with samplers, fused_quad_template.shade_quads, which fused.py appends below this file and which shares
+store_pixel).
 """
 # ruff: noqa: F821 - the names above come from the generated header
 import numpy as np  # noqa: F401 - used by the header's helpers too
@@ -79,8 +81,8 @@ def draw_triangles(raster, shader, win, inv_w, table, prims, params, offsets, op
                                 color8, depth, stencil, info)
 
 
-# KERNEL_NRT (header): False for a textured fragment shader, whose per-fragment values hold arrays
-@njit(cache=CACHE, _nrt=KERNEL_NRT, no_cfunc_wrapper=True)
+# a fragment shader without samplers (fused_quad_template.shade_quads is a textured one's loop)
+@njit(cache=CACHE, no_cfunc_wrapper=True)
 def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     """The fragment loop over the ``count`` row runs of one triangle (fused_raster.SHADE_RUN, its arrays behind
     ``scratch``: fused_raster.SCRATCH): run r covers
@@ -99,15 +101,14 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     nan_colors = 0
     n = 0
     span = False
-    # the span loop (a direct store, every pixel passing the depth test); KERNEL_NRT (header) is False exactly for a
-    # textured fragment shader, whose lookups keep per-quad state: numba drops this branch from its loop
-    if KERNEL_NRT:
-        pixels = runs[count - 1, 3] + runs[count - 1, 2]
-        if direct and pixels >= SPAN_PIXELS and (not early or passing_pixels(runs, count, wd, depth, func, height,
-                                                                              flip) == pixels):
-            span = True
-            nan_colors = shade_span(u, vertex_values, table, runs, wr, wd, depth, color565, v0, v1, v2, g, w0, w1, w2,
-                                    front, count, ctl)
+    # the span loop: a direct store, every pixel passing the depth test (a textured fragment shader takes
+    # fused_quad_template.shade_quads instead of this loop)
+    pixels = runs[count - 1, 3] + runs[count - 1, 2]
+    if direct and pixels >= SPAN_PIXELS and (not early or passing_pixels(runs, count, wd, depth, func, height,
+                                                                          flip) == pixels):
+        span = True
+        nan_colors = shade_span(u, vertex_values, table, runs, wr, wd, depth, color565, v0, v1, v2, g, w0, w1, w2,
+                                front, count, ctl)
     # one return, the scalar loop below (with two, numba kept the reference counts of the arrays above)
     if not span:
         for r in range(count):
@@ -125,24 +126,34 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
                 if kill:
                     continue
                 nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)   # no branch (it waits on the shader)
-                if direct:   # what ops.store_fragments does after the early depth test (ops.direct_565)
-                    if depth_write:
-                        depth[row, x] = d
-                    if keep565 == 0:
-                        color565[row, x] = unblended_565(cr, cg, cb, ix, iy, dither)
-                    elif mask565 != 0:
-                        color565[row, x] = ((np.int64(color565[row, x]) & keep565)
-                                            | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
-                    continue
-                sx[n] = ix
-                sy[n] = iy
-                sd[n] = d
-                rgba[n, 0] = cr
-                rgba[n, 1] = cg
-                rgba[n, 2] = cb
-                rgba[n, 3] = ca
-                n += 1
+                n = store_pixel(cr, cg, cb, ca, ix, iy, row, x, d, n, direct, depth_write, keep565, mask565, dither,
+                                depth, color565, sx, sy, sd, rgba)
     return nan_colors, n
+
+
+@njit(cache=CACHE, inline="always")
+def store_pixel(cr, cg, cb, ca, ix, iy, row, x, d, n, direct, depth_write, keep565, mask565, dither, depth, color565,
+                sx, sy, sd, rgba):
+    """A kept fragment at window pixel (ix, iy), plane row ``row`` and column x: stored into the panel planes when
+    ``direct`` (what ops.store_fragments does after the early depth test, ops.direct_565), else appended at n to
+    sx, sy, sd, rgba for ops.store_fragments. Returns how many are appended."""
+    if direct:
+        if depth_write:
+            depth[row, x] = d
+        if keep565 == 0:
+            color565[row, x] = unblended_565(cr, cg, cb, ix, iy, dither)
+        elif mask565 != 0:
+            color565[row, x] = ((np.int64(color565[row, x]) & keep565)
+                                | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
+        return n
+    sx[n] = ix
+    sy[n] = iy
+    sd[n] = d
+    rgba[n, 0] = cr
+    rgba[n, 1] = cg
+    rgba[n, 2] = cb
+    rgba[n, 3] = ca
+    return n + 1
 
 
 @njit(cache=CACHE, inline="always")
