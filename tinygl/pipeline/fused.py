@@ -41,7 +41,7 @@ from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
 from tinygl.pipeline.raster import _clip_rect
 
 # Bump when the generated header's form changes.
-_HEADER_VERSION = 6
+_HEADER_VERSION = 7
 _MODULES: dict[tuple, Any] = {}
 _SHARED_ADDRESSES: dict[int, Any] = {}   # id of a kernel compiled once for every program -> its address
 _TEMPLATE = Path(__file__).resolve().parent / "fused_template.py"
@@ -276,9 +276,9 @@ def _builtins(fs: Any, names: list[str], columns: dict[str, tuple[int, int]],
         src += (f"@njit(cache=CACHE, inline='always')\ndef fs_diff(a, b):\n    return FsVaryings({', '.join(diffs)})\n\n"
                 + f"{tri_deco}\ndef fs_builtins_tri(fc, ff, t, i0, i1, i2, g, w0, w1, w2, ix, iy):\n"
                 "    qx, qy = ix - (ix & 1), iy - (iy & 1)\n"
-                "    a0, a1, a2 = quad_weights(g, w0, w1, w2, qx, qy)\n"
-                "    b0, b1, b2 = quad_weights(g, w0, w1, w2, qx + 1, qy)\n"
-                "    c0, c1, c2 = quad_weights(g, w0, w1, w2, qx, qy + 1)\n"
+                "    a0, a1, a2, _ = quad_weights(g, w0, w1, w2, qx, qy)\n"
+                "    b0, b1, b2, _ = quad_weights(g, w0, w1, w2, qx + 1, qy)\n"
+                "    c0, c1, c2, _ = quad_weights(g, w0, w1, w2, qx, qy + 1)\n"
                 "    tl = fs_varyings_tri(t, i0, i1, i2, a0, a1, a2)\n"
                 "    dx = fs_diff(fs_varyings_tri(t, i0, i1, i2, b0, b1, b2), tl)\n"
                 "    dy = fs_diff(fs_varyings_tri(t, i0, i1, i2, c0, c1, c2), tl)\n"

@@ -21,21 +21,6 @@ from tinygl.pipeline.raster import depth_passes
 
 
 @njit(cache=CACHE, inline="always")
-def pixel_weights(g, w0, w1, w2, x, y):
-    """The perspective-correct weights and 1/w sum of pixel (x, y), as fused_raster.row_loop computes them for a
-    covered pixel (a quad's helper pixels are evaluated so too)."""
-    b0 = g[0] * x + (g[1] * y + g[2])
-    b1 = g[3] * x + (g[4] * y + g[5])
-    b2 = g[6] * x + (g[7] * y + g[8])
-    p0, p1, p2 = b0 * w0, b1 * w1, b2 * w2
-    sw = p0 + p1 + p2
-    if sw > 0.0 and sw < np.inf:
-        r = 1.0 / sw
-        return p0 * r, p1 * r, p2 * r, sw
-    return b0, b1, b2, sw
-
-
-@njit(cache=CACHE, inline="always")
 def run_column(runs, run, x):
     """The scratch column of pixel x of row run ``run`` (-1: no run, or x outside it)."""
     if run < 0:
@@ -111,7 +96,7 @@ def shade_quads(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
                         k = np.uint64(covered[p])
                         a0, a1, a2, sw = wr[0, k], wr[1, k], wr[2, k], wr[4, k]
                     else:
-                        a0, a1, a2, sw = pixel_weights(g, w0, w1, w2, x, y)
+                        a0, a1, a2, sw = quad_weights(g, w0, w1, w2, x, y)
                     Q.begin_record(ctx, Q.SLOTS * column + p)
                     shader_fragment(fs_varyings_at(vertex_values, a0, a1, a2), recording,
                                     fs_builtins_tri((x + 0.5, y + 0.5, z, sw), front, table, v0, v1, v2, g, w0, w1,

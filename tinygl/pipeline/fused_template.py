@@ -28,8 +28,8 @@ SPAN_PIXELS = 32
 
 @njit(cache=CACHE, no_cfunc_wrapper=True)
 def quad_weights(g, w0, w1, w2, x, y):
-    """The perspective-correct weights at pixel (x, y) of the triangle with weight planes g and vertex 1/w w0..w2,
-    exactly as the rasterizer computes them for a covered pixel (for the quad's helper pixels too)."""
+    """The perspective-correct weights and 1/w sum at pixel (x, y) of the triangle with weight planes g and vertex
+    1/w w0..w2, exactly as the rasterizer computes them for a covered pixel (for the quad's helper pixels too)."""
     b0 = g[0] * x + (g[1] * y + g[2])
     b1 = g[3] * x + (g[4] * y + g[5])
     b2 = g[6] * x + (g[7] * y + g[8])
@@ -37,8 +37,8 @@ def quad_weights(g, w0, w1, w2, x, y):
     sw = p0 + p1 + p2
     if sw > 0.0 and sw < np.inf:
         r = 1.0 / sw
-        return p0 * r, p1 * r, p2 * r
-    return b0, b1, b2
+        return p0 * r, p1 * r, p2 * r, sw
+    return b0, b1, b2, sw
 
 
 @njit(cache=CACHE, no_cfunc_wrapper=True)
