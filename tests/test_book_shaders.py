@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from tinygl import mv
@@ -190,7 +190,10 @@ directions = points3.filter(lambda v: math.hypot(*v) > 0.1)
 @given(st.floats(-180, 180), directions, points3, directions, points3)
 def test_lighting_is_invariant_under_a_rigid_motion_of_the_scene(angle, axis, p, n, light):
     """Rotating the vertex, its normal and the light together about the eye leaves every dot product,
-    hence the colour, unchanged; Gouraud and per-fragment Phong agree at the vertex."""
+    hence the colour, unchanged; Gouraud and per-fragment Phong agree at the vertex. Grazing light is left out:
+    where N.L is 0 the shader's specular switches off, so a rotation's rounding (1e-16) can flip it."""
+    to_light = np.subtract(light, p)
+    assume(abs(np.dot(n, to_light)) > 1e-9 * np.linalg.norm(n) * np.linalg.norm(to_light))
     base = mv.translate(0, 0, -8)
     r = mv.rotate(angle, axis)
     light4 = np.append(light, 1.0)
