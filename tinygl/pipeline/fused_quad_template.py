@@ -17,6 +17,7 @@ from numba import njit
 from tinygl.pipeline import quad_lod as Q
 from tinygl.pipeline.fused_calls import unstash
 from tinygl.pipeline.fused_raster import SCRATCH
+from tinygl.pipeline.ops import unblended_565
 from tinygl.pipeline.raster import depth_passes
 
 
@@ -116,6 +117,23 @@ def shade_quads(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
                 if kill:
                     continue
                 nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)
-                n = store_pixel(cr, cg, cb, ca, ix, y, row, x, d, n, direct, depth_write, keep565, mask565, dither,
-                                depth, color565, sx, sy, sd, rgba)
+                # fused_template.shade_run's store (ops.direct_565), written out in both loops: as one inlined
+                # helper it made the untextured loop about a third slower (the lit sphere: 4.6 -> 5-7 ms a frame)
+                if direct:
+                    if depth_write:
+                        depth[row, x] = d
+                    if keep565 == 0:
+                        color565[row, x] = unblended_565(cr, cg, cb, ix, y, dither)
+                    elif mask565 != 0:
+                        color565[row, x] = ((np.int64(color565[row, x]) & keep565)
+                                            | (unblended_565(cr, cg, cb, ix, y, dither) & mask565))
+                    continue
+                sx[n] = ix
+                sy[n] = y
+                sd[n] = d
+                rgba[n, 0] = cr
+                rgba[n, 1] = cg
+                rgba[n, 2] = cb
+                rgba[n, 3] = ca
+                n += 1
     return nan_colors, n

@@ -9,8 +9,7 @@ its machine code on disk (numba keys its cache by source file).
 
 Triangles are rasterized and stored by tinygl.pipeline.fused_raster, compiled once for every program; a program
 compiles only its shaders, the helpers above and the fragment loop that rasterizer calls (shade_run; for a fragment
-shader with samplers, fused_quad_template.shade_quads, which fused.py appends below this file and which shares
-store_pixel).
+shader with samplers, fused_quad_template.shade_quads, which fused.py appends below this file).
 """
 # ruff: noqa: F821 - the names above come from the generated header
 import numpy as np  # noqa: F401 - used by the header's helpers too
@@ -126,34 +125,24 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
                 if kill:
                     continue
                 nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)   # no branch (it waits on the shader)
-                n = store_pixel(cr, cg, cb, ca, ix, iy, row, x, d, n, direct, depth_write, keep565, mask565, dither,
-                                depth, color565, sx, sy, sd, rgba)
+                if direct:   # what ops.store_fragments does after the early depth test (ops.direct_565)
+                    if depth_write:
+                        depth[row, x] = d
+                    if keep565 == 0:
+                        color565[row, x] = unblended_565(cr, cg, cb, ix, iy, dither)
+                    elif mask565 != 0:
+                        color565[row, x] = ((np.int64(color565[row, x]) & keep565)
+                                            | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
+                    continue
+                sx[n] = ix
+                sy[n] = iy
+                sd[n] = d
+                rgba[n, 0] = cr
+                rgba[n, 1] = cg
+                rgba[n, 2] = cb
+                rgba[n, 3] = ca
+                n += 1
     return nan_colors, n
-
-
-@njit(cache=CACHE, inline="always")
-def store_pixel(cr, cg, cb, ca, ix, iy, row, x, d, n, direct, depth_write, keep565, mask565, dither, depth, color565,
-                sx, sy, sd, rgba):
-    """A kept fragment at window pixel (ix, iy), plane row ``row`` and column x: stored into the panel planes when
-    ``direct`` (what ops.store_fragments does after the early depth test, ops.direct_565), else appended at n to
-    sx, sy, sd, rgba for ops.store_fragments. Returns how many are appended."""
-    if direct:
-        if depth_write:
-            depth[row, x] = d
-        if keep565 == 0:
-            color565[row, x] = unblended_565(cr, cg, cb, ix, iy, dither)
-        elif mask565 != 0:
-            color565[row, x] = ((np.int64(color565[row, x]) & keep565)
-                                | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
-        return n
-    sx[n] = ix
-    sy[n] = iy
-    sd[n] = d
-    rgba[n, 0] = cr
-    rgba[n, 1] = cg
-    rgba[n, 2] = cb
-    rgba[n, 3] = ca
-    return n + 1
 
 
 @njit(cache=CACHE, inline="always")
