@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import itertools
 import struct
+import warnings
 from fractions import Fraction
 
 import numpy as np
@@ -248,3 +249,13 @@ def test_decode_matches_llvmpipe(llvmpipe_attribs, gl_type, size, normalized, pa
     np.testing.assert_allclose(got, expected, rtol=1e-6, atol=0)
     for obj in (vao, vbo, out):
         obj.release()
+
+
+def test_a_signalling_nan_float_decodes_to_nan_without_a_warning():
+    """Random buffer bytes can hold a float32 signalling NaN (0x7f800001); widening it raised numpy's 'invalid value
+    in cast' RuntimeWarning. It reads as NaN, quietly."""
+    data = struct.pack("<I", 0x7F800001) * 3
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        values = B.decode_attribute(data, 3, E.FLOAT, False, 0, 0, 0, 1)
+    assert values.shape == (1, 3) and np.isnan(values).all()

@@ -92,7 +92,8 @@ def decode_attribute(data: bytes | bytearray, size: int, gl_type: int, normalize
     start = offset + first * step
     raw = np.frombuffer(data, dtype=np.uint8)
     view = np.ndarray(shape=(count, size), dtype=dtype, buffer=raw, offset=start, strides=(step, dtype.itemsize))
-    values = view.astype(np.float64)
+    with np.errstate(invalid="ignore"):   # a signalling NaN in the bytes becomes a quiet one, without a warning
+        values = view.astype(np.float64)
     if normalized and gl_type != E.FLOAT:
         bits = dtype.itemsize * 8
         if dtype.kind == "u":
