@@ -24,8 +24,16 @@ from firmware_fakes import Board, Firmware
 from tinygl.firmware import tglwire as w
 
 
+MIN_INPUTS = 5  # tried whatever the clock says: a first input that compiles kernels on a cold cache can outlast the budget
+
+
 def _deadline(budget_s: float) -> float:
     return time.monotonic() + budget_s
+
+
+def _going(end: float, n: int) -> bool:
+    """Whether a target tries another input: for its first MIN_INPUTS inputs, then while its budget lasts."""
+    return n < MIN_INPUTS or time.monotonic() < end
 
 
 # ---- host session vs a hostile device ----------------------------------------------------------
@@ -123,7 +131,7 @@ def host_session(seed: int, budget_s: float) -> dict:
         for k in range(2):
             warm.encode(np.full((32, 48), k, np.uint16))
     end, n, findings = _deadline(budget_s), 0, []
-    while time.monotonic() < end:
+    while _going(end, n):
         case = seed * 100_003 + n
         rng = random.Random(case)
         n += 1
@@ -221,7 +229,7 @@ def firmware(seed: int, budget_s: float, board_name: str = "esp32s3_st7789") -> 
     sent: list[bytes] = []
     dev = device_mod.Device(board, sent.append)  # one device: each case starts with a HELLO
     end, n, findings = _deadline(budget_s), 0, []   # the budget is for inputs, not for building the device
-    while time.monotonic() < end:
+    while _going(end, n):
         case = seed * 100_003 + n
         rng = random.Random(case)
         n += 1
@@ -309,7 +317,7 @@ def webgl(seed: int, budget_s: float) -> dict:
     caps = (gl.DEPTH_TEST, gl.BLEND, gl.CULL_FACE, gl.SCISSOR_TEST, gl.DITHER)
     buffer = gl.createBuffer()
     bound = None
-    while time.monotonic() < end:
+    while _going(end, n):
         n += 1
         op = rng.randrange(7)
         try:

@@ -9,7 +9,7 @@ import fuzz_targets
 def test_fuzz_target_finds_nothing(target):
     result = fuzz_targets.TARGETS[target](seed=12, budget_s=2.0)
     assert result["findings"] == []
-    assert result["inputs"] >= 5  # it really ran
+    assert result["inputs"] >= fuzz_targets.MIN_INPUTS  # it really ran
     if target == "touch":
         assert result["events"] > 0  # the noise did produce touches to check
 
