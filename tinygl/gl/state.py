@@ -113,6 +113,12 @@ class FixedFunctionState(ErrorState):
         self._snapshot = None
         self._recent: list[tuple[RenderState, bytes]] = []  # (snapshot, _float_bits of it)
         self._float_calls: dict[tuple[str, ...], tuple[bytes, tuple]] = {}  # fields -> (argument bits, values left)
+        # The last successful depthRange / polygonOffset / blendColor call whose arguments were all floats or ints:
+        # (its argument objects..., the values its fields held after it). The very same objects again, with those
+        # values still in place, change nothing (numbers are immutable): a check cheaper than the bits above.
+        self._depth_range_call: tuple = ()
+        self._polygon_offset_call: tuple = ()
+        self._blend_color_call: tuple = ()
 
     def _same_float_call(self, bits: bytes | None, names: tuple[str, ...]) -> bool:
         """True when a float setter (depthRange, polygonOffset, blendColor) gets the argument bits of its last
@@ -130,6 +136,15 @@ class FixedFunctionState(ErrorState):
         if bits is not None:
             fields = self._state.__dict__
             self._float_calls[names] = (bits, tuple(fields[name] for name in names))
+
+    def _identity_memo(self, args: tuple, names: tuple[str, ...]) -> tuple:
+        """(args..., the values of fields ``names`` now) for a float setter's identity check, or () when an argument
+        is not a float or an int (an object converting to a number may convert differently next time)."""
+        for arg in args:
+            if type(arg) is not float and type(arg) is not int:
+                return ()
+        fields = self._state.__dict__
+        return (*args, *(fields[name] for name in names))
 
     def _set(self, name: str, value: Any) -> None:
         """Update one field of the live state; only a real change bumps the version and drops the snapshot."""
@@ -168,11 +183,15 @@ class FixedFunctionState(ErrorState):
 
     def enable(self, cap: int) -> None:
         """Turn a capability on (DEPTH_TEST, CULL_FACE, BLEND, SCISSOR_TEST, DITHER, POLYGON_OFFSET_FILL, ...)."""
-        self._set_cap(cap, True)
+        name = CAP_FIELDS.get(cap) if type(cap) is int else None
+        if name is None or self._state.__dict__[name] is not True:
+            self._set_cap(cap, True)
 
     def disable(self, cap: int) -> None:
         """Turn a capability off."""
-        self._set_cap(cap, False)
+        name = CAP_FIELDS.get(cap) if type(cap) is int else None
+        if name is None or self._state.__dict__[name] is not False:
+            self._set_cap(cap, False)
 
     def _set_cap(self, cap: int, on: bool) -> None:
         """enable / disable: a RenderState capability, or INVALID_ENUM."""
@@ -212,6 +231,9 @@ class FixedFunctionState(ErrorState):
 
     def viewport(self, x: int, y: int, width: int, height: int) -> None:
         """Map NDC to window rectangle (x, y, width, height); sizes clamp to MAX_VIEWPORT_DIMS, x/y to the bounds range."""
+        if (type(x) is int and type(y) is int and type(width) is int and type(height) is int
+                and (x, y, width, height) == self._state.viewport):
+            return   # ints equal to the valid rectangle in place: they convert and clamp to it
         rect = self._rect(x, y, width, height)
         if rect is not None:
             lo, hi = VIEWPORT_BOUNDS
@@ -222,6 +244,9 @@ class FixedFunctionState(ErrorState):
 
     def scissor(self, x: int, y: int, width: int, height: int) -> None:
         """Set the scissor box (used while SCISSOR_TEST is enabled)."""
+        if (type(x) is int and type(y) is int and type(width) is int and type(height) is int
+                and (x, y, width, height) == self._state.scissor_box):
+            return None   # as in viewport
         rect = self._rect(x, y, width, height)
         if rect is not None:
             self._set_int("scissor_box", rect)
@@ -229,6 +254,8 @@ class FixedFunctionState(ErrorState):
 
     def depthFunc(self, func: int) -> None:
         """The depth test's comparison (all eight: NEVER, LESS, EQUAL, LEQUAL, GREATER, NOTEQUAL, GEQUAL, ALWAYS)."""
+        if type(func) is int and func == self._state.depth_func:
+            return None   # the valid value in place
         func = func if type(func) is int else as_glint(func)
         if func not in DEPTH_FUNCS:
             return self._record(E.INVALID_ENUM)
@@ -252,6 +279,9 @@ class FixedFunctionState(ErrorState):
 
     def depthRange(self, z_near: float, z_far: float) -> None:
         """Window depth range, each end clamped to [0, 1]; near > far is INVALID_OPERATION (WebGL 1.0 section 6.12)."""
+        last = self._depth_range_call
+        if last and last[0] is z_near and last[1] is z_far and self._state.depth_range is last[2]:
+            return None
         bits = _arg_bits(z_near, z_far)
         if self._same_float_call(bits, _DEPTH_RANGE):
             return None
@@ -259,6 +289,7 @@ class FixedFunctionState(ErrorState):
         if near > far:
             return self._record(E.INVALID_OPERATION)
         self._set("depth_range", (clamp01(near), clamp01(far)))
+        self._depth_range_call = self._identity_memo((z_near, z_far), _DEPTH_RANGE)
         return self._remember_float_call(bits, _DEPTH_RANGE)
 
     def colorMask(self, r: bool, g: bool, b: bool, a: bool) -> None:
@@ -273,6 +304,8 @@ class FixedFunctionState(ErrorState):
 
     def cullFace(self, mode: int) -> None:
         """Which faces CULL_FACE removes: FRONT, BACK or FRONT_AND_BACK."""
+        if type(mode) is int and mode == self._state.cull_face_mode:
+            return None
         mode = mode if type(mode) is int else as_glint(mode)
         if mode not in (E.FRONT, E.BACK, E.FRONT_AND_BACK):
             return self._record(E.INVALID_ENUM)
@@ -280,6 +313,8 @@ class FixedFunctionState(ErrorState):
 
     def frontFace(self, mode: int) -> None:
         """Which winding is front-facing: CCW (default) or CW."""
+        if type(mode) is int and mode == self._state.front_face:
+            return None
         mode = mode if type(mode) is int else as_glint(mode)
         if mode not in (E.CW, E.CCW):
             return self._record(E.INVALID_ENUM)
@@ -294,12 +329,18 @@ class FixedFunctionState(ErrorState):
 
     def polygonOffset(self, factor: float, units: float) -> None:
         """Depth offset factor * max slope + units * r for filled triangles when POLYGON_OFFSET_FILL is on (NaN -> 0)."""
+        last = self._polygon_offset_call
+        if (last and last[0] is factor and last[1] is units and self._state.polygon_offset_factor is last[2]
+                and self._state.polygon_offset_units is last[3]):
+            return None
         bits = _arg_bits(factor, units)
         if self._same_float_call(bits, _POLYGON_OFFSET):
             return None
+        given = (factor, units)
         factor, units = as_glfloat_pair(factor, units)
         self._set("polygon_offset_factor", factor if factor == factor else 0.0)  # NaN -> 0: GL leaves it undefined
         self._set("polygon_offset_units", units if units == units else 0.0)
+        self._polygon_offset_call = self._identity_memo(given, _POLYGON_OFFSET)
         return self._remember_float_call(bits, _POLYGON_OFFSET)
 
     def blendFunc(self, sfactor: int, dfactor: int) -> None:
@@ -308,6 +349,11 @@ class FixedFunctionState(ErrorState):
 
     def blendFuncSeparate(self, src_rgb: int, dst_rgb: int, src_alpha: int, dst_alpha: int) -> None:
         """Blend factors, RGB and alpha separately (ES 2.0 section 4.1.6 plus WebGL 1.0 section 6.13's constant rule)."""
+        state = self._state
+        if (type(src_rgb) is int and type(dst_rgb) is int and type(src_alpha) is int and type(dst_alpha) is int
+                and src_rgb == state.blend_src_rgb and dst_rgb == state.blend_dst_rgb
+                and src_alpha == state.blend_src_alpha and dst_alpha == state.blend_dst_alpha):
+            return None   # the valid factors in place
         rgb, alpha = (src_rgb, dst_rgb), (src_alpha, dst_alpha)
         if not (type(src_rgb) is int and type(dst_rgb) is int and type(src_alpha) is int and type(dst_alpha) is int):
             rgb = (as_glint(src_rgb), as_glint(dst_rgb))
@@ -317,7 +363,6 @@ class FixedFunctionState(ErrorState):
             return self._record(E.INVALID_ENUM)
         if error != E.NO_ERROR:
             return self._record(error)
-        state = self._state
         if (state.blend_src_rgb, state.blend_dst_rgb, state.blend_src_alpha, state.blend_dst_alpha) != rgb + alpha:
             state.blend_src_rgb, state.blend_dst_rgb = rgb
             state.blend_src_alpha, state.blend_dst_alpha = alpha
@@ -326,6 +371,9 @@ class FixedFunctionState(ErrorState):
 
     def blendEquation(self, mode: int) -> None:
         """Blend equation for RGB and alpha: FUNC_ADD, FUNC_SUBTRACT or FUNC_REVERSE_SUBTRACT."""
+        state = self._state
+        if type(mode) is int and mode == state.blend_equation_rgb and mode == state.blend_equation_alpha:
+            return
         self.blendEquationSeparate(mode, mode)
 
     def blendEquationSeparate(self, mode_rgb: int, mode_alpha: int) -> None:
@@ -342,10 +390,15 @@ class FixedFunctionState(ErrorState):
 
     def blendColor(self, r: float, g: float, b: float, a: float) -> None:
         """The constant colour of the CONSTANT_* blend factors, clamped to [0, 1]."""
+        last = self._blend_color_call
+        if (last and last[0] is r and last[1] is g and last[2] is b and last[3] is a
+                and self._state.blend_color is last[4]):
+            return None
         bits = _arg_bits(r, g, b, a)
         if self._same_float_call(bits, _BLEND_COLOR):
             return None
         self._set("blend_color", as_glclampf_quad(r, g, b, a))
+        self._blend_color_call = self._identity_memo((r, g, b, a), _BLEND_COLOR)
         return self._remember_float_call(bits, _BLEND_COLOR)
 
     def hint(self, target: int, mode: int) -> None:

@@ -23,6 +23,7 @@ _TEST_FIELDS = ("func", "ref", "value_mask")
 _OP_FIELDS = ("fail", "zfail", "zpass")
 _MASK_FIELDS = ("write_mask",)
 _FIELD_READERS = {fields: attrgetter(*fields) for fields in (_TEST_FIELDS, _OP_FIELDS, _MASK_FIELDS)}
+_ONE_FACE = {E.FRONT: "stencil_front", E.BACK: "stencil_back"}  # a face the Separate setters' check of no change reads
 
 
 class StencilCalls(ErrorState):
@@ -58,6 +59,11 @@ class StencilCalls(ErrorState):
 
     def stencilFuncSeparate(self, face: int, func: int, ref: int, mask: int) -> None:
         """The stencil test of one face (FRONT, BACK or FRONT_AND_BACK); ref is clamped to the stencil range at use."""
+        name = _ONE_FACE.get(face) if type(face) is int else None
+        if name is not None and type(func) is int and type(ref) is int and type(mask) is int:
+            old = self._state.__dict__[name]
+            if func == old.func and ref == old.ref and mask & GLUINT_MASK == old.value_mask:
+                return None   # the face's valid test in place
         if not (type(face) is int and type(func) is int and type(ref) is int and type(mask) is int):
             face, func, ref, mask = as_glint(face), as_glint(func), as_glint(ref), as_glint(mask)
         if func not in STENCIL_FUNCS:
@@ -70,6 +76,11 @@ class StencilCalls(ErrorState):
 
     def stencilOpSeparate(self, face: int, fail: int, zfail: int, zpass: int) -> None:
         """Stencil ops of one face: KEEP, ZERO, REPLACE, INCR, DECR, INVERT, INCR_WRAP, DECR_WRAP."""
+        name = _ONE_FACE.get(face) if type(face) is int else None
+        if name is not None and type(fail) is int and type(zfail) is int and type(zpass) is int:
+            old = self._state.__dict__[name]
+            if fail == old.fail and zfail == old.zfail and zpass == old.zpass:
+                return None   # the face's valid ops in place
         ops = (fail, zfail, zpass)
         if not (type(face) is int and type(fail) is int and type(zfail) is int and type(zpass) is int):
             face, ops = as_glint(face), (as_glint(fail), as_glint(zfail), as_glint(zpass))
@@ -83,6 +94,9 @@ class StencilCalls(ErrorState):
 
     def stencilMaskSeparate(self, face: int, mask: int) -> None:
         """The stencil write mask of one face."""
+        name = _ONE_FACE.get(face) if type(face) is int else None
+        if name is not None and type(mask) is int and mask & GLUINT_MASK == self._state.__dict__[name].write_mask:
+            return None   # the face's mask in place
         if not (type(face) is int and type(mask) is int):
             face, mask = as_glint(face), as_glint(mask)
         return self._set_faces(face, _MASK_FIELDS, (mask & GLUINT_MASK,))
