@@ -132,3 +132,85 @@ def test_a_call_that_differs_in_one_argument_is_no_repeat() -> None:
                 getattr(plain, name)(*args)
                 getattr(converted, name)(*map(_numpy, args))
             assert _state(plain) == _state(converted) and plain.getError() == converted.getError(), (name, changed)
+
+
+POINTER_ARGS = {"size": [1, 2, 3, 4, 5, 0], "type": [E.FLOAT, E.UNSIGNED_BYTE, E.SHORT, E.INT],
+                "normalized": [False, True], "stride": [0, 4, 8, 6, 256], "offset": [0, 4, 2, 12]}
+VERTEX_CALLS = st.lists(st.tuples(st.sampled_from(["bind", "pointer", "enable", "disable", "delete", "data"]),
+                                  st.lists(st.integers(0, 9), min_size=6, max_size=6)), max_size=30)
+
+
+def _vertex_state(gl: tinygl.gl.context.WebGLRenderingContext, buffers: list) -> list:
+    """Every attribute's pointer (its buffer by position in ``buffers``), enabled flag; the ARRAY_BUFFER binding."""
+    def which(buffer: object) -> int | None:
+        return None if buffer is None else next(i for i, b in enumerate(buffers) if b is buffer)
+    return [[(which(a.buffer), a.size, a.type, a.normalized, a.stride, a.offset, a.enabled) for a in gl._attribs],
+            which(gl._bindings[E.ARRAY_BUFFER])]
+
+
+def _vertex_call(gl: tinygl.gl.context.WebGLRenderingContext, buffers: list, kind: str, picks: list,
+                 convert: object) -> None:
+    """One vertex-array call of the random sequence, its numbers passed through ``convert`` (TypeError ignored)."""
+    index = convert([0, 1, 15, 16, -1][picks[0] % 5])
+    pointer = [convert(pool[p % len(pool)]) for pool, p in zip(POINTER_ARGS.values(), picks[1:])]
+    calls = {"bind": lambda: gl.bindBuffer(E.ARRAY_BUFFER, [*buffers, None][picks[1] % 3]),
+             "pointer": lambda: gl.vertexAttribPointer(index, *pointer),
+             "enable": lambda: gl.enableVertexAttribArray(index),
+             "disable": lambda: gl.disableVertexAttribArray(index),
+             "delete": lambda: gl.deleteBuffer(buffers[picks[1] % 2]),
+             "data": lambda: gl.bufferData(E.ARRAY_BUFFER, np.zeros(8 * picks[1], np.float32), E.STATIC_DRAW)}
+    try:
+        calls[kind]()
+    except TypeError:
+        pass
+
+
+@given(calls=VERTEX_CALLS)
+def test_repeated_vertex_array_calls_match_the_general_path(calls: list) -> None:
+    """bindBuffer, vertexAttribPointer, enable/disableVertexAttribArray (deleteBuffer and bufferData between):
+    plain numbers, each call twice, against numpy scalars, as for the state setters above."""
+    plain, converted = tinygl.create_context(4, 4), tinygl.create_context(4, 4)
+    plain_buffers, converted_buffers = [plain.createBuffer(), plain.createBuffer()], [converted.createBuffer(),
+                                                                                      converted.createBuffer()]
+    for kind, picks in calls:
+        _vertex_call(plain, plain_buffers, kind, picks, lambda v: v)
+        _vertex_call(converted, converted_buffers, kind, picks, _numpy)
+        error, state = plain.getError(), _vertex_state(plain, plain_buffers)
+        assert error == converted.getError() and state == _vertex_state(converted, converted_buffers), (kind, picks)
+        if kind in ("bind", "pointer", "enable", "disable"):
+            _vertex_call(plain, plain_buffers, kind, picks, lambda v: v)   # in place: the short check, if any
+            assert plain.getError() == error and _vertex_state(plain, plain_buffers) == state, (kind, picks)
+
+
+def test_a_uniform_location_is_the_same_within_a_link_and_new_after_relinking() -> None:
+    """getUniformLocation answers a name asked again with the location it gave; after a relink that location is
+    stale (INVALID_OPERATION when set) and the name gets a new one."""
+    from reference import scenes as S
+    gl = tinygl.create_context(4, 4)
+    program = tinygl.create_program(gl, S.COLOR.vertex, S.COLOR.fragment)
+    gl.useProgram(program)
+    first = gl.getUniformLocation(program, "pointSize")
+    assert gl.getUniformLocation(program, "pointSize") is first and gl.getUniformLocation(program, "nothing") is None
+    gl.linkProgram(program)
+    again = gl.getUniformLocation(program, "pointSize")
+    assert again is not first
+    gl.uniform1f(first, 2.0)
+    assert gl.getError() == E.INVALID_OPERATION
+    gl.uniform1f(again, 2.0)
+    assert gl.getError() == E.NO_ERROR and gl.getUniform(program, again) == 2.0
+
+
+def test_the_pointer_of_a_deleted_buffer_is_no_pointer_in_place() -> None:
+    """deleteBuffer leaves a pointer with no buffer (its offset kept): the same vertexAttribPointer call with nothing
+    bound is INVALID_OPERATION (non-zero offset), with another buffer bound it points there."""
+    gl = tinygl.create_context(4, 4)
+    first, second = gl.createBuffer(), gl.createBuffer()
+    gl.bindBuffer(E.ARRAY_BUFFER, first)
+    gl.vertexAttribPointer(0, 2, E.FLOAT, False, 8, 4)
+    gl.deleteBuffer(first)
+    assert gl.getVertexAttrib(0, E.VERTEX_ATTRIB_ARRAY_BUFFER_BINDING) is None
+    gl.vertexAttribPointer(0, 2, E.FLOAT, False, 8, 4)
+    assert gl.getError() == E.INVALID_OPERATION
+    gl.bindBuffer(E.ARRAY_BUFFER, second)
+    gl.vertexAttribPointer(0, 2, E.FLOAT, False, 8, 4)
+    assert gl.getError() == E.NO_ERROR and gl.getVertexAttrib(0, E.VERTEX_ATTRIB_ARRAY_BUFFER_BINDING) is second

@@ -87,7 +87,7 @@ class DrawCalls(ErrorState):
         again = self._again
         if (again is not None and instances is None and again[0] == (mode, first, count) and again[1] is self._program
                 and again[2] == (again[1].generation, again[1].linked, self.vertex_key())
-                and again[3] is self._snapshot):
+                and again[3] is self._render_state()):   # a state set again to its values gets its snapshot back
             target = self._bound_target()   # the framebuffer's completeness is not versioned: checked every draw
             if target is again[4]:
                 program, per_vertex, indices = again[5]   # and the mode as validated (an int), not as passed

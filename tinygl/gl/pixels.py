@@ -36,12 +36,18 @@ class PixelCalls(ErrorState):
     def _init_pixels(self) -> None:
         """Clear to (0, 0, 0, 0) and depth 1; pixel storage modes at WebGL's defaults."""
         self._clear_color = (0.0, 0.0, 0.0, 0.0)
+        self._clear_color_call: tuple = ()  # the last clearColor's arguments when all were floats or ints
         self._clear_depth = 1.0
         self._pixel_store = dict(PIXEL_STORE_DEFAULTS)
 
     def clearColor(self, r: float, g: float, b: float, a: float) -> None:
         """The colour clear() writes, each component clamped to [0, 1]."""
+        last = self._clear_color_call
+        if last and last[0] is r and last[1] is g and last[2] is b and last[3] is a:
+            return   # the very numbers of the last call (immutable): the colour they gave is in place
         self._clear_color = as_glclampf_quad(r, g, b, a)
+        plain = all(type(v) is float or type(v) is int for v in (r, g, b, a))
+        self._clear_color_call = (r, g, b, a) if plain else ()
 
     def clearDepth(self, depth: float) -> None:
         """The depth clear() writes, clamped to [0, 1]."""

@@ -372,6 +372,9 @@ class Program:
         self.attrib_locations: dict[str, int] = {}
         self.uniform_types: dict[str, GLSLType] = {}
         self.uniform_values: dict[str, Any] = {}
+        # getUniformLocation's answers for this link, by the name asked for (a location never changes; linking
+        # again starts a new table)
+        self.uniform_locations: dict[str, UniformLocation] = {}
         self.varying_layout: list[tuple[str, int]] = []
         if vertex is not None or fragment is not None:
             error = self.link()
@@ -381,6 +384,7 @@ class Program:
     def link(self) -> str:
         """Link the attached shaders; return "" on success or the info log of the failure (and stay unlinked)."""
         self.linked = False
+        self.uniform_locations = {}
         error = self._link_error()
         self.info_log = error
         if error:

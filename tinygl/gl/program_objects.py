@@ -137,6 +137,9 @@ class ProgramObjects(ErrorState):
         if not self._linked(program):
             return None
         name = name if type(name) is str else str(name)
+        known = program.uniform_locations.get(name)
+        if known is not None:
+            return known   # asked before in this link: the same location
         base, index = name, 0
         match = _ELEMENT.match(name) if "[" in name else None
         if match is not None:  # "lights[2]": element 2 of an array uniform (WebGL 1.0 5.14.10)
@@ -144,7 +147,8 @@ class ProgramObjects(ErrorState):
         gtype = program.uniform_types.get(base)
         if gtype is None or (match is not None and not index < gtype.length):
             return None
-        return UniformLocation(program, base, gtype, program.generation, index)
+        location = program.uniform_locations[name] = UniformLocation(program, base, gtype, program.generation, index)
+        return location
 
     def getActiveAttrib(self, program: Program, index: int) -> ActiveInfo | None:
         """WebGLActiveInfo of active attribute index (INVALID_VALUE past the end)."""

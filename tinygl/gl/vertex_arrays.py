@@ -88,6 +88,14 @@ class VertexArrays(ErrorState):
         (INVALID_OPERATION), stride at most 255 (INVALID_VALUE); with no ARRAY_BUFFER bound,
         a non-zero offset is INVALID_OPERATION.
         """
+        if _type_of(index) is int and 0 <= index < MAX_VERTEX_ATTRIBS:
+            attrib = self._attribs[index]
+            buffer = self._bindings[E.ARRAY_BUFFER]
+            if (buffer is not None and attrib.buffer is buffer and _type_of(size) is int and _type_of(type) is int
+                    and _type_of(stride) is int and _type_of(offset) is int and size == attrib.size
+                    and type == attrib.type and normalized is attrib.normalized and stride == attrib.stride
+                    and offset == attrib.offset):
+                return None   # the valid pointer in place, into the bound buffer
         if not (_type_of(size) is int and _type_of(type) is int and _type_of(stride) is int
                 and _type_of(offset) is int):
             size, type, stride, offset = as_glint(size), as_glint(type), as_glint(stride), as_glint(offset)
@@ -117,14 +125,16 @@ class VertexArrays(ErrorState):
 
     def enableVertexAttribArray(self, index: int) -> None:
         """Read attribute index from its array pointer in draws."""
-        attrib = self._attrib(index)
+        attrib = (self._attribs[index] if _type_of(index) is int and 0 <= index < MAX_VERTEX_ATTRIBS
+                  else self._attrib(index))
         if attrib is not None and not attrib.enabled:
             attrib.enabled = True
             self._enabled_changed(as_glint(index))  # the pointer stays: vertex_key tells this state by its arrays
 
     def disableVertexAttribArray(self, index: int) -> None:
         """Read attribute index's current value (vertexAttrib*) in draws."""
-        attrib = self._attrib(index)
+        attrib = (self._attribs[index] if _type_of(index) is int and 0 <= index < MAX_VERTEX_ATTRIBS
+                  else self._attrib(index))
         if attrib is not None and attrib.enabled:
             attrib.enabled = False
             self._enabled_changed(as_glint(index))
