@@ -408,6 +408,38 @@ def test_float32_vector_uniforms_store_what_a_list_of_the_same_numbers_stores():
     assert gl.getError() == gl.NO_ERROR and gl.getUniform(program, loc("bv")) == [False, True]
 
 
+@pytest.mark.parametrize("name,setter,size,transpose", [
+    ("M", "uniformMatrix4fv", 16, False), ("B", "uniformMatrix3fv", 9, False), ("M", "uniformMatrix3fv", 9, False),
+    ("M", "uniformMatrix4fv", 16, True), ("M", "uniformMatrix4fv", 15, False), ("tint", "uniformMatrix4fv", 16, False),
+    ("B", "uniformMatrix3fv", 18, False), ("stale M", "uniformMatrix4fv", 16, False), (None, "uniformMatrix4fv", 16,
+                                                                                          False)])
+def test_float32_matrix_uniforms_store_and_fail_as_a_list_of_the_same_numbers(name, setter, size, transpose):
+    """uniformMatrix{3,4}fv with a float32 array stores the bits a list of the same (float32) numbers stores, and
+    records the same error for a wrong size, type, transpose, a stale or no location."""
+    values = np.float32(np.arange(1, size + 1) / 7.0)
+    results = []
+    for data in (values.tolist(), values):
+        gl = tinygl.create_context(4, 4)
+        program = tinygl.create_program(gl, uniform_vshader, uniform_fshader)
+        gl.useProgram(program)
+        location = None
+        if name == "stale M":
+            location = gl.getUniformLocation(program, "M")
+            gl.linkProgram(program)
+        elif name is not None:
+            location = gl.getUniformLocation(program, name)
+        getattr(gl, setter)(location, transpose, data)
+        results.append((gl.getError(), {k: np.asarray(v, np.float64).view(np.int64).tolist()
+                                        for k, v in program.uniform_values.items()}))
+    assert results[0] == results[1]
+    valid = (name, size, transpose) in (("M", 16, False), ("B", 9, False))
+    assert (results[0][0] == E.NO_ERROR) == (valid or name is None)   # a None location is ignored, as in WebGL
+    if valid:   # stored: the matrix, column-major data transposed
+        stored = np.array(results[0][1][name], np.int64).view(np.float64).reshape(-1)
+        n = 4 if size == 16 else 3
+        assert stored.tolist() == values.astype(np.float64).reshape(n, n).T.reshape(-1).tolist()
+
+
 def test_get_uniform_return_types():
     gl = tinygl.create_context(4, 4)
     program = tinygl.create_program(gl, uniform_vshader, uniform_fshader)

@@ -24,6 +24,7 @@ def _plain_number(v: Any) -> bool:
 
 
 _SCALAR_OF_KIND = {"float": float, "int": int, "bool": bool, "sampler": int}  # as GLSLType.coerce stores them
+_FLOAT32 = np.dtype(np.float32)  # a native float32 array's dtype is this object (others take the general path)
 
 
 def _glint_value(x: float | int) -> float:
@@ -52,19 +53,25 @@ class UniformCalls(ErrorState):
 
     def _set_uniform(self, location: UniformLocation | None, kind: str, n: int, values: Any) -> None:
         """Set a uniform from n values given to uniform{n}{f,i}[v]; the setter's kind and size must fit the type."""
+        if type(values) is np.ndarray and values.dtype is _FLOAT32 and kind == "f" and type(location) is UniformLocation:
+            program, gtype = self._program, location.type   # one Float32Array vector into a float uniform of the
+            if (location.program is program and location.generation == program.generation   # current link
+                    and gtype.kind == "float" and gtype.setter_size == n and not gtype.length and values.shape == (n,)):
+                if n == 1:
+                    program.uniform_values[location.name] = float(values[0])
+                else:
+                    value = values.astype(np.float64)
+                    value.setflags(write=False)   # as _store
+                    program.uniform_values[location.name] = value
+                self.uniform_version += 1
+                return None
+            return self._set_values(location, kind, n, values)
         if type(values) is tuple and len(values) == n and all(map(_plain_number, values)):
             return self._set_scalars(location, kind, values)
         return self._set_values(location, kind, n, values)
 
     def _set_values(self, location: UniformLocation | None, kind: str, n: int, values: Any) -> None:
         """_set_uniform through numpy: any array-like of values (also several elements of an array uniform)."""
-        if type(values) is np.ndarray and values.dtype == np.float32 and values.shape == (n,) and kind == "f":
-            target = self._uniform_target(location)   # one Float32Array vector (what a program sets): nothing to round
-            if target is None:
-                return None
-            gtype = target.type
-            if gtype.kind == "float" and gtype.setter_size == n and not gtype.length:
-                return self._store(target, values.astype(np.float64) if n > 1 else float(values[0]))
         flat = as_float_array(values)
         location = self._uniform_target(location)
         if location is None:
@@ -123,14 +130,16 @@ class UniformCalls(ErrorState):
     def _set_matrix(self, location: UniformLocation | None, n: int, transpose: bool, values: Any) -> None:
         """uniformMatrix{n}fv: column-major data (what mv.flatten gives) -> the mathematical (n, n) matrix; into a
         matrix array (``mat4[4]``) several matrices one after the other, from the location's element on."""
-        if (type(values) is np.ndarray and values.dtype == np.float32 and values.shape == (n * n,)
-                and transpose is False):   # one float32 matrix (what mv.flatten gives): nothing to round
-            target = self._uniform_target(location)
-            if target is None:
+        if (type(values) is np.ndarray and values.dtype is _FLOAT32 and transpose is False
+                and type(location) is UniformLocation):   # one float32 matrix (what mv.flatten gives): nothing to round
+            program, gtype = self._program, location.type
+            if (location.program is program and location.generation == program.generation and gtype.kind == "mat"
+                    and gtype.setter_size == n and not gtype.length and values.shape == (n * n,)):
+                value = values.reshape(n, n).T.astype(np.float64, order="C")
+                value.setflags(write=False)   # as _store
+                program.uniform_values[location.name] = value
+                self.uniform_version += 1
                 return None
-            gtype = target.type
-            if gtype.kind == "mat" and gtype.setter_size == n and not gtype.length:
-                return self._store(target, values.reshape(n, n).T.astype(np.float64, order="C"))
         if values is None or isinstance(values, (str, bytes)):
             raise TypeError(f"uniformMatrix{n}fv expects an array of numbers, got {type(values).__name__}")
         try:
