@@ -355,8 +355,8 @@ def test_a_state_that_comes_back_gets_its_snapshot_again_but_not_one_with_anothe
 
 
 def test_a_new_table_packs_like_a_fresh_packing() -> None:
-    """DrawContext.packed_uniforms packs a new table of the same layout by writing only its new values into a
-    copy of the last packing: after every change (one value, several, back to an earlier object) it equals
+    """DrawContext.packed_uniforms packs a new table of the same layout by writing only its new values into the
+    last packing: after every change (one value, several, back to an earlier object) it equals
     fused.pack_uniforms of that table, bit for bit."""
     from tinygl.core.state import FrozenUniforms
     from tinygl.gl.program import glsl_type
@@ -384,6 +384,31 @@ def test_a_new_table_packs_like_a_fresh_packing() -> None:
         expected = fused.pack_uniforms(layout, dict(values))
         np.testing.assert_array_equal(packed.view(np.int64), expected.view(np.int64))
         assert context.packed_uniforms(layout, table) is packed
+
+
+@pytest.mark.parametrize("form", ["batch", "compiled"])
+def test_two_programs_taking_turns_draw_like_fresh_contexts(form: str) -> None:
+    """Two programs drawn in turn, each with a new mvp every time (the pipeline keeps one program's plan and
+    packing at a time): every frame equals a fresh context's drawing that program with that mvp."""
+    drawn = setup(form)
+    other = shaders(form, S.FRAG_COORD)
+    programs = [drawn.program, tinygl.create_program(drawn.gl, other.vertex, other.fragment)]
+    drawn.gl.useProgram(programs[1])
+    drawn.gl.uniform2f(drawn.gl.getUniformLocation(programs[1], "size"), float(W), float(H))
+    frames = []
+    for step in range(6):
+        program = programs[step % 2]
+        drawn.gl.useProgram(program)
+        set_mvp(drawn, program, 20.0 + 9.0 * step)
+        got = frame(drawn, False)
+        fresh = setup(form)
+        if step % 2:
+            _other_program(fresh)
+        set_mvp(fresh, fresh.gl.getParameter(E.CURRENT_PROGRAM), 20.0 + 9.0 * step)
+        np.testing.assert_array_equal(got, frame(fresh, False), err_msg=f"step {step}")
+        assert drawn.gl.getError() == fresh.gl.getError() == E.NO_ERROR
+        frames.append(got)
+    assert len({f.tobytes() for f in frames}) == 6
 
 
 # Calls a random frame sequence picks from: (name, function of (scene, random generator)); every value drawn from a

@@ -132,7 +132,8 @@ class DrawContext:
 
     def packed_uniforms(self, layout: dict, uniforms: dict) -> np.ndarray:
         """fused.pack_uniforms(layout, uniforms), reused while the same FrozenUniforms table comes back; a new table
-        of the same layout starts from the previous packing and writes only the values that are new objects."""
+        of the same layout is written into the previous packing (only the values that are new objects), which it
+        then is: a packing holds the last table's values (draws use it during their call only)."""
         last = self.last_packed
         if last is not None and last[0] is uniforms and last[1] is layout:
             return last[2]
@@ -186,12 +187,12 @@ def _pack_coerced(layout: dict, uniforms: FrozenUniforms,
                   previous: tuple[FrozenUniforms, np.ndarray] | None = None) -> np.ndarray:
     """fused.pack_uniforms for a table the context made: its values are already in the form GLSLType.coerce
     gives (floats, ints, bools, arrays of the uniform's shape), so they go in without coercing again. With
-    ``previous`` (an earlier table of this layout and its packing), a copy of that packing with only the values
-    that are not the very objects of the earlier table written (the context's tables never change)."""
+    ``previous`` (an earlier table of this layout and its packing), that packing with only the values that are not
+    the very objects of the earlier table written into it (the context's tables never change)."""
     if previous is None:
         out = np.zeros(max(sum(gtype.components for _, gtype in layout.values()), 1), np.float64)
     else:
-        out = previous[1].copy()
+        out = previous[1]
     for name, (offset, gtype) in layout.items():
         value = uniforms[name]
         if previous is not None and previous[0].get(name, out) is value:
