@@ -91,7 +91,8 @@ class DrawContext:
     last_assembly: tuple | None = None
     # The last program's (program, link generation) and its (compiled vs?, compiled fs?, module, uniform layout).
     last_program: tuple | None = None
-    # The last (frozen uniform table, layout) and its packed float64 array (compiled shaders).
+    # The last (frozen uniform table, layout) and its packed float64 array (compiled shaders), with the views of that
+    # array the table's array values were written through (name -> view shaped as the value).
     last_packed: tuple | None = None
     # The last (viewport, sample offset, depth range) and its (clip.Viewport, clip planes float32, kernel params).
     last_viewport: tuple | None = None
@@ -139,13 +140,15 @@ class DrawContext:
             return last[2]
         if type(uniforms) is not FrozenUniforms or not uniforms.keys() >= layout.keys():
             return fused.pack_uniforms(layout, uniforms)
+        views: dict[str, np.ndarray] = {}
         if last is not None and last[1] is layout:  # packed before, so it has no samplers
-            packed = _pack_coerced(layout, uniforms, (last[0], last[2]))
+            views = last[3]
+            packed = _pack_coerced(layout, uniforms, (last[0], last[2]), views)
         elif any(gtype.kind == "sampler" for _, gtype in layout.values()):   # samplers: their textures
             return fused.pack_uniforms(layout, uniforms)
         else:
-            packed = _pack_coerced(layout, uniforms)
-        self.last_packed = (uniforms, layout, packed)
+            packed = _pack_coerced(layout, uniforms, None, views)
+        self.last_packed = (uniforms, layout, packed, views)
         return packed
 
     def viewport(self, state: RenderState) -> Viewport:
@@ -183,12 +186,13 @@ class DrawContext:
         return plan
 
 
-def _pack_coerced(layout: dict, uniforms: FrozenUniforms,
-                  previous: tuple[FrozenUniforms, np.ndarray] | None = None) -> np.ndarray:
+def _pack_coerced(layout: dict, uniforms: FrozenUniforms, previous: tuple[FrozenUniforms, np.ndarray] | None = None,
+                  views: dict[str, np.ndarray] | None = None) -> np.ndarray:
     """fused.pack_uniforms for a table the context made: its values are already in the form GLSLType.coerce
     gives (floats, ints, bools, arrays of the uniform's shape), so they go in without coercing again. With
     ``previous`` (an earlier table of this layout and its packing), that packing with only the values that are not
-    the very objects of the earlier table written into it (the context's tables never change)."""
+    the very objects of the earlier table written into it (the context's tables never change). ``views`` (kept
+    with that packing) holds a view of it per array value, shaped as the value: writing one is a single copy."""
     if previous is None:
         out = np.zeros(max(sum(gtype.components for _, gtype in layout.values()), 1), np.float64)
     else:
@@ -199,8 +203,14 @@ def _pack_coerced(layout: dict, uniforms: FrozenUniforms,
             continue
         if gtype.components == 1 and not isinstance(value, np.ndarray):
             out[offset] = value
-        else:
-            out[offset:offset + gtype.components] = np.asarray(value, np.float64).reshape(-1)
+            continue
+        shape = value.shape if type(value) is np.ndarray else np.shape(value)
+        view = None if views is None else views.get(name)
+        if view is None or view.shape != shape:
+            view = out[offset:offset + gtype.components].reshape(shape)
+            if views is not None:
+                views[name] = view
+        view[...] = value
     return out
 
 
