@@ -56,7 +56,7 @@ class PixelCalls(ErrorState):
     def clear(self, mask: int) -> None:
         """Clear the bound framebuffer's colour, depth and/or stencil (COLOR_/DEPTH_/STENCIL_BUFFER_BIT), honouring
         scissor, colour mask, dither, depth mask and the front stencil write mask."""
-        mask = as_glint(mask)
+        mask = mask if type(mask) is int else as_glint(mask)
         if mask & ~CLEAR_BITS:
             return self._record(E.INVALID_VALUE)
         target = self._bound_target()

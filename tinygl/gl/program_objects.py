@@ -129,7 +129,7 @@ class ProgramObjects(ErrorState):
         """The location of attribute name in a linked program, -1 if it has none."""
         if not self._linked(program):
             return -1
-        return program.attrib_locations.get(str(name), -1)
+        return program.attrib_locations.get(name if type(name) is str else str(name), -1)
 
     def getUniformLocation(self, program: Program, name: str) -> UniformLocation | None:
         """A WebGLUniformLocation for uniform name of a linked program, None if it has none; for an array
