@@ -6,8 +6,9 @@ snapshot; draws and clears hand the pipeline that snapshot (a copy made once per
 mutated), so later calls never change a past draw and an unchanged state costs nothing to hand over.
 A state that comes back to one of the few last used gets that snapshot again (a frame that sets up its
 clear's state and then its draw's finds the pipeline's plans for both). Arguments already of the WebGL
-type (ints, bools, floats) skip the general conversions: a setter that changes nothing costs about a
-microsecond.
+type (ints, bools, floats) skip the general conversions, and arguments already in place (ints equal to the
+valid field; for the float setters the very number objects of the last call, its values still in place) return
+after a short check: a frame that sets its whole state again pays a few tenths of a microsecond per call.
 """
 from __future__ import annotations
 
