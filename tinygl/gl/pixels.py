@@ -37,6 +37,7 @@ class PixelCalls(ErrorState):
         """Clear to (0, 0, 0, 0) and depth 1; pixel storage modes at WebGL's defaults."""
         self._clear_color = (0.0, 0.0, 0.0, 0.0)
         self._clear_color_call: tuple = ()  # the last clearColor's arguments when all were floats or ints
+        self._clear_depth_call: tuple = ()  # the last clearDepth's argument when it was a float or an int
         self._clear_depth = 1.0
         self._pixel_store = dict(PIXEL_STORE_DEFAULTS)
 
@@ -51,7 +52,10 @@ class PixelCalls(ErrorState):
 
     def clearDepth(self, depth: float) -> None:
         """The depth clear() writes, clamped to [0, 1]."""
+        if self._clear_depth_call and self._clear_depth_call[0] is depth:
+            return   # the very number of the last call: its depth is in place
         self._clear_depth = as_glclampf(depth)
+        self._clear_depth_call = (depth,) if type(depth) is float or type(depth) is int else ()
 
     def clear(self, mask: int) -> None:
         """Clear the bound framebuffer's colour, depth and/or stencil (COLOR_/DEPTH_/STENCIL_BUFFER_BIT), honouring

@@ -185,14 +185,24 @@ class FixedFunctionState(ErrorState):
     def enable(self, cap: int) -> None:
         """Turn a capability on (DEPTH_TEST, CULL_FACE, BLEND, SCISSOR_TEST, DITHER, POLYGON_OFFSET_FILL, ...)."""
         name = CAP_FIELDS.get(cap) if type(cap) is int else None
-        if name is None or self._state.__dict__[name] is not True:
-            self._set_cap(cap, True)
+        if name is None:
+            return self._set_cap(cap, True)   # converted, or INVALID_ENUM
+        fields = self._state.__dict__
+        if fields[name] is not True:
+            fields[name] = True
+            self._state_changed()
+        return None
 
     def disable(self, cap: int) -> None:
         """Turn a capability off."""
         name = CAP_FIELDS.get(cap) if type(cap) is int else None
-        if name is None or self._state.__dict__[name] is not False:
-            self._set_cap(cap, False)
+        if name is None:
+            return self._set_cap(cap, False)
+        fields = self._state.__dict__
+        if fields[name] is not False:
+            fields[name] = False
+            self._state_changed()
+        return None
 
     def _set_cap(self, cap: int, on: bool) -> None:
         """enable / disable: a RenderState capability, or INVALID_ENUM."""
