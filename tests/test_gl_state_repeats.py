@@ -3,7 +3,7 @@ check instead of the conversions; these tests hold that short check to the gener
 
 Two contexts take the same random sequence of setter calls: one with plain Python numbers taken from a small pool
 (the same objects come back, and every call is made twice: the second one finds its arguments in place), the other
-with numpy scalars of the same values (numpy scalars never take the short check: every call converts). After every
+with numpy scalars of the same values (a numpy scalar fails the short checks' type tests: every call converts). After every
 call both must hold the same state (floats by their bits: -0.0 is not 0.0) and have recorded the same error, and a
 repeated call must record its error again and change nothing.
 """
@@ -61,6 +61,7 @@ def _state(gl: tinygl.gl.context.WebGLRenderingContext) -> str:
 
 @given(calls=CALLS)
 def test_repeated_calls_match_the_general_path(calls: list) -> None:
+    """Random setter calls, plain numbers (each call twice) against numpy scalars: the same state and errors."""
     plain, converted = tinygl.create_context(8, 8, stencil=True), tinygl.create_context(8, 8, stencil=True)
     for name, picks in calls:
         pools = SETTERS[name]
