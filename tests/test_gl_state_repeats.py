@@ -3,9 +3,9 @@ check instead of the conversions; these tests hold that short check to the gener
 
 Two contexts take the same random sequence of setter calls: one with plain Python numbers taken from a small pool
 (the same objects come back, and every call is made twice: the second one finds its arguments in place), the other
-with numpy scalars of the same values (a numpy scalar fails the short checks' type tests: every call converts). After every
-call both must hold the same state (floats by their bits: -0.0 is not 0.0) and have recorded the same error, and a
-repeated call must record its error again and change nothing.
+with numpy scalars of the same values (a numpy scalar fails the short checks' type tests: every call converts).
+After every call both must hold the same state (floats by their bits: -0.0 is not 0.0) and have recorded the same
+error, and a repeated call must record its error again and change nothing.
 """
 from __future__ import annotations
 
@@ -82,7 +82,8 @@ def test_a_field_changed_by_another_setter_is_set_again() -> None:
     same fields) changed them, the first calls' arguments set their values again, as on a context that never had
     them."""
     gl = tinygl.create_context(8, 8, stencil=True)
-    calls = [("stencilFuncSeparate", (E.FRONT, E.LESS, 1, 0xFF)), ("stencilOpSeparate", (E.BACK, E.KEEP, E.KEEP, E.INCR)),
+    calls = [("stencilFuncSeparate", (E.FRONT, E.LESS, 1, 0xFF)),
+             ("stencilOpSeparate", (E.BACK, E.KEEP, E.KEEP, E.INCR)),
              ("stencilMaskSeparate", (E.FRONT, 0x0F)), ("blendFuncSeparate", (E.ONE, E.ONE, E.ZERO, E.ONE)),
              ("blendEquation", (E.FUNC_SUBTRACT,)), ("depthRange", (0.25, 0.75)), ("polygonOffset", (1.0, 2.0)),
              ("blendColor", (0.5, 0.25, 0.0, 1.0)), ("viewport", (1, 2, 3, 4)), ("scissor", (1, 2, 3, 4)),

@@ -53,9 +53,10 @@ class UniformCalls(ErrorState):
 
     def _set_uniform(self, location: UniformLocation | None, kind: str, n: int, values: Any) -> None:
         """Set a uniform from n values given to uniform{n}{f,i}[v]; the setter's kind and size must fit the type."""
-        if type(values) is np.ndarray and values.dtype is _FLOAT32 and kind == "f" and type(location) is UniformLocation:
-            program, gtype = self._program, location.type   # one Float32Array vector into a float uniform of the
-            if (location.program is program and location.generation == program.generation   # current link
+        if (type(values) is np.ndarray and values.dtype is _FLOAT32 and kind == "f"
+                and type(location) is UniformLocation):   # one Float32Array vector into a float uniform of the
+            program, gtype = self._program, location.type   # current link: stored in one step
+            if (location.program is program and location.generation == program.generation
                     and gtype.kind == "float" and gtype.setter_size == n and not gtype.length and values.shape == (n,)):
                 if n == 1:
                     program.uniform_values[location.name] = float(values[0])
