@@ -36,21 +36,31 @@ class PixelCalls(ErrorState):
     def _init_pixels(self) -> None:
         """Clear to (0, 0, 0, 0) and depth 1; pixel storage modes at WebGL's defaults."""
         self._clear_color = (0.0, 0.0, 0.0, 0.0)
+        self._clear_color_call: tuple = ()  # the last clearColor's arguments when all were floats or ints
+        self._clear_depth_call: tuple = ()  # the last clearDepth's argument when it was a float or an int
         self._clear_depth = 1.0
         self._pixel_store = dict(PIXEL_STORE_DEFAULTS)
 
     def clearColor(self, r: float, g: float, b: float, a: float) -> None:
         """The colour clear() writes, each component clamped to [0, 1]."""
+        last = self._clear_color_call
+        if last and last[0] is r and last[1] is g and last[2] is b and last[3] is a:
+            return   # the very numbers of the last call (immutable): the colour they gave is in place
         self._clear_color = as_glclampf_quad(r, g, b, a)
+        plain = all(type(v) is float or type(v) is int for v in (r, g, b, a))
+        self._clear_color_call = (r, g, b, a) if plain else ()
 
     def clearDepth(self, depth: float) -> None:
         """The depth clear() writes, clamped to [0, 1]."""
+        if self._clear_depth_call and self._clear_depth_call[0] is depth:
+            return   # the very number of the last call: its depth is in place
         self._clear_depth = as_glclampf(depth)
+        self._clear_depth_call = (depth,) if type(depth) is float or type(depth) is int else ()
 
     def clear(self, mask: int) -> None:
         """Clear the bound framebuffer's colour, depth and/or stencil (COLOR_/DEPTH_/STENCIL_BUFFER_BIT), honouring
         scissor, colour mask, dither, depth mask and the front stencil write mask."""
-        mask = as_glint(mask)
+        mask = mask if type(mask) is int else as_glint(mask)
         if mask & ~CLEAR_BITS:
             return self._record(E.INVALID_VALUE)
         target = self._bound_target()
