@@ -160,7 +160,6 @@ class Encoder:
         self.tile_w, self.tile_h = tile
         self.packet_cost = self.band_cost
         self.shadow = np.zeros((self.height, self.width), np.uint16)
-        self.shadow_be = np.zeros(2 * self.width * self.height, np.uint8)   # the same, big-endian bytes
         self._crc = FrameCRC(self.height, self.width)
         self._changes = np.empty((self.height, self.width), bool)
         blocks = -(-self.height // tiles.BLOCK)
@@ -170,7 +169,6 @@ class Encoder:
         self._weighed = np.ones(blocks, bool)           # the blocks whose rectangles were priced this frame
         self._settled = np.zeros(blocks, np.int64)      # weighs in a row that kept each block's split
         self._frames = 0
-        self._all_rows = (np.zeros(self.height, np.int64), np.full(self.height, self.width - 1, np.int64))
         self.stale = np.ones((self.height, self.width), bool)  # panel content unknown here
         self.age = np.zeros((-(-self.height // self.tile_h), -(-self.width // self.tile_w)), np.int64)
         self._out = np.empty(3 * self.width * self.height + bands.OUT_SLACK, np.uint8)
@@ -264,15 +262,15 @@ class Encoder:
             for x, y, w, h in table[:, :4].tolist():
                 self.shadow[y:y + h, x:x + w] = frame[y:y + h, x:x + w]
                 self.stale[y:y + h, x:x + w] = False
-            tiles.commit(self.shadow, self.shadow_be, self.shadow, *self._all_rows, self._crc.dirty)   # its bytes
+                self._crc.dirty[y:y + h] = True
             if deferred:
                 self.age = np.where(self._tile_ages(frame), self.age + 1, 0)
         else:   # every change sent: the copy takes the changed pixels of each row
-            tiles.commit(self.shadow, self.shadow_be, frame, p.first, p.last, self._crc.dirty)
+            tiles.commit(self.shadow, frame, p.first, p.last, self._crc.dirty)
             if any_stale:
                 self.stale[:] = False
             self.age[:] = 0
-        crc = self._crc.crc(self.shadow_be, int(np.count_nonzero(p.last >= 0)))
+        crc = self._crc.crc(self.shadow)
         return EncodedFrame(table, self._out[:used].tobytes(), crc, full, deferred,
                             (time.perf_counter() - t0) * 1e3, self.version, self.max_payload)
 

@@ -42,20 +42,13 @@ def changed_mask(shadow, frame, stale, d, first, last):
 
 
 @njit(cache=True)
-def commit(shadow, be, frame, first, last, rows_changed):
-    """The panel copy takes the frame's pixels first[y]..last[y] of every row (where it differs),
-    in ``shadow`` and as big-endian bytes in ``be`` (H * W * 2 uint8, what FRAME_END's CRC covers);
-    ``rows_changed`` marks the rows it wrote."""
-    w = frame.shape[1]
+def commit(shadow, frame, first, last, rows_changed):
+    """The panel copy ``shadow`` takes the frame's pixels first[y]..last[y] of every row (where it
+    differs); ``rows_changed`` marks the rows it wrote."""
     for y in range(frame.shape[0]):
         if first[y] <= last[y]:
             rows_changed[y] = True
-        for x in range(first[y], last[y] + 1):
-            v = frame[y, x]
-            shadow[y, x] = v
-            i = 2 * (y * w + x)
-            be[i] = v >> 8
-            be[i + 1] = v & 0xFF
+            shadow[y, first[y]:last[y] + 1] = frame[y, first[y]:last[y] + 1]
 
 
 @njit(cache=True)
