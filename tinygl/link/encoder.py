@@ -94,9 +94,7 @@ def packed_payloads(table: np.ndarray, data: bytes, max_payload: int, entry_size
     packed into RECTS payloads of <= max_payload bytes, with RECT_HEADER_SIZE one RECT payload each."""
     if not len(table):
         return []
-    out = np.empty(int(table[:, 6].sum()) + len(table) * entry_size, np.uint8)
-    ends = np.empty(len(table), np.int64)
-    n = bands.pack_entries(table, np.frombuffer(data, np.uint8), max_payload, entry_size, out, ends)
+    out, ends, n = bands.pack_entries(table, np.frombuffer(data, np.uint8), max_payload, entry_size)
     buf = out.tobytes()
     starts = [0] + ends[:n - 1].tolist()
     return [buf[a:b] for a, b in zip(starts, ends[:n].tolist())]
