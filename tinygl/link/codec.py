@@ -318,10 +318,12 @@ RUNS = tglwire.HDELTA_RUNS
 
 
 @njit(cache=True)
-def _huffman_depths(counts, n, depth):
-    """numba twin of tglwire._huffman_depths: lengths of the n >= 2 ascending counts into depth[:n]."""
-    weight = np.zeros(2 * n - 1, np.int64)
-    parent = np.zeros(2 * n - 1, np.int64)
+def _huffman_depths(counts, n, depth, work):
+    """numba twin of tglwire._huffman_depths: lengths of the n >= 2 ascending counts into depth[:n]
+    (``work``: at least 6 * n int64 of scratch, nothing read before it is written)."""
+    weight = work[:2 * n - 1]
+    parent = work[2 * n:4 * n - 1]
+    d = work[4 * n:6 * n - 1]
     weight[:n] = counts[:n]
     li = 0
     ii = n
@@ -337,7 +339,7 @@ def _huffman_depths(counts, n, depth):
                 total += weight[ii]
                 ii += 1
         weight[nxt] = total
-    d = np.zeros(2 * n - 1, np.int64)
+    d[2 * n - 2] = 0
     for k in range(2 * n - 3, -1, -1):
         d[k] = d[parent[k]] + 1
     worst = 0
@@ -349,9 +351,11 @@ def _huffman_depths(counts, n, depth):
 
 @njit(cache=True)
 def hdelta_lengths(hist, lengths):
-    """numba twin of tglwire.hdelta_lengths: fills ``lengths`` (SYMBOLS int64) from ``hist``."""
-    counts = np.zeros(SYMBOLS, np.int64)
-    syms = np.zeros(SYMBOLS, np.int64)
+    """numba twin of tglwire.hdelta_lengths: fills ``lengths`` (SYMBOLS int64) from ``hist``. One
+    scratch array for all its buffers (six allocations were about half of its 5 us a call)."""
+    work = np.empty(9 * SYMBOLS, np.int64)
+    counts = work[:SYMBOLS]
+    syms = work[SYMBOLS:2 * SYMBOLS]
     n = 0
     for c in range(SYMBOLS):   # the symbols used, by count, then symbol (an insertion sort: few are used)
         if hist[c] > 0:
@@ -367,8 +371,8 @@ def hdelta_lengths(hist, lengths):
     if n == 1:
         lengths[syms[0]] = 1
     elif n > 1:
-        depth = np.zeros(n, np.int64)
-        while _huffman_depths(counts, n, depth) > MAX_LEN:
+        depth = work[2 * SYMBOLS:3 * SYMBOLS]
+        while _huffman_depths(counts, n, depth, work[3 * SYMBOLS:]) > MAX_LEN:
             for k in range(n):
                 counts[k] = (counts[k] + 1) >> 1
         for k in range(n):
