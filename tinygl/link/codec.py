@@ -423,18 +423,25 @@ def _put_stretch(sym, m, run):
 @njit(cache=True)
 def hdelta_symbols(px, lag, sym, pos):
     """HDELTA's codes for ``px`` with predictor ``lag`` (tglwire._hdelta_symbols) into sym[:m]
-    and each code's first pixel into pos[:m] (both at least len(px) long); returns m. A pixel
-    equal to its predictor is written as a no-change step first and its stretch rewritten as
-    runs once it ends 4 or more long, so the common path has no data-dependent branch."""
+    and each code's first pixel into pos[:m] (both at least len(px) long); returns m. Each
+    pixel's step code from its predictor is found first, in sym itself (no branch, from slices
+    of the pixels so no index can be negative: the pass vectorises), then the codes are kept in
+    place, each stretch of 4 or more unchanged pixels rewritten as runs where it ends (m <= i:
+    a code is read before it is overwritten)."""
     n = px.shape[0]
+    for i in range(min(lag, n)):
+        sym[i] = step_code(np.uint16(0), px[i])
+    before, now, dst = px[:max(n - lag, 0)], px[lag:], sym[lag:n]
+    for i in range(now.shape[0]):
+        dst[i] = step_code(before[i], now[i])
     m = 0
     run = 0
     for i in range(n):
-        p = px[i - lag] if i >= lag else np.uint16(0)
-        same = px[i] == p
+        c = sym[i]
+        same = c == ZERO_CODE
         if not same and run >= 4:
             m = _put_stretch(sym, m - run, run)
-        sym[m] = ZERO_CODE if same else step_code(p, px[i])
+        sym[m] = c
         pos[m] = i
         m += 1
         run = run + 1 if same else 0
