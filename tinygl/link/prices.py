@@ -127,6 +127,14 @@ def _price_row(f, frame, prev, d, y, a, b, use, tables, planes, hist, thist):
     mask = d[y]
     prow = prev[y] if u_tdelta else f[:0]
     p_rle[a] = p_delta[a] = p_tdelta[a] = p_hd1[a] = p_hd2[a] = p_brk[a] = 0
+    # every array from pixel a on (the pixels' from a + 1 as well, the planes' sums from a + 1), so the
+    # loop's index j starts at 0 and numba checks no index for being negative
+    n = b - a + 1
+    row, right = f[base + a:base + a + n], f[base + a + 1:base + a + n + 1]
+    s_rle, s_delta, s_tdelta = p_rle[a + 1:], p_delta[a + 1:], p_tdelta[a + 1:]
+    s_hd1, s_hd2, s_brk = p_hd1[a + 1:], p_hd2[a + 1:], p_brk[a + 1:]
+    s_mask = mask[a:]
+    s_prow = prow[a:] if u_tdelta else prow
     rle = dl = tl = h1 = h2 = brk = 0
     dn = dm = dli = tn = tm = tli = n1 = n2 = 0
     drun = trun = False
@@ -134,29 +142,29 @@ def _price_row(f, frame, prev, d, y, a, b, use, tables, planes, hist, thist):
     q1 = f[i0 - 1] if i0 >= 1 else np.uint16(0)   # the pixels 1 and 2 before, in the frame's order
     q2 = f[i0 - 2] if i0 >= 2 else np.uint16(0)
     left_eq = a > 1 and q1 == q2
-    for x in range(a, b + 1):
-        i = base + x
-        v = f[i]
+    for j in range(n):
+        x = a + j
+        v = row[j]
         c1 = step_code(q1, v)
         same1 = c1 == ZERO_CODE
         eq = x > 0 and same1
         brk += 0 if eq else 1
-        p_brk[x + 1] = brk
+        s_brk[j] = brk
         if u_rle:
-            eq_right = x + 1 < w and f[i + 1] == v
+            eq_right = x + 1 < w and right[j] == v
             rle += 0 if eq else (24 if eq_right or x == 0 or left_eq else 16)
-            p_rle[x + 1] = rle
+            s_rle[j] = rle
         left_eq = eq
         if u_delta:
             bits, dn, dm, dli, drun = _greedy_step(DELTA_KINDS[c1], same1, dn, dm, dli, drun)
             dl += bits
-            p_delta[x + 1] = dl
+            s_delta[j] = dl
         if u_tdelta:
-            ct = step_code(prow[x], v)
+            ct = step_code(s_prow[j], v)
             bits, tn, tm, tli, trun = _greedy_step(tkinds[ct], ct == ZERO_CODE, tn, tm, tli, trun)
             tl += bits
-            p_tdelta[x + 1] = tl
-            if mask[x]:
+            s_tdelta[j] = tl
+            if s_mask[j]:
                 thist[ct] += 1
         if u_hdelta:
             c2 = step_code(q2, v)
@@ -164,9 +172,9 @@ def _price_row(f, frame, prev, d, y, a, b, use, tables, planes, hist, thist):
             n2 = n2 + 1 if c2 == ZERO_CODE else 0
             h1 += db1[n1 & 127] if n1 else hb1[c1]
             h2 += db2[n2 & 127] if n2 else hb2[c2]
-            p_hd1[x + 1] = h1
-            p_hd2[x + 1] = h2
-            if mask[x]:
+            s_hd1[j] = h1
+            s_hd2[j] = h2
+            if s_mask[j]:
                 hist1[RUN_SYMBOLS[(n1 - 1) & 127] if n1 else c1] += 1
                 hist2[RUN_SYMBOLS[(n2 - 1) & 127] if n2 else c2] += 1
         q2 = q1
