@@ -245,7 +245,7 @@ def tdelta_ops(px, codes, nib_of, out, o, write):
     i = 0
     while i < n:
         r = 0
-        while r < MAX_REPEAT and codes[i + r] == ZERO_CODE:
+        while r < MAX_REPEAT and codes[np.uintp(i + r)] == ZERO_CODE:
             r += 1
         if r >= 2:
             if write:
@@ -254,7 +254,7 @@ def tdelta_ops(px, codes, nib_of, out, o, write):
             i += r
             continue
         run = 0
-        while i + run < n and run < 2 * MAX_PAIRS and nib_of[codes[i + run]] >= 0:
+        while i + run < n and run < 2 * MAX_PAIRS and nib_of[codes[np.uintp(i + run)]] >= 0:
             if run and _unchanged_stretch(codes, i + run):
                 break
             run += 1
@@ -267,7 +267,7 @@ def tdelta_ops(px, codes, nib_of, out, o, write):
             o += 1 + pairs
             i += 2 * pairs
             continue
-        c = codes[i]
+        c = codes[np.uintp(i)]
         if c != ESCAPE:
             if write:
                 out[o] = c
@@ -275,7 +275,7 @@ def tdelta_ops(px, codes, nib_of, out, o, write):
             i += 1
             continue
         k = i + 1
-        while k < n and k - i < MAX_LITERAL and codes[k] == ESCAPE:
+        while k < n and k - i < MAX_LITERAL and codes[np.uintp(k)] == ESCAPE:
             k += 1
         if write:
             out[o] = 0xC0 | (k - i - 1)
@@ -291,7 +291,7 @@ def tdelta_ops(px, codes, nib_of, out, o, write):
 def _unchanged_stretch(codes, i):
     """Whether REPEAT_BREAK pixels from i on are unchanged (where a nibble run stops)."""
     for k in range(REPEAT_BREAK):
-        if codes[i + k] != ZERO_CODE:
+        if codes[np.uintp(i + k)] != ZERO_CODE:
             return False
     return True
 
