@@ -18,9 +18,9 @@ def rle_encode_into(px, out):
     o = 0
     i = 0
     while i < n:
-        v = px[i]
+        v = px[np.uintp(i)]
         r = 1
-        while i + r < n and r < 129 and px[i + r] == v:
+        while i + r < n and r < 129 and px[np.uintp(i + r)] == v:
             r += 1
         if r >= 2:
             out[o] = 0x7E + r
@@ -31,7 +31,7 @@ def rle_encode_into(px, out):
             continue
         j = i + 1
         while j < n and j - i < 128:
-            if j + 1 < n and px[j] == px[j + 1]:
+            if j + 1 < n and px[np.uintp(j)] == px[np.uintp(j + 1)]:
                 break
             j += 1
         out[o] = j - i - 1
@@ -52,9 +52,9 @@ def rle_len(px, cap):
     o = 0
     i = 0
     while i < n:
-        v = px[i]
+        v = px[np.uintp(i)]
         r = 1
-        while i + r < n and r < 129 and px[i + r] == v:
+        while i + r < n and r < 129 and px[np.uintp(i + r)] == v:
             r += 1
         if r >= 2:
             o += 3
@@ -64,7 +64,7 @@ def rle_len(px, cap):
             continue
         j = i + 1
         while j < n and j - i < 128:
-            if j + 1 < n and px[j] == px[j + 1]:
+            if j + 1 < n and px[np.uintp(j)] == px[np.uintp(j + 1)]:
                 break
             j += 1
         o += 1 + 2 * (j - i)
