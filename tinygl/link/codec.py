@@ -18,9 +18,9 @@ def rle_encode_into(px, out):
     o = 0
     i = 0
     while i < n:
-        v = px[i]
+        v = px[np.uintp(i)]
         r = 1
-        while i + r < n and r < 129 and px[i + r] == v:
+        while i + r < n and r < 129 and px[np.uintp(i + r)] == v:
             r += 1
         if r >= 2:
             out[o] = 0x7E + r
@@ -31,7 +31,7 @@ def rle_encode_into(px, out):
             continue
         j = i + 1
         while j < n and j - i < 128:
-            if j + 1 < n and px[j] == px[j + 1]:
+            if j + 1 < n and px[np.uintp(j)] == px[np.uintp(j + 1)]:
                 break
             j += 1
         out[o] = j - i - 1
@@ -52,9 +52,9 @@ def rle_len(px, cap):
     o = 0
     i = 0
     while i < n:
-        v = px[i]
+        v = px[np.uintp(i)]
         r = 1
-        while i + r < n and r < 129 and px[i + r] == v:
+        while i + r < n and r < 129 and px[np.uintp(i + r)] == v:
             r += 1
         if r >= 2:
             o += 3
@@ -64,7 +64,7 @@ def rle_len(px, cap):
             continue
         j = i + 1
         while j < n and j - i < 128:
-            if j + 1 < n and px[j] == px[j + 1]:
+            if j + 1 < n and px[np.uintp(j)] == px[np.uintp(j + 1)]:
                 break
             j += 1
         o += 1 + 2 * (j - i)
@@ -245,7 +245,7 @@ def tdelta_ops(px, codes, nib_of, out, o, write):
     i = 0
     while i < n:
         r = 0
-        while r < MAX_REPEAT and codes[i + r] == ZERO_CODE:
+        while r < MAX_REPEAT and codes[np.uintp(i + r)] == ZERO_CODE:
             r += 1
         if r >= 2:
             if write:
@@ -254,7 +254,7 @@ def tdelta_ops(px, codes, nib_of, out, o, write):
             i += r
             continue
         run = 0
-        while i + run < n and run < 2 * MAX_PAIRS and nib_of[codes[i + run]] >= 0:
+        while i + run < n and run < 2 * MAX_PAIRS and nib_of[codes[np.uintp(i + run)]] >= 0:
             if run and _unchanged_stretch(codes, i + run):
                 break
             run += 1
@@ -267,7 +267,7 @@ def tdelta_ops(px, codes, nib_of, out, o, write):
             o += 1 + pairs
             i += 2 * pairs
             continue
-        c = codes[i]
+        c = codes[np.uintp(i)]
         if c != ESCAPE:
             if write:
                 out[o] = c
@@ -275,7 +275,7 @@ def tdelta_ops(px, codes, nib_of, out, o, write):
             i += 1
             continue
         k = i + 1
-        while k < n and k - i < MAX_LITERAL and codes[k] == ESCAPE:
+        while k < n and k - i < MAX_LITERAL and codes[np.uintp(k)] == ESCAPE:
             k += 1
         if write:
             out[o] = 0xC0 | (k - i - 1)
@@ -291,7 +291,7 @@ def tdelta_ops(px, codes, nib_of, out, o, write):
 def _unchanged_stretch(codes, i):
     """Whether REPEAT_BREAK pixels from i on are unchanged (where a nibble run stops)."""
     for k in range(REPEAT_BREAK):
-        if codes[i + k] != ZERO_CODE:
+        if codes[np.uintp(i + k)] != ZERO_CODE:
             return False
     return True
 
@@ -318,10 +318,12 @@ RUNS = tglwire.HDELTA_RUNS
 
 
 @njit(cache=True)
-def _huffman_depths(counts, n, depth):
-    """numba twin of tglwire._huffman_depths: lengths of the n >= 2 ascending counts into depth[:n]."""
-    weight = np.zeros(2 * n - 1, np.int64)
-    parent = np.zeros(2 * n - 1, np.int64)
+def _huffman_depths(counts, n, depth, work):
+    """numba twin of tglwire._huffman_depths: lengths of the n >= 2 ascending counts into depth[:n]
+    (``work``: at least 6 * n int64 of scratch, nothing read before it is written)."""
+    weight = work[:2 * n - 1]
+    parent = work[2 * n:4 * n - 1]
+    d = work[4 * n:6 * n - 1]
     weight[:n] = counts[:n]
     li = 0
     ii = n
@@ -337,7 +339,7 @@ def _huffman_depths(counts, n, depth):
                 total += weight[ii]
                 ii += 1
         weight[nxt] = total
-    d = np.zeros(2 * n - 1, np.int64)
+    d[2 * n - 2] = 0
     for k in range(2 * n - 3, -1, -1):
         d[k] = d[parent[k]] + 1
     worst = 0
@@ -349,9 +351,11 @@ def _huffman_depths(counts, n, depth):
 
 @njit(cache=True)
 def hdelta_lengths(hist, lengths):
-    """numba twin of tglwire.hdelta_lengths: fills ``lengths`` (SYMBOLS int64) from ``hist``."""
-    counts = np.zeros(SYMBOLS, np.int64)
-    syms = np.zeros(SYMBOLS, np.int64)
+    """numba twin of tglwire.hdelta_lengths: fills ``lengths`` (SYMBOLS int64) from ``hist``. One
+    scratch array for all its buffers (six allocations were about half of its 5 us a call)."""
+    work = np.empty(9 * SYMBOLS, np.int64)
+    counts = work[:SYMBOLS]
+    syms = work[SYMBOLS:2 * SYMBOLS]
     n = 0
     for c in range(SYMBOLS):   # the symbols used, by count, then symbol (an insertion sort: few are used)
         if hist[c] > 0:
@@ -367,8 +371,8 @@ def hdelta_lengths(hist, lengths):
     if n == 1:
         lengths[syms[0]] = 1
     elif n > 1:
-        depth = np.zeros(n, np.int64)
-        while _huffman_depths(counts, n, depth) > MAX_LEN:
+        depth = work[2 * SYMBOLS:3 * SYMBOLS]
+        while _huffman_depths(counts, n, depth, work[3 * SYMBOLS:]) > MAX_LEN:
             for k in range(n):
                 counts[k] = (counts[k] + 1) >> 1
         for k in range(n):
@@ -419,18 +423,25 @@ def _put_stretch(sym, m, run):
 @njit(cache=True)
 def hdelta_symbols(px, lag, sym, pos):
     """HDELTA's codes for ``px`` with predictor ``lag`` (tglwire._hdelta_symbols) into sym[:m]
-    and each code's first pixel into pos[:m] (both at least len(px) long); returns m. A pixel
-    equal to its predictor is written as a no-change step first and its stretch rewritten as
-    runs once it ends 4 or more long, so the common path has no data-dependent branch."""
+    and each code's first pixel into pos[:m] (both at least len(px) long); returns m. Each
+    pixel's step code from its predictor is found first, in sym itself (no branch, from slices
+    of the pixels so no index can be negative: the pass vectorises), then the codes are kept in
+    place, each stretch of 4 or more unchanged pixels rewritten as runs where it ends (m <= i:
+    a code is read before it is overwritten)."""
     n = px.shape[0]
+    for i in range(min(lag, n)):
+        sym[i] = step_code(np.uint16(0), px[i])
+    before, now, dst = px[:max(n - lag, 0)], px[lag:], sym[lag:n]
+    for i in range(now.shape[0]):
+        dst[i] = step_code(before[i], now[i])
     m = 0
     run = 0
     for i in range(n):
-        p = px[i - lag] if i >= lag else np.uint16(0)
-        same = px[i] == p
+        c = sym[i]
+        same = c == ZERO_CODE
         if not same and run >= 4:
             m = _put_stretch(sym, m - run, run)
-        sym[m] = ZERO_CODE if same else step_code(p, px[i])
+        sym[m] = c
         pos[m] = i
         m += 1
         run = run + 1 if same else 0
