@@ -19,7 +19,7 @@ from numba import njit, types
 
 from tinygl.core.targets import INFO_FLIP_Y, INFO_HEIGHT, INFO_WIDTH
 from tinygl.pipeline.clip import project_vertex
-from tinygl.pipeline.fixed import DEPTH_MAX
+from tinygl.pipeline.fixed import DEPTH_MAX, SUBPIXEL_BITS
 from tinygl.pipeline.fused_calls import function_at, stash
 from tinygl.pipeline.ops import (OP_DEPTH_FUNC, OP_DEPTH_MASK, OP_DEPTH_TEST, OP_DITHER, OP_STENCIL_TEST,
                                  color_mask_565, direct_565, store_fragments)
@@ -48,6 +48,10 @@ DRAW_ROWS = types.int64(types.int64, types.voidptr, _IN_2D, _IN_1D, _IN_2D,
                         types.Array(types.int64, 2, "C", readonly=True), _I64, types.float64[::1], _I64,
                         types.uint16[:, ::1], types.uint8[:, :, ::1], types.uint16[:, ::1], types.uint8[:, ::1], _I64)
 _shader_at = function_at(SHADE_RUN)
+# Rows of the pixel scratch wr: weights, z, 1/w (row_loop), window x, y (early_fragments)
+WR_ROWS = 7
+# The largest clipped box (pixels) of a triangle row_loop scans whole (box_pixels) rather than row by row; at most SPAN
+SMALL_BOX = 128
 # Pixels row_loop gathers before the fragment loop takes them, at least a target row: one call for several rows of
 # a small triangle, the scratch rows small enough to stay in the L1 cache.
 SPAN = 256
@@ -98,7 +102,7 @@ def draw_rows(shader, uniforms, win, inv_w, table, prims, params, offsets, ops, 
     w = max(info[INFO_WIDTH], SPAN)
     return row_loop(_shader_at(shader), uniforms, X, Y, live, tri_win, tri_inv_w, prims, table, clip, front_ccw,
                     params[7] != 0, params[8] != 0, offsets[0], offsets[1], (color565, color8, depth, stencil, info),
-                    ops, np.empty((w, 4), np.int64), np.empty((5, w), np.float64), np.empty(w, np.int64),
+                    ops, np.empty((w, 4), np.int64), np.empty((WR_ROWS, w), np.float64), np.empty(w, np.int64),
                     np.empty(w, np.int32), np.empty(w, np.int32), np.empty(w, np.uint16), np.empty(w, np.bool_),
                     np.empty((w, 4), np.float64))
 
@@ -144,6 +148,15 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
         g0, g3, g6 = g[0], g[3], g[6]
         n = 0
         count = 0
+        if (iy1 - iy0) * edges[3] <= SMALL_BOX:
+            # a small triangle: its box scanned (box_pixels), then every pixel's weights in one loop
+            n, count = box_pixels(edges, wr, runs)
+            for j in range(n):
+                k = np.uint64(j)
+                fy = wr[6, k]
+                fragment_at(wr, wd, k, wr[5, k], g0, g3, g6, g[1] * fy + g[2], g[4] * fy + g[5], g[7] * fy + g[8],
+                            z0, z1, z2, w0, w1, w2, offset)
+            iy1 = iy0   # no rows left for the loop below
         for iy in range(iy0, iy1):
             lo, hi = _row_run(iy, edges)
             if lo >= hi:
@@ -156,29 +169,14 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
             r0 = g[1] * iy + g[2]
             r1 = g[4] * iy + g[5]
             r2 = g[7] * iy + g[8]
+            fy = float(iy)
             # raster._tri_fragment's arithmetic in a loop without branches (selects only), which the compiler
             # vectorises; the columns are unsigned (no negative-index wrap-around per pixel, which stops that).
             base = np.uint64(n)
             for j in range(hi - lo):
-                fx = float(lo + j)
-                b0 = g0 * fx + r0
-                b1 = g3 * fx + r1
-                b2 = g6 * fx + r2
-                z = b0 * z0 + b1 * z1 + b2 * z2 + offset
-                z = 0.0 if z < 0.0 else (1.0 if z > 1.0 else z)
-                p0 = b0 * w0
-                p1 = b1 * w1
-                p2 = b2 * w2
-                sw = p0 + p1 + p2
-                ok = (sw > 0.0) & (sw < np.inf)
-                rw = 1.0 / (sw if ok else 1.0)
                 k = base + np.uint64(j)
-                wr[0, k] = p0 * rw if ok else b0
-                wr[1, k] = p1 * rw if ok else b1
-                wr[2, k] = p2 * rw if ok else b2
-                wr[3, k] = z
-                wr[4, k] = sw
-                wd[k] = int((z if z >= 0.0 else 0.0) * DEPTH_MAX + 0.5)  # raster._quantize_depth
+                wr[6, k] = fy
+                fragment_at(wr, wd, k, float(lo + j), g0, g3, g6, r0, r1, r2, z0, z1, z2, w0, w1, w2, offset)
             runs[count, 0] = iy
             runs[count, 1] = lo
             runs[count, 2] = hi - lo
@@ -189,6 +187,62 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
             nan_colors += flush(shade, uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count, target, ops, sx, sy,
                                 sd, sf, srgba)
     return nan_colors
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def fragment_at(wr, wd, k, fx, g0, g3, g6, r0, r1, r2, z0, z1, z2, w0, w1, w2, offset):
+    """raster._tri_fragment's arithmetic for the pixel at window x ``fx`` of a row whose weight planes there are
+    g0 fx + r0, g3 fx + r1, g6 fx + r2, without branches (selects only): its perspective-correct weights, z, 1/w
+    and x into scratch column k of wr and its 16-bit depth into wd[k]."""
+    b0 = g0 * fx + r0
+    b1 = g3 * fx + r1
+    b2 = g6 * fx + r2
+    z = b0 * z0 + b1 * z1 + b2 * z2 + offset
+    z = 0.0 if z < 0.0 else (1.0 if z > 1.0 else z)
+    p0 = b0 * w0
+    p1 = b1 * w1
+    p2 = b2 * w2
+    sw = p0 + p1 + p2
+    ok = (sw > 0.0) & (sw < np.inf)
+    rw = 1.0 / (sw if ok else 1.0)
+    wr[0, k] = p0 * rw if ok else b0
+    wr[1, k] = p1 * rw if ok else b1
+    wr[2, k] = p2 * rw if ok else b2
+    wr[3, k] = z
+    wr[4, k] = sw
+    wr[5, k] = fx
+    wd[k] = int((z if z >= 0.0 else 0.0) * DEPTH_MAX + 0.5)  # raster._quantize_depth
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def box_pixels(edges, wr, runs):
+    """The covered pixels of a triangle (raster._tri_prelude's ``edges``), found by testing every pixel of its
+    clipped box against the three edge functions (in a loop without branches: the covered ones are kept by
+    advancing the count) rather than by finding each row's run (raster._row_run: the same integer tests, so the
+    same pixels). Pixel k's window x, y go to wr[5, k], wr[6, k], in row order; each row's run to ``runs`` as
+    row_loop notes them. Returns (pixels, runs)."""
+    iy0, iy1, ix0, nx, px, dx0, dy0, dx1, dy1, dx2, dy2, x0, y0, x1, y1, x2, y2, c0, c1, c2, sx0, sx1, sx2, _ = edges
+    m = 0
+    count = 0
+    for iy in range(iy0, iy1):
+        py = iy << SUBPIXEL_BITS
+        a0 = dx0 * (py - y1) - dy0 * (px - x1) + c0   # E_k + c_k at ix0, as _row_run
+        a1 = dx1 * (py - y2) - dy1 * (px - x2) + c1
+        a2 = dx2 * (py - y0) - dy2 * (px - x0) + c2
+        start = m
+        fy = float(iy)
+        for j in range(nx):
+            q = np.uint64(m)
+            wr[5, q] = float(ix0 + j)
+            wr[6, q] = fy
+            m += (a0 - sx0 * j >= 1) & (a1 - sx1 * j >= 1) & (a2 - sx2 * j >= 1)
+        if m > start:
+            runs[count, 0] = iy
+            runs[count, 1] = np.int64(wr[5, np.uint64(start)])
+            runs[count, 2] = m - start
+            runs[count, 3] = start
+            count += 1
+    return m, count
 
 
 @njit(cache=True, _nrt=False, inline="always")
@@ -204,16 +258,54 @@ def flush(shade, uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count, tar
 
 
 @njit(cache=True, _nrt=False, inline="always")
-def passing_pixels(runs, count, wd, depth, func, height, flip):
-    """How many pixels of the ``count`` gathered runs (row_loop) pass the depth test ``func`` against ``depth``, in a
-    loop without branches: when all do, the program's fragment loop may shade them without a test
-    (fused_template.shade_span)."""
-    passes = 0
-    for r in range(count):
-        iy, lo, width, start, row = run_at(runs, r, height, flip)
-        for j in range(width):
-            passes += depth_passes(func, wd[np.uint64(start + j)], depth[row, np.uint64(lo + j)])
-    return passes
+def early_fragments(pixels, wr, wd, depth, early, func, height, flip):
+    """How many of the ``pixels`` gathered pixels (row_loop: pixel k at window (wr[5, k], wr[6, k]), weights, z and
+    1/w in wr[0:5, k], depth wd[k]) pass the early depth test ``func`` against ``depth`` (all of them when ``early``
+    is 0). They are counted first in a loop without branches; when some fail, the passing ones are moved to the
+    front in their order (fused_template.shade_run then shades columns 0.. of that many, and no failing one)."""
+    passes = pixels
+    if early:
+        passes = 0
+        for k in range(pixels):
+            passes += depth_passes(func, wd[k], depth[pixel_row(wr, k, height, flip), np.uint64(np.int64(wr[5, k]))])
+    if passes == pixels:
+        return pixels
+    m = 0
+    for k in range(pixels):
+        q = np.uint64(m)   # <= k: each column is read before it is overwritten
+        d = wd[k]
+        m += depth_passes(func, d, depth[pixel_row(wr, k, height, flip), np.uint64(np.int64(wr[5, k]))])
+        wd[q] = d
+        for c in range(WR_ROWS):
+            wr[c, q] = wr[c, k]
+    return m
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def pixel_row(wr, k, height, flip):
+    """The planes' row index of gathered pixel k (window row wr[6, k]), unsigned: no negative-index wrap-around."""
+    iy = np.int64(wr[6, k])
+    return np.uint64(height - 1 - iy if flip else iy)
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def store_direct(m, wr, wd, sd, depth, color565, depth_write, mask565, height, flip):
+    """The direct stores (ops.direct_565) of fragments 0..m-1 as fused_template.shade_run leaves them: window pixel
+    (wr[5, i], wr[6, i]), depth wd[i] (-1: discarded, nothing stored), RGB565 colour sd[i] through the colour mask.
+    What ops.store_fragments does after the early depth test, by selects (a discarded pixel gets its old depth and
+    colour back: a triangle's pixels are distinct, so none sees another's store)."""
+    keep565 = 0xFFFF & ~mask565
+    write = depth_write != 0
+    for i in range(m):
+        k = np.uint64(i)
+        d = wd[k]
+        row = pixel_row(wr, k, height, flip)
+        x = np.uint64(np.int64(wr[5, k]))
+        kept = d >= 0
+        old_depth = np.int64(depth[row, x])
+        depth[row, x] = d if kept & write else old_depth
+        old_color = np.int64(color565[row, x])
+        color565[row, x] = ((old_color & keep565) | (np.int64(sd[k]) & mask565)) if kept else old_color
 
 
 @njit(cache=True, _nrt=False, inline="always")

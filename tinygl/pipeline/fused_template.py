@@ -16,13 +16,8 @@ import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
 from tinygl.pipeline.fused_calls import stash, unstash
-from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at, passing_pixels, run_at
+from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at, early_fragments, store_direct
 from tinygl.pipeline.ops import unblended_565
-from tinygl.pipeline.raster import depth_passes
-
-# The fewest pixels of a triangle shade_span takes (fewer: shade_run's other loop, as fast there and without the
-# test of every pixel first).
-SPAN_PIXELS = 32
 
 
 @njit(cache=CACHE, no_cfunc_wrapper=True)
@@ -80,68 +75,58 @@ def draw_triangles(raster, shader, win, inv_w, table, prims, params, offsets, op
                                 color8, depth, stencil, info)
 
 
-# a fragment shader without samplers (fused_quad_template.shade_quads is a textured one's loop)
-@njit(cache=CACHE, no_cfunc_wrapper=True)
+# A fragment shader without samplers (fused_quad_template.shade_quads is a textured one's loop). Compiled without
+# reference counting (it allocates nothing; its arrays are row_loop's): with it, numba kept about ten atomic
+# increments and decrements of the arrays per triangle around the loops.
+@njit(cache=CACHE, _nrt=False, no_cfunc_wrapper=True)
 def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     """The fragment loop over the ``count`` row runs of one triangle (fused_raster.SHADE_RUN, its arrays behind
-    ``scratch``: fused_raster.SCRATCH): run r covers
-    window row runs[r, 0], pixels runs[r, 1] + j for j < runs[r, 2], whose weights, z, 1/w and 16-bit depths are
-    wr[:, runs[r, 3] + j] and wd[...]. Each pixel gets the early depth test against ``depth``, then its varyings
-    (rows v0, v1, v2 of the varying table) and the fragment shader; a kept fragment is stored into the panel planes
-    at once when ``ctl`` says direct, else appended to sx, sy, sd, rgba for ops.store_fragments. ``ctl``
-    (fused_raster.row_loop): early depth test, depth func, direct, depth write, dither, colour mask 565, height, flip.
-    A direct store of at least SPAN_PIXELS pixels that all pass the depth test goes through shade_span instead (a
-    fragment shader without samplers). Returns (kept fragments with a NaN colour, fragments appended)."""
+    ``scratch``: fused_raster.SCRATCH): run r covers window row runs[r, 0], pixels runs[r, 1] + j for j < runs[r, 2],
+    whose weights, z, 1/w and 16-bit depths are wr[:, runs[r, 3] + j] and wd[...]. ``ctl`` (fused_raster.row_loop):
+    early depth test, depth func, direct, depth write, dither, colour mask 565, height, flip.
+
+    The pixels passing the early depth test are moved to the front first (fused_raster.early_fragments), so no failing fragment is shaded. For a direct store (ops.direct_565) one loop without branches then
+    shades them all, whatever the triangle's size or rows (the compiler vectorises it where the shader allows: its
+    arrays are few, and it stores only each fragment's RGB565 value and its depth, -1 if it discards), and
+    fused_raster.store_direct writes them into the panel planes. Otherwise the kept ones go in order into sx, sy,
+    sd, rgba for ops.store_fragments. Returns (kept fragments with a NaN colour, fragments handed back)."""
     u = fs_uniforms(unstash(uniforms, UARR))
     table, runs, wr, wd, depth, color565, sx, sy, sd, rgba, ctl = unstash(scratch, SCRATCH)
     early, func, direct, depth_write, dither, mask565, height, flip = ctl
     vertex_values = fs_vertex_values(table, v0, v1, v2)
-    keep565 = 0xFFFF & ~mask565
+    m = early_fragments(runs[count - 1, 3] + runs[count - 1, 2], wr, wd, depth, early, func, height, flip)
     nan_colors = 0
     n = 0
-    span = False
-    # the span loop: a direct store, every pixel passing the depth test (a textured fragment shader takes
-    # fused_quad_template.shade_quads instead of this loop)
-    pixels = runs[count - 1, 3] + runs[count - 1, 2]
-    if direct and pixels >= SPAN_PIXELS and (not early or passing_pixels(runs, count, wd, depth, func, height,
-                                                                          flip) == pixels):
-        span = True
-        nan_colors = shade_span(u, vertex_values, table, runs, wr, wd, depth, color565, v0, v1, v2, g, w0, w1, w2,
-                                front, count, ctl)
-    # one return, the scalar loop below (with two, numba kept the reference counts of the arrays above)
-    if not span:
-        for r in range(count):
-            # the planes' and scratch's indices unsigned (all are >= 0): no negative-index wrap-around per pixel
-            iy, lo, width, start, row = run_at(runs, r, height, flip)
-            for j in range(width):
-                k = np.uint64(start + j)
-                x = np.uint64(lo + j)
-                d = wd[k]
-                if early and not depth_passes(func, d, depth[row, x]):
-                    continue
-                ix = lo + j
-                cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w2,
-                                                   front)
-                if kill:
-                    continue
-                nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)   # no branch (it waits on the shader)
-                if direct:   # what ops.store_fragments does after the early depth test (ops.direct_565)
-                    if depth_write:
-                        depth[row, x] = d
-                    if keep565 == 0:
-                        color565[row, x] = unblended_565(cr, cg, cb, ix, iy, dither)
-                    elif mask565 != 0:
-                        color565[row, x] = ((np.int64(color565[row, x]) & keep565)
-                                            | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
-                    continue
-                sx[n] = ix
-                sy[n] = iy
-                sd[n] = d
-                rgba[n, 0] = cr
-                rgba[n, 1] = cg
-                rgba[n, 2] = cb
-                rgba[n, 3] = ca
-                n += 1
+    if direct:
+        for i in range(m):
+            k = np.uint64(i)
+            ix = np.int64(wr[5, k])
+            iy = np.int64(wr[6, k])
+            cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w2,
+                                               front)
+            kept = not kill
+            nan_colors += ((cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)) & kept
+            sd[k] = unblended_565(cr, cg, cb, ix, iy, dither)
+            wd[k] = wd[k] if kept else -1
+        store_direct(m, wr, wd, sd, depth, color565, depth_write, mask565, height, flip)
+    else:
+        for i in range(m):
+            k = np.uint64(i)
+            ix = np.int64(wr[5, k])
+            iy = np.int64(wr[6, k])
+            cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w2,
+                                               front)
+            if kill:
+                continue
+            nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)
+            sx[n] = ix
+            sy[n] = iy
+            sd[n] = wd[k]
+            rgba[n, 0] = cr
+            rgba[n, 1] = cg
+            rgba[n, 2] = cb
+            rgba[n, 3] = ca
+            n += 1
     return nan_colors, n
 
 
@@ -152,30 +137,3 @@ def shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w
     v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
     b = fs_builtins_tri((ix + 0.5, iy + 0.5, wr[3, k], wr[4, k]), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
     return fs_result(fragment_main(v, u, b))
-
-
-@njit(cache=CACHE, inline="always")
-def shade_span(u, vertex_values, table, runs, wr, wd, depth, color565, v0, v1, v2, g, w0, w1, w2, front, count, ctl):
-    """shade_run's loop when its store is direct and every pixel passes the early depth test (passing_pixels counted them):
-    the fragment shader over each run in a loop without branches, which the compiler vectorises, and stores by
-    select (a discarded pixel gets its old depth and colour back: a triangle's pixels are distinct, so no pixel
-    sees another's store). The same operations per pixel as shade_run's other loop. Returns the NaN colour count."""
-    _, _, _, depth_write, dither, mask565, height, flip = ctl
-    keep565 = 0xFFFF & ~mask565
-    write = depth_write != 0
-    nan_colors = 0
-    for r in range(count):
-        iy, lo, width, start, row = run_at(runs, r, height, flip)
-        for j in range(width):
-            k = np.uint64(start + j)
-            x = np.uint64(lo + j)
-            ix = lo + j
-            cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w2, front)
-            kept = not kill
-            nan_colors += ((cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)) & kept
-            old_depth = np.int64(depth[row, x])
-            depth[row, x] = wd[k] if kept & write else old_depth
-            old_color = np.int64(color565[row, x])
-            color565[row, x] = (((old_color & keep565) | (unblended_565(cr, cg, cb, ix, iy, dither) & mask565))
-                                if kept else old_color)
-    return nan_colors
