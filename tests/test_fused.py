@@ -205,3 +205,73 @@ def test_direct_stores_dither_and_mask_as_the_batch_path(mask: tuple) -> None:
     compiled = frame(C.COLOR_COMPILED, True)
     assert np.array_equal(batch[0], compiled[0]) and np.array_equal(batch[1], compiled[1])
     assert not np.array_equal(batch[0], frame(C.COLOR_COMPILED, False)[0])  # dithering shows
+
+
+def _straddling_triangles(width: int, height: int, count: int) -> tuple[np.ndarray, np.ndarray, float]:
+    """A tilted full-panel plane (two triangles, NDC depth rising from -0.8 at the left edge to 0.8 at the right) and
+    ``count`` small triangles (5-14 pixels across) at depth 0, each centred on the line x = 0 (NDC) where the plane
+    crosses depth 0: under LESS the plane hides every small triangle's left half and not its right. Positions
+    (N, 4) and colours (N, 4), and the NDC size of a pixel."""
+    rng = np.random.default_rng(8)
+    plane = [[-1, -1, -0.8], [1, -1, 0.8], [-1, 1, -0.8], [1, -1, 0.8], [1, 1, 0.8], [-1, 1, -0.8]]
+    pos = [[*p, 1.0] for p in plane]
+    col = [[0.2, 0.3, 0.9, 1.0]] * 6
+    pixel = 2.0 / width
+    for k in range(count):
+        cy = -0.9 + 1.8 * (k + 0.5) / count
+        r = pixel * rng.uniform(2.5, 7.0)
+        for angle in rng.uniform(0.0, 2 * np.pi) + np.array([0.0, 2.1, 4.2]):   # counter-clockwise
+            pos.append([r * np.cos(angle), cy + r * np.sin(angle) * width / height, 0.0, 1.0])
+            col.append([*rng.uniform(0.1, 1.0, 3), 1.0])
+    return np.array(pos, np.float64), np.array(col, np.float64), pixel
+
+
+@pytest.mark.parametrize("variant", ["plain", "discard", "mask", "no_depth_write", "blend", "frag_coord", "greater"])
+def test_small_triangles_partly_hidden_draw_the_batch_frame(variant: str) -> None:
+    """Small triangles (the fused loop scans their boxes whole, fused_raster.box_pixels) of which the early depth
+    test passes only a part (fused_raster.early_fragments moves the passing ones to the front before the shading
+    loop): the batch path's frame and depth plane bit for bit, with discard, a colour mask, the depth mask off,
+    blending (the stores through ops.store_fragments), gl_FragCoord and another depth func. The scene's geometry
+    says which halves are hidden (hand math), and the frame shows it: a wrong compaction shades or stores the
+    wrong pixels."""
+    width, height = 64, 48
+    pos, col, _ = _straddling_triangles(width, height, 12)
+    pair = {"discard": S.DISCARD, "frag_coord": S.FRAG_COORD}.get(variant, S.COLOR)
+    state = dict(viewport=(0, 0, width, height), depth_test=True)
+    if variant == "mask":
+        state["color_mask"] = (True, False, True, True)
+    if variant == "no_depth_write":
+        state["depth_mask"] = False
+    if variant == "blend":
+        state.update(blend=True, blend_src_rgb=E.SRC_ALPHA, blend_dst_rgb=E.ONE_MINUS_SRC_ALPHA)
+        col = col.copy()
+        col[6:, 3] = 0.6
+    if variant == "greater":   # cleared to 0: the plane's pixels all pass, then the triangles' left halves fail
+        state["depth_func"] = E.GREATER
+
+    def frame(shaders):
+        fb = Framebuffer(width, height)
+        fb.color[...] = 0x39E7
+        fb.depth[...] = 0 if variant == "greater" else 0xFFFF
+        D.draw(Program(shaders.vertex, shaders.fragment), {"vPosition": pos, "vColor": col},
+               {"mvp": np.eye(4), "pointSize": 1.0, "size": np.array([width, height], np.float64)}, E.TRIANGLES,
+               np.arange(len(pos)), RenderState(**state), fb)
+        return fb.color.copy(), fb.depth.copy()
+    batch = frame(pair)
+    compiled = frame(C.TWINS[pair.name])
+    assert np.array_equal(batch[0], compiled[0]) and np.array_equal(batch[1], compiled[1])
+    # the hand math: window depth 0.5 for the small triangles, the plane's 0.1 at the left edge to 0.9 at the right,
+    # so under LESS their pixels right of the centre column show and those left of it do not (GREATER: the reverse)
+    plane = Framebuffer(width, height)
+    plane.color[...] = 0x39E7
+    plane.depth[...] = 0 if variant == "greater" else 0xFFFF
+    D.draw(Program(pair.vertex, pair.fragment), {"vPosition": pos[:6], "vColor": col[:6]},
+           {"mvp": np.eye(4), "pointSize": 1.0, "size": np.array([width, height], np.float64)}, E.TRIANGLES,
+           np.arange(6), RenderState(**state), plane)
+    changed = compiled[0] != plane.color
+    left, right = changed[:, :width // 2 - 1].sum(), changed[:, width // 2 + 1:].sum()
+    shown, hidden = (left, right) if variant == "greater" else (right, left)
+    if variant == "no_depth_write":   # the plane wrote no depth, so it hides nothing
+        assert shown > 20 and hidden > 20 and (compiled[1] == 0xFFFF).all(), (shown, hidden)
+    else:
+        assert shown > 20 and hidden == 0, (variant, shown, hidden)
