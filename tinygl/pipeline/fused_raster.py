@@ -52,6 +52,9 @@ _shader_at = function_at(SHADE_RUN)
 WR_ROWS = 7
 # The largest clipped box (pixels) of a triangle row_loop scans whole (box_pixels) rather than row by row; at most SPAN
 SMALL_BOX = 128
+# The fewest pixels per run, on average, for which shade_run stores run by run (store_runs) rather than pixel by
+# pixel (store_direct)
+RUN_STORE = 8
 # Pixels row_loop gathers before the fragment loop takes them, at least a target row: one call for several rows of
 # a small triangle, the scratch rows small enough to stay in the L1 cache.
 SPAN = 256
@@ -116,9 +119,10 @@ def row_loop(shade, uniforms, X, Y, live, win, IW, prims, table, clip, front_ccw
     """Rasterize, shade and store the live triangles in order (raster._tri_setup's X, Y, live; win (T, 3, 3),
     IW (T, 3); prims (T, 3) rows of the vertex varying table); returns how many kept fragments had a NaN colour.
 
-    A triangle's covered row runs are gathered, row after row, until the triangle ends or the next run might not
-    fit the scratch (at least a target row): each run's pixels' weights, z, 1/w (wr (5, S)) and 16-bit depths
-    (wd (S,)) are computed here, in a loop without branches that the compiler vectorises, and the run noted in
+    A triangle's covered row runs are gathered, row after row (a triangle with a box of at most SMALL_BOX pixels:
+    the box scanned whole, box_pixels), until the triangle ends or the next run might not fit the scratch (at least
+    a target row): each run's pixels' weights, z, 1/w and window x, y (wr (WR_ROWS, S)) and 16-bit depths (wd (S,))
+    are computed here, in a loop without branches that the compiler vectorises (fragment_at), and the run noted in
     ``runs`` (row, first pixel, pixels, first scratch column). Then ``shade``, the program's fragment loop,
     takes them: early depth test, shading, and the store into the panel (ops.direct_565: a 565 panel, no
     stencil, no blending), or else the kept fragments back in sx, sy, sd, srgba for ops.store_fragments, in
@@ -258,16 +262,24 @@ def flush(shade, uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count, tar
 
 
 @njit(cache=True, _nrt=False, inline="always")
-def early_fragments(pixels, wr, wd, depth, early, func, height, flip):
-    """How many of the ``pixels`` gathered pixels (row_loop: pixel k at window (wr[5, k], wr[6, k]), weights, z and
-    1/w in wr[0:5, k], depth wd[k]) pass the early depth test ``func`` against ``depth`` (all of them when ``early``
-    is 0). They are counted first in a loop without branches; when some fail, the passing ones are moved to the
-    front in their order (fused_template.shade_run then shades columns 0.. of that many, and no failing one)."""
+def early_fragments(runs, count, pixels, wr, wd, depth, early, func, height, flip):
+    """How many of the ``pixels`` gathered pixels of the ``count`` runs (row_loop: pixel k at window (wr[5, k],
+    wr[6, k]), weights, z and 1/w in wr[0:5, k], depth wd[k]) pass the early depth test ``func`` against ``depth``
+    (all of them when ``early`` is 0). They are counted first in a loop without branches (run by run when the runs
+    are long: consecutive addresses, which the compiler vectorises); when some fail, the passing ones are moved to
+    the front in their order (fused_template.shade_run then shades columns 0.. of that many, and no failing one)."""
     passes = pixels
     if early:
         passes = 0
-        for k in range(pixels):
-            passes += depth_passes(func, wd[k], depth[pixel_row(wr, k, height, flip), np.uint64(np.int64(wr[5, k]))])
+        if pixels >= RUN_STORE * count:
+            for r in range(count):
+                iy, lo, width, start, row = run_at(runs, r, height, flip)
+                for j in range(width):
+                    passes += depth_passes(func, wd[np.uint64(start + j)], depth[row, np.uint64(lo + j)])
+        else:
+            for k in range(pixels):
+                passes += depth_passes(func, wd[k], depth[pixel_row(wr, k, height, flip),
+                                                          np.uint64(np.int64(wr[5, k]))])
     if passes == pixels:
         return pixels
     m = 0
@@ -291,21 +303,39 @@ def pixel_row(wr, k, height, flip):
 @njit(cache=True, _nrt=False, inline="always")
 def store_direct(m, wr, wd, sd, depth, color565, depth_write, mask565, height, flip):
     """The direct stores (ops.direct_565) of fragments 0..m-1 as fused_template.shade_run leaves them: window pixel
-    (wr[5, i], wr[6, i]), depth wd[i] (-1: discarded, nothing stored), RGB565 colour sd[i] through the colour mask.
-    What ops.store_fragments does after the early depth test, by selects (a discarded pixel gets its old depth and
-    colour back: a triangle's pixels are distinct, so none sees another's store)."""
+    (wr[5, i], wr[6, i]), depth wd[i] (-1: discarded, nothing stored), RGB565 colour sd[i] through the colour mask
+    (store_pixel)."""
     keep565 = 0xFFFF & ~mask565
     write = depth_write != 0
     for i in range(m):
         k = np.uint64(i)
-        d = wd[k]
-        row = pixel_row(wr, k, height, flip)
-        x = np.uint64(np.int64(wr[5, k]))
-        kept = d >= 0
-        old_depth = np.int64(depth[row, x])
-        depth[row, x] = d if kept & write else old_depth
-        old_color = np.int64(color565[row, x])
-        color565[row, x] = ((old_color & keep565) | (np.int64(sd[k]) & mask565)) if kept else old_color
+        store_pixel(depth, color565, pixel_row(wr, k, height, flip), np.uint64(np.int64(wr[5, k])), wd[k], sd[k],
+                    write, keep565, mask565)
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def store_runs(runs, count, wd, sd, depth, color565, depth_write, mask565, height, flip):
+    """store_direct for fragments still in row_loop's runs (none failed the early depth test), run by run: along a
+    run the planes' addresses are consecutive, and the compiler vectorises the stores of a long one."""
+    keep565 = 0xFFFF & ~mask565
+    write = depth_write != 0
+    for r in range(count):
+        iy, lo, width, start, row = run_at(runs, r, height, flip)
+        for j in range(width):
+            k = np.uint64(start + j)
+            store_pixel(depth, color565, row, np.uint64(lo + j), wd[k], sd[k], write, keep565, mask565)
+
+
+@njit(cache=True, _nrt=False, inline="always")
+def store_pixel(depth, color565, row, x, d, c, write, keep565, mask565):
+    """What ops.store_fragments does with a fragment after the early depth test, by selects: depth d (-1: discarded,
+    nothing stored) when ``write``, RGB565 colour c through the colour mask (a discarded pixel gets its old depth and
+    colour back: a triangle's pixels are distinct, so none sees another's store)."""
+    kept = d >= 0
+    old_depth = np.int64(depth[row, x])
+    depth[row, x] = d if kept & write else old_depth
+    old_color = np.int64(color565[row, x])
+    color565[row, x] = ((old_color & keep565) | (np.int64(c) & mask565)) if kept else old_color
 
 
 @njit(cache=True, _nrt=False, inline="always")

@@ -16,7 +16,8 @@ import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
 from tinygl.pipeline.fused_calls import stash, unstash
-from tinygl.pipeline.fused_raster import SCRATCH, draw_rows_at, early_fragments, store_direct
+from tinygl.pipeline.fused_raster import (RUN_STORE, SCRATCH, draw_rows_at, early_fragments, store_direct,
+                                          store_runs)
 from tinygl.pipeline.ops import unblended_565
 
 
@@ -94,7 +95,8 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     table, runs, wr, wd, depth, color565, sx, sy, sd, rgba, ctl = unstash(scratch, SCRATCH)
     early, func, direct, depth_write, dither, mask565, height, flip = ctl
     vertex_values = fs_vertex_values(table, v0, v1, v2)
-    m = early_fragments(runs[count - 1, 3] + runs[count - 1, 2], wr, wd, depth, early, func, height, flip)
+    pixels = runs[count - 1, 3] + runs[count - 1, 2]
+    m = early_fragments(runs, count, pixels, wr, wd, depth, early, func, height, flip)
     nan_colors = 0
     n = 0
     if direct:
@@ -108,7 +110,10 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
             nan_colors += ((cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)) & kept
             sd[k] = unblended_565(cr, cg, cb, ix, iy, dither)
             wd[k] = wd[k] if kept else -1
-        store_direct(m, wr, wd, sd, depth, color565, depth_write, mask565, height, flip)
+        if m == pixels and pixels >= RUN_STORE * count:   # still in runs, and long ones
+            store_runs(runs, count, wd, sd, depth, color565, depth_write, mask565, height, flip)
+        else:
+            store_direct(m, wr, wd, sd, depth, color565, depth_write, mask565, height, flip)
     else:
         for i in range(m):
             k = np.uint64(i)

@@ -88,7 +88,7 @@ def _pack565(r8: int, g8: int, b8: int, thr: int) -> int:
 def dither_threshold(x: int, y: int, dither: bool) -> int:
     """The rounding threshold of window pixel (x, y): DITHER_THRESHOLDS[y & 3, x & 3] when dithering, else exact
     rounding. The Bayer entry is built from the bits of x ^ y and y (the matrix's recursive form) rather than
-    loaded: no table index, which kept LLVM from vectorising the fused span loop along a row (shade_span)."""
+    loaded: no table index, which kept LLVM from vectorising the fused fragment loop (fused_template.shade_run)."""
     s = x ^ y
     entry = ((s & 1) << 3) | ((y & 1) << 2) | (s & 2) | ((y >> 1) & 1)
     return ((2 * entry + 1) * COLOR8_MAX) >> 5 if dither else ROUND_THRESHOLD   # // 32 of a value >= 0
