@@ -102,10 +102,7 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     if direct:
         for i in range(m):
             k = np.uint64(i)
-            ix = np.int64(wr[5, k])
-            iy = np.int64(wr[6, k])
-            cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w2,
-                                               front)
+            ix, iy, cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, v0, v1, v2, g, w0, w1, w2, front)
             kept = not kill
             nan_colors += ((cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)) & kept
             sd[k] = unblended_565(cr, cg, cb, ix, iy, dither)
@@ -117,10 +114,7 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     else:
         for i in range(m):
             k = np.uint64(i)
-            ix = np.int64(wr[5, k])
-            iy = np.int64(wr[6, k])
-            cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w2,
-                                               front)
+            ix, iy, cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, v0, v1, v2, g, w0, w1, w2, front)
             if kill:
                 continue
             nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)
@@ -136,9 +130,11 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
 
 
 @njit(cache=CACHE, inline="always")
-def shade_pixel(u, vertex_values, table, wr, k, ix, iy, v0, v1, v2, g, w0, w1, w2, front):
-    """The fragment shader at window pixel (ix, iy), scratch column k of wr (its weights, z and 1/w): its colour and
-    whether it discards, (r, g, b, a, kill)."""
+def shade_pixel(u, vertex_values, table, wr, k, v0, v1, v2, g, w0, w1, w2, front):
+    """The fragment shader at the pixel in scratch column k of wr (its weights, z, 1/w and window x, y: row_loop):
+    its window x and y, its colour and whether it discards, (x, y, r, g, b, a, kill)."""
+    ix = np.int64(wr[5, k])
+    iy = np.int64(wr[6, k])
     v = fs_varyings_at(vertex_values, wr[0, k], wr[1, k], wr[2, k])
     b = fs_builtins_tri((ix + 0.5, iy + 0.5, wr[3, k], wr[4, k]), front, table, v0, v1, v2, g, w0, w1, w2, ix, iy)
-    return fs_result(fragment_main(v, u, b))
+    return (ix, iy, *fs_result(fragment_main(v, u, b)))
