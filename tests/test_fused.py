@@ -1,6 +1,7 @@
 """The compiled shader form and the fused loop: frames bit-identical to the batch path, with numba or without."""
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
@@ -11,12 +12,14 @@ import pytest
 from reference import compiled_scenes as C
 from reference import scenes as S
 
+from tinygl import fragment_shader
 from tinygl.core import enums as E
 from tinygl.core.state import RenderState
 from tinygl.gl.framebuffer import Framebuffer
 from tinygl.gl.program import Program, ShaderError, glsl_type
 from tinygl.pipeline import draw as D
 from tinygl.pipeline import fused
+from tinygl.shaders import book_compiled, libm
 from tinygl.shaders.compiled import compiled_fragment_shader, compiled_vertex_shader
 
 BATCH = {s.name: s for s in S.conformance_scenes()}
@@ -207,6 +210,40 @@ def test_direct_stores_dither_and_mask_as_the_batch_path(mask: tuple) -> None:
     assert not np.array_equal(batch[0], frame(C.COLOR_COMPILED, False)[0])  # dithering shows
 
 
+@compiled_fragment_shader(varyings={"fColor": "vec4"}, discard=True)
+def _libm_discard_fs(v, u, b):
+    """C.discard_fs with its red through libm's pow: a shader fused.calls_libm finds, so shade_run stores each
+    fragment in the loop that shades it (SHADE_AND_STORE)."""
+    fc = b.FragCoord
+    cell = (math.floor(fc[0] / 4.0) + math.floor(fc[1] / 4.0)) % 2.0
+    c = v.fColor
+    return (libm.pow(c[0], 1.5), c[1], c[2], c[3]), cell == 1.0
+
+
+@fragment_shader(varyings={"fColor": "vec4"}, discard=True)
+def _libm_discard_batch_fs(v: dict, u: dict, b: object) -> tuple:
+    """_libm_discard_fs in the batch form (libm's compiled ufunc: the same bits as its scalar)."""
+    fc = np.asarray(b.FragCoord, dtype=np.float64)
+    cell = (np.floor(fc[:, 0] / 4.0) + np.floor(fc[:, 1] / 4.0)) % 2.0
+    c = np.array(v["fColor"], dtype=np.float64)
+    c[:, 0] = libm.UPOW(c[:, 0], 1.5)
+    return c, cell == 1.0
+
+
+LIBM_DISCARD = S.ShaderPair("libm_discard", S.COLOR.vertex, _libm_discard_batch_fs, "", "")
+LIBM_DISCARD_COMPILED = S.ShaderPair("libm_discard_compiled", C.COLOR_COMPILED.vertex, _libm_discard_fs, "", "")
+
+
+def test_calls_libm_tells_the_shaders_calling_libm() -> None:
+    """fused.calls_libm, which picks shade_run's direct loop: pow with a shininess reaches libm.pow (the per-fragment
+    Phong), pass-through colour, floor and the toon shader's normalize and dot do not."""
+    assert fused.calls_libm(_libm_discard_fs.kernel_py)
+    assert fused.calls_libm(C.PHONG_COMPILED.fragment.kernel_py)
+    assert not fused.calls_libm(C.LIT_COMPILED.fragment.kernel_py)
+    assert not fused.calls_libm(C.TWINS[S.DISCARD.name].fragment.kernel_py)
+    assert not fused.calls_libm(book_compiled.toon.fragment.kernel_py)
+
+
 def _straddling_triangles(width: int, height: int, count: int) -> tuple[np.ndarray, np.ndarray, float]:
     """A tilted full-panel plane (two triangles, NDC depth rising from -0.8 at the left edge to 0.8 at the right) and
     ``count`` small triangles (5-14 pixels across) at depth 0, each centred on the line x = 0 (NDC) where the plane
@@ -226,19 +263,21 @@ def _straddling_triangles(width: int, height: int, count: int) -> tuple[np.ndarr
     return np.array(pos, np.float64), np.array(col, np.float64), pixel
 
 
-@pytest.mark.parametrize("variant", ["plain", "discard", "mask", "no_depth_write", "blend", "frag_coord", "greater"])
+@pytest.mark.parametrize("variant", ["plain", "discard", "mask", "no_depth_write", "blend", "frag_coord", "greater",
+                                     "libm"])
 def test_small_triangles_partly_hidden_draw_the_batch_frame(variant: str) -> None:
     """Small triangles (the fused loop scans their boxes whole, fused_raster.box_pixels) of which the early depth
     test passes only a part (fused_raster.early_fragments moves the passing ones to the front before the shading
     loop): the batch path's frame and depth plane bit for bit, with discard, a colour mask, the depth mask off,
-    blending (the stores through ops.store_fragments), gl_FragCoord and another depth func. The scene's geometry
+    blending (the stores through ops.store_fragments), gl_FragCoord, another depth func, and a shader calling libm
+    with discard and a colour mask (shade_run's other direct loop, SHADE_AND_STORE). The scene's geometry
     says which halves are hidden (hand math), and the frame shows it: a wrong compaction shades or stores the
     wrong pixels."""
     width, height = 64, 48
     pos, col, _ = _straddling_triangles(width, height, 12)
-    pair = {"discard": S.DISCARD, "frag_coord": S.FRAG_COORD}.get(variant, S.COLOR)
+    pair = {"discard": S.DISCARD, "frag_coord": S.FRAG_COORD, "libm": LIBM_DISCARD}.get(variant, S.COLOR)
     state = dict(viewport=(0, 0, width, height), depth_test=True)
-    if variant == "mask":
+    if variant in ("mask", "libm"):
         state["color_mask"] = (True, False, True, True)
     if variant == "no_depth_write":
         state["depth_mask"] = False
@@ -258,7 +297,7 @@ def test_small_triangles_partly_hidden_draw_the_batch_frame(variant: str) -> Non
                np.arange(len(pos)), RenderState(**state), fb)
         return fb.color.copy(), fb.depth.copy()
     batch = frame(pair)
-    compiled = frame(C.TWINS[pair.name])
+    compiled = frame(LIBM_DISCARD_COMPILED if variant == "libm" else C.TWINS[pair.name])
     assert np.array_equal(batch[0], compiled[0]) and np.array_equal(batch[1], compiled[1])
     # the hand math: window depth 0.5 for the small triangles, the plane's 0.1 at the left edge to 0.9 at the right,
     # so under LESS their pixels right of the centre column show and those left of it do not (GREATER: the reverse)

@@ -39,9 +39,10 @@ from tinygl.pipeline.band_threads import BandPool, split_bands
 from tinygl.pipeline.fused_calls import jit_address
 from tinygl.pipeline.fixed import INCLUDE_LOWER_HORIZONTAL_EDGES
 from tinygl.pipeline.raster import _clip_rect
+from tinygl.shaders import libm
 
 # Bump when the generated header's form changes.
-_HEADER_VERSION = 7
+_HEADER_VERSION = 8
 _MODULES: dict[tuple, Any] = {}
 _SHARED_ADDRESSES: dict[int, Any] = {}   # id of a kernel compiled once for every program -> its address
 _TEMPLATE = Path(__file__).resolve().parent / "fused_template.py"
@@ -218,6 +219,8 @@ def _header(vs: Any, fs: Any, varyings: list[tuple[str, int]], layout: dict[str,
     # references of at every fragment (atomic increments and decrements: most of a lookup's cost); its kernels and
     # the helpers handing them arrays are compiled without reference counting (they allocate nothing).
     src.append(f"KERNEL_NRT = {not textured}\n")
+    # fused_template.shade_run's direct loop: each fragment stored where it is shaded (calls_libm)
+    src.append(f"SHADE_AND_STORE = {fs is not None and calls_libm(fs.kernel_py)}\n")
     if fs is not None:
         names = list(fs.varyings)
         src.append(_tuple_class("FsVaryings", names))
@@ -318,10 +321,10 @@ def _code_names(code: Any) -> set[str]:
     return names
 
 
-def shader_code_files(fn: Any) -> list[str]:
-    """The source files of a shader function and of the numba functions it calls, transitively (through globals
-    and module attributes): a generated module inlines them all, so an edit to any of them must change its name."""
-    files: set[str] = set()
+def _reached_functions(fn: Any) -> list[tuple[Any, list[Any]]]:
+    """The Python functions of a shader function and of the numba functions it calls, transitively (through globals
+    and module attributes), each with the values its global and attribute names resolve to."""
+    reached = []
     seen: set[int] = set()
     stack = [fn]
     while stack:
@@ -330,14 +333,29 @@ def shader_code_files(fn: Any) -> list[str]:
         if id(f) in seen or not hasattr(f, "__code__"):
             continue
         seen.add(id(f))
-        path = inspect.getsourcefile(f)
-        if path:
-            files.add(path)
         names = _code_names(f.__code__)
+        found = []
         for value in (f.__globals__.get(n) for n in names):
-            found = [value] + ([getattr(value, n, None) for n in names] if inspect.ismodule(value) else [])
-            stack.extend(v for v in found if hasattr(v, "py_func"))
-    return sorted(files)
+            found += [value] + ([getattr(value, n, None) for n in names] if inspect.ismodule(value) else [])
+        reached.append((f, found))
+        stack.extend(v for v in found if hasattr(v, "py_func"))
+    return reached
+
+
+def shader_code_files(fn: Any) -> list[str]:
+    """The source files of a shader function and of the numba functions it calls, transitively (through globals
+    and module attributes): a generated module inlines them all, so an edit to any of them must change its name."""
+    return sorted({path for f, _ in _reached_functions(fn) if (path := inspect.getsourcefile(f))})
+
+
+def calls_libm(fn: Any) -> bool:
+    """Whether a compiled shader function or a numba function it calls (transitively) uses C's libm
+    (tinygl.shaders.libm: sin, pow, ...; glsl's pow through it). LLVM has no vector form of those calls here, so a
+    loop over fragments that makes them stays scalar; fused_template.shade_run then stores each fragment in the
+    loop that shades it (SHADE_AND_STORE). A reading of the code's names, not of LLVM's result: a shader kept
+    scalar by something else (a loop of its own) is not noticed, and either loop gives the same frames."""
+    return any(v is libm or getattr(v, "__module__", None) == libm.__name__
+               for _, found in _reached_functions(fn) for v in found)
 
 
 def _shader_code(fn: Any) -> str:

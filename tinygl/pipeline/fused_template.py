@@ -4,7 +4,7 @@ Never imported as it is: the header fused.py writes above it binds the program's
 (``vertex_main``, ``fragment_main``) and the unpacking helpers generated from its declarations
 (``vs_uniforms``, ``vs_attributes``, ``store_varyings``, ``fs_uniforms``, ``fs_varyings_row``,
 ``fs_vertex_values``, ``fs_varyings_at``, ``fs_varyings_tri``, ``fs_result``, ``fs_builtins_tri``,
-``fs_builtins_row``), plus ``CACHE`` and ``UARR`` (the numba type of the kernels' uniforms, fused_calls.uniform_type). One file per program lets numba cache
+``fs_builtins_row``), plus ``CACHE``, ``UARR`` (the numba type of the kernels' uniforms, fused_calls.uniform_type) and ``SHADE_AND_STORE`` (shade_run). One file per program lets numba cache
 its machine code on disk (numba keys its cache by source file).
 
 Triangles are rasterized and stored by tinygl.pipeline.fused_raster, compiled once for every program; a program
@@ -16,8 +16,8 @@ import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
 from tinygl.pipeline.fused_calls import stash, unstash
-from tinygl.pipeline.fused_raster import (RUN_STORE, SCRATCH, draw_rows_at, early_fragments, store_direct,
-                                          store_runs)
+from tinygl.pipeline.fused_raster import (RUN_STORE, SCRATCH, draw_rows_at, early_fragments, pixel_row,
+                                          store_direct, store_pixel, store_runs)
 from tinygl.pipeline.ops import unblended_565
 
 
@@ -86,11 +86,15 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     whose weights, z, 1/w and 16-bit depths are wr[:, runs[r, 3] + j] and wd[...]. ``ctl`` (fused_raster.row_loop):
     early depth test, depth func, direct, depth write, dither, colour mask 565, height, flip.
 
-    The pixels passing the early depth test are moved to the front first (fused_raster.early_fragments), so no failing fragment is shaded. For a direct store (ops.direct_565) one loop without branches then
-    shades them all, whatever the triangle's size or rows (the compiler vectorises it where the shader allows: its
-    arrays are few, and it stores only each fragment's RGB565 value and its depth, -1 if it discards), and
-    fused_raster.store_direct writes them into the panel planes. Otherwise the kept ones go in order into sx, sy,
-    sd, rgba for ops.store_fragments. Returns (kept fragments with a NaN colour, fragments handed back)."""
+    The pixels passing the early depth test are moved to the front first (fused_raster.early_fragments), so no
+    failing fragment is shaded. For a direct store (ops.direct_565) one loop without branches then shades them all,
+    whatever the triangle's size or rows. In it each fragment keeps only its RGB565 value and its depth (-1 if it
+    discards), so that the compiler vectorises it where the shader allows (the Gouraud sphere's: four fragments per
+    iteration), and fused_raster.store_runs / store_direct write them into the panel planes after it; or, when the
+    header's SHADE_AND_STORE says the shader calls libm (fused.calls_libm: per-fragment Phong's pow), which keeps the
+    loop scalar, each fragment is stored in the loop (fused_raster.store_pixel), as that separate pass only cost
+    time there (about 10 % of Phong's loop). Otherwise the kept ones go in order into sx, sy, sd, rgba for
+    ops.store_fragments. Returns (kept fragments with a NaN colour, fragments handed back)."""
     u = fs_uniforms(unstash(uniforms, UARR))
     table, runs, wr, wd, depth, color565, sx, sy, sd, rgba, ctl = unstash(scratch, SCRATCH)
     early, func, direct, depth_write, dither, mask565, height, flip = ctl
@@ -100,17 +104,26 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
     nan_colors = 0
     n = 0
     if direct:
+        keep565 = 0xFFFF & ~mask565
+        write = depth_write != 0
         for i in range(m):
             k = np.uint64(i)
             ix, iy, cr, cg, cb, ca, kill = shade_pixel(u, vertex_values, table, wr, k, v0, v1, v2, g, w0, w1, w2, front)
             kept = not kill
             nan_colors += ((cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)) & kept
-            sd[k] = unblended_565(cr, cg, cb, ix, iy, dither)
-            wd[k] = wd[k] if kept else -1
-        if m == pixels and pixels >= RUN_STORE * count:   # still in runs, and long ones
-            store_runs(runs, count, wd, sd, depth, color565, depth_write, mask565, height, flip)
-        else:
-            store_direct(m, wr, wd, sd, depth, color565, depth_write, mask565, height, flip)
+            c = unblended_565(cr, cg, cb, ix, iy, dither)
+            d = wd[k] if kept else -1
+            if SHADE_AND_STORE:   # the module's constant: one of the two is compiled
+                store_pixel(depth, color565, pixel_row(wr, k, height, flip), np.uint64(ix), d, c, write, keep565,
+                            mask565)
+            else:
+                sd[k] = c
+                wd[k] = d
+        if not SHADE_AND_STORE:
+            if m == pixels and pixels >= RUN_STORE * count:   # still in runs, and long ones
+                store_runs(runs, count, wd, sd, depth, color565, depth_write, mask565, height, flip)
+            else:
+                store_direct(m, wr, wd, sd, depth, color565, depth_write, mask565, height, flip)
     else:
         for i in range(m):
             k = np.uint64(i)
