@@ -117,8 +117,8 @@ def shade_quads(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
                 if kill:
                     continue
                 nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)
-                # fused_template.shade_run's store (ops.direct_565), written out in both loops: as one inlined
-                # helper it made the untextured loop about a third slower (the lit sphere: 4.6 -> 5-7 ms a frame)
+                # ops.direct_565's store with branches: this loop is scalar (fused_raster.store_pixel is the same
+                # store by selects, for the untextured loop's vectorised shading)
                 if direct:
                     if depth_write:
                         depth[row, x] = d
