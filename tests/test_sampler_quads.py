@@ -35,12 +35,13 @@ def _fan(corners: np.ndarray, tex: np.ndarray, slices: int) -> tuple[np.ndarray,
 
 
 def _floor(name: str, width: int, height: int, shaders: S.ShaderPair, spec: TextureSpec, slices: int = 0,
-           extra: dict | None = None) -> S.Scene:
+           extra: dict | None = None, state: S.State | None = None) -> S.Scene:
     positions, coords, indices = _FLOOR, _FLOOR_TEX, np.array([0, 1, 2, 0, 2, 3], np.uint16)
     if slices:
         positions, coords, indices = _fan(_FLOOR, _FLOOR_TEX, slices)
     draw = S.Draw(shaders, {"vPosition": S.f32(positions), "vTex": S.f32(coords)}, E.TRIANGLES,
-                  {"mvp": _PROJ, "tex": spec, **(extra or {})}, indices=indices)   # stretched over a wide panel
+                  {"mvp": _PROJ, "tex": spec, **(extra or {})}, state=state or S.State(),
+                  indices=indices)   # stretched over a wide panel
     return S.Scene(name, width, height, [S.Clear(MAGENTA), draw])
 
 
@@ -53,6 +54,11 @@ for _name, _filter in FILTERS.items():
         SCENES[f"{_name}_{_chain_name}_fan"] = _floor(f"{_name}_{_chain_name}_fan", S.W, S.H, TEX2D, _spec, slices=40)
         SCENES[f"{_name}_{_chain_name}_wide"] = _floor(f"{_name}_{_chain_name}_wide", SPAN + 44, 40, TEX2D, _spec)
 _BIAS_SPEC = TextureSpec((_LEVELS,), min_filter=E.LINEAR_MIPMAP_LINEAR, mag_filter=E.LINEAR)
+# multiplied into the clear (DST_COLOR, ZERO): the fragments go back to ops.store_fragments instead of the direct 565 store
+SCENES["trilinear_detailed_fan_multiplied"] = _floor(
+    "trilinear_detailed_fan_multiplied", S.W, S.H, TEX2D, TextureSpec((_DETAILED,), min_filter=E.LINEAR_MIPMAP_LINEAR,
+                                                                 mag_filter=E.LINEAR), slices=40,
+    state=S.blend(E.DST_COLOR, E.ZERO))
 SCENES["bias_fan_wide"] = _floor("bias_fan_wide", SPAN + 44, 40, BIAS, _BIAS_SPEC, slices=24, extra={"bias": 0.6})
 
 

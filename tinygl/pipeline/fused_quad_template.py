@@ -16,7 +16,7 @@ from numba import njit
 
 from tinygl.pipeline import quad_lod as Q
 from tinygl.pipeline.fused_calls import unstash
-from tinygl.pipeline.fused_raster import SCRATCH
+from tinygl.pipeline.fused_raster import SCRATCH, hand_back
 from tinygl.pipeline.ops import unblended_565
 from tinygl.pipeline.raster import depth_passes
 
@@ -128,12 +128,6 @@ def shade_quads(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
                         color565[row, x] = ((np.int64(color565[row, x]) & keep565)
                                             | (unblended_565(cr, cg, cb, ix, y, dither) & mask565))
                     continue
-                sx[n] = ix
-                sy[n] = y
-                sd[n] = d
-                rgba[n, 0] = cr
-                rgba[n, 1] = cg
-                rgba[n, 2] = cb
-                rgba[n, 3] = ca
+                hand_back(sx, sy, sd, rgba, n, ix, y, d, cr, cg, cb, ca)
                 n += 1
     return nan_colors, n

@@ -327,6 +327,19 @@ def store_runs(runs, count, wd, sd, depth, color565, depth_write, mask565, heigh
 
 
 @njit(cache=True, _nrt=False, inline="always")
+def hand_back(sx, sy, sd, rgba, n, x, y, d, r, g, b, a):
+    """Put a kept fragment at entry n of the arrays ops.store_fragments takes (a store that is not direct_565's:
+    blending, stencil, or another target): window x, y, depth d, colour r, g, b, a."""
+    sx[n] = x
+    sy[n] = y
+    sd[n] = d
+    rgba[n, 0] = r
+    rgba[n, 1] = g
+    rgba[n, 2] = b
+    rgba[n, 3] = a
+
+
+@njit(cache=True, _nrt=False, inline="always")
 def store_pixel(depth, color565, row, x, d, c, write, keep565, mask565):
     """What ops.store_fragments does with a fragment after the early depth test, by selects: depth d (-1: discarded,
     nothing stored) when ``write``, RGB565 colour c through the colour mask (a discarded pixel gets its old depth and

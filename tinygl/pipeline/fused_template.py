@@ -16,8 +16,8 @@ import numpy as np  # noqa: F401 - used by the header's helpers too
 from numba import njit
 
 from tinygl.pipeline.fused_calls import stash, unstash
-from tinygl.pipeline.fused_raster import (RUN_STORE, SCRATCH, draw_rows_at, early_fragments, pixel_row,
-                                          store_direct, store_pixel, store_runs)
+from tinygl.pipeline.fused_raster import (RUN_STORE, SCRATCH, draw_rows_at, early_fragments, hand_back,
+                                          pixel_row, store_direct, store_pixel, store_runs)
 from tinygl.pipeline.ops import unblended_565
 
 
@@ -131,13 +131,7 @@ def shade_run(uniforms, scratch, v0, v1, v2, g, w0, w1, w2, front, count):
             if kill:
                 continue
             nan_colors += (cr != cr) | (cg != cg) | (cb != cb) | (ca != ca)
-            sx[n] = ix
-            sy[n] = iy
-            sd[n] = wd[k]
-            rgba[n, 0] = cr
-            rgba[n, 1] = cg
-            rgba[n, 2] = cb
-            rgba[n, 3] = ca
+            hand_back(sx, sy, sd, rgba, n, ix, iy, wd[k], cr, cg, cb, ca)
             n += 1
     return nan_colors, n
 
