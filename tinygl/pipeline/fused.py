@@ -619,8 +619,6 @@ def draw_program(module: Any, uarr: np.ndarray | tuple, draw: ProgramDraw, bands
     kernel_uarr = uarr
     if type(uarr) is tuple:   # samplers: a fresh quad_lod context as wide as the target
         kernel_uarr = kernel_uniforms(uarr, _columns(draw.target))
-    elif bands is None and not numba.config.DISABLE_JIT:   # the common draw (no numpy warnings to quieten)
-        return module.draw_program(kernel_uarr, *draw.call)
     with quiet_under_python():   # invalid vertices overflow float32 (they are unused); so can clipping (as in Mesa)
         if bands is None:
             nan_colors = module.draw_program(kernel_uarr, *draw.call)
